@@ -1,0 +1,42 @@
+# drs_ros: `make run` (the main job on the shipped data) and `make test` (the whole suite).
+# Both create .venv with the pinned dependencies first.
+
+PYTHON ?= python3
+VENV   ?= .venv
+BIN    := $(VENV)/bin
+STAMP  := $(VENV)/.installed-stamp
+OUT    ?= out
+
+.PHONY: help venv run test lint bench clean
+
+help:
+	@echo "make run    - set up .venv, assess the shipped SUMO highway scene (prints a level summary)"
+	@echo "make test   - set up .venv, run the whole test suite"
+	@echo "make lint   - ruff"
+	@echo "make bench  - benchmark scripts (JSON on stdout)"
+
+$(STAMP): requirements.txt setup.py setup.cfg
+	$(PYTHON) -m venv $(VENV)
+	$(BIN)/python -m pip install --quiet --upgrade pip
+	$(BIN)/python -m pip install --quiet -r requirements.txt
+	$(BIN)/python -m pip install --quiet --no-deps --no-build-isolation -e .
+	touch $@
+
+venv: $(STAMP)
+
+run: $(STAMP)
+	@mkdir -p $(OUT)
+	$(BIN)/python -m drs_ros.cli.assess test/fixtures/scene_sumo_highway.csv \
+		--road test/fixtures/road_sumo_highway.yaml --out $(OUT)/risk_sumo_highway.csv --force
+
+test: $(STAMP)
+	$(BIN)/python -m pytest -q test
+
+lint: $(STAMP)
+	$(BIN)/ruff check .
+
+bench: $(STAMP)
+	$(BIN)/python bench/core_tick.py
+
+clean:
+	rm -rf $(VENV) build install log $(OUT) *.egg-info

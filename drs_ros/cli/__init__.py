@@ -1,0 +1,1 @@
+"""Command-line entry points (``drs_assess``, ``drs_simulate``, ...)."""

@@ -1,0 +1,46 @@
+"""Shared behaviour of the commands: one clear error line and a non-zero exit, never a traceback."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from collections.abc import Callable, Sequence
+
+from drs_ros.data.errors import DataError
+from drs_ros.model.errors import ModelError
+
+EXIT_INPUT_ERROR = 1
+EXIT_INTERRUPTED = 130
+
+
+def run(prog: str, main: Callable[[Sequence[str] | None], int], argv: Sequence[str] | None = None) -> int:
+    """Run ``main``, turning expected failures into ``prog: error: ...`` on stderr.
+
+    Returns:
+        The exit status: ``main``'s, 1 for an input error, 130 on Ctrl-C.
+    """
+    try:
+        return main(argv)
+    except (DataError, ModelError, FileExistsError) as exc:
+        print(f"{prog}: error: {exc}", file=sys.stderr)
+        return EXIT_INPUT_ERROR
+    except OSError as exc:
+        where = f"{exc.filename}: " if exc.filename else ""
+        print(f"{prog}: error: {where}{exc.strerror or exc}", file=sys.stderr)
+        return EXIT_INPUT_ERROR
+    except KeyboardInterrupt:
+        print(f"{prog}: interrupted; no partial output was kept", file=sys.stderr)
+        return EXIT_INTERRUPTED
+
+
+def parser(prog: str, description: str, epilog: str | None = None) -> argparse.ArgumentParser:
+    """An argument parser whose help keeps the description's line breaks."""
+    return argparse.ArgumentParser(prog=prog, description=description, epilog=epilog,
+                                   formatter_class=argparse.RawDescriptionHelpFormatter)
+
+
+def progress(iterable, total: int | None = None, desc: str = "", unit: str = "it"):  # type: ignore[no-untyped-def]
+    """A tqdm progress bar on stderr, shown only on a terminal."""
+    from tqdm import tqdm
+
+    return tqdm(iterable, total=total, desc=desc, unit=unit, disable=None, leave=False, file=sys.stderr)

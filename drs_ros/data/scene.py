@@ -1,0 +1,83 @@
+"""Scene CSV (``t,id,x,y,yaw,v,a,length,width[,lane,cls]``) <-> vehicle frames."""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from pathlib import Path
+from typing import TextIO
+
+import numpy as np
+
+from drs_ros.data.errors import DataError
+from drs_ros.data.tables import check_increasing, read_numeric_csv
+from drs_ros.data.tracks import Recording, TrackTable, recording_from_tracks
+from drs_ros.model import RiskFrame
+
+SCENE_COLUMNS = ("t", "id", "x", "y", "yaw", "v", "a", "length", "width")
+SCENE_OPTIONAL = ("lane", "cls")
+RISK_COLUMNS = ("t", "id", "field", "field_vehicle", "field_restriction", "field_speed",
+                "accel", "accel_lat", "leader_id", "gap", "ttc", "level")
+
+
+def _integer(path: Path, values: np.ndarray, column: str, lo: int, hi: int) -> np.ndarray:
+    bad = (values != np.round(values)) | (values < lo) | (values > hi)
+    if bad.any():
+        k = int(np.flatnonzero(bad)[0])
+        raise DataError(f"{path}: line {k + 2}, column '{column}': must be an integer in [{lo}, {hi}], "
+                        f"got {values[k]:g}")
+    return values.astype(np.int64)
+
+
+def read_scene(path: str | Path) -> Recording:
+    """Read a scene CSV into frames (one per distinct ``t``).
+
+    Raises:
+        DataError: Missing column, non-numeric cell, size <= 0, negative speed,
+            non-integer id, or ``t`` not increasing within an id.
+    """
+    path = Path(path)
+    cols = read_numeric_csv(path, SCENE_COLUMNS, SCENE_OPTIONAL,
+                            positive=("length", "width"), non_negative=("v",))
+    ids = _integer(path, cols["id"], "id", 0, 2**32 - 1)
+    check_increasing(path, cols["t"], ids)
+    lane = _integer(path, cols["lane"], "lane", -1, 2**15 - 1) if "lane" in cols else None
+    cls_ = _integer(path, cols["cls"], "cls", 0, 255) if "cls" in cols else None
+    n = ids.shape[0]
+    tracks = TrackTable({
+        "t": cols["t"], "id": ids, "x": cols["x"], "y": cols["y"], "yaw": cols["yaw"], "v": cols["v"],
+        "a": cols["a"], "length": cols["length"], "width": cols["width"],
+        "cls": np.zeros(n, np.int64) if cls_ is None else cls_,
+        "lane": np.full(n, -1, np.int64) if lane is None else lane,
+    })
+    return recording_from_tracks(tracks, source=str(path))
+
+
+def risk_table(times: Sequence[float], risks: Sequence[RiskFrame]) -> dict[str, np.ndarray]:
+    """Column arrays of the per-vehicle-per-frame output table (``RISK_COLUMNS``)."""
+    n = [len(r) for r in risks]
+    out: dict[str, np.ndarray] = {"t": np.repeat(np.asarray(times, dtype=np.float64), n)}
+    for col in RISK_COLUMNS[1:]:
+        parts = [getattr(r, col) for r in risks]
+        out[col] = np.concatenate(parts) if parts else np.empty(0)
+    return out
+
+
+def write_table(columns: dict[str, np.ndarray], path: str | Path | TextIO) -> None:
+    """Write column arrays as CSV (or Parquet for a ``.parquet`` path; CSV to a text stream)."""
+    import pandas as pd
+
+    df = pd.DataFrame(columns)
+    if not isinstance(path, (str, Path)):
+        df.to_csv(path, index=False)
+        return
+    path = Path(path)
+    if path.suffix == ".parquet":
+        df.to_parquet(path, index=False)
+    else:
+        df.to_csv(path, index=False)
+
+
+def write_scene(recording: Recording, path: str | Path | TextIO) -> None:
+    """Write a recording as a scene CSV (inverse of :func:`read_scene`)."""
+    tracks = recording.to_tracks()
+    write_table({c: tracks[c] for c in SCENE_COLUMNS + SCENE_OPTIONAL}, path)

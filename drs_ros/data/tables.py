@@ -1,0 +1,115 @@
+"""Validated reading of numeric CSV tables, with errors that name file, row and column."""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from pathlib import Path
+
+import numpy as np
+
+from drs_ros.data.errors import DataError
+
+
+def _line(index: int) -> str:
+    # Data row index 0 is line 2 of the file (line 1 is the header).
+    return f"line {index + 2}"
+
+
+def _field_count(path: Path, index: int) -> int:
+    """Number of comma-separated fields on data row ``index`` (error path only)."""
+    import csv
+
+    with path.open(newline="", encoding="utf-8", errors="replace") as fh:
+        for k, row in enumerate(csv.reader(fh)):
+            if k == index + 1:
+                return len(row)
+    return 0
+
+
+def read_numeric_csv(path: str | Path, required: Sequence[str], optional: Sequence[str] = (),
+                     positive: Sequence[str] = (), non_negative: Sequence[str] = ()) -> dict[str, np.ndarray]:
+    """Read the named numeric columns of a CSV file.
+
+    Args:
+        path: CSV file with a header line.
+        required: Columns that must exist.
+        optional: Columns read if present.
+        positive: Columns whose values must be > 0.
+        non_negative: Columns whose values must be >= 0.
+
+    Returns:
+        ``{column: float64 array}`` for the required and the present optional columns.
+
+    Raises:
+        DataError: Missing file, empty file, missing column, empty or non-numeric
+            cell, non-finite or wrongly signed value; the message names the
+            file, line and column.
+    """
+    import pandas as pd
+
+    path = Path(path)
+    if not path.is_file():
+        raise DataError(f"{path}: no such file")
+    try:
+        df = pd.read_csv(path, dtype=str, keep_default_na=False, skip_blank_lines=False,
+                         skipinitialspace=True)
+    except pd.errors.EmptyDataError:
+        raise DataError(f"{path}: empty file (no header line)") from None
+    except (pd.errors.ParserError, UnicodeDecodeError, ValueError) as exc:
+        raise DataError(f"{path}: not a readable CSV table ({str(exc).strip()})") from None
+    df.columns = [str(c).strip() for c in df.columns]
+    # A trailing blank line is common; blank lines inside the table are errors.
+    while len(df) and (df.iloc[-1] == "").all():
+        df = df.iloc[:-1]
+    missing = [c for c in required if c not in df.columns]
+    if missing:
+        raise DataError(f"{path}: missing column '{missing[0]}' (has: {', '.join(df.columns)})")
+    if len(df) == 0:
+        raise DataError(f"{path}: no data rows")
+    out: dict[str, np.ndarray] = {}
+    for col in list(required) + [c for c in optional if c in df.columns]:
+        text = df[col].str.strip()
+        values = pd.to_numeric(text, errors="coerce").to_numpy(dtype=np.float64)
+        bad = ~np.isfinite(values)
+        if bad.any():
+            k = int(np.flatnonzero(bad)[0])
+            cell = text.iloc[k]
+            fields = _field_count(path, k)
+            if fields < len(df.columns):
+                what = f"missing cell: the line has {fields} of {len(df.columns)} fields (truncated file?)"
+            elif cell == "":
+                what = "empty cell"
+            else:
+                what = f"'{cell}' is not a finite number"
+            raise DataError(f"{path}: {_line(k)}, column '{col}': {what}")
+        if col in positive and (values <= 0).any():
+            k = int(np.flatnonzero(values <= 0)[0])
+            raise DataError(f"{path}: {_line(k)}, column '{col}': must be > 0, got {text.iloc[k]}")
+        if col in non_negative and (values < 0).any():
+            k = int(np.flatnonzero(values < 0)[0])
+            raise DataError(f"{path}: {_line(k)}, column '{col}': must be >= 0, got {text.iloc[k]}")
+        out[col] = values
+    return out
+
+
+def check_increasing(path: str | Path, t: np.ndarray, group: np.ndarray | None = None,
+                     column: str = "t") -> None:
+    """Raise if ``t`` is not strictly increasing (within each ``group`` value).
+
+    Raises:
+        DataError: naming the first offending line.
+    """
+    n = t.shape[0]
+    if group is None:
+        bad = np.flatnonzero(np.diff(t) <= 0)
+        if bad.size:
+            k = int(bad[0]) + 1
+            raise DataError(f"{path}: {_line(k)}, column '{column}': time {t[k]:g} does not increase")
+        return
+    order = np.lexsort((np.arange(n), group))
+    g, ts = group[order], t[order]
+    bad = np.flatnonzero((g[1:] == g[:-1]) & (ts[1:] <= ts[:-1]))
+    if bad.size:
+        k = int(order[bad[0] + 1])
+        raise DataError(f"{path}: {_line(k)}, column '{column}': time {t[k]:g} does not increase "
+                        f"for id {group[k]:g}")

@@ -1,0 +1,157 @@
+"""Long-format track tables (one row per vehicle and sample) and the common recording.
+
+Every dataset reader produces a :class:`TrackTable` in the canonical units and
+frame (SI, ENU, centroids, heading of travel) and turns it into a
+:class:`Recording`: frames of :class:`~drs_ros.model.VehicleFrame` at
+increasing times, plus the road where the dataset has lane geometry.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterator
+from dataclasses import dataclass
+
+import numpy as np
+
+from drs_ros.data.errors import DataError
+from drs_ros.model import Road, VehicleFrame
+from drs_ros.model.frame import FRAME_DTYPES
+
+TRACK_COLUMNS = ("t", "id", "x", "y", "yaw", "v", "a", "length", "width", "cls", "lane")
+# Time grid tolerance (s): samples within this of a grid instant are on the grid.
+_GRID_TOL = 1e-6
+
+
+@dataclass(frozen=True)
+class TrackTable:
+    """Column arrays of equal length, canonical names ``TRACK_COLUMNS``."""
+
+    columns: dict[str, np.ndarray]
+
+    def __post_init__(self) -> None:
+        missing = [c for c in TRACK_COLUMNS if c not in self.columns]
+        if missing:
+            raise DataError(f"track table lacks column(s) {', '.join(missing)}")
+        lengths = {np.shape(self.columns[c])[0] for c in TRACK_COLUMNS}
+        if len(lengths) != 1:
+            raise DataError("track table columns differ in length")
+
+    def __len__(self) -> int:
+        return int(self.columns["t"].shape[0])
+
+    def __getitem__(self, name: str) -> np.ndarray:
+        return self.columns[name]
+
+    def select(self, rows: np.ndarray) -> TrackTable:
+        """The rows selected by an index or mask."""
+        return TrackTable({k: v[rows] for k, v in self.columns.items()})
+
+
+@dataclass(frozen=True)
+class Recording:
+    """Frames at increasing times, with optional road geometry.
+
+    Attributes:
+        times: (F,) frame times (s).
+        frames: F vehicle frames.
+        road: Restriction lines of the recorded road, or ``None``.
+        source: Where the recording came from (free text).
+    """
+
+    times: np.ndarray
+    frames: tuple[VehicleFrame, ...]
+    road: Road | None = None
+    source: str = ""
+
+    def __len__(self) -> int:
+        return len(self.frames)
+
+    def __iter__(self) -> Iterator[tuple[float, VehicleFrame]]:
+        return zip((float(t) for t in self.times), self.frames, strict=True)
+
+    @property
+    def n_rows(self) -> int:
+        """Number of vehicle samples over all frames."""
+        return sum(len(f) for f in self.frames)
+
+    def to_tracks(self) -> TrackTable:
+        """The recording as a long-format table (inverse of :func:`recording_from_tracks`)."""
+        counts = [len(f) for f in self.frames]
+        cols: dict[str, np.ndarray] = {"t": np.repeat(self.times.astype(np.float64), counts)}
+        for name in TRACK_COLUMNS[1:]:
+            parts = [getattr(f, name) for f in self.frames]
+            cols[name] = np.concatenate(parts) if parts else np.empty(0, FRAME_DTYPES[name])
+        return TrackTable(cols)
+
+
+def recording_from_tracks(tracks: TrackTable, road: Road | None = None, source: str = "",
+                          validate: bool = True) -> Recording:
+    """Group a track table into frames, one per distinct time.
+
+    Raises:
+        DataError: If a frame would be invalid (duplicate ids, non-finite values, bad sizes).
+    """
+    from drs_ros.model.errors import FrameError
+
+    t = tracks["t"]
+    times, inverse = np.unique(t, return_inverse=True)
+    order = np.argsort(inverse, kind="stable")
+    bounds = np.searchsorted(inverse[order], np.arange(times.shape[0] + 1))
+    frames = []
+    for f in range(times.shape[0]):
+        rows = order[bounds[f]:bounds[f + 1]]
+        try:
+            frames.append(VehicleFrame.from_arrays(
+                id=tracks["id"][rows], x=tracks["x"][rows], y=tracks["y"][rows], yaw=tracks["yaw"][rows],
+                v=tracks["v"][rows], a=tracks["a"][rows], length=tracks["length"][rows],
+                width=tracks["width"][rows], cls_=tracks["cls"][rows], lane=tracks["lane"][rows],
+                validate=validate))
+        except FrameError as exc:
+            raise DataError(f"{source or 'recording'}: frame at t = {times[f]:g} s: {exc}") from None
+    return Recording(times, tuple(frames), road, source)
+
+
+def resample(tracks: TrackTable, rate_hz: float) -> TrackTable:
+    """Resample every track onto the global grid t = k / rate_hz.
+
+    Continuous columns are interpolated linearly in time (yaw unwrapped); class
+    and lane take the value of the latest sample at or before each instant.
+    Tracks are assumed sampled without gaps; a grid instant is produced only
+    inside a track's own time span.
+
+    Raises:
+        DataError: If ``rate_hz`` is not positive.
+    """
+    if rate_hz <= 0:
+        raise DataError(f"rate must be > 0 Hz, got {rate_hz:g}")
+    step = 1.0 / rate_hz
+    ids = tracks["id"]
+    order = np.lexsort((tracks["t"], ids))
+    sorted_ids = ids[order]
+    starts = np.flatnonzero(np.r_[True, sorted_ids[1:] != sorted_ids[:-1]])
+    ends = np.r_[starts[1:], sorted_ids.shape[0]]
+    out: dict[str, list[np.ndarray]] = {c: [] for c in TRACK_COLUMNS}
+    for s, e in zip(starts, ends):
+        rows = order[s:e]
+        t = tracks["t"][rows]
+        k0 = int(np.ceil(t[0] / step - _GRID_TOL))
+        k1 = int(np.floor(t[-1] / step + _GRID_TOL))
+        if k1 < k0:
+            continue
+        grid = np.arange(k0, k1 + 1) * step
+        grid = np.clip(grid, t[0], t[-1])
+        out["t"].append(np.arange(k0, k1 + 1) * step)
+        out["id"].append(np.full(grid.shape[0], ids[rows[0]]))
+        for col in ("x", "y", "v", "a", "length", "width"):
+            out[col].append(np.interp(grid, t, tracks[col][rows]))
+        out["yaw"].append(np.interp(grid, t, np.unwrap(tracks["yaw"][rows])))
+        latest = np.clip(np.searchsorted(t, grid + _GRID_TOL, side="right") - 1, 0, t.shape[0] - 1)
+        for col in ("cls", "lane"):
+            out[col].append(tracks[col][rows][latest])
+    cols = {}
+    for c in TRACK_COLUMNS:
+        cols[c] = np.concatenate(out[c]) if out[c] else np.empty(0, tracks[c].dtype)
+    # Round the grid so that equal instants of different tracks compare equal.
+    cols["t"] = np.round(cols["t"] / step) * step
+    cols["yaw"] = np.arctan2(np.sin(cols["yaw"]), np.cos(cols["yaw"]))
+    return TrackTable(cols)

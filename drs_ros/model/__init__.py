@@ -1,0 +1,48 @@
+"""The model core: pure numpy, vectorised over vehicles, pairs and parameter sets.
+
+Public API:
+
+- frames: :class:`VehicleFrame`;
+- parameters: :func:`load_parameters`, :class:`ParameterFile`, the dataclasses;
+- roads: :func:`load_road`, :class:`Road`, :class:`RoadLine`;
+- DRS assessment: :func:`assess` -> :class:`RiskFrame`;
+- car following: :data:`REGISTRY`, :func:`model_from_parameters`, :func:`simulate`;
+- errors: :class:`ModelError` and its subclasses.
+"""
+
+from drs_ros.model.carfollowing import (
+    IDM,
+    REGISTRY,
+    CarFollowingModel,
+    DRPFMReconstructed,
+    DRSFollowing,
+    FollowerState,
+    LeaderState,
+    model_from_parameters,
+)
+from drs_ros.model.drs import RISK_DTYPE, RiskFrame, assess, risk_level
+from drs_ros.model.errors import FrameError, ModelError, ParameterError, RoadError
+from drs_ros.model.frame import VehicleFrame
+from drs_ros.model.parameters import (
+    DRPFMParameters,
+    DRSParameters,
+    Guards,
+    IDMParameters,
+    ParameterFile,
+    Restrictions,
+    load_parameters,
+    parse_parameters,
+    save_parameters,
+)
+from drs_ros.model.road import Road, RoadLine, load_road, parse_road, save_road
+from drs_ros.model.simulate import Pair, PairBatch, Simulation, simulate
+from drs_ros.model.ttc import time_to_collision
+
+__all__ = [
+    "IDM", "REGISTRY", "RISK_DTYPE", "CarFollowingModel", "DRPFMParameters", "DRPFMReconstructed",
+    "DRSFollowing", "DRSParameters", "FollowerState", "FrameError", "Guards", "IDMParameters",
+    "LeaderState", "ModelError", "Pair", "PairBatch", "ParameterError", "ParameterFile",
+    "Restrictions", "RiskFrame", "Road", "RoadError", "RoadLine", "Simulation", "VehicleFrame",
+    "assess", "load_parameters", "load_road", "model_from_parameters", "parse_parameters",
+    "parse_road", "risk_level", "save_parameters", "save_road", "simulate", "time_to_collision",
+]

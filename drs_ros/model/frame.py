@@ -1,0 +1,140 @@
+"""Vehicle frames: the arrays of DESIGN.md section 2, one element per vehicle."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, fields, replace
+
+import numpy as np
+
+from drs_ros.model.errors import FrameError
+
+# Field name -> dtype of a vehicle frame.
+FRAME_DTYPES: dict[str, np.dtype] = {
+    "id": np.dtype(np.uint32),
+    "x": np.dtype(np.float64),
+    "y": np.dtype(np.float64),
+    "yaw": np.dtype(np.float64),
+    "v": np.dtype(np.float64),
+    "a": np.dtype(np.float64),
+    "length": np.dtype(np.float64),
+    "width": np.dtype(np.float64),
+    "cls": np.dtype(np.uint8),
+    "lane": np.dtype(np.int16),
+}
+
+# Vehicle classes (cls), shared by readers and the DRPFM mass table.
+CLASS_UNKNOWN, CLASS_CAR, CLASS_TRUCK, CLASS_MOTORCYCLE = 0, 1, 2, 3
+CLASS_NAMES = {CLASS_UNKNOWN: "unknown", CLASS_CAR: "car", CLASS_TRUCK: "truck",
+               CLASS_MOTORCYCLE: "motorcycle"}
+
+
+@dataclass(frozen=True)
+class VehicleFrame:
+    """One instant of N tracked vehicles (SI units, ENU map frame).
+
+    Attributes:
+        id: Track ids (uint32).
+        x, y: Centroid position (m).
+        yaw: Heading (rad); h = (cos yaw, sin yaw).
+        v: Speed along the heading (m/s, >= 0).
+        a: Longitudinal acceleration (m/s^2, signed).
+        length, width: Body size (m, > 0).
+        cls: Vehicle class (uint8, see ``CLASS_*``).
+        lane: Lane index (int16, -1 unknown).
+    """
+
+    id: np.ndarray
+    x: np.ndarray
+    y: np.ndarray
+    yaw: np.ndarray
+    v: np.ndarray
+    a: np.ndarray
+    length: np.ndarray
+    width: np.ndarray
+    cls: np.ndarray
+    lane: np.ndarray
+
+    def __len__(self) -> int:
+        return int(self.id.shape[0])
+
+    @classmethod
+    def from_arrays(cls, *, id, x, y, yaw, v, a, length, width, cls_=None, lane=None,
+                    validate: bool = True) -> VehicleFrame:
+        """Build a frame from array-likes, casting to the canonical dtypes.
+
+        Args:
+            cls_: Vehicle classes; default ``CLASS_UNKNOWN``.
+            lane: Lane indices; default -1 (unknown).
+            validate: Run :meth:`validate`.
+
+        Raises:
+            FrameError: On mismatched lengths or invalid values.
+        """
+        n = np.shape(np.atleast_1d(id))[0]
+        values = {
+            "id": id, "x": x, "y": y, "yaw": yaw, "v": v, "a": a,
+            "length": length, "width": width,
+            "cls": np.full(n, CLASS_UNKNOWN) if cls_ is None else cls_,
+            "lane": np.full(n, -1) if lane is None else lane,
+        }
+        arrays = {}
+        for name, value in values.items():
+            arr = np.atleast_1d(np.asarray(value))
+            if arr.ndim != 1 or arr.shape[0] != n:
+                raise FrameError(f"field '{name}' has shape {arr.shape}, expected ({n},)")
+            arrays[name] = np.ascontiguousarray(arr, dtype=FRAME_DTYPES[name])
+        frame = cls(**arrays)
+        if validate:
+            frame.validate()
+        return frame
+
+    @classmethod
+    def empty(cls) -> VehicleFrame:
+        """A frame with no vehicles."""
+        return cls(**{name: np.empty(0, dtype=dt) for name, dt in FRAME_DTYPES.items()})
+
+    def validate(self) -> None:
+        """Check physical validity.
+
+        Raises:
+            FrameError: If a float field is non-finite, a size is <= 0, a speed is
+                negative, or ids are duplicated.
+        """
+        for name in ("x", "y", "yaw", "v", "a", "length", "width"):
+            arr = getattr(self, name)
+            if not np.all(np.isfinite(arr)):
+                raise FrameError(f"field '{name}' has non-finite values")
+        if np.any(self.length <= 0) or np.any(self.width <= 0):
+            raise FrameError("vehicle sizes must be > 0")
+        if np.any(self.v < 0):
+            raise FrameError("speeds must be >= 0")
+        if np.unique(self.id).shape[0] != self.id.shape[0]:
+            raise FrameError("duplicate vehicle ids in one frame")
+
+    def take(self, index: np.ndarray) -> VehicleFrame:
+        """The sub-frame (or permutation) selected by an index or boolean mask."""
+        return VehicleFrame(**{f.name: getattr(self, f.name)[index] for f in fields(self)})
+
+    def with_values(self, **changes: np.ndarray) -> VehicleFrame:
+        """A copy with some fields replaced (cast to the canonical dtypes)."""
+        cast = {k: np.ascontiguousarray(v, dtype=FRAME_DTYPES[k]) for k, v in changes.items()}
+        return replace(self, **cast)
+
+    def to_structured(self) -> np.ndarray:
+        """The frame as one numpy structured array."""
+        out = np.empty(len(self), dtype=[(k, dt) for k, dt in FRAME_DTYPES.items()])
+        for name in FRAME_DTYPES:
+            out[name] = getattr(self, name)
+        return out
+
+    @classmethod
+    def from_structured(cls, rec: np.ndarray, validate: bool = True) -> VehicleFrame:
+        """Inverse of :meth:`to_structured` (missing ``cls``/``lane`` default)."""
+        names = rec.dtype.names or ()
+        return cls.from_arrays(
+            id=rec["id"], x=rec["x"], y=rec["y"], yaw=rec["yaw"], v=rec["v"], a=rec["a"],
+            length=rec["length"], width=rec["width"],
+            cls_=rec["cls"] if "cls" in names else None,
+            lane=rec["lane"] if "lane" in names else None,
+            validate=validate,
+        )

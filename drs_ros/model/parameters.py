@@ -1,0 +1,389 @@
+"""Parameter sets of the three models, loaded from YAML with validation.
+
+A parameter file is::
+
+    model: drs | idm | drpfm
+    distance: centroid | clearance      # DRS only (DESIGN.md section 3)
+    parameters: {...}                   # keyed by the paper's Table 1 symbols
+    restrictions: {edge: .., solid: .., dashed: ..}   # DRS only, optional
+    guards: {...}                       # optional numeric guards
+    description: free text              # optional
+    fit: {...}                          # optional record written by drs_calibrate
+
+Every unknown key, missing key or value of the wrong sign (where the paper
+requires a sign) raises :class:`ParameterError` naming the key.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping
+from dataclasses import asdict, dataclass, field, fields
+from pathlib import Path
+from typing import Any, ClassVar
+
+import yaml
+
+from drs_ros.model.errors import ParameterError
+
+# YAML keys that are not valid Python identifiers map onto these field names.
+_YAML_TO_FIELD = {"lambda": "lambda_"}
+_FIELD_TO_YAML = {v: k for k, v in _YAML_TO_FIELD.items()}
+
+
+def _yaml_key(name: str) -> str:
+    return _FIELD_TO_YAML.get(name, name)
+
+
+class _ParameterSet:
+    """Shared behaviour of the frozen parameter dataclasses."""
+
+    model: ClassVar[str]
+
+    @classmethod
+    def names(cls) -> tuple[str, ...]:
+        """The YAML keys (the paper's symbols), in Table 1 order."""
+        return tuple(_yaml_key(f.name) for f in fields(cls))  # type: ignore[arg-type]
+
+    @classmethod
+    def from_mapping(cls, values: Mapping[str, Any], where: str = "parameters") -> Any:
+        """Build and validate a parameter set.
+
+        Args:
+            values: Mapping of the paper's symbols to numbers.
+            where: Dotted prefix used to name keys in error messages.
+
+        Raises:
+            ParameterError: On an unknown, missing, non-numeric or wrongly signed key.
+        """
+        if not isinstance(values, Mapping):
+            raise ParameterError(f"'{where}' must be a mapping of symbol: value", where)
+        known = set(cls.names())
+        for key in values:
+            if key not in known:
+                raise ParameterError(
+                    f"unknown key '{where}.{key}' for model '{cls.model}' "
+                    f"(expected: {', '.join(cls.names())})",
+                    f"{where}.{key}",
+                )
+        kwargs = {}
+        for key in cls.names():
+            if key not in values:
+                raise ParameterError(f"missing key '{where}.{key}'", f"{where}.{key}")
+            kwargs[_YAML_TO_FIELD.get(key, key)] = _number(values[key], f"{where}.{key}")
+        obj = cls(**kwargs)
+        obj.validate(where)  # type: ignore[attr-defined]
+        return obj
+
+    def to_mapping(self) -> dict[str, float]:
+        """The parameter set as ``{symbol: value}``."""
+        return {_yaml_key(k): float(v) for k, v in asdict(self).items()}  # type: ignore[call-overload]
+
+
+def _number(value: Any, key: str) -> float:
+    if isinstance(value, bool) or not isinstance(value, (int, float)):
+        raise ParameterError(f"'{key}' must be a number, got {value!r}", key)
+    value = float(value)
+    if not math.isfinite(value):
+        raise ParameterError(f"'{key}' must be finite, got {value!r}", key)
+    return value
+
+
+def _require(condition: bool, key: str, message: str) -> None:
+    if not condition:
+        raise ParameterError(f"'{key}' {message}", key)
+
+
+@dataclass(frozen=True)
+class DRSParameters(_ParameterSet):
+    """DRS parameters (paper Table 1), ``lambda`` stored as ``lambda_``."""
+
+    model: ClassVar[str] = "drs"
+    v0: float
+    alpha: float
+    beta: float
+    lambda_: float
+    gamma: float
+    sigma: float
+    a_max: float
+    beta2: float
+    s_l: float
+    s_w: float
+    w1: float
+    w2: float
+
+    def validate(self, where: str = "parameters") -> None:
+        """Check the paper's calibration conditions.
+
+        Raises:
+            ParameterError: naming the key that violates a condition.
+        """
+        _require(self.v0 > 0, f"{where}.v0", "must be > 0 (flow speed)")
+        _require(self.a_max > 0, f"{where}.a_max", "must be > 0 (Eq. 17)")
+        # Eq. k2: lambda * beta2 > 0; Eq. dv3: lambda * alpha > 0.
+        _require(self.lambda_ != 0, f"{where}.lambda", "must be non-zero (Eq. k2)")
+        _require(self.lambda_ * self.beta2 > 0, f"{where}.beta2",
+                 "must have the sign of lambda (Eq. k2: lambda*beta2 > 0)")
+        _require(self.lambda_ * self.alpha > 0, f"{where}.alpha",
+                 "must have the sign of lambda (Eq. dv3: lambda*alpha > 0)")
+        # Eq. vd3: sigma' (sigma' - 1) > 0 with sigma = sigma' - 1.
+        _require(self.sigma > 0 or self.sigma < -1, f"{where}.sigma",
+                 "must be > 0 or < -1 (Eq. vd3)")
+        # The Doppler stretch exp(w1 v)/(1 + w2 v) must stay positive for every v >= 0.
+        _require(self.w2 >= 0, f"{where}.w2", "must be >= 0 (Doppler stretch, Eq. 4)")
+
+
+@dataclass(frozen=True)
+class IDMParameters(_ParameterSet):
+    """IDM parameters (Treiber's reference form, paper Table 1)."""
+
+    model: ClassVar[str] = "idm"
+    v0: float
+    a_max: float
+    b: float
+    s0: float
+    T: float
+    delta: float
+
+    def validate(self, where: str = "parameters") -> None:
+        """Raises: ParameterError naming a key of the wrong sign."""
+        _require(self.v0 > 0, f"{where}.v0", "must be > 0")
+        _require(self.a_max > 0, f"{where}.a_max", "must be > 0")
+        _require(self.b > 0, f"{where}.b", "must be > 0")
+        _require(self.s0 >= 0, f"{where}.s0", "must be >= 0")
+        _require(self.T >= 0, f"{where}.T", "must be >= 0")
+        _require(self.delta > 0, f"{where}.delta", "must be > 0")
+
+
+@dataclass(frozen=True)
+class DRPFMParameters(_ParameterSet):
+    """DRPFM (reconstructed) parameters, DESIGN.md section 4."""
+
+    model: ClassVar[str] = "drpfm"
+    v0: float
+    a_max: float
+    alpha: float
+    lambda_: float
+    sigma: float
+    beta1: float
+    beta2: float
+
+    def validate(self, where: str = "parameters") -> None:
+        """Raises: ParameterError naming a key of the wrong sign."""
+        _require(self.v0 > 0, f"{where}.v0", "must be > 0")
+        _require(self.a_max > 0, f"{where}.a_max", "must be > 0")
+        _require(self.lambda_ >= 0, f"{where}.lambda", "must be >= 0 (repulsive leader field)")
+        _require(self.sigma > 0, f"{where}.sigma", "must be > 0")
+        _require(self.beta2 > 0, f"{where}.beta2", "must be > 0 (field decays with gap)")
+
+
+@dataclass(frozen=True)
+class Restrictions:
+    """Field strength T per road-line kind (m^3/s^2); the paper gives no values."""
+
+    edge: float = 1.0
+    solid: float = 0.5
+    dashed: float = 0.1
+
+    KINDS: ClassVar[tuple[str, ...]] = ("edge", "solid", "dashed")
+
+    def strength(self, kind: str) -> float:
+        """T of one line kind."""
+        return float(getattr(self, kind))
+
+
+@dataclass(frozen=True)
+class Guards:
+    """Numeric guards and ranges of the assessment (DESIGN.md section 3)."""
+
+    interaction_range: float = 150.0
+    max_heading_difference: float = 90.0  # degrees
+    k_min: float = 0.5
+    c_min: float = 0.05
+    restriction_range: float = 10.0
+    lane_change_lateral_speed: float = 0.5
+    leader_lateral_tolerance: float = 1.8
+    v_cap: float = 50.0
+    field_max: float = 1e300
+    accel_saturation: float = 50.0
+    exponent_clip: float = 700.0
+    level_thresholds: tuple[float, float, float] = (-1.5, -3.0, -6.0)
+
+    def validate(self, where: str = "guards") -> None:
+        """Raises: ParameterError naming a key out of range."""
+        for f in fields(self):
+            if f.name == "level_thresholds":
+                continue
+            _require(getattr(self, f.name) > 0, f"{where}.{f.name}", "must be > 0")
+        _require(self.max_heading_difference <= 180, f"{where}.max_heading_difference",
+                 "must be <= 180 degrees")
+        _require(self.exponent_clip <= 700, f"{where}.exponent_clip",
+                 "must be <= 700 (float64 exp overflows near 709.8)")
+        caution, warning, critical = self.level_thresholds
+        _require(0 > caution > warning > critical, f"{where}.level_thresholds",
+                 "must be three negative accelerations in decreasing order (caution, warning, critical)")
+
+
+def _guards_from_mapping(values: Mapping[str, Any], where: str = "guards") -> Guards:
+    if not isinstance(values, Mapping):
+        raise ParameterError(f"'{where}' must be a mapping", where)
+    known = {f.name for f in fields(Guards)}
+    kwargs: dict[str, Any] = {}
+    for key, value in values.items():
+        if key not in known:
+            raise ParameterError(f"unknown key '{where}.{key}' (expected: {', '.join(sorted(known))})",
+                                 f"{where}.{key}")
+        if key == "level_thresholds":
+            if not isinstance(value, (list, tuple)) or len(value) != 3:
+                raise ParameterError(f"'{where}.{key}' must be a list of three numbers", f"{where}.{key}")
+            kwargs[key] = tuple(_number(v, f"{where}.{key}") for v in value)
+        else:
+            kwargs[key] = _number(value, f"{where}.{key}")
+    guards = Guards(**kwargs)
+    guards.validate(where)
+    return guards
+
+
+def _restrictions_from_mapping(values: Mapping[str, Any], where: str = "restrictions") -> Restrictions:
+    if not isinstance(values, Mapping):
+        raise ParameterError(f"'{where}' must be a mapping of kind: T", where)
+    kwargs = {}
+    for key, value in values.items():
+        if key not in Restrictions.KINDS:
+            raise ParameterError(f"unknown key '{where}.{key}' (expected: edge, solid, dashed)",
+                                 f"{where}.{key}")
+        kwargs[key] = _number(value, f"{where}.{key}")
+        # Eq. w2: T_w > 0.
+        _require(kwargs[key] > 0, f"{where}.{key}", "must be > 0 (Eq. w2)")
+    return Restrictions(**kwargs)
+
+
+PARAMETER_CLASSES: dict[str, type] = {
+    "drs": DRSParameters,
+    "idm": IDMParameters,
+    "drpfm": DRPFMParameters,
+}
+DISTANCE_VARIANTS = ("centroid", "clearance")
+_TOP_LEVEL = {"model", "distance", "parameters", "restrictions", "guards", "description", "fit"}
+
+
+@dataclass(frozen=True)
+class ParameterFile:
+    """A validated parameter file.
+
+    Attributes:
+        model: ``drs``, ``idm`` or ``drpfm``.
+        parameters: The model's parameter dataclass.
+        distance: DRS distance variant, ``centroid`` (the paper) or ``clearance``.
+        restrictions: Road-line field strengths (DRS).
+        guards: Numeric guards.
+        description: Free text.
+        fit: Calibration record (free-form mapping) or empty.
+    """
+
+    model: str
+    parameters: Any
+    distance: str = "centroid"
+    restrictions: Restrictions = field(default_factory=Restrictions)
+    guards: Guards = field(default_factory=Guards)
+    description: str = ""
+    fit: Mapping[str, Any] = field(default_factory=dict)
+
+    @property
+    def label(self) -> str:
+        """Model name as used in result tables: ``drs-centroid``, ``drs-clearance``, ``idm``, ``drpfm``."""
+        return f"drs-{self.distance}" if self.model == "drs" else self.model
+
+    def to_mapping(self) -> dict[str, Any]:
+        """The file's content as plain YAML-ready data."""
+        out: dict[str, Any] = {"model": self.model}
+        if self.description:
+            out["description"] = self.description
+        if self.model == "drs":
+            out["distance"] = self.distance
+        out["parameters"] = self.parameters.to_mapping()
+        if self.model == "drs":
+            out["restrictions"] = asdict(self.restrictions)
+        guards = asdict(self.guards)
+        guards["level_thresholds"] = list(guards["level_thresholds"])
+        out["guards"] = guards
+        if self.fit:
+            out["fit"] = dict(self.fit)
+        return out
+
+
+def parse_parameters(data: Any, source: str = "<parameters>") -> ParameterFile:
+    """Validate already-parsed YAML data as a parameter file.
+
+    Args:
+        data: The YAML document.
+        source: Name used in error messages.
+
+    Raises:
+        ParameterError: On any invalid content, naming the key.
+    """
+    if not isinstance(data, Mapping):
+        raise ParameterError(f"{source}: a parameter file must be a YAML mapping")
+    try:
+        for key in data:
+            if key not in _TOP_LEVEL:
+                raise ParameterError(f"unknown key '{key}' (expected: {', '.join(sorted(_TOP_LEVEL))})", key)
+        model = data.get("model")
+        if model not in PARAMETER_CLASSES:
+            raise ParameterError(f"'model' must be one of drs, idm, drpfm, got {model!r}", "model")
+        if "parameters" not in data:
+            raise ParameterError("missing key 'parameters'", "parameters")
+        params = PARAMETER_CLASSES[model].from_mapping(data["parameters"])
+        distance = data.get("distance", "centroid")
+        if model != "drs" and "distance" in data:
+            raise ParameterError("'distance' applies to model drs only", "distance")
+        if distance not in DISTANCE_VARIANTS:
+            raise ParameterError(f"'distance' must be centroid or clearance, got {distance!r}", "distance")
+        if model != "drs" and "restrictions" in data:
+            raise ParameterError("'restrictions' applies to model drs only", "restrictions")
+        restrictions = _restrictions_from_mapping(data.get("restrictions") or {})
+        guards = _guards_from_mapping(data.get("guards") or {})
+        fit = data.get("fit") or {}
+        if not isinstance(fit, Mapping):
+            raise ParameterError("'fit' must be a mapping", "fit")
+        description = data.get("description", "")
+        if not isinstance(description, str):
+            raise ParameterError("'description' must be text", "description")
+    except ParameterError as exc:
+        raise ParameterError(f"{source}: {exc}", exc.key) from None
+    return ParameterFile(model=model, parameters=params, distance=distance,
+                         restrictions=restrictions, guards=guards,
+                         description=description, fit=fit)
+
+
+def load_parameters(path: str | Path) -> ParameterFile:
+    """Load and validate a parameter file.
+
+    Args:
+        path: YAML file.
+
+    Raises:
+        ParameterError: If the file is missing, not YAML, or invalid (the message names the key).
+    """
+    path = Path(path)
+    try:
+        text = path.read_text(encoding="utf-8")
+    except OSError as exc:
+        raise ParameterError(f"{path}: cannot read parameter file ({exc.strerror})") from None
+    try:
+        data = yaml.safe_load(text)
+    except yaml.YAMLError as exc:
+        raise ParameterError(f"{path}: not valid YAML ({exc})".replace("\n", " ")) from None
+    return parse_parameters(data, str(path))
+
+
+def save_parameters(pfile: ParameterFile, path: str | Path, overwrite: bool = False) -> None:
+    """Write a parameter file.
+
+    Raises:
+        FileExistsError: If ``path`` exists and ``overwrite`` is false.
+    """
+    path = Path(path)
+    if path.exists() and not overwrite:
+        raise FileExistsError(f"{path} exists; refusing to overwrite")
+    path.write_text(yaml.safe_dump(pfile.to_mapping(), sort_keys=False), encoding="utf-8")

@@ -1,0 +1,233 @@
+"""Trajectory simulation of many pairs under many parameter sets at once.
+
+Arrays are shaped (parameter set P, pair K, step T). Leader states come from
+data; the follower starts from its first observed state and moves with the
+ballistic update (Treiber & Kanagaraj 2015)::
+
+    v+ = max(0, v + a dt);   x+ = x + (v + v+) dt / 2
+
+A bumper gap <= 0 is a collision: it is recorded (first step) and the
+simulation carries on, so that every pair yields a finite error.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass
+
+import numpy as np
+
+from drs_ros.model.carfollowing.base import CarFollowingModel, FollowerState, LeaderState
+from drs_ros.model.errors import ModelError
+from drs_ros.model.frame import CLASS_CAR, CLASS_MOTORCYCLE, CLASS_TRUCK
+
+# Class from length when a pair table has no class column: trucks are longer
+# than 8 m and motorcycles shorter than 2.5 m (highD/NGSIM conventions).
+TRUCK_MIN_LENGTH, MOTORCYCLE_MAX_LENGTH = 8.0, 2.5
+
+
+def class_from_length(length: float) -> int:
+    """Vehicle class guessed from body length."""
+    if length > TRUCK_MIN_LENGTH:
+        return CLASS_TRUCK
+    if length < MOTORCYCLE_MAX_LENGTH:
+        return CLASS_MOTORCYCLE
+    return CLASS_CAR
+
+
+@dataclass(frozen=True)
+class Pair:
+    """One car-following pair: leader and follower sampled at the same times.
+
+    Positions are centroids along the lane (m), speeds m/s, accelerations m/s^2.
+    """
+
+    name: str
+    t: np.ndarray
+    leader_x: np.ndarray
+    leader_v: np.ndarray
+    leader_a: np.ndarray
+    leader_length: float
+    leader_width: float
+    follower_x: np.ndarray
+    follower_v: np.ndarray
+    follower_a: np.ndarray
+    follower_length: float
+    follower_width: float
+    leader_cls: int = -1
+    follower_cls: int = -1
+
+    def __len__(self) -> int:
+        return int(self.t.shape[0])
+
+    @property
+    def dt(self) -> float:
+        """The sampling step (median of the time differences)."""
+        return float(np.median(np.diff(self.t))) if len(self) > 1 else 0.1
+
+    @property
+    def gap(self) -> np.ndarray:
+        """Observed bumper-to-bumper gap."""
+        return self.leader_x - self.follower_x - 0.5 * (self.leader_length + self.follower_length)
+
+    @property
+    def classes(self) -> tuple[int, int]:
+        """(leader, follower) classes, guessed from length where unknown."""
+        lc = self.leader_cls if self.leader_cls >= 0 else class_from_length(self.leader_length)
+        fc = self.follower_cls if self.follower_cls >= 0 else class_from_length(self.follower_length)
+        return lc, fc
+
+
+@dataclass(frozen=True)
+class PairBatch:
+    """Pairs padded to a common number of steps, with a validity mask (K, T)."""
+
+    names: tuple[str, ...]
+    n_steps: np.ndarray
+    dt: np.ndarray
+    mask: np.ndarray
+    leader: LeaderState
+    follower_x: np.ndarray
+    follower_v: np.ndarray
+    follower_length: np.ndarray
+    follower_width: np.ndarray
+    follower_cls: np.ndarray
+
+    @classmethod
+    def from_pairs(cls, pairs: Sequence[Pair]) -> PairBatch:
+        """Stack pairs; steps beyond a pair's end repeat its last sample and are masked out.
+
+        Raises:
+            ModelError: If ``pairs`` is empty or a pair has fewer than two samples.
+        """
+        if not pairs:
+            raise ModelError("no pairs to simulate")
+        for p in pairs:
+            if len(p) < 2:
+                raise ModelError(f"pair {p.name}: needs at least two samples")
+        k = len(pairs)
+        n_steps = np.array([len(p) for p in pairs])
+        t_max = int(n_steps.max())
+        mask = np.arange(t_max)[None, :] < n_steps[:, None]
+
+        def pad(arrays: list[np.ndarray]) -> np.ndarray:
+            out = np.empty((k, t_max))
+            for row, arr in enumerate(arrays):
+                out[row, : arr.shape[0]] = arr
+                out[row, arr.shape[0]:] = arr[-1]
+            return out
+
+        classes = np.array([p.classes for p in pairs])
+        leader = LeaderState(
+            x=pad([p.leader_x for p in pairs]), v=pad([p.leader_v for p in pairs]),
+            a=pad([p.leader_a for p in pairs]),
+            length=np.array([p.leader_length for p in pairs], dtype=np.float64),
+            width=np.array([p.leader_width for p in pairs], dtype=np.float64),
+            cls=classes[:, 0],
+        )
+        return cls(
+            names=tuple(p.name for p in pairs), n_steps=n_steps,
+            dt=np.array([p.dt for p in pairs]), mask=mask, leader=leader,
+            follower_x=pad([p.follower_x for p in pairs]),
+            follower_v=pad([p.follower_v for p in pairs]),
+            follower_length=np.array([p.follower_length for p in pairs], dtype=np.float64),
+            follower_width=np.array([p.follower_width for p in pairs], dtype=np.float64),
+            follower_cls=classes[:, 1],
+        )
+
+    def __len__(self) -> int:
+        return len(self.names)
+
+
+@dataclass(frozen=True)
+class Simulation:
+    """Result of :func:`simulate`.
+
+    Attributes:
+        rmse_position: (P, K) follower position RMSE (m) over each pair's steps
+            (paper Eq. 18); it equals the spacing RMSE, the leader being data.
+        rmse_speed: (P, K) follower speed RMSE (m/s).
+        collided: (P, K) whether the bumper gap reached <= 0.
+        collision_step: (P, K) first such step, -1 for none.
+        x, v, a, gap: (P, K, T) trajectories, or ``None`` unless recorded.
+    """
+
+    rmse_position: np.ndarray
+    rmse_speed: np.ndarray
+    collided: np.ndarray
+    collision_step: np.ndarray
+    x: np.ndarray | None = None
+    v: np.ndarray | None = None
+    a: np.ndarray | None = None
+    gap: np.ndarray | None = None
+
+
+def _parameter_arrays(model: CarFollowingModel, params: Mapping[str, object]) -> tuple[dict[str, np.ndarray], int]:
+    missing = [name for name in model.parameter_names if name not in params]
+    if missing:
+        raise ModelError(f"model {model.name}: missing parameter(s) {', '.join(missing)}")
+    arrays = {name: np.atleast_1d(np.asarray(params[name], dtype=np.float64)) for name in model.parameter_names}
+    sizes = {a.shape[0] for a in arrays.values()} - {1}
+    if len(sizes) > 1 or any(a.ndim != 1 for a in arrays.values()):
+        raise ModelError("parameter arrays must be scalars or 1-D of one common length")
+    n_sets = sizes.pop() if sizes else 1
+    return {name: np.broadcast_to(a, (n_sets,))[:, None] for name, a in arrays.items()}, n_sets
+
+
+def simulate(model: CarFollowingModel, params: Mapping[str, object], batch: PairBatch,
+             record: bool = False) -> Simulation:
+    """Simulate every pair of ``batch`` under every parameter set.
+
+    Args:
+        model: A car-following model.
+        params: ``{symbol: scalar or (P,) array}``: P parameter sets.
+        batch: The pairs.
+        record: Keep the (P, K, T) trajectories (memory: 4 x 8 P K T bytes).
+
+    Returns:
+        The errors against the observed follower, collisions and, if recorded, trajectories.
+
+    Raises:
+        ModelError: If a parameter is missing or the arrays do not agree.
+    """
+    p, n_sets = _parameter_arrays(model, params)
+    k, t_max = batch.mask.shape
+    sat = model.guards.accel_saturation
+    shape = (n_sets, k)
+    x = np.broadcast_to(batch.follower_x[:, 0], shape).copy()
+    v = np.broadcast_to(batch.follower_v[:, 0], shape).copy()
+    dt = batch.dt[None, :]
+    lead = batch.leader
+    f_len, f_wid, f_cls = batch.follower_length, batch.follower_width, batch.follower_cls
+    half_lengths = 0.5 * (lead.length + f_len)
+    sse_x = np.zeros(shape)
+    sse_v = np.zeros(shape)
+    collided = np.zeros(shape, dtype=bool)
+    collision_step = np.full(shape, -1, dtype=np.int64)
+    traj = {name: np.empty((n_sets, k, t_max)) for name in ("x", "v", "a", "gap")} if record else None
+    for step in range(t_max):
+        valid = batch.mask[:, step]
+        leader = LeaderState(lead.x[:, step], lead.v[:, step], lead.a[:, step], lead.length, lead.width, lead.cls)
+        acc = np.clip(model.acceleration(FollowerState(x, v, f_len, f_wid, f_cls), leader, p), -sat, sat)
+        gap = lead.x[:, step] - x - half_lengths
+        new_collision = (gap <= 0) & valid & ~collided
+        collision_step[new_collision] = step
+        collided |= new_collision
+        err_x = np.where(valid, x - batch.follower_x[:, step], 0.0)
+        err_v = np.where(valid, v - batch.follower_v[:, step], 0.0)
+        sse_x += err_x * err_x
+        sse_v += err_v * err_v
+        if traj is not None:
+            traj["x"][:, :, step] = x
+            traj["v"][:, :, step] = v
+            traj["a"][:, :, step] = acc
+            traj["gap"][:, :, step] = gap
+        v_next = np.maximum(0.0, v + acc * dt)
+        x = x + 0.5 * (v + v_next) * dt
+        v = v_next
+    n = batch.n_steps[None, :]
+    return Simulation(
+        rmse_position=np.sqrt(sse_x / n), rmse_speed=np.sqrt(sse_v / n),
+        collided=collided, collision_step=collision_step,
+        **(traj or {}),
+    )

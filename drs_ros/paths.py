@@ -1,0 +1,37 @@
+"""Where the shipped files (config/, bags/) are: source tree, pip prefix or ament share folder."""
+
+from __future__ import annotations
+
+import sys
+from collections.abc import Iterator
+from pathlib import Path
+
+SOURCE_ROOT = Path(__file__).resolve().parents[1]
+
+
+def share_candidates() -> Iterator[Path]:
+    """Folders that may hold ``config/`` and ``bags/``, most specific first."""
+    yield SOURCE_ROOT
+    yield Path(sys.prefix) / "share" / "drs_ros"
+    try:
+        from ament_index_python.packages import get_package_share_directory
+
+        yield Path(get_package_share_directory("drs_ros"))
+    except (ImportError, LookupError, OSError, ValueError):
+        # Not installed through ament (or no AMENT_PREFIX_PATH): nothing more to try.
+        return
+
+
+def shipped(relative: str) -> Path:
+    """Path of a shipped file such as ``config/drs_paper.yaml``.
+
+    Raises:
+        FileNotFoundError: If no installation layout has it.
+    """
+    tried = []
+    for root in share_candidates():
+        candidate = root / relative
+        if candidate.exists():
+            return candidate
+        tried.append(str(root))
+    raise FileNotFoundError(f"shipped file {relative} not found (looked in {', '.join(tried)})")

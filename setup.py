@@ -1,0 +1,31 @@
+"""ament_python package drs_ros (colcon build, or pip install .)."""
+
+from glob import glob
+
+from setuptools import find_packages, setup
+
+PACKAGE = "drs_ros"
+
+setup(
+    name=PACKAGE,
+    version="0.1.0",
+    packages=find_packages(include=["drs_ros", "drs_ros.*", "msg_adapters", "msg_adapters.*"]),
+    data_files=[
+        ("share/ament_index/resource_index/packages", [f"resource/{PACKAGE}"]),
+        (f"share/{PACKAGE}", ["package.xml"]),
+        (f"share/{PACKAGE}/config", sorted(glob("config/*.yaml") + glob("config/*.xml"))),
+    ],
+    install_requires=["setuptools", "numpy", "pyyaml"],
+    zip_safe=True,
+    maintainer="drs_ros maintainers",
+    maintainer_email="drs-ros@example.org",
+    description="Driving Risk Surrogate (DRS) risk assessment for ROS 2 roadside units",
+    license="Apache-2.0",
+    python_requires=">=3.10",
+    entry_points={
+        "console_scripts": [
+            "drs_assess = drs_ros.cli.assess:cli",
+            "drs_simulate = drs_ros.cli.simulate:cli",
+        ],
+    },
+)

@@ -1,0 +1,57 @@
+"""Scene builders shared by the tests."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from drs_ros.model import DRSParameters, Guards, ParameterFile, Restrictions, VehicleFrame
+
+PAPER = {"v0": 18.220, "alpha": 5.425, "beta": 0.185, "lambda": 0.374, "gamma": 14.0, "sigma": 0.576,
+         "a_max": 1.554, "beta2": 0.984, "s_l": 0.068, "s_w": 0.007, "w1": 0.239, "w2": 0.881}
+# A milder set whose accelerations stay below saturation over wide ranges.
+MILD = {"v0": 25.0, "alpha": 0.3, "beta": 0.2, "lambda": 2.0, "gamma": 0.6, "sigma": 0.8,
+        "a_max": 0.9, "beta2": 1.2, "s_l": 0.3, "s_w": 0.2, "w1": 0.02, "w2": 0.01}
+
+
+def drs_file(values: dict, distance: str = "centroid", restrictions: Restrictions | None = None,
+             guards: Guards | None = None) -> ParameterFile:
+    return ParameterFile(model="drs", parameters=DRSParameters.from_mapping(values), distance=distance,
+                         restrictions=restrictions or Restrictions(), guards=guards or Guards())
+
+
+def frame(vehicles: list[dict]) -> VehicleFrame:
+    cols = {k: [veh[k] for veh in vehicles] for k in ("id", "x", "y", "yaw", "v", "a", "length", "width")}
+    return VehicleFrame.from_arrays(**cols, lane=[veh.get("lane", -1) for veh in vehicles])
+
+
+def line_pair(gap_centroid: float, v_f: float, v_l: float, a_l: float, yaw: float = 0.0,
+              l_f: float = 4.5, w_f: float = 1.8, l_l: float = 4.8, w_l: float = 1.9,
+              origin: tuple[float, float] = (0.0, 0.0)) -> list[dict]:
+    """Follower F (id 1) and leader L (id 2) on a line of heading ``yaw``."""
+    hx, hy = math.cos(yaw), math.sin(yaw)
+    return [
+        {"id": 1, "x": origin[0], "y": origin[1], "yaw": yaw, "v": v_f, "a": 0.0, "length": l_f, "width": w_f},
+        {"id": 2, "x": origin[0] + gap_centroid * hx, "y": origin[1] + gap_centroid * hy, "yaw": yaw,
+         "v": v_l, "a": a_l, "length": l_l, "width": w_l},
+    ]
+
+
+def random_scene(rng: np.random.Generator, n: int, length: float = 400.0, lanes: int = 4,
+                 known_lanes: bool = True) -> list[dict]:
+    """A multi-lane two-direction scene with random sizes, speeds and small heading noise."""
+    out = []
+    for k in range(n):
+        lane = int(rng.integers(0, lanes))
+        forward = lane < lanes // 2
+        out.append({
+            "id": int(rng.integers(0, 2**31)) * 0 + k * 7 + 3,
+            "x": float(rng.uniform(0, length)),
+            "y": float(lane * 3.75 + rng.normal(0, 0.3)),
+            "yaw": float((0.0 if forward else math.pi) + rng.normal(0, 0.05)),
+            "v": float(rng.uniform(0, 35)), "a": float(rng.normal(0, 1.0)),
+            "length": float(rng.uniform(3.5, 16)), "width": float(rng.uniform(1.6, 2.6)),
+            "lane": lane if (known_lanes and rng.random() < 0.7) else -1,
+        })
+    return out
