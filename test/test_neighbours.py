@@ -17,8 +17,9 @@ def test_grid_pairs_equal_brute_force(seed, n, radius, extent):
     if n > 4:
         x[:3] = x[3]  # coincident vehicles
         y[:3] = y[3]
-    i, j = candidate_pairs(x, y, radius)
+    i, j, dx, dy = candidate_pairs(x, y, radius)
+    np.testing.assert_array_equal(dx, x[i] - x[j])
+    np.testing.assert_array_equal(dy, y[i] - y[j])
     d2 = (x[:, None] - x[None, :]) ** 2 + (y[:, None] - y[None, :]) ** 2
     bi, bj = np.nonzero((d2 <= radius * radius) & ~np.eye(n, dtype=bool))
     assert sorted(zip(i.tolist(), j.tolist())) == sorted(zip(bi.tolist(), bj.tolist()))
-    assert np.all(np.diff(i) >= 0)

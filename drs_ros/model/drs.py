@@ -59,30 +59,36 @@ def size_log(length: ArrayLike, width: ArrayLike, s_l: ArrayLike, s_w: ArrayLike
     return np.asarray(s_l * np.log(length) + s_w * np.log(width))
 
 
-def vehicle_field_log(size_log_j: ArrayLike, v_j: ArrayLike, a_j: ArrayLike, cos_ji: ArrayLike,
-                      log_k: ArrayLike, p_alpha: ArrayLike, p_beta: ArrayLike,
-                      p_lambda: ArrayLike, p_beta2: ArrayLike) -> np.ndarray:
+def source_terms(size_log_j: ArrayLike, v_j: ArrayLike, a_j: ArrayLike, p_alpha: ArrayLike,
+                 p_beta: ArrayLike, p_lambda: ArrayLike) -> tuple[np.ndarray, np.ndarray]:
+    """The parts of log |E_ji| that depend on the source vehicle j only.
+
+    Returns:
+        ``(base, slope)`` with log |E_ji| = base + slope cos phi_ji - beta2 log k', where
+        base = log |lambda| + log(L_j^s_l W_j^s_w) and slope = alpha v_j + beta a_j
+        (Eq. 2: Q_j = L_j^s_l W_j^s_w exp(alpha v_j cos phi); Eq. 5: exp(beta a_j cos phi)).
+    """
+    return (np.asarray(np.log(np.abs(p_lambda)) + size_log_j),
+            np.asarray(p_alpha * v_j + p_beta * a_j))
+
+
+def vehicle_field_log(base_j: ArrayLike, slope_j: ArrayLike, cos_ji: ArrayLike, log_k: ArrayLike,
+                      p_beta2: ArrayLike) -> np.ndarray:
     """log |E_ji| of Eq. 5 with Q_j of Eq. 2.
 
     |E_ji| = |lambda| L_j^s_l W_j^s_w exp(alpha v_j cos phi_ji) exp(beta a_j cos phi_ji) / k'^beta2.
     """
-    return np.asarray(np.log(np.abs(p_lambda)) + size_log_j + p_alpha * v_j * cos_ji
-                      + p_beta * a_j * cos_ji - p_beta2 * log_k)
+    return np.asarray(base_j + slope_j * cos_ji - p_beta2 * log_k)
 
 
-def vehicle_acceleration(size_log_j: ArrayLike, v_j: ArrayLike, a_j: ArrayLike, cos_ji: ArrayLike,
-                         v_i: ArrayLike, cos_ij: ArrayLike, log_k: ArrayLike,
-                         p_alpha: ArrayLike, p_beta: ArrayLike, p_lambda: ArrayLike,
-                         p_beta2: ArrayLike, clip: float) -> np.ndarray:
-    """Signed modulus of a_ji along +k' (Eq. 8).
+def vehicle_acceleration_log(field_log: ArrayLike, v_i: ArrayLike, cos_ij: ArrayLike,
+                             p_alpha: ArrayLike) -> np.ndarray:
+    """log of the modulus of a_ji (Eq. 8): a_ji = E_ji Q_i / (L_i^s_l W_i^s_w) = E_ji exp(alpha v_i cos phi_ij).
 
-    a_ji = lambda L_j^s_l W_j^s_w exp(alpha (v_j cos phi_ji + v_i cos phi_ij)
-           + beta a_j cos phi_ji) / k'^beta2, exponents combined before exp.
+    With Eq. 5 this is lambda L_j^s_l W_j^s_w exp(alpha (v_j cos phi_ji + v_i cos phi_ij)
+    + beta a_j cos phi_ji) / k'^beta2: the exponents are combined before exp.
     """
-    log_mod = (np.log(np.abs(p_lambda)) + size_log_j
-               + p_alpha * (v_j * cos_ji + v_i * cos_ij)
-               + p_beta * a_j * cos_ji - p_beta2 * log_k)
-    return np.sign(p_lambda) * _exp(log_mod, clip)
+    return np.asarray(field_log + p_alpha * v_i * cos_ij)
 
 
 def desired_speed(v0: ArrayLike, gamma: ArrayLike, v_leader: ArrayLike, v_cap: float) -> np.ndarray:
@@ -232,58 +238,59 @@ def assess(frame: VehicleFrame, config: ParameterFile, road: Road | None = None)
     size_l = size_log(frame.length, frame.width, p.s_l, p.s_w)
 
     # --- vehicle-vehicle fields (Eq. 2-8), j acts on i -----------------------
-    i, j = candidate_pairs(x, y, g.interaction_range)
-    dx, dy = x[i] - x[j], y[i] - y[j]
-    dist = np.hypot(dx, dy)
-    heading_cos = hx[i] * hx[j] + hy[i] * hy[j]
-    keep = (dist > COINCIDENT) & (heading_cos >= math.cos(math.radians(g.max_heading_difference)) - 1e-12)
-    i, j, dx, dy, dist = i[keep], j[keep], dx[keep], dy[keep], dist[keep]
-    cj, sj = hx[j], hy[j]
-    x_loc = cj * dx + sj * dy           # Eq. 4: i in j's frame
-    y_loc = -sj * dx + cj * dy
+    # Pairs within the interaction range whose headings differ by at most max_heading_difference.
+    i, j, dx, dy = candidate_pairs(x, y, g.interaction_range, hx, hy,
+                                   math.cos(math.radians(g.max_heading_difference)) - 1e-12)   # d = p_i - p_j
+    dist = np.sqrt(dx * dx + dy * dy)
+    if np.any(dist <= COINCIDENT):
+        sel = np.flatnonzero(dist > COINCIDENT)
+        i, j, dx, dy, dist = i.take(sel), j.take(sel), dx.take(sel), dy.take(sel), dist.take(sel)
+    hxi, hyi, hxj, hyj = hx.take(i), hy.take(i), hx.take(j), hy.take(j)
+    x_loc = hxj * dx + hyj * dy         # Eq. 4: i in j's frame
+    y_loc = hxj * dy - hyj * dx
     cos_ji = x_loc / dist               # cos(phi_ji)
-    lon_ij = -(dx * hx[i] + dy * hy[i])  # (p_j - p_i) . h_i
+    lon_ij = -(dx * hxi + dy * hyi)     # (p_j - p_i) . h_i
     cos_ij = lon_ij / dist              # cos(phi_ij)
     if config.distance == "clearance":
         # Ours (DESIGN.md section 3): shrink the centroid vector to the body clearance.
-        e_i = half_extent(frame.length[i], frame.width[i], cos_ij,
-                          (-dx * -hy[i] + -dy * hx[i]) / dist)
+        e_i = half_extent(frame.length[i], frame.width[i], cos_ij, (dx * hyi - dy * hxi) / dist)
         e_j = half_extent(frame.length[j], frame.width[j], cos_ji, y_loc / dist)
         scale = np.maximum(g.k_min, dist - e_i - e_j) / dist
         x_loc, y_loc = x_loc * scale, y_loc * scale
-    stretch = _exp(doppler_stretch_log(v[j], p.w1, p.w2), clip)
-    k_virtual = virtual_distance(x_loc, y_loc, stretch, g.k_min)
-    log_k = np.log(k_virtual)
-    e_log = vehicle_field_log(size_l[j], v[j], a[j], cos_ji, log_k, p.alpha, p.beta, p.lambda_, p.beta2)
-    e_pair = np.exp(np.clip(e_log, -clip, min(clip, log_field_max)))
-    a_pair = vehicle_acceleration(size_l[j], v[j], a[j], cos_ji, v[i], cos_ij, log_k,
-                                  p.alpha, p.beta, p.lambda_, p.beta2, clip)
-    # Unit direction of k' in the map frame, R(yaw_j) (x' s, y') / |(x' s, y')|: with k'
-    # floored at k_min a division by k' would shrink the vector and break Eq. k1 there.
-    norm = np.hypot(x_loc * stretch, y_loc)
-    safe_norm = np.where(norm > 0, norm, 1.0)
-    ux_loc, uy_loc = x_loc * stretch / safe_norm, y_loc / safe_norm
-    ux = cj * ux_loc - sj * uy_loc
-    uy = sj * ux_loc + cj * uy_loc
+    # Per-source terms, gathered per pair: the Doppler stretch of Eq. 4 and Eq. 2/5's exponents.
+    stretch = _exp(doppler_stretch_log(v, p.w1, p.w2), clip)[j]
+    base, slope = source_terms(size_l, v, a, p.alpha, p.beta, p.lambda_)
+    xs = x_loc * stretch
+    norm = np.sqrt(xs * xs + y_loc * y_loc)
+    log_k = np.log(np.maximum(g.k_min, norm))                   # Eq. 4, k' floored at k_min
+    e_log = vehicle_field_log(base[j], slope[j], cos_ji, log_k, p.beta2)
+    e_pair = np.exp(np.minimum(e_log, min(clip, log_field_max)))
+    a_pair = np.sign(p.lambda_) * _exp(vehicle_acceleration_log(e_log, (p.alpha * v)[i], cos_ij, 1.0), clip)
+    # a_ji points along k': the unit vector R(yaw_j) (x' s, y') / |(x' s, y')| (unit even
+    # where k' is floored, so that Eq. k1 holds there too).
+    along = np.where(norm > 0, a_pair / np.where(norm > 0, norm, 1.0), 0.0)
     field_vehicle = np.bincount(i, weights=e_pair, minlength=n)
-    avx = np.bincount(i, weights=a_pair * ux, minlength=n)
-    avy = np.bincount(i, weights=a_pair * uy, minlength=n)
+    avx = np.bincount(i, weights=along * (hxj * xs - hyj * y_loc), minlength=n)
+    avy = np.bincount(i, weights=along * (hyj * xs + hxj * y_loc), minlength=n)
 
     # --- leader (Eq. 12's interaction vehicle), gap and TTC ------------------
-    lat_ij = np.abs(-dx * hy[i] + dy * hx[i])  # |(p_j - p_i) x h_i|
+    lat_ij = np.abs(dy * hxi - dx * hyi)  # |(p_j - p_i) x h_i|
     lanes_known = (frame.lane[i] >= 0) & (frame.lane[j] >= 0)
     same_lane = np.where(lanes_known, frame.lane[i] == frame.lane[j], lat_ij < g.leader_lateral_tolerance)
     ahead = (lon_ij > 0) & same_lane
     leader = np.full(n, -1, dtype=np.intp)
     lead_lon = np.full(n, np.nan)
     if np.any(ahead):
-        ci, cjj, clon = i[ahead], j[ahead], lon_ij[ahead]
-        order = np.lexsort((clon, ci))
-        ci, cjj, clon = ci[order], cjj[order], clon[order]
-        first = np.ones(ci.shape[0], dtype=bool)
-        first[1:] = ci[1:] != ci[:-1]
-        leader[ci[first]] = cjj[first]
-        lead_lon[ci[first]] = clon[first]
+        sel = np.flatnonzero(ahead)
+        ci, cjj, clon = i.take(sel), j.take(sel), lon_ij.take(sel)
+        nearest = np.full(n, np.inf)
+        np.minimum.at(nearest, ci, clon)
+        # Ties (equal longitudinal distance) go to the smallest index j, deterministically.
+        win = np.flatnonzero(clon == nearest[ci])
+        win = win[np.lexsort((cjj[win], ci[win]))]
+        first = np.r_[True, ci[win][1:] != ci[win][:-1]]
+        leader[ci[win][first]] = cjj[win][first]
+        lead_lon[ci[win][first]] = clon[win][first]
     has_leader = leader >= 0
     li = np.where(has_leader, leader, 0)
     gap = np.full(n, np.inf)

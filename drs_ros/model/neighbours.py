@@ -4,58 +4,62 @@ from __future__ import annotations
 
 import numpy as np
 
-# The 3 x 3 block of cells around a vehicle's own cell; with cell size = radius
-# every neighbour within the radius lies in one of them.
-_OFFSETS = [(dx, dy) for dx in (-1, 0, 1) for dy in (-1, 0, 1)]
 
-
-def candidate_pairs(x: np.ndarray, y: np.ndarray, radius: float) -> tuple[np.ndarray, np.ndarray]:
+def candidate_pairs(x: np.ndarray, y: np.ndarray, radius: float, hx: np.ndarray | None = None,
+                    hy: np.ndarray | None = None, min_heading_cos: float = -1.0
+                    ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
     """Ordered pairs ``(i, j)``, ``i != j``, whose centroids are at most ``radius`` apart.
 
-    Cost is O(N + pairs in the 3 x 3 cell blocks), not O(N^2): vehicles are
-    bucketed into square cells of side ``radius`` and only the 9 cells around
-    each vehicle are searched.
+    Cost is O(N log N + candidates), not O(N^2): vehicles are bucketed into
+    square cells of side ``radius``; every neighbour within the radius lies in
+    the 3 x 3 cells around a vehicle's own. Cell keys are row-major, so each
+    of the three rows of that block is one contiguous key range (one pair of
+    binary searches per row).
 
     Args:
         x, y: (N,) positions.
         radius: Search radius (m), > 0.
+        hx, hy: Optional (N,) unit headings; with them, only pairs whose headings
+            have a cosine >= ``min_heading_cos`` are returned (filtered in the same pass).
+        min_heading_cos: Heading filter threshold.
 
     Returns:
-        ``(i, j)`` index arrays (intp), sorted by ``i``.
+        ``(i, j, dx, dy)``: index arrays (intp), in no particular order, and the
+        offsets ``dx = x[i] - x[j]``, ``dy = y[i] - y[j]``.
     """
     n = x.shape[0]
+    empty = np.empty(0, dtype=np.intp)
     if n < 2:
-        empty = np.empty(0, dtype=np.intp)
-        return empty, empty
+        return empty, empty, np.empty(0), np.empty(0)
     cx = np.floor((x - x.min()) / radius).astype(np.int64) + 1
     cy = np.floor((y - y.min()) / radius).astype(np.int64) + 1
-    stride = int(cy.max()) + 2
-    key = cx * stride + cy
+    stride = int(cx.max()) + 2          # x-neighbour cells never wrap into another row
+    key = cy * stride + cx
     order = np.argsort(key, kind="stable")
     sorted_key = key[order]
     idx = np.arange(n)
     i_parts, j_parts = [], []
-    for dx, dy in _OFFSETS:
-        query = key + (dx * stride + dy)
-        start = np.searchsorted(sorted_key, query, side="left")
-        stop = np.searchsorted(sorted_key, query, side="right")
+    for dy in (-1, 0, 1):
+        row = key + dy * stride
+        start = np.searchsorted(sorted_key, row - 1, side="left")
+        stop = np.searchsorted(sorted_key, row + 1, side="right")
         counts = stop - start
         total = int(counts.sum())
         if total == 0:
             continue
-        ii = np.repeat(idx, counts)
         # Position inside each vehicle's run of candidates: 0, 1, ..., count-1.
-        run_start = np.repeat(np.cumsum(counts) - counts, counts)
-        jj = order[np.repeat(start, counts) + (np.arange(total) - run_start)]
-        i_parts.append(ii)
-        j_parts.append(jj)
+        offsets = np.arange(total) - np.repeat(np.cumsum(counts) - counts, counts)
+        i_parts.append(np.repeat(idx, counts))
+        j_parts.append(order[np.repeat(start, counts) + offsets])
     if not i_parts:
-        empty = np.empty(0, dtype=np.intp)
-        return empty, empty
+        return empty, empty, np.empty(0), np.empty(0)
     i = np.concatenate(i_parts)
     j = np.concatenate(j_parts)
-    d2 = (x[i] - x[j]) ** 2 + (y[i] - y[j]) ** 2
-    keep = (i != j) & (d2 <= radius * radius)
-    i, j = i[keep], j[keep]
-    sort = np.argsort(i, kind="stable")
-    return i[sort].astype(np.intp), j[sort].astype(np.intp)
+    dx = x[i] - x[j]
+    dy_ = y[i] - y[j]
+    keep = (dx * dx + dy_ * dy_ <= radius * radius) & (i != j)
+    if hx is not None and hy is not None:
+        keep &= hx[i] * hx[j] + hy[i] * hy[j] >= min_heading_cos
+    # One index array and take() is much cheaper than several boolean compressions.
+    sel = np.flatnonzero(keep)
+    return i.take(sel), j.take(sel), dx.take(sel), dy_.take(sel)

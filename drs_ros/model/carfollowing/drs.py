@@ -47,9 +47,10 @@ class DRSFollowing(CarFollowingModel):
                                  -g.exponent_clip, g.exponent_clip))
         k_virtual = drs.virtual_distance(separation, 0.0, stretch, g.k_min)
         size_l = drs.size_log(leader.length, leader.width, p["s_l"], p["s_w"])
-        a_mod = drs.vehicle_acceleration(size_l, leader.v, leader.a, -1.0, follower.v, 1.0,
-                                         np.log(k_virtual), p["alpha"], p["beta"], p["lambda"],
-                                         p["beta2"], g.exponent_clip)
+        base, slope = drs.source_terms(size_l, leader.v, leader.a, p["alpha"], p["beta"], p["lambda"])
+        field_log = drs.vehicle_field_log(base, slope, -1.0, np.log(k_virtual), p["beta2"])
+        a_mod = np.sign(p["lambda"]) * np.exp(np.clip(
+            drs.vehicle_acceleration_log(field_log, follower.v, 1.0, p["alpha"]), -g.exponent_clip, g.exponent_clip))
         # The field points from L back to F: u_LF . h_F = -1 (0 for coincident centroids).
         a_vehicle = -a_mod * (separation * stretch > 0)
         v_d = drs.desired_speed(p["v0"], p["gamma"], leader.v, g.v_cap)

@@ -1,0 +1,112 @@
+"""Model-core speed: per-tick DRS assessment time and car-following simulation throughput.
+
+Prints one JSON object:
+    {"tick_ms": {"10": .., "100": .., "200": .., "1000": .., "5000": ..}, "sim_steps_per_s": ..}
+
+Scene: a two-way expressway, 3 lanes per direction, 30 m mean headway per lane,
+cars and trucks, small heading noise, lanes known, with edge/dashed road lines.
+tick_ms is the median over repeated runs (one core, numpy only). Simulation:
+40 parameter sets x 150 pairs x 600 steps of DRS car following.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import os
+import statistics
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
+
+from drs_ros.model import (
+    DRSFollowing,
+    Pair,
+    PairBatch,
+    Road,
+    RoadLine,
+    VehicleFrame,
+    assess,
+    load_parameters,
+    simulate,
+)
+
+ROOT = Path(__file__).resolve().parents[1]
+LANE_WIDTH = 3.75
+
+
+def expressway_scene(n: int, rng: np.random.Generator) -> tuple[VehicleFrame, Road]:
+    lanes = 6
+    length = max(200.0, n * 30.0 / lanes)
+    lane = rng.integers(0, lanes, n)
+    forward = lane < 3
+    truck = rng.random(n) < 0.15
+    y = np.where(forward, -(lane + 0.5) * LANE_WIDTH, (lane - 3 + 0.5) * LANE_WIDTH + 2.0)
+    frame = VehicleFrame.from_arrays(
+        id=np.arange(n), x=rng.uniform(0, length, n), y=y + rng.normal(0, 0.2, n),
+        yaw=np.where(forward, 0.0, math.pi) + rng.normal(0, 0.01, n),
+        v=rng.uniform(15, 35, n), a=rng.normal(0, 0.5, n),
+        length=np.where(truck, rng.uniform(12, 16, n), rng.uniform(4.2, 5.0, n)),
+        width=np.where(truck, 2.5, 1.85), lane=lane)
+    lines = []
+    for _side, sign, offset in ((0, -1.0, 0.0), (1, 1.0, 2.0)):
+        for k in range(4):
+            kind = "edge" if k in (0, 3) else "dashed"
+            yy = sign * k * LANE_WIDTH + offset
+            lines.append(RoadLine(kind, np.array([[-10.0, yy], [length + 10, yy]])))
+    return frame, Road(tuple(lines))
+
+
+def tick_ms(n: int, repeats: int, rng: np.random.Generator) -> float:
+    pfile = load_parameters(ROOT / "config" / "drs_paper.yaml")
+    frame, road = expressway_scene(n, rng)
+    assess(frame, pfile, road)
+    times = []
+    for _ in range(repeats):
+        t0 = time.perf_counter()
+        assess(frame, pfile, road)
+        times.append(time.perf_counter() - t0)
+    return 1000.0 * statistics.median(times)
+
+
+def sim_steps_per_s(n_sets: int, n_pairs: int, n_steps: int, rng: np.random.Generator) -> float:
+    dt = 0.1
+    t = np.arange(n_steps) * dt
+    pairs = []
+    for k in range(n_pairs):
+        a = 0.8 * np.sin(t / rng.uniform(3, 12) + k)
+        v = np.maximum(0, 18 + np.cumsum(a) * dt)
+        x = 50 + np.concatenate([[0], np.cumsum(0.5 * (v[1:] + v[:-1]) * dt)])
+        pairs.append(Pair(f"p{k}", t, x, v, a, 4.8, 1.9, x - 30, v, a, 4.5, 1.8))
+    batch = PairBatch.from_pairs(pairs)
+    base = load_parameters(ROOT / "config" / "drs_paper.yaml").parameters.to_mapping()
+    params = {k: v * rng.uniform(0.9, 1.1, n_sets) for k, v in base.items()}
+    model = DRSFollowing()
+    t0 = time.perf_counter()
+    simulate(model, params, batch)
+    return n_sets * n_pairs * n_steps / (time.perf_counter() - t0)
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--repeats", type=int, default=30, help="runs per size (median reported)")
+    ap.add_argument("--smoke", action="store_true", help="few repeats, small simulation (CI smoke run)")
+    args = ap.parse_args()
+    rng = np.random.default_rng(0)
+    repeats = 3 if args.smoke else args.repeats
+    sizes = (10, 100, 200, 1000, 5000)
+    result = {"tick_ms": {str(n): round(tick_ms(n, repeats if n < 5000 else max(3, repeats // 5), rng), 3)
+                          for n in sizes}}
+    shape = (4, 15, 60) if args.smoke else (40, 150, 600)
+    result["sim_steps_per_s"] = round(sim_steps_per_s(*shape, rng))
+    result["cpu"] = os.cpu_count()
+    print(json.dumps(result))
+
+
+if __name__ == "__main__":
+    main()
