@@ -7,7 +7,7 @@ BIN    := $(VENV)/bin
 STAMP  := $(VENV)/.installed-stamp
 OUT    ?= out
 
-.PHONY: help venv run test lint bench clean
+.PHONY: help venv run test lint bench bags clean
 
 help:
 	@echo "make run    - set up .venv, assess the shipped SUMO highway scene (prints a level summary)"
@@ -40,3 +40,8 @@ bench: $(STAMP)
 
 clean:
 	rm -rf $(VENV) build install log $(OUT) *.egg-info
+
+SHARED ?= ../shared/data
+bags: $(STAMP)
+	$(BIN)/python -m drs_ros.cli.bag convert --format highd $(SHARED)/sumo_highway/01_tracks.csv --out bags/sumo_highway
+	$(BIN)/python -m drs_ros.cli.bag convert --format openacc $(SHARED)/openacc_cc0_platoon/platoon.csv --out bags/openacc_platoon

@@ -26,6 +26,8 @@ setup(
         "console_scripts": [
             "drs_assess = drs_ros.cli.assess:cli",
             "drs_simulate = drs_ros.cli.simulate:cli",
+            "drs_pairs = drs_ros.cli.pairs:cli",
+            "drs_bag = drs_ros.cli.bag:cli",
         ],
     },
 )

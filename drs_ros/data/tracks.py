@@ -155,3 +155,68 @@ def resample(tracks: TrackTable, rate_hz: float) -> TrackTable:
     cols["t"] = np.round(cols["t"] / step) * step
     cols["yaw"] = np.arctan2(np.sin(cols["yaw"]), np.cos(cols["yaw"]))
     return TrackTable(cols)
+
+
+def heading_from_motion(tracks: TrackTable, window_s: float = 1.0, min_speed: float = 0.5,
+                        default_yaw: float = 0.0) -> np.ndarray:
+    """Heading of travel per row from each track's positions (central differences over ``window_s``).
+
+    Rows where the track moves slower than ``min_speed`` keep the previous moving
+    heading of the track (``default_yaw`` before the first).
+    """
+    yaw = np.full(len(tracks), default_yaw, dtype=np.float64)
+    ids, t, x, y = tracks["id"], tracks["t"], tracks["x"], tracks["y"]
+    order = np.lexsort((t, ids))
+    sorted_ids = ids[order]
+    starts = np.flatnonzero(np.r_[True, sorted_ids[1:] != sorted_ids[:-1]])
+    ends = np.r_[starts[1:], sorted_ids.shape[0]]
+    for s, e in zip(starts, ends):
+        rows = order[s:e]
+        if rows.shape[0] < 2:
+            continue
+        tt = t[rows]
+        lo = np.searchsorted(tt, tt - window_s / 2, side="left")
+        hi = np.clip(np.searchsorted(tt, tt + window_s / 2, side="right") - 1, 0, rows.shape[0] - 1)
+        dt = tt[hi] - tt[lo]
+        dx = x[rows][hi] - x[rows][lo]
+        dy = y[rows][hi] - y[rows][lo]
+        speed = np.hypot(dx, dy) / np.where(dt > 0, dt, np.inf)
+        moving = speed >= min_speed
+        raw = np.arctan2(dy, dx)
+        # Carry the last moving heading over stops (forward fill).
+        idx = np.where(moving, np.arange(rows.shape[0]), -1)
+        np.maximum.accumulate(idx, out=idx)
+        yaw[rows] = np.where(idx >= 0, raw[np.maximum(idx, 0)], default_yaw)
+    return yaw
+
+
+def check_plausible(tracks: TrackTable, source: str, units_hint: str = "") -> None:
+    """Refuse values that no road vehicle has: they usually mean wrong units.
+
+    Raises:
+        DataError: Sizes beyond (0, 40] m or speeds beyond 90 m/s.
+    """
+    hint = f" (wrong units? {units_hint})" if units_hint else " (wrong units?)"
+    for col, limit in (("length", 40.0), ("width", 40.0)):
+        bad = np.flatnonzero((tracks[col] <= 0) | (tracks[col] > limit))
+        if bad.size:
+            raise DataError(f"{source}: vehicle {tracks['id'][bad[0]]} at t = {tracks['t'][bad[0]]:g} s has "
+                            f"{col} {tracks[col][bad[0]]:g} m, outside (0, {limit:g}]{hint}")
+    bad = np.flatnonzero(tracks["v"] > 90.0)
+    if bad.size:
+        raise DataError(f"{source}: vehicle {tracks['id'][bad[0]]} at t = {tracks['t'][bad[0]]:g} s has speed "
+                        f"{tracks['v'][bad[0]]:g} m/s > 90{hint}")
+
+
+def check_unique_samples(tracks: TrackTable, source: str) -> None:
+    """Raise if a vehicle id appears twice at one time.
+
+    Raises:
+        DataError: naming the id and the time.
+    """
+    order = np.lexsort((tracks["t"], tracks["id"]))
+    ids, t = tracks["id"][order], tracks["t"][order]
+    dup = np.flatnonzero((ids[1:] == ids[:-1]) & (t[1:] == t[:-1]))
+    if dup.size:
+        k = dup[0]
+        raise DataError(f"{source}: vehicle {ids[k]} appears twice at t = {t[k]:g} s")

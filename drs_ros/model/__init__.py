@@ -20,7 +20,7 @@ from drs_ros.model.carfollowing import (
     LeaderState,
     model_from_parameters,
 )
-from drs_ros.model.drs import RISK_DTYPE, RiskFrame, assess, risk_level
+from drs_ros.model.drs import RiskFrame, assess, risk_level
 from drs_ros.model.errors import FrameError, ModelError, ParameterError, RoadError
 from drs_ros.model.frame import VehicleFrame
 from drs_ros.model.parameters import (
@@ -39,7 +39,7 @@ from drs_ros.model.simulate import Pair, PairBatch, Simulation, simulate
 from drs_ros.model.ttc import time_to_collision
 
 __all__ = [
-    "IDM", "REGISTRY", "RISK_DTYPE", "CarFollowingModel", "DRPFMParameters", "DRPFMReconstructed",
+    "IDM", "REGISTRY", "CarFollowingModel", "DRPFMParameters", "DRPFMReconstructed",
     "DRSFollowing", "DRSParameters", "FollowerState", "FrameError", "Guards", "IDMParameters",
     "LeaderState", "ModelError", "Pair", "PairBatch", "ParameterError", "ParameterFile",
     "Restrictions", "RiskFrame", "Road", "RoadError", "RoadLine", "Simulation", "VehicleFrame",

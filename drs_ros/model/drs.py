@@ -173,22 +173,6 @@ class RiskFrame:
         """Subset or permutation of the vehicles."""
         return RiskFrame(**{f.name: getattr(self, f.name)[index] for f in fields(self)})
 
-    def to_structured(self) -> np.ndarray:
-        """A numpy structured array with the fields of the ``/drs/risk`` message layout."""
-        out = np.empty(len(self), dtype=RISK_DTYPE)
-        for name in RISK_DTYPE.names:
-            out[name] = getattr(self, name)
-        return out
-
-
-# The /drs/risk point layout of DESIGN.md section 6.
-RISK_DTYPE = np.dtype([
-    ("id", np.uint32), ("x", np.float64), ("y", np.float64),
-    ("field", np.float64), ("field_vehicle", np.float64), ("field_restriction", np.float64),
-    ("field_speed", np.float64), ("accel", np.float32), ("accel_lat", np.float32),
-    ("gap", np.float32), ("ttc", np.float32), ("leader_id", np.int32), ("level", np.uint8),
-])
-
 
 def risk_level(accel: np.ndarray, thresholds: tuple[float, float, float]) -> np.ndarray:
     """Level 0-3 from the advised acceleration (caution, warning, critical thresholds)."""

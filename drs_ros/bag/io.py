@@ -1,0 +1,206 @@
+"""Reading and writing rosbag2 (MCAP) bags with rosbags: atomic writes, checked reads."""
+
+from __future__ import annotations
+
+import contextlib
+from collections.abc import Iterator, Sequence
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+from drs_ros.bag.errors import BagError
+from drs_ros.bag.layout import ROAD_FILE, TOPIC_TYPES
+from drs_ros.data.atomic import atomic_path
+from drs_ros.model import Road, RoadError, load_road, save_road
+
+
+def typestore() -> Any:
+    """The ROS 2 Jazzy typestore (cached)."""
+    global _TYPESTORE
+    if _TYPESTORE is None:
+        from rosbags.typesys import Stores, get_typestore
+
+        _TYPESTORE = get_typestore(Stores.ROS2_JAZZY)
+    return _TYPESTORE
+
+
+_TYPESTORE: Any = None
+
+
+class BagWriter:
+    """A rosbag2 MCAP writer whose output appears only when closed without error.
+
+    Use :func:`write_bag` to get one.
+    """
+
+    def __init__(self, writer: Any, path: Path) -> None:
+        self._writer = writer
+        self.path = path      # the temporary directory while writing
+        self._connections: dict[str, Any] = {}
+        self.counts: dict[str, int] = {}
+
+    def add_topic(self, topic: str, msgtype: str | None = None) -> None:
+        """Declare a topic (its type defaults to the project's layout)."""
+        msgtype = msgtype or TOPIC_TYPES[topic]
+        self._connections[topic] = self._writer.add_connection(topic, msgtype, typestore=typestore())
+        self.counts[topic] = 0
+
+    def write(self, topic: str, stamp_ns: int, msg: Any) -> None:
+        """Serialize and write a rosbags message object."""
+        conn = self._connections[topic]
+        self._writer.write(conn, int(stamp_ns), typestore().serialize_cdr(msg, conn.msgtype))
+        self.counts[topic] += 1
+
+    def write_raw(self, topic: str, stamp_ns: int, data: bytes) -> None:
+        """Write an already CDR-serialized message."""
+        self._writer.write(self._connections[topic], int(stamp_ns), data)
+        self.counts[topic] += 1
+
+
+@contextlib.contextmanager
+def write_bag(path: str | Path, road: Road | None = None,
+              extra_files: Sequence[tuple[str, bytes]] = ()) -> Iterator[BagWriter]:
+    """Write a rosbag2 directory (MCAP storage, zstd-compressed chunks) atomically.
+
+    The bag is written under a temporary name beside ``path`` and renamed when
+    complete; an exception or interrupt leaves nothing behind.
+
+    Args:
+        path: The bag directory to create.
+        road: Road file to store as ``road.yaml`` inside the bag.
+        extra_files: ``(name, content)`` of further files for the bag directory.
+
+    Raises:
+        BagError: If ``path`` exists.
+    """
+    from rosbags.rosbag2 import StoragePlugin, Writer
+    from rosbags.rosbag2.enums import CompressionFormat, CompressionMode
+
+    try:
+        with atomic_path(path, directory=True) as tmp:
+            writer = Writer(tmp, version=9, storage_plugin=StoragePlugin.MCAP)
+            # zstd-compressed MCAP chunks: transparent to every MCAP reader and to rosbag2.
+            writer.set_compression(CompressionMode.STORAGE, CompressionFormat.ZSTD)
+            writer.open()
+            try:
+                yield BagWriter(writer, tmp)
+            finally:
+                writer.close()
+            if road is not None:
+                save_road(road, tmp / ROAD_FILE)
+            for name, content in extra_files:
+                (tmp / name).write_bytes(content)
+    except FileExistsError as exc:
+        raise BagError(str(exc)) from None
+
+
+@dataclass(frozen=True)
+class TopicInfo:
+    """A topic of a bag."""
+
+    name: str
+    msgtype: str
+    count: int
+
+
+class BagReader:
+    """A rosbag2 bag opened for reading, with the project's checks.
+
+    Use :func:`read_bag` to get one.
+    """
+
+    def __init__(self, reader: Any, path: Path) -> None:
+        self._reader = reader
+        self.path = path
+
+    @property
+    def topics(self) -> dict[str, TopicInfo]:
+        """Topics by name."""
+        out: dict[str, TopicInfo] = {}
+        for conn in self._reader.connections:
+            prev = out.get(conn.topic)
+            count = conn.msgcount + (prev.count if prev else 0)
+            out[conn.topic] = TopicInfo(conn.topic, conn.msgtype, count)
+        return out
+
+    @property
+    def start_ns(self) -> int:
+        return int(self._reader.start_time)
+
+    @property
+    def end_ns(self) -> int:
+        return int(self._reader.end_time)
+
+    def require(self, topic: str, msgtype: str | None = None) -> TopicInfo:
+        """The topic, checked to exist with the expected type.
+
+        Raises:
+            BagError: If the topic is missing or has another type.
+        """
+        msgtype = msgtype or TOPIC_TYPES.get(topic)
+        info = self.topics.get(topic)
+        if info is None:
+            raise BagError(f"{self.path}: no topic {topic} (has: {', '.join(sorted(self.topics)) or 'none'})")
+        if msgtype is not None and info.msgtype != msgtype:
+            raise BagError(f"{self.path}: topic {topic} has type {info.msgtype}, expected {msgtype}")
+        return info
+
+    def raw_messages(self, topics: Sequence[str] | None = None) -> Iterator[tuple[str, str, int, bytes]]:
+        """``(topic, msgtype, bag_timestamp_ns, cdr_bytes)`` in bag order."""
+        conns = [c for c in self._reader.connections if topics is None or c.topic in topics]
+        for conn, timestamp, raw in self._reader.messages(connections=conns):
+            yield conn.topic, conn.msgtype, int(timestamp), bytes(raw)
+
+    def messages(self, topics: Sequence[str] | None = None) -> Iterator[tuple[str, int, Any]]:
+        """``(topic, bag_timestamp_ns, rosbags message)`` in bag order.
+
+        Raises:
+            BagError: If a message does not deserialize.
+        """
+        ts = typestore()
+        for topic, msgtype, timestamp, raw in self.raw_messages(topics):
+            try:
+                msg = ts.deserialize_cdr(raw, msgtype)
+            except Exception as exc:  # noqa: BLE001  (rosbags raises several types on bad CDR)
+                raise BagError(f"{self.path}: a {topic} message at {timestamp} ns does not deserialize "
+                               f"({type(exc).__name__}: {exc})") from None
+            yield topic, timestamp, msg
+
+    def road(self) -> Road | None:
+        """The ``road.yaml`` stored in the bag directory, if any.
+
+        Raises:
+            BagError: If it exists but is malformed.
+        """
+        path = self.path / ROAD_FILE
+        if not path.is_file():
+            return None
+        try:
+            return load_road(path)
+        except RoadError as exc:
+            raise BagError(str(exc)) from None
+
+
+@contextlib.contextmanager
+def read_bag(path: str | Path) -> Iterator[BagReader]:
+    """Open a rosbag2 directory for reading.
+
+    Raises:
+        BagError: If it is missing or not a readable rosbag2 bag.
+    """
+    from rosbags.rosbag2 import Reader
+
+    path = Path(path)
+    if not path.exists():
+        raise BagError(f"{path}: no such bag")
+    if not (path / "metadata.yaml").is_file():
+        raise BagError(f"{path}: not a rosbag2 directory (no metadata.yaml)")
+    try:
+        reader = Reader(path)
+        reader.open()
+    except Exception as exc:  # noqa: BLE001  (rosbags' ReaderError and storage errors)
+        raise BagError(f"{path}: cannot open bag ({type(exc).__name__}: {exc})") from None
+    try:
+        yield BagReader(reader, path)
+    finally:
+        reader.close()

@@ -1,0 +1,22 @@
+"""Topic names, message types and files of the project's rosbag2 bags (DESIGN.md section 6)."""
+
+from __future__ import annotations
+
+OBJECTS_TOPIC = "/drs/objects"
+OBJECTS_MARKERS_TOPIC = "/drs/objects_markers"
+CLOCK_TOPIC = "/clock"
+RISK_TOPIC = "/drs/risk"
+RISK_MARKERS_TOPIC = "/drs/markers"
+DIAGNOSTICS_TOPIC = "/diagnostics"
+
+POINTCLOUD2 = "sensor_msgs/msg/PointCloud2"
+MARKER_ARRAY = "visualization_msgs/msg/MarkerArray"
+CLOCK = "rosgraph_msgs/msg/Clock"
+DIAGNOSTIC_ARRAY = "diagnostic_msgs/msg/DiagnosticArray"
+
+TOPIC_TYPES = {
+    OBJECTS_TOPIC: POINTCLOUD2, OBJECTS_MARKERS_TOPIC: MARKER_ARRAY, CLOCK_TOPIC: CLOCK,
+    RISK_TOPIC: POINTCLOUD2, RISK_MARKERS_TOPIC: MARKER_ARRAY, DIAGNOSTICS_TOPIC: DIAGNOSTIC_ARRAY,
+}
+ROAD_FILE = "road.yaml"
+NS_PER_S = 1_000_000_000

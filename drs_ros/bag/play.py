@@ -1,0 +1,89 @@
+"""``drs_bag play``: publish a bag's messages as pre-serialized bytes with the recorded timing (rclpy)."""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Sequence
+from pathlib import Path
+
+from drs_ros.bag.errors import BagError
+from drs_ros.bag.io import read_bag
+from drs_ros.bag.layout import CLOCK, CLOCK_TOPIC, NS_PER_S
+from drs_ros.bag.ros import message_class, qos, ros_session
+
+
+def play(bag_path: str | Path, rate: float = 1.0, loop: bool = False, clock: bool = False,
+         topics: Sequence[str] | None = None, wait_for_subscribers: float = 0.0, depth: int = 1000,
+         start_delay: float = 0.0) -> dict[str, int]:
+    """Publish the messages of a bag.
+
+    Args:
+        bag_path: The bag.
+        rate: Playback speed factor (> 0).
+        loop: Start over at the end until interrupted.
+        clock: Publish ``/clock`` from the bag time before each message (recorded ``/clock``
+            messages are then skipped).
+        topics: Only these topics (default: all).
+        wait_for_subscribers: Seconds to wait, before starting, for every publisher to have a subscriber.
+        depth: Publisher history depth (reliable QoS).
+        start_delay: Seconds to sleep after discovery, before the first message.
+
+    Returns:
+        Messages published by topic.
+
+    Raises:
+        BagError: Bag missing or unreadable, unknown topic or message type.
+    """
+    if rate <= 0:
+        raise BagError(f"--rate must be > 0, got {rate:g}")
+    from rclpy.node import Node
+
+    from msg_adapters.types import rclpy_types
+
+    with read_bag(bag_path) as bag:
+        available = bag.topics
+        wanted = list(topics) if topics else sorted(available)
+        for topic in wanted:
+            bag.require(topic, None)
+        if clock:
+            wanted = [t for t in wanted if t != CLOCK_TOPIC]
+        published = dict.fromkeys(wanted, 0)
+        with ros_session() as stop:
+            node = Node("drs_bag_player")
+            pubs = {t: node.create_publisher(message_class(available[t].msgtype), t, qos(depth=depth))
+                    for t in wanted}
+            clock_pub = node.create_publisher(message_class(CLOCK), CLOCK_TOPIC, qos(depth=depth)) if clock else None
+            types = rclpy_types() if clock else None
+            from rclpy.serialization import serialize_message
+
+            deadline = time.monotonic() + wait_for_subscribers
+            while time.monotonic() < deadline and not stop.is_set():
+                if all(p.get_subscription_count() > 0 for p in pubs.values()):
+                    break
+                time.sleep(0.05)
+            time.sleep(start_delay)
+            while not stop.is_set():
+                wall0 = time.monotonic()
+                bag0 = None
+                for topic, _, stamp, raw in bag.raw_messages(wanted):
+                    bag0 = stamp if bag0 is None else bag0
+                    due = wall0 + (stamp - bag0) / NS_PER_S / rate
+                    while not stop.is_set():
+                        wait = due - time.monotonic()
+                        if wait <= 0:
+                            break
+                        time.sleep(min(wait, 0.1))
+                    if stop.is_set():
+                        break
+                    if clock_pub is not None:
+                        clock_pub.publish(serialize_message(types.clock(stamp)))
+                    pubs[topic].publish(raw)
+                    published[topic] += 1
+                if not loop:
+                    break
+            # Give reliable subscribers time to take the last messages.
+            flush_until = time.monotonic() + 1.0
+            while time.monotonic() < flush_until and not stop.is_set():
+                time.sleep(0.05)
+            node.destroy_node()
+    return published

@@ -1,0 +1,86 @@
+"""``drs_bag record``: subscribe to topics and write what arrives to a bag (rclpy), atomically."""
+
+from __future__ import annotations
+
+import time
+from collections import deque
+from collections.abc import Sequence
+from pathlib import Path
+
+from drs_ros.bag.errors import BagError
+from drs_ros.bag.io import write_bag
+from drs_ros.bag.layout import TOPIC_TYPES
+from drs_ros.bag.ros import message_class, qos, ros_session
+
+
+def _resolve_types(node, topics: Sequence[str], explicit: dict[str, str], wait: float, stop) -> dict[str, str]:
+    types: dict[str, str] = {}
+    deadline = time.monotonic() + wait
+    while True:
+        discovered = dict((name, kinds[0]) for name, kinds in node.get_topic_names_and_types() if kinds)
+        for topic in topics:
+            types[topic] = explicit.get(topic) or discovered.get(topic) or TOPIC_TYPES.get(topic, "")
+        if all(types.values()) or time.monotonic() > deadline or stop.is_set():
+            break
+        time.sleep(0.1)
+    missing = [t for t, v in types.items() if not v]
+    if missing:
+        raise BagError(f"type of {', '.join(missing)} unknown (not discovered within {wait:g} s); "
+                       f"give it as --type TOPIC=pkg/msg/Name")
+    return types
+
+
+def record(topics: Sequence[str], out: str | Path, duration: float | None = None, max_messages: int | None = None,
+           idle_timeout: float | None = None, types: dict[str, str] | None = None, depth: int = 1000,
+           discovery_wait: float = 5.0, use_sim_time: bool = False) -> dict[str, int]:
+    """Record topics until SIGINT/SIGTERM, ``duration``, ``max_messages`` or ``idle_timeout``.
+
+    Messages are stored as received (serialized bytes) with the receive time of
+    the node's clock (sim time with ``use_sim_time``). The bag appears only when
+    recording ends normally or by signal; a crash leaves nothing.
+
+    Raises:
+        BagError: If ``out`` exists or a topic's type cannot be determined.
+    """
+    from rclpy.node import Node
+    from rclpy.parameter import Parameter
+
+    if Path(out).exists():
+        raise BagError(f"{out} exists; refusing to overwrite")
+    with ros_session() as stop:
+        node = Node("drs_bag_recorder",
+                    parameter_overrides=[Parameter("use_sim_time", Parameter.Type.BOOL, use_sim_time)])
+        topic_types = _resolve_types(node, topics, types or {}, discovery_wait, stop)
+        queue: deque[tuple[str, int, bytes]] = deque()
+
+        def callback_for(topic: str):
+            return lambda data: queue.append((topic, node.get_clock().now().nanoseconds, data))
+
+        subs = [node.create_subscription(message_class(topic_types[t]), t, callback_for(t), qos(depth=depth), raw=True)
+                for t in topics]
+        import rclpy
+
+        with write_bag(out) as bag:
+            for t in topics:
+                bag.add_topic(t, topic_types[t])
+            start = time.monotonic()
+            last = None
+            total = 0
+            while not stop.is_set():
+                rclpy.spin_once(node, timeout_sec=0.05)
+                while queue:
+                    topic, stamp, data = queue.popleft()
+                    bag.write_raw(topic, stamp, data)
+                    total += 1
+                    last = time.monotonic()
+                now = time.monotonic()
+                if duration is not None and now - start >= duration:
+                    break
+                if max_messages is not None and total >= max_messages:
+                    break
+                if idle_timeout is not None and last is not None and now - last >= idle_timeout:
+                    break
+            counts = dict(bag.counts)
+        del subs
+        node.destroy_node()
+    return counts

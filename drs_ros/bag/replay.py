@@ -1,0 +1,164 @@
+"""Offline replay: every ``/drs/objects`` frame of a bag through the assessment, no DDS, no rclpy.
+
+The frames go through :class:`msg_adapters.pipeline.ObjectPipeline`, exactly as
+in ``risk_node``, so a live run and a replay of the same bag give the same outputs.
+"""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Callable, Iterable
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+import yaml
+
+from drs_ros.bag.errors import BagError
+from drs_ros.bag.io import read_bag, write_bag
+from drs_ros.bag.layout import (
+    MARKER_ARRAY,
+    NS_PER_S,
+    OBJECTS_MARKERS_TOPIC,
+    OBJECTS_TOPIC,
+    POINTCLOUD2,
+    RISK_MARKERS_TOPIC,
+    RISK_TOPIC,
+)
+from drs_ros.data import Recording, risk_table, write_table
+from drs_ros.model import ParameterFile, RiskFrame, Road, assess
+from msg_adapters import objects_to_frame, risk_to_cloud, risk_to_markers, rosbags_types
+from msg_adapters.pipeline import ObjectPipeline, message_frame_id
+from msg_adapters.pointcloud import cloud_to_array
+
+TABLE_NAME = "risk.parquet"
+CSV_NAME = "risk.csv"
+SUMMARY_NAME = "summary.yaml"
+
+
+def read_bag_recording(path: str | Path, topic: str = OBJECTS_TOPIC) -> Recording:
+    """The frames of a bag's ``/drs/objects`` (as recorded, no estimation), with its road.
+
+    Raises:
+        BagError: Missing bag or topic, wrong topic type, undecodable message.
+    """
+    times, frames = [], []
+    with read_bag(path) as bag:
+        bag.require(topic, POINTCLOUD2)
+        road = bag.road()
+        for _, _, msg in bag.messages([topic]):
+            decoded = objects_to_frame(cloud_to_array(msg), max_objects=2**31)
+            times.append(msg.header.stamp.sec + msg.header.stamp.nanosec * 1e-9)
+            frames.append(decoded.frame)
+    return Recording(np.array(times), tuple(frames), road, str(path))
+
+
+@dataclass
+class ReplaySummary:
+    """What a replay did."""
+
+    bag: str
+    frames: int = 0
+    frames_skipped: int = 0
+    vehicles: int = 0
+    rows: int = 0
+    level_counts: dict[str, int] = field(default_factory=dict)
+    min_ttc_s: float = float("inf")
+    rejected: dict[str, int] = field(default_factory=dict)
+    duration_s: float = 0.0
+    wall_s: float = 0.0
+
+    @property
+    def frames_per_s(self) -> float:
+        return self.frames / self.wall_s if self.wall_s > 0 else float("inf")
+
+    @property
+    def x_realtime(self) -> float:
+        return self.duration_s / self.wall_s if self.wall_s > 0 else float("inf")
+
+    def to_mapping(self) -> dict:
+        return {
+            "bag": self.bag, "frames": self.frames, "frames_skipped": self.frames_skipped,
+            "vehicles": self.vehicles, "rows": self.rows, "levels": self.level_counts,
+            "min_ttc_s": None if not np.isfinite(self.min_ttc_s) else round(float(self.min_ttc_s), 3),
+            "rejected": self.rejected, "duration_s": round(self.duration_s, 3),
+            "wall_s": round(self.wall_s, 3), "frames_per_s": round(self.frames_per_s, 1),
+            "x_realtime": round(self.x_realtime, 1),
+        }
+
+
+LEVEL_NAMES = ("none", "caution", "warning", "critical")
+
+
+def replay_bag(bag_path: str | Path, out: str | Path, config: ParameterFile, road: Road | None = None,
+               markers: bool = False, input_format: str = "cloud", frame_id: str = "map",
+               progress: Callable[[Iterable], Iterable] | None = None) -> ReplaySummary:
+    """Assess every input frame of a bag and write an output bag plus a table and a summary.
+
+    The output bag has ``/drs/risk`` (PointCloud2, same header as each input
+    frame) and, with ``markers``, ``/drs/markers``. Beside it in the same
+    directory: ``risk.parquet`` and ``risk.csv`` (one row per vehicle and frame,
+    ``t`` is the header stamp in s) and ``summary.yaml``.
+
+    Args:
+        bag_path: Input bag with ``/drs/objects`` (or ``/drs/objects_markers`` for markers input).
+        out: Output directory (must not exist).
+        config: DRS parameter file.
+        road: Road; default the bag's ``road.yaml``.
+        markers: Also write ``/drs/markers``.
+        input_format: ``cloud`` or ``markers``.
+        frame_id: Accepted input frame id.
+        progress: Wraps the message iterator (a progress bar).
+
+    Raises:
+        BagError: Missing bag or topic, wrong topic type, ``out`` exists.
+    """
+    topic, msgtype = (OBJECTS_TOPIC, POINTCLOUD2) if input_format == "cloud" else (OBJECTS_MARKERS_TOPIC, MARKER_ARRAY)
+    types = rosbags_types()
+    pipeline = ObjectPipeline(frame_id=frame_id, input_format=input_format, max_objects=2**31)
+    summary = ReplaySummary(str(bag_path))
+    times: list[float] = []
+    risks: list[RiskFrame] = []
+    ids: set[int] = set()
+    with read_bag(bag_path) as bag:
+        info = bag.require(topic, msgtype)
+        if road is None:
+            road = bag.road()
+        with write_bag(out, road=road) as writer:
+            writer.add_topic(RISK_TOPIC)
+            if markers:
+                writer.add_topic(RISK_MARKERS_TOPIC)
+            messages: Iterable = bag.messages([topic])
+            if progress is not None:
+                messages = progress(messages, total=info.count)
+            start = time.perf_counter()
+            for _, bag_stamp, msg in messages:
+                item = pipeline.process(msg)
+                if item is None:
+                    summary.frames_skipped += 1
+                    continue
+                risk = assess(item.frame, config, road)
+                header_frame = message_frame_id(msg) or frame_id
+                writer.write(RISK_TOPIC, bag_stamp, risk_to_cloud(risk, item.stamp_ns, header_frame, types))
+                if markers:
+                    writer.write(RISK_MARKERS_TOPIC, bag_stamp,
+                                 risk_to_markers(risk, item.frame, item.stamp_ns, header_frame, types))
+                times.append(item.stamp_ns / NS_PER_S)
+                risks.append(risk)
+                ids.update(int(i) for i in item.frame.id)
+            summary.wall_s = time.perf_counter() - start
+            if not risks:
+                raise BagError(f"{bag_path}: no valid frame on {topic}")
+            table = risk_table(times, risks)
+            write_table(table, writer.path / TABLE_NAME)
+            write_table(table, writer.path / CSV_NAME)
+            summary.frames = len(risks)
+            summary.rows = int(table["id"].shape[0])
+            summary.vehicles = len(ids)
+            counts = np.bincount(table["level"].astype(np.int64), minlength=4)
+            summary.level_counts = {name: int(c) for name, c in zip(LEVEL_NAMES, counts)}
+            summary.min_ttc_s = float(np.min(table["ttc"])) if summary.rows else float("inf")
+            summary.rejected = dict(pipeline.rejected)
+            summary.duration_s = (bag.end_ns - bag.start_ns) / NS_PER_S
+            (writer.path / SUMMARY_NAME).write_text(yaml.safe_dump(summary.to_mapping(), sort_keys=False))
+    return summary

@@ -1,0 +1,164 @@
+"""drs_bag: drone trajectory datasets <-> rosbag2 (MCAP) bags for drs_ros.
+
+  convert  dataset -> bag with /drs/objects (PointCloud2), /clock, road.yaml
+  info     topics, types, counts, duration, frame rate, objects per frame
+  replay   offline assessment of every frame (no DDS): output bag + table + summary
+  play     publish a bag with its recorded timing (rclpy)
+  record   record topics into a bag (rclpy)
+
+Bags are rosbag2 directories in MCAP storage; `ros2 bag play` and Foxglove read
+them too. convert/info/replay need no ROS installation.
+"""
+
+from __future__ import annotations
+
+import json
+import sys
+from collections.abc import Sequence
+from pathlib import Path
+
+from drs_ros.bag.errors import BagError
+from drs_ros.cli.common import parser, progress, run
+from drs_ros.cli.inputs import FORMAT_HELP, add_input_options, column_overrides
+
+PROG = "drs_bag"
+
+
+def _convert(args) -> int:
+    from drs_ros.bag.convert import recording_to_bag
+    from drs_ros.data.readers import load_recording
+
+    if args.out.exists():
+        raise BagError(f"{args.out} exists; refusing to overwrite")
+    recording = load_recording(args.format, args.inputs, args.rate_hz, args.mapping,
+                               column_overrides(args.column), args.units)
+    counts = recording_to_bag(recording, args.out, markers=args.markers, frame_id=args.frame_id,
+                              time_offset=args.time_offset,
+                              progress=lambda it: progress(it, total=len(recording), desc="writing", unit="frame"))
+    print(f"{PROG}: {len(recording)} frames, {recording.n_rows} objects -> {args.out} "
+          f"({', '.join(f'{k}: {v}' for k, v in counts.items())})")
+    return 0
+
+
+def _info(args) -> int:
+    from drs_ros.bag.info import bag_info, format_info
+
+    info = bag_info(args.bag)
+    print(json.dumps(info) if args.json else format_info(info))
+    return 0
+
+
+def _replay(args) -> int:
+    from drs_ros.bag.replay import replay_bag
+    from drs_ros.model import load_parameters, load_road
+    from drs_ros.paths import shipped
+
+    config = load_parameters(args.params or shipped("config/drs_paper.yaml"))
+    road = load_road(args.road) if args.road else None
+    summary = replay_bag(args.bag, args.out, config, road=road, markers=args.markers,
+                         input_format=args.input_format, frame_id=args.frame_id,
+                         progress=lambda it, total: progress(it, total=total, desc="replaying", unit="frame"))
+    m = summary.to_mapping()
+    print(f"{PROG}: {m['frames']} frames ({m['frames_skipped']} skipped), {m['vehicles']} vehicles, "
+          f"{m['rows']} rows -> {args.out}\nlevels: {m['levels']}\nmin TTC: {m['min_ttc_s']} s\n"
+          f"speed: {m['frames_per_s']} frames/s ({m['x_realtime']}x real time)")
+    return 0
+
+
+def _play(args) -> int:
+    from drs_ros.bag.play import play
+
+    counts = play(args.bag, rate=args.rate, loop=args.loop, clock=args.clock, topics=args.topics or None,
+                  wait_for_subscribers=args.wait_for_subscribers, start_delay=args.delay)
+    print(f"{PROG}: published {', '.join(f'{k}: {v}' for k, v in counts.items())}")
+    return 0
+
+
+def _record(args) -> int:
+    from drs_ros.bag.record import record
+
+    types = {}
+    for item in args.type:
+        if "=" not in item:
+            raise BagError(f"--type takes TOPIC=pkg/msg/Name, got {item!r}")
+        topic, msgtype = item.split("=", 1)
+        types[topic] = msgtype
+    counts = record(args.topics, args.out, duration=args.duration, max_messages=args.max_messages,
+                    idle_timeout=args.idle_timeout, types=types, use_sim_time=args.use_sim_time)
+    print(f"{PROG}: recorded {', '.join(f'{k}: {v}' for k, v in counts.items())} -> {args.out}")
+    return 0
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Entry point; returns the exit status."""
+    ap = parser(PROG, __doc__)
+    sub = ap.add_subparsers(dest="command", required=True, metavar="COMMAND")
+
+    p = sub.add_parser("convert", help="dataset -> bag", description="Convert a trajectory dataset into a "
+                       "rosbag2 MCAP bag (/drs/objects, /clock, road.yaml). Written under a temporary name and "
+                       "renamed when complete; an existing BAGDIR is never overwritten.",
+                       epilog=FORMAT_HELP, formatter_class=ap.formatter_class)
+    add_input_options(p)
+    p.add_argument("--out", required=True, type=Path, help="bag directory to create")
+    p.add_argument("--markers", action="store_true", help="also write /drs/objects_markers (MarkerArray)")
+    p.add_argument("--frame-id", default="map", help="header frame id (default map)")
+    p.add_argument("--time-offset", type=float, default=None,
+                   help="seconds added to every time (default: 0, or what makes the bag start at 1 s)")
+    p.set_defaults(func=_convert)
+
+    p = sub.add_parser("info", help="what a bag holds", description="Topics, types, message counts, duration, "
+                       "frame rate and objects per frame of a bag.")
+    p.add_argument("bag", type=Path, help="bag directory")
+    p.add_argument("--json", action="store_true", help="print JSON")
+    p.set_defaults(func=_info)
+
+    p = sub.add_parser("replay", help="offline assessment of a bag", description="Run the DRS assessment over "
+                       "every /drs/objects frame of a bag without DDS. OUTDIR is a bag with /drs/risk (and "
+                       "/drs/markers with --markers) plus risk.parquet, risk.csv and summary.yaml.")
+    p.add_argument("bag", type=Path, help="input bag directory")
+    p.add_argument("--out", required=True, type=Path, help="output directory (must not exist)")
+    p.add_argument("--params", type=Path, default=None, help="DRS parameter YAML (default config/drs_paper.yaml)")
+    p.add_argument("--road", type=Path, default=None, help="road YAML (default: the bag's road.yaml)")
+    p.add_argument("--markers", action="store_true", help="also write /drs/markers")
+    p.add_argument("--input-format", choices=("cloud", "markers"), default="cloud",
+                   help="read /drs/objects (cloud) or /drs/objects_markers (markers)")
+    p.add_argument("--frame-id", default="map", help="accepted input frame id (default map)")
+    p.set_defaults(func=_replay)
+
+    p = sub.add_parser("play", help="publish a bag (rclpy)", description="Publish the recorded messages as "
+                       "pre-serialized bytes with the recorded timing. Stops at the end (or loops) or on Ctrl-C.")
+    p.add_argument("bag", type=Path, help="bag directory")
+    p.add_argument("--rate", type=float, default=1.0, help="speed factor (default 1)")
+    p.add_argument("--loop", action="store_true", help="start over at the end")
+    p.add_argument("--clock", action="store_true", help="publish /clock from the bag time (recorded /clock skipped)")
+    p.add_argument("--topics", nargs="+", default=None, help="only these topics")
+    p.add_argument("--wait-for-subscribers", type=float, default=0.0, metavar="S",
+                   help="wait up to S seconds for a subscriber on every topic before starting")
+    p.add_argument("--delay", type=float, default=0.0, metavar="S", help="sleep S seconds before the first message")
+    p.set_defaults(func=_play)
+
+    p = sub.add_parser("record", help="record topics (rclpy)", description="Record topics into a bag until "
+                       "Ctrl-C/SIGTERM, --duration, --max-messages or --idle-timeout. The bag appears when "
+                       "recording ends.")
+    p.add_argument("--topics", nargs="+", required=True, help="topics to record")
+    p.add_argument("--out", required=True, type=Path, help="bag directory to create")
+    p.add_argument("--type", action="append", default=[], metavar="TOPIC=TYPE",
+                   help="message type of a topic not yet discovered (repeatable)")
+    p.add_argument("--duration", type=float, default=None, help="stop after this many seconds")
+    p.add_argument("--max-messages", type=int, default=None, help="stop after this many messages")
+    p.add_argument("--idle-timeout", type=float, default=None,
+                   help="stop this many seconds after the last message")
+    p.add_argument("--use-sim-time", action="store_true", help="timestamp with /clock time")
+    p.set_defaults(func=_record)
+
+    args = ap.parse_args(argv)
+    return args.func(args)
+
+
+def cli() -> None:
+    """Console-script wrapper."""
+    sys.exit(run(PROG, main))
+
+
+if __name__ == "__main__":
+    cli()

@@ -1,0 +1,46 @@
+"""Command-line options shared by the commands that read datasets."""
+
+from __future__ import annotations
+
+import argparse
+
+from drs_ros.data.errors import DataError
+from drs_ros.data.readers import FORMATS
+
+FORMAT_HELP = """input formats:
+  highd    levelX/highD layout: INPUT is NN_tracks.csv, NN_tracksMeta.csv and
+           NN_recordingMeta.csv are found beside it (exiD/AD4CHE-style exports too)
+  ngsim    NGSIM trajectories (Vehicle_ID, Frame_ID, Local_X, Local_Y, v_length,
+           v_Width, v_Class, v_Vel, v_Acc, Lane_ID, ...), feet unless --units m
+  csv      generic trajectory CSV; default columns are the paper's layout
+           (id, time, x, y, speed, acceleration, length, width, lane); other
+           layouts via --mapping YAML or --column field=header
+  openacc  OpenACC platoon (Time, Speed1..N, IVS1..N-1), 4.5 m x 1.8 m cars assumed
+  scene    the project's scene CSV (t,id,x,y,yaw,v,a,length,width[,lane,cls])"""
+
+
+def add_input_options(ap: argparse.ArgumentParser) -> None:
+    """--format, INPUT..., --rate-hz, --mapping, --column, --units."""
+    ap.add_argument("--format", required=True, choices=FORMATS, help="input layout (see below)")
+    ap.add_argument("inputs", nargs="+", metavar="INPUT", help="input file(s)")
+    ap.add_argument("--rate-hz", type=float, default=10.0,
+                    help="output frame rate; tracks are interpolated onto t = k / rate (default 10)")
+    ap.add_argument("--mapping", default=None, help="column mapping YAML (--format csv)")
+    ap.add_argument("--column", action="append", default=[], metavar="FIELD=HEADER",
+                    help="map one field to a CSV header (--format csv), repeatable")
+    ap.add_argument("--units", default=None, choices=("m", "ft"), help="length unit of the input (ngsim, csv)")
+
+
+def column_overrides(items: list[str]) -> dict[str, str]:
+    """Parse ``--column field=header`` items.
+
+    Raises:
+        DataError: On an item without '='.
+    """
+    out = {}
+    for item in items:
+        if "=" not in item:
+            raise DataError(f"--column takes FIELD=HEADER, got {item!r}")
+        key, value = item.split("=", 1)
+        out[key.strip()] = value.strip()
+    return out

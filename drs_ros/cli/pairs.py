@@ -1,0 +1,66 @@
+"""drs_pairs: extract car-following pairs from a trajectory dataset and write one pair CSV each."""
+
+from __future__ import annotations
+
+import sys
+from collections.abc import Sequence
+from pathlib import Path
+
+import numpy as np
+
+from drs_ros.cli.common import parser, run
+from drs_ros.cli.inputs import FORMAT_HELP, add_input_options, column_overrides
+from drs_ros.data import PAIR_COLUMNS, DataError, atomic_path, write_pair_csv, write_table
+from drs_ros.data.pairs import MIN_DURATION, MIN_LANE_EPISODE, extract_pairs
+from drs_ros.data.readers import load_recording
+
+PROG = "drs_pairs"
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Entry point; returns the exit status."""
+    ap = parser(PROG, __doc__ + f"""
+
+Per time step, vehicles are grouped by lane and sorted along the lane; the
+leader is the next vehicle ahead. A pair is a maximal run with the same leader
+in the same lane, cut at lane changes; pieces shorter than --min-duration are
+dropped (paper section 3.1). Writes OUT/<pair>.csv ({",".join(PAIR_COLUMNS)})
+and OUT/summary.csv (pair,follower_id,leader_id,lane,t_start,t_end,duration,steps).
+
+{FORMAT_HELP}""")
+    add_input_options(ap)
+    ap.add_argument("--out", required=True, type=Path, help="output folder (must not exist)")
+    ap.add_argument("--min-duration", type=float, default=MIN_DURATION, help="shortest pair in s (default 15)")
+    ap.add_argument("--min-lane-episode", type=float, default=MIN_LANE_EPISODE,
+                    help="lane episodes shorter than this (s) are lane-change blips and cut (default 0.5)")
+    args = ap.parse_args(argv)
+    recording = load_recording(args.format, args.inputs, args.rate_hz, args.mapping,
+                               column_overrides(args.column), args.units)
+    pairs, segments = extract_pairs(recording, args.min_duration, args.min_lane_episode)
+    if not pairs:
+        raise DataError(f"{', '.join(args.inputs)}: no pair of at least {args.min_duration:g} s "
+                        f"(lanes known for {np.mean([np.mean(f.lane >= 0) for f in recording.frames]):.0%} "
+                        f"of the samples)")
+    with atomic_path(args.out, directory=True) as tmp:
+        tmp.mkdir()
+        for pair in pairs:
+            write_pair_csv(pair, tmp / f"{pair.name}.csv")
+        write_table({
+            "pair": np.array([s.name for s in segments]), "follower_id": np.array([s.follower_id for s in segments]),
+            "leader_id": np.array([s.leader_id for s in segments]), "lane": np.array([s.lane for s in segments]),
+            "t_start": np.array([s.t_start for s in segments]), "t_end": np.array([s.t_end for s in segments]),
+            "duration": np.array([s.duration for s in segments]), "steps": np.array([s.steps for s in segments]),
+        }, tmp / "summary.csv")
+    durations = np.array([s.duration for s in segments])
+    print(f"{PROG}: {len(pairs)} pairs -> {args.out}; duration s: min {durations.min():.1f}, "
+          f"median {np.median(durations):.1f}, max {durations.max():.1f}, total {durations.sum():.1f}")
+    return 0
+
+
+def cli() -> None:
+    """Console-script wrapper."""
+    sys.exit(run(PROG, main))
+
+
+if __name__ == "__main__":
+    cli()

@@ -1,0 +1,149 @@
+"""Car-following pair extraction from frame recordings (paper section 3.1, DESIGN.md section 5).
+
+Per time step, vehicles are grouped by lane and sorted by their position along
+the lane's direction of travel; each vehicle's leader is the next vehicle
+ahead. A pair segment is a maximal run of consecutive time steps in which the
+same follower follows the same leader in the same lane. A run is cut where
+the follower's samples are not consecutive, where either vehicle changes lane,
+and where either vehicle sits in a lane "blip" (a lane id held for less than
+``min_lane_episode`` = 0.5 s: the paper drops segments whose lane change lasts
+less than 0.5 s). Pieces shorter than ``min_duration`` (15 s) are dropped.
+Vehicles with an unknown lane (-1) take part in no pair.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from drs_ros.data.errors import DataError
+from drs_ros.data.tracks import Recording, TrackTable
+from drs_ros.model import Pair
+
+MIN_DURATION = 15.0
+MIN_LANE_EPISODE = 0.5
+
+
+@dataclass(frozen=True)
+class PairSegment:
+    """Where a pair comes from."""
+
+    name: str
+    follower_id: int
+    leader_id: int
+    lane: int
+    t_start: float
+    t_end: float
+    steps: int
+
+    @property
+    def duration(self) -> float:
+        return self.t_end - self.t_start
+
+
+def _lane_directions(tracks: TrackTable) -> dict[int, np.ndarray]:
+    """Mean heading unit vector of each known lane (its direction of travel)."""
+    out = {}
+    lanes = tracks["lane"]
+    for lane in np.unique(lanes[lanes >= 0]):
+        sel = lanes == lane
+        hx, hy = np.cos(tracks["yaw"][sel]).sum(), np.sin(tracks["yaw"][sel]).sum()
+        norm = np.hypot(hx, hy)
+        out[int(lane)] = np.array([hx, hy]) / norm if norm > 0 else np.array([1.0, 0.0])
+    return out
+
+
+def along_lane(tracks: TrackTable) -> np.ndarray:
+    """Position of every row along its lane's direction of travel (NaN for unknown lanes)."""
+    s = np.full(len(tracks), np.nan)
+    for lane, h in _lane_directions(tracks).items():
+        sel = tracks["lane"] == lane
+        s[sel] = tracks["x"][sel] * h[0] + tracks["y"][sel] * h[1]
+    return s
+
+
+def leaders(tracks: TrackTable) -> np.ndarray:
+    """Row index of each row's leader (next vehicle ahead in the same lane at the same time), -1 for none."""
+    s = along_lane(tracks)
+    known = np.flatnonzero(tracks["lane"] >= 0)
+    order = known[np.lexsort((s[known], tracks["lane"][known], tracks["t"][known]))]
+    t, lane = tracks["t"][order], tracks["lane"][order]
+    same_group = (t[1:] == t[:-1]) & (lane[1:] == lane[:-1])
+    leader = np.full(len(tracks), -1, dtype=np.intp)
+    leader[order[:-1][same_group]] = order[1:][same_group]
+    return leader
+
+
+def _lane_blips(tracks: TrackTable, min_episode: float) -> np.ndarray:
+    """Rows inside a lane episode shorter than ``min_episode`` seconds (per vehicle)."""
+    blip = np.zeros(len(tracks), dtype=bool)
+    order = np.lexsort((tracks["t"], tracks["id"]))
+    ids, lane, t = tracks["id"][order], tracks["lane"][order], tracks["t"][order]
+    new_episode = np.r_[True, (ids[1:] != ids[:-1]) | (lane[1:] != lane[:-1])]
+    episode = np.cumsum(new_episode) - 1
+    starts = np.flatnonzero(new_episode)
+    ends = np.r_[starts[1:], ids.shape[0]] - 1
+    # An episode at the very start or end of a track may be cut by the recording: only
+    # episodes bounded by lane changes on both sides are blips.
+    first_of_track = np.r_[True, ids[starts[1:]] != ids[starts[1:] - 1]]
+    last_of_track = np.r_[ids[ends[:-1] + 1] != ids[ends[:-1]], True]
+    dt = np.median(np.diff(np.unique(t))) if np.unique(t).shape[0] > 1 else 0.0
+    length = t[ends] - t[starts] + dt
+    short = (length < min_episode - 1e-9) & ~first_of_track & ~last_of_track
+    blip[order] = short[episode]
+    return blip
+
+
+def extract_pairs(recording: Recording, min_duration: float = MIN_DURATION,
+                  min_lane_episode: float = MIN_LANE_EPISODE) -> tuple[list[Pair], list[PairSegment]]:
+    """Car-following pairs of a recording.
+
+    Args:
+        recording: Frames at a uniform rate, lanes known.
+        min_duration: Shortest kept segment (s).
+        min_lane_episode: Lane episodes shorter than this are lane-change blips (s).
+
+    Returns:
+        The pairs (positions along the lane, centroids) and their segments, sorted by start time.
+
+    Raises:
+        DataError: If the recording has fewer than two frames.
+    """
+    if len(recording) < 2:
+        raise DataError(f"{recording.source or 'recording'}: pair extraction needs at least two frames")
+    tracks = recording.to_tracks()
+    dt = float(np.median(np.diff(recording.times)))
+    s = along_lane(tracks)
+    lead = leaders(tracks)
+    blip = _lane_blips(tracks, min_lane_episode)
+    rows = np.flatnonzero(lead >= 0)
+    rows = rows[~blip[rows] & ~blip[lead[rows]]]
+    ids, t = tracks["id"], tracks["t"]
+    order = rows[np.lexsort((t[rows], ids[rows]))]
+    f_id, l_id, lane, tt = ids[order], ids[lead[order]], tracks["lane"][order], t[order]
+    step = np.round(np.diff(tt) / dt)
+    cont = (f_id[1:] == f_id[:-1]) & (l_id[1:] == l_id[:-1]) & (lane[1:] == lane[:-1]) & (step == 1)
+    starts = np.flatnonzero(np.r_[True, ~cont])
+    ends = np.r_[starts[1:], order.shape[0]]
+    pairs, segments = [], []
+    for a, b in zip(starts, ends):
+        if tt[b - 1] - tt[a] < min_duration - 1e-9:
+            continue
+        fr = order[a:b]
+        lr = lead[fr]
+        name = f"f{int(f_id[a])}_l{int(l_id[a])}_t{float(tt[a]):.1f}"
+        segments.append(PairSegment(name=name, follower_id=int(f_id[a]), leader_id=int(l_id[a]),
+                                    lane=int(lane[a]), t_start=float(tt[a]), t_end=float(tt[b - 1]),
+                                    steps=int(b - a)))
+        pairs.append(Pair(
+            name=name, t=tt[a:b] - tt[a],
+            leader_x=s[lr], leader_v=tracks["v"][lr], leader_a=tracks["a"][lr],
+            leader_length=float(np.median(tracks["length"][lr])), leader_width=float(np.median(tracks["width"][lr])),
+            follower_x=s[fr], follower_v=tracks["v"][fr], follower_a=tracks["a"][fr],
+            follower_length=float(np.median(tracks["length"][fr])),
+            follower_width=float(np.median(tracks["width"][fr])),
+            leader_cls=int(tracks["cls"][lr][0]) or -1, follower_cls=int(tracks["cls"][fr][0]) or -1,
+        ))
+    order_idx = sorted(range(len(pairs)), key=lambda k: (segments[k].t_start, segments[k].follower_id))
+    return [pairs[k] for k in order_idx], [segments[k] for k in order_idx]

@@ -1,0 +1,168 @@
+"""Per-track estimation of velocity, acceleration and heading from successive stamps.
+
+Used where the tracker sends positions only (no ``vx``/``vy``, ``ax``/``ay`` or
+``yaw``), identically by ``risk_node`` and by the offline replay, so that both
+give the same numbers for the same message sequence.
+
+The filter, per track and axis, is an alpha-beta tracker (the steady-state
+constant-velocity Kalman filter)::
+
+    predicted = x + v dt
+    residual  = z - predicted
+    x = predicted + ALPHA residual
+    v = v + (BETA / dt) residual
+
+and the longitudinal acceleration is the exponentially smoothed difference of
+the filtered speed, a = a + GAMMA ((v - v_prev) / dt - a). A new track starts
+with v = 0 and a = 0 and is "warm" after ``WARM_UP`` updates. A track not seen
+for ``timeout`` seconds is pruned; stamps going backwards reset every track
+(a bag loop).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from drs_ros.model import VehicleFrame
+
+ALPHA = 0.5
+BETA = 0.2
+GAMMA = 0.3
+WARM_UP = 10
+HEADING_MIN_SPEED = 0.5
+
+
+@dataclass
+class _Tracks:
+    ids: np.ndarray          # sorted uint32
+    stamp: np.ndarray        # last update (s)
+    x: np.ndarray
+    y: np.ndarray
+    vx: np.ndarray
+    vy: np.ndarray
+    speed: np.ndarray
+    accel: np.ndarray
+    yaw: np.ndarray
+    updates: np.ndarray
+
+    @classmethod
+    def empty(cls) -> _Tracks:
+        f = np.empty(0)
+        return cls(np.empty(0, np.uint32), f, f, f, f, f, f, f, f, np.empty(0, np.int64))
+
+    def take(self, index: np.ndarray) -> _Tracks:
+        return _Tracks(*(getattr(self, name)[index] for name in self.__dataclass_fields__))
+
+
+class TrackEstimator:
+    """Fills in missing speed, acceleration and heading of successive frames.
+
+    Args:
+        timeout: Seconds after which an unseen track is forgotten.
+    """
+
+    def __init__(self, timeout: float = 1.0) -> None:
+        self.timeout = timeout
+        self._tracks = _Tracks.empty()
+        self._last_stamp: float | None = None
+        self.resets = 0
+
+    def reset(self) -> None:
+        """Forget every track."""
+        self._tracks = _Tracks.empty()
+        self._last_stamp = None
+
+    @property
+    def n_tracks(self) -> int:
+        return int(self._tracks.ids.shape[0])
+
+    def warm(self, ids: np.ndarray) -> np.ndarray:
+        """Whether each id has had at least ``WARM_UP`` filter updates."""
+        t = self._tracks
+        if t.ids.shape[0] == 0:
+            return np.zeros(np.shape(ids), dtype=bool)
+        pos = np.clip(np.searchsorted(t.ids, ids), 0, t.ids.shape[0] - 1)
+        return (t.ids[pos] == ids) & (t.updates[pos] >= WARM_UP)
+
+    def update(self, stamp: float, frame: VehicleFrame, has_velocity: bool, has_acceleration: bool,
+               has_yaw: bool) -> VehicleFrame:
+        """Update the tracks with one frame and return it with estimates where fields were missing.
+
+        Args:
+            stamp: Frame time (s).
+            frame: Validated objects (v/a/yaw as decoded; placeholders where missing).
+            has_velocity, has_acceleration, has_yaw: Which fields the message carried.
+
+        Returns:
+            The frame with ``v``, ``a`` and ``yaw`` replaced by estimates where missing.
+        """
+        if self._last_stamp is not None and stamp < self._last_stamp:
+            self.reset()
+            self.resets += 1
+        self._last_stamp = stamp
+        t = self._tracks
+        alive = stamp - t.stamp <= self.timeout
+        if not np.all(alive):
+            t = t.take(np.flatnonzero(alive))
+
+        order = np.argsort(frame.id, kind="stable")
+        ids = frame.id[order]
+        n = ids.shape[0]
+        if t.ids.shape[0]:
+            pos = np.clip(np.searchsorted(t.ids, ids), 0, t.ids.shape[0] - 1)
+            known = t.ids[pos] == ids
+            dt = np.where(known, stamp - t.stamp[pos], 0.0)
+        else:
+            pos, known, dt = np.zeros(n, np.intp), np.zeros(n, bool), np.zeros(n)
+        kp = pos[known]
+        fresh = known & (dt > 0)
+        zx, zy = frame.x[order], frame.y[order]
+
+        x, y = zx.copy(), zy.copy()
+        vx, vy = np.zeros(n), np.zeros(n)
+        speed, accel = np.zeros(n), np.zeros(n)
+        yaw = frame.yaw[order].copy()
+        updates = np.zeros(n, np.int64)
+        if known.any():
+            x[known], y[known] = t.x[kp], t.y[kp]
+            vx[known], vy[known] = t.vx[kp], t.vy[kp]
+            speed[known], accel[known] = t.speed[kp], t.accel[kp]
+            updates[known] = t.updates[kp]
+            if not has_yaw:
+                yaw[known] = t.yaw[kp]
+        f = np.flatnonzero(fresh)
+        if f.size:
+            step = dt[f]
+            for pos_arr, vel_arr, z in ((x, vx, zx), (y, vy, zy)):
+                predicted = pos_arr[f] + vel_arr[f] * step
+                residual = z[f] - predicted
+                pos_arr[f] = predicted + ALPHA * residual
+                vel_arr[f] = vel_arr[f] + (BETA / step) * residual
+            new_speed = np.hypot(vx[f], vy[f])
+            accel[f] = accel[f] + GAMMA * ((new_speed - speed[f]) / step - accel[f])
+            speed[f] = new_speed
+            updates[f] += 1
+        # A brand-new track starts at its measured position.
+        x[~known], y[~known] = zx[~known], zy[~known]
+        if not has_yaw:
+            moving = speed > HEADING_MIN_SPEED
+            yaw = np.where(moving, np.arctan2(vy, vx), yaw)
+
+        self._tracks = self._merge(t, ids, stamp, x, y, vx, vy, speed, accel, yaw, updates)
+        out_v = frame.v[order] if has_velocity else speed
+        out_a = frame.a[order] if has_acceleration else accel
+        out_yaw = frame.yaw[order] if has_yaw else yaw
+        inverse = np.empty_like(order)
+        inverse[order] = np.arange(n)
+        return frame.with_values(v=out_v[inverse], a=out_a[inverse], yaw=out_yaw[inverse])
+
+    @staticmethod
+    def _merge(t: _Tracks, ids: np.ndarray, stamp: float, *values: np.ndarray) -> _Tracks:
+        """Tracks seen now replace their old state; unseen live tracks are kept."""
+        keep = ~np.isin(t.ids, ids)
+        old = t.take(np.flatnonzero(keep))
+        new = _Tracks(ids, np.full(ids.shape[0], stamp), *values)
+        merged = _Tracks(*(np.concatenate([getattr(old, k), getattr(new, k)]) for k in _Tracks.__dataclass_fields__))
+        return merged.take(np.argsort(merged.ids, kind="stable"))

@@ -1,0 +1,173 @@
+"""Tracked objects (``/drs/objects``) <-> validated vehicle frames (DESIGN.md section 6).
+
+Input layout: one point per object; required ``id`` UINT32, ``x`` ``y`` FLOAT64
+(FLOAT32 accepted), ``length`` ``width`` FLOAT32 (FLOAT64 accepted); optional
+FLOAT32 ``yaw``, ``vx``, ``vy`` (map frame), ``ax``, ``ay``; optional ``class``
+UINT8 and ``lane`` INT16. Also accepted: a MarkerArray of CUBE markers.
+"""
+
+from __future__ import annotations
+
+import math
+from collections import Counter
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+
+from drs_ros.model import VehicleFrame
+from msg_adapters.errors import AdapterError
+from msg_adapters.pointcloud import cloud_to_array, packed_dtype
+
+OBJECT_DTYPE = packed_dtype([
+    ("x", np.float64), ("y", np.float64), ("id", np.uint32), ("length", np.float32), ("width", np.float32),
+    ("yaw", np.float32), ("vx", np.float32), ("vy", np.float32), ("ax", np.float32), ("ay", np.float32),
+    ("lane", np.int16), ("class", np.uint8),
+])
+REQUIRED = {"id": ("u4",), "x": ("f8", "f4"), "y": ("f8", "f4"), "length": ("f4", "f8"), "width": ("f4", "f8")}
+OPTIONAL_FLOAT = ("yaw", "vx", "vy", "ax", "ay")
+MAX_SIZE = 40.0       # m; larger is no road vehicle
+# Below this speed the velocity direction is noise.
+HEADING_MIN_SPEED = 0.5
+
+# Rejection reasons (counted, for /diagnostics).
+REASON_FIELDS = "bad_fields"
+REASON_EMPTY = "empty_frame"
+REASON_TOO_MANY = "too_many_objects"
+REASON_NON_FINITE = "non_finite"
+REASON_SIZE = "bad_size"
+REASON_DUPLICATE = "duplicate_id"
+
+
+@dataclass
+class DecodedObjects:
+    """Objects of one message after validation.
+
+    Attributes:
+        frame: Valid objects (v, a, yaw filled from the message where present).
+        has_velocity, has_acceleration, has_yaw: Which optional fields the message had.
+        rejected: Objects (or whole messages) dropped, by reason.
+    """
+
+    frame: VehicleFrame
+    has_velocity: bool
+    has_acceleration: bool
+    has_yaw: bool
+    rejected: Counter = field(default_factory=Counter)
+
+
+def frame_to_objects(frame: VehicleFrame) -> np.ndarray:
+    """A frame as ``/drs/objects`` points (velocity and acceleration along the heading)."""
+    out = np.zeros(len(frame), dtype=OBJECT_DTYPE)
+    hx, hy = np.cos(frame.yaw), np.sin(frame.yaw)
+    out["id"], out["x"], out["y"] = frame.id, frame.x, frame.y
+    out["length"], out["width"], out["yaw"] = frame.length, frame.width, frame.yaw
+    out["vx"], out["vy"] = frame.v * hx, frame.v * hy
+    out["ax"], out["ay"] = frame.a * hx, frame.a * hy
+    out["lane"], out["class"] = frame.lane, frame.cls
+    return out
+
+
+def _check_fields(points: np.ndarray) -> None:
+    names = points.dtype.names or ()
+    for name, kinds in REQUIRED.items():
+        if name not in names:
+            raise AdapterError(f"missing required field '{name}'")
+        dt = points.dtype.fields[name][0]
+        if dt.str[1:] not in kinds:
+            raise AdapterError(f"field '{name}' has type {dt.str[1:]}, expected {' or '.join(kinds)}")
+    for name in OPTIONAL_FLOAT:
+        if name in names and points.dtype.fields[name][0].kind != "f":
+            raise AdapterError(f"field '{name}' must be floating point")
+
+
+def objects_to_frame(points: np.ndarray, max_objects: int = 5000) -> DecodedObjects:
+    """Validate decoded object points and build a frame.
+
+    Whole-message problems (missing or mistyped required fields, no objects, more
+    than ``max_objects``) give an empty frame with the reason counted once;
+    per-object problems (non-finite values, size <= 0 or > 40 m, duplicate ids)
+    drop those objects and count each.
+    """
+    rejected: Counter = Counter()
+    names = points.dtype.names or ()
+    flags = {"has_velocity": "vx" in names and "vy" in names, "has_acceleration": "ax" in names and "ay" in names,
+             "has_yaw": "yaw" in names}
+    try:
+        _check_fields(points)
+    except AdapterError:
+        rejected[REASON_FIELDS] += 1
+        return DecodedObjects(VehicleFrame.empty(), rejected=rejected, **flags)
+    n = points.shape[0]
+    if n == 0 or n > max_objects:
+        rejected[REASON_EMPTY if n == 0 else REASON_TOO_MANY] += 1
+        return DecodedObjects(VehicleFrame.empty(), rejected=rejected, **flags)
+
+    floats = [name for name in ("x", "y", "length", "width", *OPTIONAL_FLOAT) if name in names]
+    finite = np.ones(n, dtype=bool)
+    for name in floats:
+        finite &= np.isfinite(points[name])
+    length = points["length"].astype(np.float64)
+    width = points["width"].astype(np.float64)
+    sized = finite & (length > 0) & (width > 0) & (length <= MAX_SIZE) & (width <= MAX_SIZE)
+    ids = points["id"]
+    _, inverse, counts = np.unique(ids, return_inverse=True, return_counts=True)
+    unique = counts[inverse] == 1
+    rejected[REASON_NON_FINITE] += int(np.count_nonzero(~finite))
+    rejected[REASON_SIZE] += int(np.count_nonzero(finite & ~sized))
+    rejected[REASON_DUPLICATE] += int(np.count_nonzero(sized & ~unique))
+    rejected = +rejected
+    keep = np.flatnonzero(sized & unique)
+    p = points[keep]
+
+    if flags["has_velocity"]:
+        vx, vy = p["vx"].astype(np.float64), p["vy"].astype(np.float64)
+        speed = np.hypot(vx, vy)
+    else:
+        vx = vy = speed = np.zeros(keep.shape[0])
+    if flags["has_yaw"]:
+        yaw = p["yaw"].astype(np.float64)
+    else:
+        yaw = np.where(speed > HEADING_MIN_SPEED, np.arctan2(vy, vx), 0.0)
+    if flags["has_velocity"] and flags["has_yaw"]:
+        # Speed along the heading; a reverse-moving object has speed >= 0 along -heading
+        # only in theory: keep |v|, the model takes v >= 0.
+        speed = np.abs(vx * np.cos(yaw) + vy * np.sin(yaw))
+    accel = (p["ax"] * np.cos(yaw) + p["ay"] * np.sin(yaw)).astype(np.float64) if flags["has_acceleration"] \
+        else np.zeros(keep.shape[0])
+    frame = VehicleFrame.from_arrays(
+        id=p["id"], x=p["x"], y=p["y"], yaw=yaw, v=speed, a=accel, length=p["length"], width=p["width"],
+        cls_=p["class"] if "class" in names else None, lane=p["lane"] if "lane" in names else None,
+        validate=False)
+    return DecodedObjects(frame, rejected=rejected, **flags)
+
+
+def cloud_to_frame(msg: Any, max_objects: int = 5000) -> DecodedObjects:
+    """Decode and validate a ``/drs/objects`` PointCloud2 message."""
+    try:
+        points = cloud_to_array(msg)
+    except AdapterError:
+        return DecodedObjects(VehicleFrame.empty(), False, False, False, Counter({REASON_FIELDS: 1}))
+    return objects_to_frame(points, max_objects)
+
+
+def _yaw_from_quaternion(q: Any) -> float:
+    return math.atan2(2.0 * (q.w * q.z + q.x * q.y), 1.0 - 2.0 * (q.y * q.y + q.z * q.z))
+
+
+def markers_to_frame(msg: Any, max_objects: int = 5000) -> DecodedObjects:
+    """Decode a MarkerArray of CUBE markers (id = track id, pose = centroid and yaw, scale.x/y = length/width).
+
+    Markers that are not CUBEs or whose action is not ADD are ignored (DELETE markers are normal in such streams).
+    """
+    cubes = [m for m in msg.markers if m.type == 1 and m.action == 0]   # CUBE, ADD
+    points = np.zeros(len(cubes), dtype=OBJECT_DTYPE)
+    for k, m in enumerate(cubes):
+        points[k]["id"] = m.id % 2**32
+        points[k]["x"], points[k]["y"] = m.pose.position.x, m.pose.position.y
+        points[k]["yaw"] = _yaw_from_quaternion(m.pose.orientation)
+        points[k]["length"], points[k]["width"] = m.scale.x, m.scale.y
+        points[k]["lane"] = -1
+    # Markers carry no velocity: drop the velocity fields so that they are estimated.
+    names = [n for n in OBJECT_DTYPE.names if n not in ("vx", "vy", "ax", "ay")]
+    return objects_to_frame(points[names], max_objects)

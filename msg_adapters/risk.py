@@ -1,0 +1,76 @@
+"""Risk frames -> ``/drs/risk`` PointCloud2 and ``/drs/markers`` MarkerArray (DESIGN.md section 6)."""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+
+from drs_ros.model import RiskFrame, VehicleFrame
+from msg_adapters.pointcloud import array_to_cloud, cloud_to_array, packed_dtype
+from msg_adapters.types import MessageTypes
+
+RISK_FIELDS = [
+    ("id", np.uint32), ("x", np.float64), ("y", np.float64), ("field", np.float64),
+    ("field_vehicle", np.float64), ("field_restriction", np.float64), ("field_speed", np.float64),
+    ("accel", np.float32), ("accel_lat", np.float32), ("gap", np.float32), ("ttc", np.float32),
+    ("leader_id", np.int32), ("level", np.uint8),
+]
+RISK_DTYPE = packed_dtype(RISK_FIELDS)
+# Marker colours by level: none, caution, warning, critical.
+LEVEL_RGBA = ((0.1, 0.8, 0.2, 0.8), (1.0, 0.9, 0.0, 0.85), (1.0, 0.5, 0.0, 0.9), (0.9, 0.0, 0.0, 0.95))
+CUBE, TEXT_VIEW_FACING, ADD, DELETEALL = 1, 9, 0, 3
+
+
+def risk_to_array(risk: RiskFrame) -> np.ndarray:
+    """The ``/drs/risk`` points of a risk frame (leader ids beyond INT32 become -1)."""
+    out = np.zeros(len(risk), dtype=RISK_DTYPE)
+    for name, _ in RISK_FIELDS:
+        if name == "leader_id":
+            lid = risk.leader_id
+            out[name] = np.where((lid >= 0) & (lid < 2**31), lid, -1)
+        else:
+            out[name] = getattr(risk, name)
+    return out
+
+
+def risk_to_cloud(risk: RiskFrame, stamp_ns: int, frame_id: str, types: MessageTypes) -> Any:
+    """``/drs/risk`` PointCloud2 of a risk frame."""
+    return array_to_cloud(risk_to_array(risk), stamp_ns, frame_id, types)
+
+
+def cloud_to_risk_array(msg: Any) -> np.ndarray:
+    """Decode a ``/drs/risk`` message into a RISK_DTYPE-compatible structured array."""
+    return cloud_to_array(msg)
+
+
+def risk_to_markers(risk: RiskFrame, frame: VehicleFrame, stamp_ns: int, frame_id: str,
+                    types: MessageTypes, lifetime_ns: int = 0) -> Any:
+    """MarkerArray: a box per vehicle coloured by level and a text label with the advised acceleration.
+
+    The first marker is a DELETEALL so that vehicles that left the scene disappear.
+    """
+    header = types.header(stamp_ns, frame_id)
+    markers = [types.marker(header=header, ns="drs", id=0, type=CUBE, action=DELETEALL, x=0, y=0, z=0, yaw=0,
+                            scale=(1, 1, 1), rgba=(0, 0, 0, 0))]
+    for k in range(len(risk)):
+        level = int(risk.level[k])
+        markers.append(types.marker(
+            header=header, ns="drs/boxes", id=int(risk.id[k]) % 2**31, type=CUBE, action=ADD,
+            x=frame.x[k], y=frame.y[k], z=0.75, yaw=frame.yaw[k], scale=(frame.length[k], frame.width[k], 1.5),
+            rgba=LEVEL_RGBA[level], lifetime_ns=lifetime_ns))
+        markers.append(types.marker(
+            header=header, ns="drs/labels", id=int(risk.id[k]) % 2**31, type=TEXT_VIEW_FACING, action=ADD,
+            x=frame.x[k], y=frame.y[k], z=2.5, yaw=0.0, scale=(0, 0, 1.2), rgba=(1, 1, 1, 1),
+            text=f"{int(risk.id[k])}: {float(risk.accel[k]):+.1f} m/s2", lifetime_ns=lifetime_ns))
+    return types.cls("visualization_msgs/msg/MarkerArray")(markers=markers)
+
+
+def frame_to_markers(frame: VehicleFrame, stamp_ns: int, frame_id: str, types: MessageTypes) -> Any:
+    """Objects as a MarkerArray of CUBEs (the ``input_format: markers`` convention)."""
+    header = types.header(stamp_ns, frame_id)
+    markers = [types.marker(header=header, ns="objects", id=int(frame.id[k]) % 2**31, type=CUBE, action=ADD,
+                            x=frame.x[k], y=frame.y[k], z=0.75, yaw=frame.yaw[k],
+                            scale=(frame.length[k], frame.width[k], 1.5), rgba=(0.3, 0.5, 1.0, 0.8))
+               for k in range(len(frame))]
+    return types.cls("visualization_msgs/msg/MarkerArray")(markers=markers)
