@@ -14,7 +14,8 @@ from drs_ros.bag.ros import message_class, qos, ros_session
 
 def play(bag_path: str | Path, rate: float = 1.0, loop: bool = False, clock: bool = False,
          topics: Sequence[str] | None = None, wait_for_subscribers: float = 0.0, depth: int = 1000,
-         start_delay: float = 0.0) -> dict[str, int]:
+         start_delay: float = 0.0, start_offset: float = 0.0,
+         playback_duration: float | None = None) -> dict[str, int]:
     """Publish the messages of a bag.
 
     Args:
@@ -27,6 +28,8 @@ def play(bag_path: str | Path, rate: float = 1.0, loop: bool = False, clock: boo
         wait_for_subscribers: Seconds to wait, before starting, for every publisher to have a subscriber.
         depth: Publisher history depth (reliable QoS).
         start_delay: Seconds to sleep after discovery, before the first message.
+        start_offset: Skip the first seconds of the bag.
+        playback_duration: Play only this many seconds of bag time (from the offset).
 
     Returns:
         Messages published by topic.
@@ -64,9 +67,13 @@ def play(bag_path: str | Path, rate: float = 1.0, loop: bool = False, clock: boo
             time.sleep(start_delay)
             while not stop.is_set():
                 wall0 = time.monotonic()
-                bag0 = None
+                bag0 = bag.start_ns + round(start_offset * NS_PER_S)
+                bag1 = None if playback_duration is None else bag0 + round(playback_duration * NS_PER_S)
                 for topic, _, stamp, raw in bag.raw_messages(wanted):
-                    bag0 = stamp if bag0 is None else bag0
+                    if stamp < bag0:
+                        continue
+                    if bag1 is not None and stamp > bag1:
+                        break
                     due = wall0 + (stamp - bag0) / NS_PER_S / rate
                     while not stop.is_set():
                         wait = due - time.monotonic()

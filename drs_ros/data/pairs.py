@@ -121,6 +121,8 @@ def extract_pairs(recording: Recording, min_duration: float = MIN_DURATION,
     rows = rows[~blip[rows] & ~blip[lead[rows]]]
     ids, t = tracks["id"], tracks["t"]
     order = rows[np.lexsort((t[rows], ids[rows]))]
+    if order.shape[0] == 0:
+        return [], []
     f_id, l_id, lane, tt = ids[order], ids[lead[order]], tracks["lane"][order], t[order]
     step = np.round(np.diff(tt) / dt)
     cont = (f_id[1:] == f_id[:-1]) & (l_id[1:] == l_id[:-1]) & (lane[1:] == lane[:-1]) & (step == 1)

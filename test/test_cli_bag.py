@@ -1,0 +1,118 @@
+"""drs_bag and drs_pairs commands: normal runs, and every malformed input gives one clear line."""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+
+import pytest
+
+from drs_ros.bag import write_bag
+from drs_ros.bag.layout import CLOCK, OBJECTS_TOPIC
+from msg_adapters import rosbags_types
+from test.conftest import FIXTURES, ROOT
+
+HIGHD = FIXTURES / "highd_two_directions" / "01_tracks.csv"
+
+
+def run(module: str, *args) -> subprocess.CompletedProcess:
+    return subprocess.run([sys.executable, "-m", f"drs_ros.cli.{module}", *map(str, args)],
+                          capture_output=True, text=True, cwd=ROOT, timeout=300)
+
+
+def assert_one_error_line(res: subprocess.CompletedProcess, *fragments: str) -> None:
+    lines = res.stderr.strip().splitlines()
+    assert res.returncode != 0, res.stdout
+    assert len(lines) == 1 and "Traceback" not in res.stderr, res.stderr
+    for fragment in fragments:
+        assert fragment in lines[0], lines[0]
+
+
+@pytest.mark.parametrize("args", [["--help"], ["convert", "--help"], ["info", "--help"], ["replay", "--help"],
+                                  ["play", "--help"], ["record", "--help"]])
+def test_bag_help(args):
+    res = run("bag", *args)
+    assert res.returncode == 0 and "usage: drs_bag" in res.stdout
+
+
+def test_convert_info_replay(tmp_path):
+    bag = tmp_path / "bag"
+    res = run("bag", "convert", "--format", "csv", FIXTURES / "paper_layout.csv", "--out", bag, "--markers")
+    assert res.returncode == 0, res.stderr
+    info = json.loads(run("bag", "info", bag, "--json").stdout)
+    counts = {t["name"]: t["count"] for t in info["topics"]}
+    assert counts == {"/clock": 3, "/drs/objects": 3, "/drs/objects_markers": 3}
+    assert info["objects_per_frame"] == {"min": 2, "max": 2, "mean": 2.0}
+    assert info["objects_rate_hz"] == pytest.approx(10.0) and info["duration_s"] == pytest.approx(0.2)
+    out = tmp_path / "out"
+    res = run("bag", "replay", bag, "--out", out, "--markers")
+    assert res.returncode == 0, res.stderr
+    assert "3 frames (0 skipped), 2 vehicles, 6 rows" in res.stdout
+    info = json.loads(run("bag", "info", out, "--json").stdout)
+    assert {t["name"] for t in info["topics"]} == {"/drs/risk", "/drs/markers"}
+
+
+def test_convert_highd_and_pairs(tmp_path):
+    res = run("bag", "convert", "--format", "highd", HIGHD, "--out", tmp_path / "b", "--rate-hz", "25")
+    assert res.returncode == 0, res.stderr
+    assert (tmp_path / "b" / "road.yaml").is_file()
+    res = run("pairs", "--format", "scene", FIXTURES / "scene_sumo_highway.csv", "--out", tmp_path / "pairs",
+              "--min-duration", "5")
+    assert res.returncode == 0, res.stderr and "pairs ->" in res.stdout
+    assert (tmp_path / "pairs" / "summary.csv").is_file()
+    assert len(list((tmp_path / "pairs").glob("f*.csv"))) > 10
+
+
+def _write(path, text):
+    path.write_text(text)
+    return path
+
+
+CASES = {
+    "missing file": lambda d: (["--format", "csv", d / "nope.csv"], "nope.csv: no such file"),
+    "missing column": lambda d: (["--format", "csv", _write(d / "c.csv", "id,time,x,y\n1,0,0,0\n")],
+                                 "missing column 'speed'"),
+    "wrong units hint": lambda d: (["--format", "ngsim", FIXTURES / "ngsim_small.csv", "--units", "m"],
+                                   "wrong units?"),
+    "truncated csv": lambda d: (
+        ["--format", "csv", _write(d / "t.csv", (FIXTURES / "paper_layout.csv").read_text()[:-9])], "missing cell"),
+    "empty file": lambda d: (["--format", "csv", _write(d / "e.csv", "")], "empty file"),
+    "highd without meta": lambda d: (["--format", "highd", _write(d / "01_tracks.csv", HIGHD.read_text())],
+                                     "01_tracksMeta.csv: no such file"),
+    "bad mapping": lambda d: (["--format", "csv", FIXTURES / "paper_layout.csv", "--mapping",
+                               _write(d / "m.yaml", "units: {length: furlong}\n")], "units.length must be one of"),
+}
+
+
+@pytest.mark.parametrize("name", list(CASES))
+@pytest.mark.parametrize("command", ["bag", "pairs"])
+def test_malformed_inputs(tmp_path, name, command):
+    src = tmp_path / "src"
+    src.mkdir()
+    args, message = CASES[name](src)
+    out = tmp_path / "out"
+    res = run(command, *(["convert"] if command == "bag" else []), *args, "--out", out)
+    assert_one_error_line(res, message)
+    assert not out.exists() and sorted(p.name for p in tmp_path.iterdir()) == ["src"]
+
+
+def test_bag_whose_topic_has_the_wrong_type(tmp_path):
+    bad = tmp_path / "bad"
+    with write_bag(bad) as bag:
+        bag.add_topic(OBJECTS_TOPIC, CLOCK)
+        bag.write(OBJECTS_TOPIC, 10**9, rosbags_types().clock(10**9))
+    res = run("bag", "replay", bad, "--out", tmp_path / "out")
+    assert_one_error_line(
+        res, "topic /drs/objects has type rosgraph_msgs/msg/Clock, expected sensor_msgs/msg/PointCloud2")
+    assert not (tmp_path / "out").exists()
+    assert_one_error_line(run("bag", "info", tmp_path / "missing"), "no such bag")
+    (tmp_path / "notabag").mkdir()
+    assert_one_error_line(run("bag", "replay", tmp_path / "notabag", "--out", tmp_path / "o2"),
+                          "not a rosbag2 directory")
+
+
+def test_convert_refuses_to_overwrite(tmp_path):
+    (tmp_path / "bag").mkdir()
+    res = run("bag", "convert", "--format", "csv", FIXTURES / "paper_layout.csv", "--out", tmp_path / "bag")
+    assert_one_error_line(res, "exists; refusing to overwrite")

@@ -1,0 +1,68 @@
+"""Pair extraction on a constructed scene with a known cut-in, lane change and lane blip."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from drs_ros.data import TrackTable, recording_from_tracks
+from drs_ros.data.pairs import extract_pairs
+
+
+def _scene() -> TrackTable:
+    t = np.round(np.arange(600) * 0.1, 1)
+    rows = {k: [] for k in ("t", "id", "x", "y", "yaw", "v", "a", "length", "width", "cls", "lane")}
+
+    def add(vid, x0, lane_of_t):
+        lanes = np.array([lane_of_t(tt) for tt in t])
+        rows["t"].append(t)
+        rows["id"].append(np.full(t.shape, vid))
+        rows["x"].append(x0 + 20.0 * t)
+        rows["y"].append(np.where(lanes == 1, 0.0, 3.75))
+        rows["lane"].append(lanes)
+        for col, value in (("yaw", 0.0), ("v", 20.0), ("a", 0.0), ("length", 4.5), ("width", 1.8), ("cls", 1)):
+            rows[col].append(np.full(t.shape, value))
+
+    add(1, 100.0, lambda tt: 1)                                   # A: lane 1, ahead of everyone
+    add(2, 60.0, lambda tt: 2 if tt in (50.0, 50.1) else 1)       # B: lane 1, a 0.2 s lane blip at 50 s
+    add(3, 80.0, lambda tt: 2 if tt < 25.0 else 1)                # C: cuts in between A and B at 25 s
+    add(4, 20.0, lambda tt: 1 if tt < 40.0 else 2)                # D: behind B, changes lane at 40 s
+    return TrackTable({k: np.concatenate(v) for k, v in rows.items()})
+
+
+def test_known_cut_in_lane_change_and_blip():
+    recording = recording_from_tracks(_scene())
+    pairs, segments = extract_pairs(recording, min_duration=15.0)
+    got = [(s.follower_id, s.leader_id, s.lane, s.t_start, round(s.t_end, 1)) for s in segments]
+    assert got == [(2, 1, 1, 0.0, 24.9), (4, 2, 1, 0.0, 39.9), (2, 3, 1, 25.0, 49.9), (3, 1, 1, 25.0, 59.9)]
+    by_name = {p.name: p for p in pairs}
+    b_follows_c = by_name[segments[2].name]
+    assert len(b_follows_c) == 250
+    np.testing.assert_allclose(b_follows_c.leader_x - b_follows_c.follower_x, 20.0)   # C is 20 m ahead of B
+    np.testing.assert_allclose(b_follows_c.gap, 15.5)
+    np.testing.assert_allclose(b_follows_c.t, np.arange(250) * 0.1, atol=1e-9)
+
+
+def test_min_duration_drops_short_pieces():
+    recording = recording_from_tracks(_scene())
+    _, segments = extract_pairs(recording, min_duration=30.0)
+    assert [(s.follower_id, s.leader_id) for s in segments] == [(4, 2), (3, 1)]
+    _, segments = extract_pairs(recording, min_duration=5.0)
+    # The 9.7 s piece of B behind C after the blip now counts.
+    assert (2, 3, 50.2) in [(s.follower_id, s.leader_id, round(s.t_start, 1)) for s in segments]
+
+
+def test_unknown_lanes_make_no_pairs():
+    tracks = _scene()
+    tracks.columns["lane"] = np.full(len(tracks), -1)
+    assert extract_pairs(recording_from_tracks(tracks))[0] == []
+
+
+@pytest.mark.parametrize("n_frames", [0, 1])
+def test_too_few_frames(n_frames):
+    from drs_ros.data import DataError
+
+    tracks = _scene()
+    sel = np.flatnonzero(tracks["t"] < 0.1 * n_frames - 1e-9)
+    with pytest.raises(DataError):
+        extract_pairs(recording_from_tracks(tracks.select(sel)))
