@@ -10,7 +10,7 @@ OUT    ?= out
 .PHONY: help venv run test lint bench bags clean
 
 help:
-	@echo "make run    - set up .venv, assess the shipped SUMO highway scene (prints a level summary)"
+	@echo "make run    - set up .venv, play the SUMO highway bag into risk_node over loopback, record /drs/risk"
 	@echo "make test   - set up .venv, run the whole test suite"
 	@echo "make lint   - ruff"
 	@echo "make bench  - benchmark scripts (JSON on stdout)"
@@ -25,9 +25,7 @@ $(STAMP): requirements.txt setup.py setup.cfg
 venv: $(STAMP)
 
 run: $(STAMP)
-	@mkdir -p $(OUT)
-	$(BIN)/python -m drs_ros.cli.assess test/fixtures/scene_sumo_highway.csv \
-		--road test/fixtures/road_sumo_highway.yaml --out $(OUT)/risk_sumo_highway.csv --force
+	$(BIN)/python -m drs_ros.cli.demo --bag bags/sumo_highway --out $(OUT)/risk_live --rate 5 --force
 
 test: $(STAMP)
 	$(BIN)/python -m pytest -q test

@@ -28,6 +28,8 @@ setup(
             "drs_simulate = drs_ros.cli.simulate:cli",
             "drs_pairs = drs_ros.cli.pairs:cli",
             "drs_bag = drs_ros.cli.bag:cli",
+            "risk_node = drs_ros.node:cli",
+            "drs_demo = drs_ros.cli.demo:cli",
         ],
     },
 )

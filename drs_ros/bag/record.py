@@ -10,7 +10,7 @@ from pathlib import Path
 from drs_ros.bag.errors import BagError
 from drs_ros.bag.io import write_bag
 from drs_ros.bag.layout import TOPIC_TYPES
-from drs_ros.bag.ros import message_class, qos, ros_session
+from drs_ros.ros_util import message_class, qos, ros_session
 
 
 def _resolve_types(node, topics: Sequence[str], explicit: dict[str, str], wait: float, stop) -> dict[str, str]:

@@ -10,8 +10,9 @@ A road file is YAML::
 
 from __future__ import annotations
 
+import functools
 from collections.abc import Mapping, Sequence
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
@@ -53,6 +54,11 @@ class Road:
     lines: tuple[RoadLine, ...] = ()
     frame_id: str = "map"
 
+    @functools.cached_property
+    def segments(self) -> _Segments:
+        """The lines' segments, padded for vectorised nearest-point queries (computed once)."""
+        return _segments(self)
+
     def transformed(self, rotation: float, translation: Sequence[float]) -> Road:
         """The road rotated by ``rotation`` (rad) about the origin, then translated."""
         c, s = np.cos(rotation), np.sin(rotation)
@@ -68,29 +74,25 @@ class Road:
 
 @dataclass(frozen=True)
 class _Segments:
-    """All segments of a road, flattened for vectorised nearest-point queries."""
+    """The road's segments as (lines, max segments per line) arrays; shorter lines repeat
+    their last segment (a duplicate never changes a minimum)."""
 
-    start: np.ndarray          # (S, 2)
-    delta: np.ndarray          # (S, 2)
-    inv_len2: np.ndarray       # (S,)
-    line_index: np.ndarray     # (S,)
-    kinds: tuple[str, ...] = field(default=())
+    start: np.ndarray          # (L, M, 2)
+    delta: np.ndarray          # (L, M, 2)
+    inv_len2: np.ndarray       # (L, M)
 
 
 def _segments(road: Road) -> _Segments:
-    starts, deltas, owner = [], [], []
+    m = max(ln.points.shape[0] - 1 for ln in road.lines)
+    start = np.empty((len(road.lines), m, 2))
+    delta = np.empty((len(road.lines), m, 2))
     for k, line in enumerate(road.lines):
-        starts.append(line.points[:-1])
-        deltas.append(np.diff(line.points, axis=0))
-        owner.append(np.full(line.points.shape[0] - 1, k))
-    if not starts:
-        z = np.empty((0, 2))
-        return _Segments(z, z, np.empty(0), np.empty(0, dtype=np.intp))
-    delta = np.concatenate(deltas)
-    len2 = np.einsum("ij,ij->i", delta, delta)
+        d = np.diff(line.points, axis=0)
+        start[k, : d.shape[0]], delta[k, : d.shape[0]] = line.points[:-1], d
+        start[k, d.shape[0]:], delta[k, d.shape[0]:] = line.points[-2], d[-1]
+    len2 = np.einsum("lmi,lmi->lm", delta, delta)
     inv = np.where(len2 > 0, 1.0 / np.where(len2 > 0, len2, 1.0), 0.0)
-    return _Segments(np.concatenate(starts), delta, inv, np.concatenate(owner),
-                     tuple(ln.kind for ln in road.lines))
+    return _Segments(start, delta, inv)
 
 
 def nearest_points(road: Road, px: np.ndarray, py: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -104,28 +106,25 @@ def nearest_points(road: Road, px: np.ndarray, py: np.ndarray) -> tuple[np.ndarr
         ``(qx, qy, dist)``, each (N, n_lines): the nearest point on each line and
         its distance.
     """
-    seg = _segments(road)
     n, n_lines = px.shape[0], len(road.lines)
-    qx = np.zeros((n, n_lines))
-    qy = np.zeros((n, n_lines))
-    dist = np.full((n, n_lines), np.inf)
     if n == 0 or n_lines == 0:
-        return qx, qy, dist
-    # (N, S): projection parameter of each position on each segment, clamped to the segment.
-    rx = px[:, None] - seg.start[None, :, 0]
-    ry = py[:, None] - seg.start[None, :, 1]
-    t = np.clip((rx * seg.delta[:, 0] + ry * seg.delta[:, 1]) * seg.inv_len2, 0.0, 1.0)
-    cx = seg.start[:, 0] + t * seg.delta[:, 0]
-    cy = seg.start[:, 1] + t * seg.delta[:, 1]
-    d2 = (px[:, None] - cx) ** 2 + (py[:, None] - cy) ** 2
-    rows = np.arange(n)
-    for k in range(n_lines):
-        cols = np.flatnonzero(seg.line_index == k)
-        best = cols[np.argmin(d2[:, cols], axis=1)]
-        qx[:, k] = cx[rows, best]
-        qy[:, k] = cy[rows, best]
-        dist[:, k] = np.sqrt(d2[rows, best])
-    return qx, qy, dist
+        return np.zeros((n, n_lines)), np.zeros((n, n_lines)), np.full((n, n_lines), np.inf)
+    seg = road.segments
+    # (N, L, M): projection parameter of each position on each segment, clamped to the segment.
+    rx = px[:, None, None] - seg.start[None, :, :, 0]
+    ry = py[:, None, None] - seg.start[None, :, :, 1]
+    t = np.clip((rx * seg.delta[:, :, 0] + ry * seg.delta[:, :, 1]) * seg.inv_len2, 0.0, 1.0)
+    ex = rx - t * seg.delta[:, :, 0]          # position minus nearest point
+    ey = ry - t * seg.delta[:, :, 1]
+    d2 = ex * ex + ey * ey
+    if d2.shape[2] == 1:
+        best_ex, best_ey, best_d2 = ex[:, :, 0], ey[:, :, 0], d2[:, :, 0]
+    else:
+        best = np.argmin(d2, axis=2)[:, :, None]
+        best_ex = np.take_along_axis(ex, best, 2)[:, :, 0]
+        best_ey = np.take_along_axis(ey, best, 2)[:, :, 0]
+        best_d2 = np.take_along_axis(d2, best, 2)[:, :, 0]
+    return px[:, None] - best_ex, py[:, None] - best_ey, np.sqrt(best_d2)
 
 
 def parse_road(data: Any, source: str = "<road>") -> Road:

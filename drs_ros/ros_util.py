@@ -1,4 +1,4 @@
-"""rclpy helpers shared by ``drs_bag play``, ``drs_bag record`` and ``risk_node``."""
+"""rclpy helpers shared by ``risk_node``, ``drs_bag play`` and ``drs_bag record`` (imports rclpy lazily)."""
 
 from __future__ import annotations
 
@@ -9,20 +9,22 @@ import threading
 from collections.abc import Iterator
 from typing import Any
 
-from drs_ros.bag.errors import BagError
+
+class MessageTypeError(LookupError):
+    """A message type is not installed in this ROS environment."""
 
 
 def message_class(msgtype: str) -> type:
     """The rclpy message class of ``pkg/msg/Name``.
 
     Raises:
-        BagError: If the package is not installed.
+        MessageTypeError: If the package is not installed.
     """
     try:
         pkg, kind, name = msgtype.split("/")
         return getattr(importlib.import_module(f"{pkg}.{kind}"), name)
     except (ValueError, ImportError, AttributeError):
-        raise BagError(f"message type {msgtype} is not available in this ROS installation") from None
+        raise MessageTypeError(f"message type {msgtype} is not available in this ROS installation") from None
 
 
 @contextlib.contextmanager

@@ -1,0 +1,137 @@
+"""drs_demo: the whole live chain on a shipped bag, over loopback only.
+
+Starts risk_node with config/risk_node.yaml and sim time, records /drs/risk
+with drs_bag record, plays the bag (with its /clock) into the node with
+drs_bag play, then prints a per-level summary and the output bag's path.
+
+DDS stays on this host: every process gets the Fast DDS loopback profile
+(config/fastdds_loopback.xml: shared memory + UDPv4 on 127.0.0.1 only) and
+ROS_AUTOMATIC_DISCOVERY_RANGE=SYSTEM_DEFAULT; where a private network
+namespace can be made (unshare -n, as root), the chain runs inside one too.
+"""
+
+from __future__ import annotations
+
+import os
+import random
+import shlex
+import shutil
+import subprocess
+import sys
+import tempfile
+from collections.abc import Sequence
+from pathlib import Path
+
+import numpy as np
+
+from drs_ros.cli.common import parser, run
+from drs_ros.paths import shipped
+
+PROG = "drs_demo"
+
+
+def loopback_env(domain_id: int | None = None, log_dir: str | None = None) -> dict[str, str]:
+    """Environment that keeps DDS on loopback (DESIGN.md section 7)."""
+    env = dict(os.environ)
+    env["FASTRTPS_DEFAULT_PROFILES_FILE"] = str(shipped("config/fastdds_loopback.xml"))
+    env["ROS_AUTOMATIC_DISCOVERY_RANGE"] = "SYSTEM_DEFAULT"
+    env["RMW_IMPLEMENTATION"] = "rmw_fastrtps_cpp"
+    env["ROS_DOMAIN_ID"] = str(domain_id if domain_id is not None else random.randint(100, 200))
+    env["ROS_LOG_DIR"] = log_dir or tempfile.mkdtemp(prefix="drs_ros_log_")
+    env["PYTHONUNBUFFERED"] = "1"
+    return env
+
+
+def can_unshare() -> bool:
+    """Whether a private network namespace can be made here."""
+    if shutil.which("unshare") is None or shutil.which("ip") is None:
+        return False
+    try:
+        return subprocess.run(["unshare", "-n", "true"], capture_output=True, timeout=10).returncode == 0
+    except (OSError, subprocess.TimeoutExpired):
+        return False
+
+
+def chain_script(bag: Path, out: Path, rate: float, params_file: Path, road: Path | None,
+                 extra_node_args: Sequence[str] = ()) -> str:
+    """The bash script of the chain (node, recorder, player); exits with the first failure."""
+    py = shlex.quote(sys.executable)
+    node_args = ["--ros-args", "--params-file", str(params_file), "-p", "use_sim_time:=true"]
+    if road is not None:
+        node_args += ["-p", f"road_file:={road}"]
+    node_args += list(extra_node_args)
+    return f"""
+set -u
+{py} -m drs_ros.node {" ".join(shlex.quote(a) for a in node_args)} &
+NODE=$!
+{py} -m drs_ros.cli.bag record --topics /drs/risk --out {shlex.quote(str(out))} --idle-timeout 3 &
+REC=$!
+{py} -m drs_ros.cli.bag play {shlex.quote(str(bag))} --rate {rate} --wait-for-subscribers 30 --delay 0.5
+PLAY=$?
+wait $REC
+REC_RC=$?
+kill -INT $NODE
+wait $NODE
+NODE_RC=$?
+[ $PLAY -eq 0 ] && [ $REC_RC -eq 0 ] && [ $NODE_RC -eq 0 ]
+"""
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Entry point; returns the exit status."""
+    ap = parser(PROG, __doc__)
+    ap.add_argument("--bag", type=Path, default=None, help="input bag (default: bags/sumo_highway)")
+    ap.add_argument("--out", type=Path, default=Path("out/risk_live"), help="output bag (default out/risk_live)")
+    ap.add_argument("--rate", type=float, default=5.0, help="playback speed factor (default 5)")
+    ap.add_argument("--params-file", type=Path, default=None, help="risk_node parameters (default config/risk_node.yaml)")
+    ap.add_argument("--force", action="store_true", help="replace an existing --out bag")
+    args = ap.parse_args(argv)
+    bag = args.bag or shipped("bags/sumo_highway")
+    params_file = args.params_file or shipped("config/risk_node.yaml")
+    road = bag / "road.yaml"
+    if args.out.exists():
+        if not args.force:
+            raise FileExistsError(f"{args.out} exists; refusing to overwrite (use --force)")
+        shutil.rmtree(args.out)
+    args.out.parent.mkdir(parents=True, exist_ok=True)
+    env = loopback_env(log_dir=str(args.out.parent / "ros_log"))
+    script = chain_script(bag, args.out.resolve(), args.rate, params_file, road if road.is_file() else None)
+    isolated = can_unshare()
+    cmd = ["unshare", "-n", "bash", "-c", "ip link set lo up\n" + script] if isolated else ["bash", "-c", script]
+    print(f"{PROG}: playing {bag} at {args.rate:g}x into risk_node "
+          f"({'private network namespace, ' if isolated else ''}DDS on loopback only)", flush=True)
+    res = subprocess.run(cmd, env=env, timeout=1800)
+    if res.returncode != 0 or not args.out.exists():
+        print(f"{PROG}: error: the chain failed (exit {res.returncode}); ROS logs in {env['ROS_LOG_DIR']}",
+              file=sys.stderr)
+        return 1
+    print(summarize(args.out))
+    return 0
+
+
+def summarize(out: Path) -> str:
+    """Per-level counts of a recorded /drs/risk bag."""
+    from drs_ros.bag import read_bag
+    from drs_ros.bag.layout import RISK_TOPIC
+    from msg_adapters import cloud_to_array
+
+    levels = np.zeros(4, dtype=np.int64)
+    frames = rows = 0
+    with read_bag(out) as bag:
+        for _, _, msg in bag.messages([RISK_TOPIC]):
+            pts = cloud_to_array(msg)
+            levels += np.bincount(pts["level"].astype(np.int64), minlength=4)[:4]
+            frames += 1
+            rows += pts.shape[0]
+    names = ("none", "caution", "warning", "critical")
+    table = "\n".join(f"  {n:<9} {c:>7}  ({c / max(rows, 1):6.1%})" for n, c in zip(names, levels))
+    return f"{PROG}: {frames} risk frames, {rows} vehicle rows\nlevels:\n{table}\noutput bag: {out.resolve()}"
+
+
+def cli() -> None:
+    """Console-script wrapper."""
+    sys.exit(run(PROG, main))
+
+
+if __name__ == "__main__":
+    cli()
