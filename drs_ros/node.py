@@ -124,9 +124,9 @@ class RiskNode(Node):
         self._assess_ms: deque[float] = deque(maxlen=LATENCY_WINDOW)
         self._objects: deque[int] = deque(maxlen=LATENCY_WINDOW)
         self.counters: Counter = Counter()
+        road = f"with {len(self.road.lines)} lines" if self.road else "none"
         self.get_logger().info(
-            f"risk_node: {self.config.label} parameters ({self.config.description or 'custom'}), "
-            f"road {'with %d lines' % len(self.road.lines) if self.road else 'none'}, "
+            f"risk_node: {self.config.label} parameters ({self.config.description or 'custom'}), road {road}, "
             f"{p['input_format']} input on {p['input_topic']}, {p['rate_hz']:g} Hz")
 
     def _model_config(self, p: dict[str, Any]) -> ParameterFile:

@@ -83,7 +83,8 @@ def main(argv: Sequence[str] | None = None) -> int:
     ap.add_argument("--bag", type=Path, default=None, help="input bag (default: bags/sumo_highway)")
     ap.add_argument("--out", type=Path, default=Path("out/risk_live"), help="output bag (default out/risk_live)")
     ap.add_argument("--rate", type=float, default=5.0, help="playback speed factor (default 5)")
-    ap.add_argument("--params-file", type=Path, default=None, help="risk_node parameters (default config/risk_node.yaml)")
+    ap.add_argument("--params-file", type=Path, default=None,
+                    help="risk_node parameters (default config/risk_node.yaml)")
     ap.add_argument("--force", action="store_true", help="replace an existing --out bag")
     args = ap.parse_args(argv)
     bag = args.bag or shipped("bags/sumo_highway")
