@@ -171,8 +171,9 @@ class RiskNode(Node):
 
     def _on_tick(self) -> None:
         if self._pending is None:
+            # The tick stays due: the next frame to arrive is assessed on arrival.
             self.counters["ticks_without_new_frame"] += 1
-            self._due = time.monotonic() - self._last_input <= self.stale_timeout
+            self._due = True
             return
         self._assess_pending()
 
@@ -226,7 +227,7 @@ class RiskNode(Node):
         status = DiagnosticStatus(level=level, name=f"drs_ros: {NODE_NAME}", message=message,
                                   hardware_id=self.get_fully_qualified_name(),
                                   values=[KeyValue(key=k, value=v) for k, v in values.items()])
-        out = DiagnosticArray(statuses=[status])
+        out = DiagnosticArray(status=[status])
         out.header.stamp = self.get_clock().now().to_msg()
         self.diag_pub.publish(out)
 

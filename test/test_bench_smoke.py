@@ -9,11 +9,14 @@ import sys
 import pytest
 
 from test.conftest import ROOT
+from test.netns import netns_available
 
 
 @pytest.mark.parametrize("script, keys", [
     ("bench/core_tick.py", {"tick_ms", "sim_steps_per_s"}),
     ("bench/replay.py", {"replay_x_realtime"}),
+    pytest.param("bench/node_latency.py", {"latency_ms", "missed_ticks"},
+                 marks=pytest.mark.skipif(not netns_available(), reason="needs a private network namespace")),
 ])
 def test_bench_smoke(script, keys):
     res = subprocess.run([sys.executable, script, "--smoke"], cwd=ROOT, capture_output=True, text=True, timeout=300)
@@ -22,4 +25,5 @@ def test_bench_smoke(script, keys):
     assert keys <= set(data)
     for value in data.values():
         if isinstance(value, dict):
-            assert all(v > 0 for v in value.values())
+            for v in value.values():
+                assert all(x > 0 for x in v.values()) if isinstance(v, dict) else v > 0

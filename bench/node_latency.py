@@ -1,0 +1,126 @@
+"""risk_node latency: input publish -> /drs/risk receive, at 10 Hz, for 50, 200 and 1,000 objects.
+
+Two processes on loopback: this script (publisher of /drs/objects and
+subscriber of /drs/risk) and risk_node. Runs itself inside a private network
+namespace when it can (unshare -n, as root), and always with the Fast DDS
+loopback profile. Prints one JSON object:
+
+    {"latency_ms": {"50": {"p50": .., "p99": ..}, "200": {..}, "1000": {..}},
+     "missed_ticks": .., "cpu_ms_per_tick": {"50": .., ...}, "seconds_per_size": ..}
+
+missed_ticks counts input frames that produced no output, over all sizes
+(measured after a 2 s warm-up per size).
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+
+ROOT = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT))
+
+SIZES = (50, 200, 1000)
+WARM_UP_S = 2.0
+
+
+def _cpu_seconds(pid: int) -> float:
+    fields = Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()
+    return (int(fields[11]) + int(fields[12])) / os.sysconf("SC_CLK_TCK")
+
+
+def measure(seconds: float) -> dict:
+    import rclpy
+    from rclpy.node import Node
+    from rclpy.qos import QoSProfile, ReliabilityPolicy
+    from sensor_msgs.msg import PointCloud2
+
+    from bench.core_tick import expressway_scene
+    from msg_adapters import array_to_cloud, cloud_to_array, frame_to_objects, rclpy_types
+
+    node_proc = subprocess.Popen([sys.executable, "-m", "drs_ros.node", "--ros-args", "-p", "rate_hz:=10.0"],
+                                 cwd=ROOT, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    rclpy.init()
+    node = Node("drs_latency_bench")
+    types = rclpy_types()
+    qos = QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE)
+    pub = node.create_publisher(PointCloud2, "/drs/objects", qos)
+    received: dict[int, float] = {}
+
+    def on_risk(msg: PointCloud2) -> None:
+        received[msg.header.stamp.sec * 10**9 + msg.header.stamp.nanosec] = time.time_ns()
+        cloud_to_array(msg)
+
+    node.create_subscription(PointCloud2, "/drs/risk", on_risk, qos)
+    result: dict = {"latency_ms": {}, "cpu_ms_per_tick": {}, "missed_ticks": 0, "seconds_per_size": seconds}
+    try:
+        deadline = time.monotonic() + 30
+        while (pub.get_subscription_count() == 0 or node.count_publishers("/drs/risk") == 0) \
+                and time.monotonic() < deadline:
+            rclpy.spin_once(node, timeout_sec=0.1)
+        rng = np.random.default_rng(0)
+        for n in SIZES:
+            frame, _ = expressway_scene(n, rng)
+            points = frame_to_objects(frame)
+            sent: list[int] = []
+            received.clear()
+            start = time.monotonic()
+            next_due = start
+            cpu0 = None
+            while time.monotonic() < start + WARM_UP_S + seconds:
+                now = time.monotonic()
+                if now >= next_due:
+                    if cpu0 is None and now >= start + WARM_UP_S:
+                        cpu0, ticks0 = _cpu_seconds(node_proc.pid), len(sent)
+                    points["x"] += 0.1 * points["vx"]
+                    points["y"] += 0.1 * points["vy"]
+                    stamp = time.time_ns()
+                    pub.publish(array_to_cloud(points, stamp, "map", types))
+                    if now >= start + WARM_UP_S:
+                        sent.append(stamp)
+                    next_due += 0.1
+                rclpy.spin_once(node, timeout_sec=max(0.0, min(0.01, next_due - time.monotonic())))
+            end = time.monotonic() + 1.0
+            while time.monotonic() < end:
+                rclpy.spin_once(node, timeout_sec=0.05)
+            cpu = _cpu_seconds(node_proc.pid) - (cpu0 or 0.0)
+            lat = np.array([(received[s] - s) / 1e6 for s in sent if s in received])
+            result["latency_ms"][str(n)] = {"p50": round(float(np.percentile(lat, 50)), 3) if lat.size else None,
+                                            "p99": round(float(np.percentile(lat, 99)), 3) if lat.size else None}
+            result["missed_ticks"] += sum(1 for s in sent if s not in received)
+            result["cpu_ms_per_tick"][str(n)] = round(1000.0 * cpu / max(1, len(sent) - ticks0), 3)
+    finally:
+        node.destroy_node()
+        rclpy.shutdown()
+        node_proc.terminate()
+        node_proc.wait(timeout=10)
+    return result
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--seconds", type=float, default=60.0, help="measured seconds per size (default 60)")
+    ap.add_argument("--smoke", action="store_true", help="3 s per size (CI smoke run)")
+    ap.add_argument("--inside", action="store_true", help=argparse.SUPPRESS)
+    args = ap.parse_args()
+    seconds = 3.0 if args.smoke else args.seconds
+    if not args.inside:
+        from drs_ros.cli.demo import can_unshare, loopback_env
+
+        env = loopback_env()
+        cmd = [sys.executable, __file__, "--inside", "--seconds", str(seconds)]
+        if can_unshare():
+            cmd = ["unshare", "-n", "bash", "-c", "ip link set lo up && exec " + " ".join(cmd)]
+        sys.exit(subprocess.run(cmd, env=env).returncode)
+    print(json.dumps(measure(seconds)))
+
+
+if __name__ == "__main__":
+    main()

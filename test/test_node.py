@@ -1,0 +1,284 @@
+"""risk_node with real processes (drs_bag play -> risk_node -> drs_bag record) in a private network
+namespace, and the offline parts of its input pipeline (estimation, markers input)."""
+
+from __future__ import annotations
+
+import math
+import re
+from collections import Counter
+
+import numpy as np
+import pytest
+
+from drs_ros.bag import read_bag, read_bag_recording, replay_bag, write_bag
+from drs_ros.bag.layout import OBJECTS_TOPIC
+from drs_ros.model import assess, load_parameters
+from msg_adapters import (
+    OBJECT_DTYPE,
+    array_to_cloud,
+    cloud_to_array,
+    frame_to_markers,
+    frame_to_objects,
+    risk_to_array,
+    rosbags_types,
+)
+from msg_adapters.estimation import TrackEstimator
+from msg_adapters.objects import objects_to_frame
+from msg_adapters.pipeline import ObjectPipeline
+from test.conftest import ROOT
+from test.netns import requires_netns, run_in_netns
+
+BAGS = ROOT / "bags"
+FLOAT_FIELDS = ("x", "y", "field", "field_vehicle", "field_restriction", "field_speed", "accel", "accel_lat")
+
+
+def _outputs(bag_dir, topic="/drs/risk"):
+    """{header stamp ns: points} of a recorded /drs/risk bag, plus the list of stamps in order."""
+    by_stamp, order = {}, []
+    with read_bag(bag_dir) as bag:
+        for _, _, msg in bag.messages([topic]):
+            stamp = msg.header.stamp.sec * 10**9 + msg.header.stamp.nanosec
+            order.append(stamp)
+            by_stamp[stamp] = cloud_to_array(msg).copy()
+    return by_stamp, order
+
+
+def _last_diagnostics(bag_dir) -> dict[str, str]:
+    last = None
+    with read_bag(bag_dir) as bag:
+        if "/diagnostics" not in bag.topics:
+            return {}
+        for _, _, msg in bag.messages(["/diagnostics"]):
+            last = msg
+    return {kv.key: kv.value for kv in last.status[0].values} if last else {}
+
+
+def _assert_points_equal(got, expected):
+    np.testing.assert_array_equal(got["id"], expected["id"])
+    np.testing.assert_array_equal(got["leader_id"], expected["leader_id"])
+    np.testing.assert_array_equal(got["level"], expected["level"])
+    for name in FLOAT_FIELDS:
+        np.testing.assert_allclose(got[name], expected[name], rtol=1e-6, atol=1e-30, err_msg=name)
+    for name in ("gap", "ttc"):
+        np.testing.assert_array_equal(np.isinf(got[name]), np.isinf(expected[name]))
+        fin = np.isfinite(expected[name])
+        np.testing.assert_allclose(got[name][fin], expected[name][fin], rtol=1e-6)
+
+
+def _chain(bag, out, rate, node_args="", play_args="", diagnostics=True, settle=2.0):
+    topics = "/drs/risk /diagnostics" if diagnostics else "/drs/risk"
+    return run_in_netns(f"""
+$PY -m drs_ros.node --ros-args --params-file config/risk_node.yaml {node_args} > {out}.node.log 2>&1 &
+NODE=$!
+$PY -m drs_ros.cli.bag record --topics {topics} --out {out} --type /diagnostics=diagnostic_msgs/msg/DiagnosticArray &
+REC=$!
+$PY -m drs_ros.cli.bag play {bag} --rate {rate} --wait-for-subscribers 30 --delay 1.0 {play_args}
+sleep {settle}
+kill -0 $NODE || {{ echo "risk_node died"; cat {out}.node.log; exit 3; }}
+kill -INT $REC
+wait $REC
+T0=$(date +%s%N)
+kill -INT $NODE
+wait $NODE
+NODE_RC=$?
+echo "node_rc=$NODE_RC stop_ms=$(( ($(date +%s%N) - T0) / 1000000 ))"
+""", timeout=600)
+
+
+@pytest.fixture(scope="module")
+def offline(tmp_path_factory):
+    """Offline replays of the sample bags, keyed by bag name."""
+    config = load_parameters(ROOT / "config" / "drs_paper.yaml")
+    out = {}
+    for name in ("sumo_highway", "openacc_platoon"):
+        target = tmp_path_factory.mktemp("offline") / name
+        replay_bag(BAGS / name, target, config)
+        out[name] = _outputs(target)[0]
+    return out
+
+
+@requires_netns
+@pytest.mark.parametrize("bag, rate, window", [("sumo_highway", 1.0, 15.0), ("openacc_platoon", 1.0, 15.0),
+                                               ("sumo_highway", 5.0, None)], ids=["sumo-1x", "platoon-1x", "sumo-5x"])
+def test_live_replay_equals_offline_replay(tmp_path, offline, bag, rate, window):
+    out = tmp_path / "live"
+    play_args = f"--playback-duration {window}" if window else ""
+    res = _chain(BAGS / bag, out, rate, "-p use_sim_time:=true -p road_file:=" + str(BAGS / bag / "road.yaml"),
+                 play_args)
+    assert res.returncode == 0, res.stdout + res.stderr
+    match = re.search(r"node_rc=(\d+) stop_ms=(\d+)", res.stdout)
+    assert match and match.group(1) == "0" and int(match.group(2)) < 1000, res.stdout
+    live, order = _outputs(out)
+    assert len(order) == len(set(order)), "an output frame was published twice"
+    expected = offline[bag]
+    with read_bag(BAGS / bag) as b:
+        start = b.start_ns
+    played = [s for s in expected if window is None or s <= start + int(window * 1e9)]
+    assert set(live) <= set(played)
+    for stamp, points in live.items():
+        _assert_points_equal(points, expected[stamp])
+    diag = _last_diagnostics(out)
+    ticks_without = int(diag.get("ticks_without_new_frame", -1))
+    print(f"\n{bag} at {rate:g}x: {len(played)} input frames, {len(live)} outputs, "
+          f"{len(played) - len(live)} not assessed, ticks without a new frame: {ticks_without}, "
+          f"frames skipped: {diag.get('frames_skipped')}")
+    if rate == 1.0:
+        assert len(live) == len(played), f"input frames lost at 1x: {sorted(set(played) - set(live))}"
+    else:
+        assert len(live) >= 0.5 * len(played)
+
+
+def _bad_input_bag(path, good_frames, max_objects):
+    """Good frames at 10 Hz with every kind of bad message interleaved (stamps between them)."""
+    types = rosbags_types()
+    sequence = []     # (stamp_ns, points or None for a custom message, frame_id, note)
+    base = 5 * 10**9
+    for k, frame in enumerate(good_frames):
+        stamp = base + k * 10**8
+        pts = frame_to_objects(frame)
+        sequence.append((stamp, pts, "map", "good"))
+        mid = stamp + 5 * 10**7
+        bad = pts.copy()
+        case = k % 11
+        if case == 0:
+            bad["x"][0] = np.nan
+            sequence.append((mid, bad, "map", "nan"))
+        elif case == 1:
+            bad["length"][1] = np.inf
+            bad["vx"][2] = -np.inf
+            sequence.append((mid, bad, "map", "inf"))
+        elif case == 2:
+            bad["width"][0] = 0.0
+            bad["length"][1] = 55.0
+            sequence.append((mid, bad, "map", "size"))
+        elif case == 3:
+            bad["id"][1] = bad["id"][0]
+            sequence.append((mid, bad, "map", "duplicate"))
+        elif case == 4:
+            sequence.append((mid, bad[[n for n in OBJECT_DTYPE.names if n != "width"]], "map", "missing field"))
+        elif case == 5:
+            wrong = np.zeros(bad.shape[0], dtype=[("id", "<f4"), ("x", "<f8"), ("y", "<f8"), ("length", "<f4"),
+                                                  ("width", "<f4")])
+            for n in wrong.dtype.names:
+                wrong[n] = bad[n]
+            sequence.append((mid, wrong, "map", "wrong type"))
+        elif case == 6:
+            sequence.append((mid, bad, "odom", "frame id"))
+        elif case == 7:
+            sequence.append((mid, bad[:0], "map", "empty"))
+        elif case == 8:
+            many = np.zeros(max_objects + 1, dtype=OBJECT_DTYPE)
+            many["id"] = np.arange(max_objects + 1)
+            many["x"] = np.arange(max_objects + 1) * 30.0
+            many["length"], many["width"] = 4.5, 1.8
+            sequence.append((mid, many, "map", "too many"))
+        elif case == 9:
+            sequence.append((stamp - 3 * 10**9 + 7 * 10**6, bad, "map", "backwards"))   # a unique stamp
+    with write_bag(path) as bag:
+        bag.add_topic(OBJECTS_TOPIC)
+        for order, (stamp, pts, frame_id, _) in enumerate(sequence):
+            bag_time = base + order * 5 * 10**7      # playback order and spacing
+            bag.write(OBJECTS_TOPIC, bag_time, array_to_cloud(pts, stamp, frame_id, types))
+    return sequence
+
+
+@requires_netns
+def test_bad_input_is_dropped_counted_and_never_published(tmp_path):
+    recording = read_bag_recording(BAGS / "sumo_highway")
+    max_objects = 60
+    bad_bag = tmp_path / "bad"
+    _bad_input_bag(bad_bag, recording.frames[:110], max_objects)
+    config = load_parameters(ROOT / "config" / "drs_paper.yaml")
+
+    # What the node must do with each message: the same pipeline, offline.
+    pipeline = ObjectPipeline(max_objects=max_objects, track_timeout=1.0)
+    expected = {}
+    with read_bag(bad_bag) as bag:
+        for _, _, msg in bag.messages([OBJECTS_TOPIC]):
+            item = pipeline.process(msg)
+            if item is not None:
+                expected[item.stamp_ns] = risk_to_array(assess(item.frame, config))
+    assert {"non_finite", "bad_size", "duplicate_id", "bad_fields", "wrong_frame_id", "empty_frame",
+            "too_many_objects"} <= set(pipeline.rejected)
+
+    out = tmp_path / "live"
+    res = _chain(bad_bag, out, 1.0, f"-p max_objects:={max_objects}")
+    assert res.returncode == 0, res.stdout + res.stderr
+    assert "node_rc=0" in res.stdout
+    live, order = _outputs(out)
+    assert len(order) == len(set(order))
+    assert len(live) >= 0.8 * 110
+    for stamp, points in live.items():
+        assert stamp in expected
+        for name in FLOAT_FIELDS:
+            assert np.all(np.isfinite(points[name])), name
+        assert not np.any(np.isnan(points["gap"])) and not np.any(np.isnan(points["ttc"]))
+        _assert_points_equal(points, expected[stamp])
+    diag = _last_diagnostics(out)
+    for reason, count in pipeline.rejected.items():
+        assert int(diag[f"rejected_{reason}"]) == count, reason
+    assert int(diag["bag_loops"]) == pipeline.loops >= 1
+    assert diag["internal_errors"] == "0"
+
+
+def test_estimated_speeds_from_positions_only():
+    recording = read_bag_recording(BAGS / "sumo_highway")
+    estimator = TrackEstimator(timeout=1.0)
+    positions_only = ["x", "y", "id", "length", "width", "lane", "class"]
+    errors, yaw_errors = [], []
+    for t, frame in recording:
+        decoded = objects_to_frame(frame_to_objects(frame)[positions_only])
+        assert not (decoded.has_velocity or decoded.has_acceleration or decoded.has_yaw)
+        warm = estimator.warm(decoded.frame.id)
+        out = estimator.update(t, decoded.frame, False, False, False)
+        errors.append((out.v - frame.v)[warm])
+        yaw_errors.append(np.angle(np.exp(1j * (out.yaw - frame.yaw)))[warm])
+    err = np.concatenate(errors)
+    rms = math.sqrt(np.mean(err**2))
+    assert err.shape[0] > 0.9 * recording.n_rows
+    assert rms < 0.5, rms
+    assert math.sqrt(np.mean(np.concatenate(yaw_errors) ** 2)) < 0.02
+
+
+def test_bag_loop_resets_tracks():
+    est = TrackEstimator()
+    frame = read_bag_recording(BAGS / "sumo_highway").frames[0]
+    for k in range(5):
+        est.update(10.0 + 0.1 * k, frame.with_values(x=frame.x + 2.0 * k), False, False, False)
+    assert est.n_tracks == len(frame)
+    out = est.update(1.0, frame, False, False, False)
+    assert est.resets == 1 and np.all(out.v == 0)
+
+
+def test_markers_input_gives_the_same_risk_as_cloud_input():
+    recording = read_bag_recording(BAGS / "sumo_highway")
+    config = load_parameters(ROOT / "config" / "drs_paper.yaml")
+    types = rosbags_types()
+    cloud_pipe = ObjectPipeline(input_format="cloud")
+    marker_pipe = ObjectPipeline(input_format="markers")
+    fields = ["x", "y", "id", "length", "width", "yaw"]      # what a CUBE marker carries
+    compared = 0
+    for t, frame in list(recording)[:300]:
+        # The marker pose carries yaw in float64: quantize as the cloud's FLOAT32 does.
+        frame = frame.with_values(yaw=frame.yaw.astype(np.float32), length=frame.length.astype(np.float32),
+                                  width=frame.width.astype(np.float32))
+        stamp = round(t * 1e9)
+        a = cloud_pipe.process(array_to_cloud(frame_to_objects(frame)[fields], stamp, "map", types))
+        b = marker_pipe.process(frame_to_markers(frame, stamp, "map", types))
+        ra, rb = assess(a.frame, config, recording.road), assess(b.frame, config, recording.road)
+        np.testing.assert_array_equal(ra.id, rb.id)
+        for name in ("field", "accel", "accel_lat", "gap", "ttc"):
+            np.testing.assert_allclose(getattr(rb, name), getattr(ra, name), rtol=1e-9, atol=1e-12)
+        np.testing.assert_array_equal(ra.leader_id, rb.leader_id)
+        compared += 1
+    assert compared == 300 and not cloud_pipe.rejected and not marker_pipe.rejected
+
+
+def test_objects_validation_reasons():
+    pts = frame_to_objects(read_bag_recording(BAGS / "sumo_highway").frames[0])
+    pts["x"][0] = np.nan
+    pts["length"][1] = 41.0
+    pts["id"][3] = pts["id"][2]
+    decoded = objects_to_frame(pts)
+    assert decoded.rejected == Counter({"non_finite": 1, "bad_size": 1, "duplicate_id": 2})
+    assert len(decoded.frame) == pts.shape[0] - 4

@@ -1,0 +1,107 @@
+"""Packaging the ROS way: colcon build, ament index resolution as `ros2 run` does it, --params-file
+with a /** key; and pip's wheel with the same data files."""
+
+from __future__ import annotations
+
+import os
+import re
+import shutil
+import subprocess
+import sys
+import zipfile
+from pathlib import Path
+
+import pytest
+
+from test.conftest import ROOT
+from test.netns import requires_netns, ros_env, run_in_netns
+
+SOURCES = ("package.xml", "setup.py", "setup.cfg", "resource", "drs_ros", "msg_adapters", "config", "bags")
+BIN = Path(sys.executable).parent
+
+
+@pytest.fixture(scope="module")
+def colcon_install(tmp_path_factory):
+    ws = tmp_path_factory.mktemp("ws")
+    src = ws / "src" / "drs_ros"
+    src.mkdir(parents=True)
+    for name in SOURCES:
+        (shutil.copytree if (ROOT / name).is_dir() else shutil.copy)(ROOT / name, src / name)
+    env = dict(os.environ, PATH=f"{BIN}:{os.environ['PATH']}")
+    res = subprocess.run([str(BIN / "colcon"), "build", "--base-paths", "src"], cwd=ws, env=env,
+                         capture_output=True, text=True, timeout=600)
+    assert res.returncode == 0, res.stdout + res.stderr
+    return ws / "install"
+
+
+def test_colcon_install_layout(colcon_install):
+    prefix = colcon_install / "drs_ros"
+    assert os.access(prefix / "lib" / "drs_ros" / "risk_node", os.X_OK)
+    assert (prefix / "share" / "ament_index" / "resource_index" / "packages" / "drs_ros").is_file()
+    assert (prefix / "share" / "drs_ros" / "package.xml").is_file()
+    for name in ("drs_paper.yaml", "idm_paper.yaml", "drpfm_paper.yaml", "risk_node.yaml", "fastdds_loopback.xml"):
+        assert (prefix / "share" / "drs_ros" / "config" / name).is_file(), name
+    assert (prefix / "share" / "drs_ros" / "bags" / "sumo_highway" / "metadata.yaml").is_file()
+
+
+def _ros2_run_path(install: Path) -> str:
+    """What `ros2 run drs_ros risk_node` executes: <get_package_prefix>/lib/drs_ros/risk_node."""
+    res = subprocess.run(["bash", "-c", f"source {install}/setup.bash && {sys.executable} -c "
+                          "'from ament_index_python.packages import get_package_prefix; "
+                          "print(get_package_prefix(\"drs_ros\"))'"], capture_output=True, text=True, timeout=60)
+    assert res.returncode == 0, res.stderr
+    return str(Path(res.stdout.strip()) / "lib" / "drs_ros" / "risk_node")
+
+
+def test_ament_index_resolves_risk_node(colcon_install):
+    path = _ros2_run_path(colcon_install)
+    assert path == str(colcon_install / "drs_ros" / "lib" / "drs_ros" / "risk_node")
+    assert os.access(path, os.X_OK)
+
+
+@requires_netns
+def test_ros2_run_with_params_file_wildcard_key(colcon_install, tmp_path):
+    params = tmp_path / "params.yaml"
+    params.write_text("/**:\n  ros__parameters:\n    input_topic: /tracker/objects\n    rate_hz: 20.0\n"
+                      "    publish_markers: true\n")
+    exe = _ros2_run_path(colcon_install)
+    res = run_in_netns(f"""
+set +eu   # colcon's setup.bash reads unset variables
+source {colcon_install}/setup.bash
+{exe} --ros-args --params-file {params} > {tmp_path}/node.log 2>&1 &
+NODE=$!
+for i in $(seq 100); do grep -q "risk_node:" {tmp_path}/node.log && break; sleep 0.1; done
+sleep 0.5
+T0=$(date +%s%N)
+kill -TERM $NODE
+wait $NODE
+echo "rc=$? stop_ms=$(( ($(date +%s%N) - T0) / 1000000 ))"
+cat {tmp_path}/node.log
+""", timeout=120, env=ros_env())
+    assert res.returncode == 0, res.stdout + res.stderr
+    assert "/tracker/objects" in res.stdout and "20 Hz" in res.stdout, res.stdout
+    match = re.search(r"rc=(\d+) stop_ms=(\d+)", res.stdout)
+    assert match and match.group(1) == "0" and int(match.group(2)) < 1000, res.stdout
+
+
+@requires_netns
+def test_bad_node_parameter_is_one_clear_line(tmp_path):
+    res = run_in_netns(f"set +e; $PY -m drs_ros.node --ros-args -p input_format:=lidar 2> {tmp_path}/err.log; "
+                       f"echo rc=$?; cat {tmp_path}/err.log", timeout=60)
+    assert "rc=1" in res.stdout and "input_format must be cloud or markers" in res.stdout
+    assert "Traceback" not in res.stdout
+
+
+def test_pip_wheel_carries_data_files_and_scripts(tmp_path):
+    res = subprocess.run([sys.executable, "-m", "pip", "wheel", "--no-deps", "--no-build-isolation", "-w",
+                          str(tmp_path), str(ROOT)], capture_output=True, text=True, timeout=300, cwd=tmp_path)
+    assert res.returncode == 0, res.stdout + res.stderr
+    wheel = next(tmp_path.glob("drs_ros-*.whl"))
+    names = zipfile.ZipFile(wheel).namelist()
+    data = [n for n in names if ".data/data/" in n]
+    assert any(n.endswith("share/ament_index/resource_index/packages/drs_ros") for n in data)
+    assert any(n.endswith("share/drs_ros/config/risk_node.yaml") for n in data)
+    assert any(n.endswith("share/drs_ros/package.xml") for n in data)
+    entry_points = zipfile.ZipFile(wheel).read(next(n for n in names if n.endswith("entry_points.txt"))).decode()
+    for script in ("risk_node", "drs_bag", "drs_assess", "drs_simulate", "drs_pairs", "drs_demo"):
+        assert f"{script} = " in entry_points
