@@ -31,6 +31,7 @@ setup(
             "drs_bag = drs_ros.cli.bag:cli",
             "risk_node = drs_ros.node:cli",
             "drs_demo = drs_ros.cli.demo:cli",
+            "drs_calibrate = drs_ros.cli.calibrate:cli",
         ],
     },
 )

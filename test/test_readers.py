@@ -113,7 +113,7 @@ def test_ngsim_pair_table():
 
 def test_load_pairs_dispatches_by_content(tmp_path):
     pairs = load_pairs([FIXTURES / "pairs"])
-    assert sorted(p.name for p in pairs) == sorted(f.name for f in (FIXTURES / "pairs").glob("*.csv"))
+    assert sorted(p.name for p in pairs) == sorted(f.stem for f in (FIXTURES / "pairs").glob("*.csv"))
     with pytest.raises(DataError, match="no such file or folder"):
         load_pairs([tmp_path / "nothing"])
     (tmp_path / "empty").mkdir()

@@ -7,6 +7,7 @@ import sys
 from collections.abc import Callable, Sequence
 
 from drs_ros.bag.errors import BagError
+from drs_ros.calibrate.errors import CalibrationError
 from drs_ros.data.errors import DataError
 from drs_ros.model.errors import ModelError
 from drs_ros.ros_util import MessageTypeError
@@ -24,7 +25,8 @@ def run(prog: str, main: Callable[[Sequence[str] | None], int], argv: Sequence[s
     """
     try:
         return main(argv)
-    except (DataError, ModelError, BagError, AdapterError, MessageTypeError, FileExistsError) as exc:
+    except (DataError, ModelError, BagError, AdapterError, CalibrationError, MessageTypeError,
+            FileExistsError) as exc:
         print(f"{prog}: error: {exc}", file=sys.stderr)
         return EXIT_INPUT_ERROR
     except OSError as exc:

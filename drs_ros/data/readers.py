@@ -101,7 +101,8 @@ def load_pairs(sources: Sequence[str | Path]) -> list[Pair]:
             if all(c in header for c in FHWA_COLUMNS):
                 pairs.append(read_fhwa_pair(f))
             else:
-                pairs.append(read_pair_csv(f, name=str(f.relative_to(path)) if path.is_dir() else f.stem))
+                name = str(f.relative_to(path).with_suffix("")) if path.is_dir() else f.stem
+                pairs.append(read_pair_csv(f, name=name))
     names = [p.name for p in pairs]
     if len(set(names)) != len(names):
         dup = next(n for n in names if names.count(n) > 1)

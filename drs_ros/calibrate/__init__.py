@@ -1,0 +1,22 @@
+"""Calibration and evaluation (paper sections 3-4): modified PSO, DE cross-check, pair validation,
+per-pair RMSE tables and the paper's figures.
+
+Public API: :func:`pso`, :func:`differential_evolution`, :class:`Objective`, :func:`fit`,
+:func:`split_pairs`, :func:`validate_pairs`, :func:`evaluate`, :func:`load_bounds`, and
+:class:`CalibrationError`, the one exception class of this subsystem.
+"""
+
+from drs_ros.calibrate.bounds import MODEL_CHOICES, Bounds, load_bounds, split_label
+from drs_ros.calibrate.errors import CalibrationError
+from drs_ros.calibrate.evaluate import Evaluation, evaluate, per_pair_table, summary_table, tukey
+from drs_ros.calibrate.fit import FitResult, fit, make_model, split_pairs
+from drs_ros.calibrate.objective import COLLISION_PENALTY, Objective, PairErrors
+from drs_ros.calibrate.pso import OptimizationResult, differential_evolution, has_converged, pso
+from drs_ros.calibrate.validate import PairIssue, issue_counts, validate_pairs
+
+__all__ = [
+    "COLLISION_PENALTY", "MODEL_CHOICES", "Bounds", "CalibrationError", "Evaluation", "FitResult", "Objective",
+    "OptimizationResult", "PairErrors", "PairIssue", "differential_evolution", "evaluate", "fit", "has_converged",
+    "issue_counts", "load_bounds", "make_model", "per_pair_table", "pso", "split_label", "split_pairs",
+    "summary_table", "tukey", "validate_pairs",
+]

@@ -1,0 +1,73 @@
+"""Parameter bounds per model (``config/bounds_<model>.yaml``), respecting the paper's sign conditions."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+import yaml
+
+from drs_ros.calibrate.errors import CalibrationError
+from drs_ros.model import REGISTRY
+from drs_ros.paths import shipped
+
+MODEL_CHOICES = ("drs-centroid", "drs-clearance", "idm", "drpfm")
+
+
+def split_label(label: str) -> tuple[str, str]:
+    """``drs-centroid`` -> (``drs``, ``centroid``); ``idm`` -> (``idm``, ``centroid``)."""
+    if label not in MODEL_CHOICES:
+        raise CalibrationError(f"model must be one of {', '.join(MODEL_CHOICES)}, got {label!r}")
+    if label.startswith("drs-"):
+        return "drs", label.split("-", 1)[1]
+    return label, "centroid"
+
+
+@dataclass(frozen=True)
+class Bounds:
+    """Box bounds and default optimiser budget of one model.
+
+    Attributes:
+        model: ``drs``, ``idm`` or ``drpfm``.
+        names: The paper's symbols, in Table 1 order.
+        lower, upper: (D,) bounds.
+        particles, iterations: Default PSO budget for this model.
+    """
+
+    model: str
+    names: tuple[str, ...]
+    lower: np.ndarray
+    upper: np.ndarray
+    particles: int
+    iterations: int
+
+
+def load_bounds(model: str, path: str | Path | None = None) -> Bounds:
+    """Load ``config/bounds_<model>.yaml`` (or ``path``).
+
+    Raises:
+        CalibrationError: On a missing/unknown parameter or lower > upper.
+    """
+    path = Path(path) if path else shipped(f"config/bounds_{model}.yaml")
+    try:
+        data = yaml.safe_load(path.read_text(encoding="utf-8"))
+    except (OSError, yaml.YAMLError) as exc:
+        raise CalibrationError(f"{path}: cannot read bounds ({exc})") from None
+    names = REGISTRY[model].parameter_names
+    bounds = data.get("bounds") or {}
+    unknown = set(bounds) - set(names)
+    if unknown:
+        raise CalibrationError(f"{path}: unknown parameter '{sorted(unknown)[0]}'")
+    lower, upper = [], []
+    for name in names:
+        if name not in bounds or len(bounds[name]) != 2:
+            raise CalibrationError(f"{path}: parameter '{name}' needs [lower, upper]")
+        lo, hi = (float(v) for v in bounds[name])
+        if lo > hi:
+            raise CalibrationError(f"{path}: '{name}' has lower {lo:g} > upper {hi:g}")
+        lower.append(lo)
+        upper.append(hi)
+    budget = data.get("budget") or {}
+    return Bounds(model, tuple(names), np.array(lower), np.array(upper), int(budget.get("particles", 40)),
+                  int(budget.get("iterations", 150)))

@@ -1,0 +1,113 @@
+"""Fitting one model to car-following pairs: seeded split, modified PSO or DE, a recorded result."""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass
+
+import numpy as np
+
+from drs_ros.calibrate.bounds import Bounds, load_bounds, split_label
+from drs_ros.calibrate.errors import CalibrationError
+from drs_ros.calibrate.objective import Objective
+from drs_ros.calibrate.pso import OptimizationResult, differential_evolution, pso
+from drs_ros.calibrate.validate import PairIssue
+from drs_ros.model import DRSFollowing, Guards, Pair, ParameterFile, Restrictions
+from drs_ros.model.carfollowing import REGISTRY, CarFollowingModel
+from drs_ros.model.parameters import PARAMETER_CLASSES
+
+
+def split_pairs(names: Sequence[str], train_fraction: float, seed: int) -> tuple[list[str], list[str]]:
+    """Seeded split of pair names into (train, test); the same names and seed give the same split.
+
+    Raises:
+        CalibrationError: If the fraction leaves an empty training set.
+    """
+    if not 0 < train_fraction <= 1:
+        raise CalibrationError(f"--train-fraction must be in (0, 1], got {train_fraction:g}")
+    ordered = sorted(names)
+    perm = np.random.default_rng(seed).permutation(len(ordered))
+    n_train = max(1, round(train_fraction * len(ordered)))
+    train = sorted(ordered[k] for k in perm[:n_train])
+    test = sorted(ordered[k] for k in perm[n_train:])
+    return train, test
+
+
+def make_model(label: str, guards: Guards | None = None) -> CarFollowingModel:
+    """The car-following model of a result label (``drs-centroid``, ``drs-clearance``, ``idm``, ``drpfm``)."""
+    model, distance = split_label(label)
+    if model == "drs":
+        return DRSFollowing(guards, distance=distance)
+    return REGISTRY[model](guards)
+
+
+@dataclass
+class FitResult:
+    """A fitted parameter file and the optimiser's record."""
+
+    parameters: ParameterFile
+    optimization: OptimizationResult
+    train: list[str]
+    test: list[str]
+
+
+def fit(label: str, pairs: Sequence[Pair], optimizer: str = "pso", particles: int | None = None,
+        iterations: int | None = None, seed: int = 0, train_fraction: float = 0.8, split_seed: int = 0,
+        bounds: Bounds | None = None,
+        issues: Sequence[PairIssue] = (), sources: Sequence[str] = (),
+        callback: Callable[[int, float], None] | None = None) -> FitResult:
+    """Fit a model on the training split of ``pairs``.
+
+    Args:
+        label: ``drs-centroid``, ``drs-clearance``, ``idm`` or ``drpfm``.
+        pairs: Validated pairs.
+        optimizer: ``pso`` (modified PSO) or ``de`` (scipy differential evolution).
+        particles, iterations: Budget (default: the bounds file's, per model).
+        seed: Seeds the optimiser.
+        train_fraction: Share of pairs used for fitting.
+        split_seed: Seeds the train/test split (fits with several optimiser seeds share one split).
+        bounds: Parameter bounds (default ``config/bounds_<model>.yaml``).
+        issues: Validation findings, recorded in the result.
+        sources: Data sources, recorded in the result.
+        callback: Progress, called with (iteration, best objective).
+
+    Raises:
+        CalibrationError: On an unknown model or optimizer, or no pairs.
+    """
+    model_name, distance = split_label(label)
+    if not pairs:
+        raise CalibrationError("no usable pairs to fit")
+    bounds = bounds or load_bounds(model_name)
+    particles = particles or bounds.particles
+    iterations = iterations or bounds.iterations
+    train, test = split_pairs([p.name for p in pairs], train_fraction, split_seed)
+    by_name = {p.name: p for p in pairs}
+    model = make_model(label)
+    objective = Objective(model, bounds.names, [by_name[n] for n in train])
+    if optimizer == "pso":
+        result = pso(objective, bounds.lower, bounds.upper, n_particles=particles, iterations=iterations, seed=seed,
+                     callback=callback)
+    elif optimizer == "de":
+        popsize = max(1, round(particles / len(bounds.names)))
+        result = differential_evolution(objective, bounds.lower, bounds.upper, popsize=popsize,
+                                        iterations=iterations, seed=seed, callback=callback)
+    else:
+        raise CalibrationError(f"--optimizer must be pso or de, got {optimizer!r}")
+    errors = objective.errors(result.x[None, :])
+    values = dict(zip(bounds.names, (float(v) for v in result.x)))
+    record = {
+        "label": label, "optimizer": optimizer, "seed": seed, "particles": particles, "iterations": iterations,
+        "iterations_run": result.iterations, "evaluations": result.evaluations, "converged": result.converged,
+        "convergence_rule": "best objective improved by < 1e-4 m over the last 50 iterations",
+        "objective_m": float(result.fun), "train_rmse_mean_m": float(errors.rmse_position.mean()),
+        "train_collisions": int(errors.collided.sum()), "standby_swaps": result.swaps,
+        "train_fraction": train_fraction, "split_seed": split_seed, "n_train": len(train), "n_test": len(test),
+        "data": list(sources),
+        "excluded": [i.describe() for i in issues], "train_pairs": train, "trace": [float(v) for v in result.trace],
+    }
+    params = PARAMETER_CLASSES[model_name].from_mapping(values)
+    pfile = ParameterFile(model=model_name, parameters=params, distance=distance,
+                          restrictions=Restrictions(), guards=Guards(),
+                          description=f"{label} fitted by {optimizer} (seed {seed}) on {len(train)} pairs",
+                          fit=record)
+    return FitResult(pfile, result, train, test)

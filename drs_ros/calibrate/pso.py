@@ -1,0 +1,192 @@
+"""Modified particle swarm optimisation with a standby particle pool (paper section 3.2).
+
+The paper's one sentence: "to avoid falling into local optimization while
+iteratively calculating the local optimal particles in the particle pool, the
+standby particle pool is introduced for iterative calculation, and the better
+particles are replaced by the particles in the previous particle pool." Our
+reading (DESIGN.md section 5):
+
+- global-best PSO, inertia decreasing linearly 0.9 -> 0.4, c1 = c2 = 2, box
+  bounds (positions clipped, the velocity component that hit a bound zeroed),
+  velocities clamped to 20 % of the box, seeded;
+- a standby pool of ``n_standby`` particles sampled uniformly over the bounds
+  and evaluated once;
+- after each iteration, particles that stalled (no personal-best gain for
+  ``stall`` iterations) or are infeasible (non-finite objective), except the
+  holder of the global best, are swapped for the best standby particles when
+  those are better than the stalled particle's personal best (the paper: "the
+  better particles are replaced"); they bring their position and fitness as a
+  fresh personal best and a fresh random velocity, and the swapped-out
+  particles' personal bests return to the pool, so the pool never shrinks.
+  A stalled particle that finds no better standby particle gets a new stall
+  count and stays.
+
+Every iteration evaluates all particles in one vectorised call ``f(X)`` with
+X shaped (particles, dimensions).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass, field
+
+import numpy as np
+
+Objective = Callable[[np.ndarray], np.ndarray]
+
+
+@dataclass
+class OptimizationResult:
+    """Outcome of an optimiser run.
+
+    Attributes:
+        x: Best position (D,).
+        fun: Best objective value.
+        trace: Best objective after each iteration.
+        evaluations: Objective evaluations (particles x calls).
+        iterations: Iterations run.
+        converged: The best value improved by less than ``tol`` over the last ``window`` iterations.
+        swaps: Standby-pool swaps (PSO only).
+    """
+
+    x: np.ndarray
+    fun: float
+    trace: list[float] = field(default_factory=list)
+    evaluations: int = 0
+    iterations: int = 0
+    converged: bool = False
+    swaps: int = 0
+    method: str = "pso"
+
+
+def has_converged(trace: list[float], window: int = 50, tol: float = 1e-4) -> bool:
+    """Whether the best value improved by less than ``tol`` over the last ``window`` iterations."""
+    return len(trace) > window and trace[-window - 1] - trace[-1] < tol
+
+
+def pso(f: Objective, lower: np.ndarray, upper: np.ndarray, n_particles: int = 40, iterations: int = 150,
+        seed: int = 0, stall: int = 10, n_standby: int | None = None, inertia: tuple[float, float] = (0.9, 0.4),
+        c1: float = 2.0, c2: float = 2.0, window: int = 50, tol: float = 1e-4, stop_when_converged: bool = False,
+        callback: Callable[[int, float], None] | None = None) -> OptimizationResult:
+    """Minimise ``f`` over the box [lower, upper].
+
+    Args:
+        f: Vectorised objective, (P, D) -> (P,); non-finite values mark infeasible particles.
+        lower, upper: (D,) bounds.
+        n_particles: Swarm size.
+        iterations: Maximum iterations.
+        seed: Random seed (the run is deterministic for a seed).
+        stall: Iterations without personal-best gain after which a particle is swapped out.
+        n_standby: Standby pool size (default: ``n_particles``).
+        inertia: Start and end inertia weight (linear schedule).
+        c1, c2: Cognitive and social coefficients.
+        window, tol: Convergence test (see :func:`has_converged`).
+        stop_when_converged: Stop early once converged.
+        callback: Called with (iteration, best value) after each iteration.
+    """
+    rng = np.random.default_rng(seed)
+    lower = np.asarray(lower, dtype=np.float64)
+    upper = np.asarray(upper, dtype=np.float64)
+    if np.any(upper < lower):
+        raise ValueError("upper bounds must be >= lower bounds")
+    span = upper - lower
+    vmax = 0.2 * span
+    dim = lower.shape[0]
+    n_standby = n_particles if n_standby is None else n_standby
+
+    def evaluate(x: np.ndarray) -> np.ndarray:
+        values = np.asarray(f(x), dtype=np.float64)
+        return np.where(np.isfinite(values), values, np.inf)
+
+    x = lower + rng.random((n_particles, dim)) * span
+    v = rng.uniform(-1.0, 1.0, (n_particles, dim)) * vmax
+    fx = evaluate(x)
+    pool_x = lower + rng.random((n_standby, dim)) * span
+    pool_f = evaluate(pool_x) if n_standby else np.empty(0)
+    evaluations = n_particles + n_standby
+    pbest, pbest_f = x.copy(), fx.copy()
+    since_gain = np.zeros(n_particles, dtype=np.int64)
+    g = int(np.argmin(pbest_f))
+    gbest, gbest_f = pbest[g].copy(), float(pbest_f[g])
+    if n_standby and pool_f.min() < gbest_f:
+        k = int(np.argmin(pool_f))
+        gbest, gbest_f = pool_x[k].copy(), float(pool_f[k])
+    result = OptimizationResult(gbest, gbest_f, method="pso")
+    for it in range(iterations):
+        w = inertia[0] + (inertia[1] - inertia[0]) * it / max(1, iterations - 1)
+        r1, r2 = rng.random((n_particles, dim)), rng.random((n_particles, dim))
+        v = np.clip(w * v + c1 * r1 * (pbest - x) + c2 * r2 * (gbest - x), -vmax, vmax)
+        x = x + v
+        hit = (x < lower) | (x > upper)
+        x = np.clip(x, lower, upper)
+        v[hit] = 0.0
+        fx = evaluate(x)
+        evaluations += n_particles
+        gain = fx < pbest_f
+        pbest[gain], pbest_f[gain] = x[gain], fx[gain]
+        since_gain = np.where(gain, 0, since_gain + 1)
+
+        # Standby pool: stalled or infeasible particles give way to better standby particles.
+        # The particle holding the global best is never swapped out.
+        g = int(np.argmin(pbest_f))
+        candidates = (since_gain >= stall) | ~np.isfinite(fx)
+        candidates[g] = False
+        out = np.flatnonzero(candidates)
+        if out.size and n_standby:
+            out = out[np.argsort(-pbest_f[out], kind="stable")][: n_standby]     # worst first
+            best_pool = np.argsort(pool_f, kind="stable")[: out.size]
+            better = pool_f[best_pool] < pbest_f[out]
+            out, best_pool = out[better], best_pool[better]
+            since_gain[np.flatnonzero(candidates)] = 0
+            old_x, old_f = pbest[out].copy(), pbest_f[out].copy()
+            x[out] = pool_x[best_pool]
+            pbest[out], pbest_f[out] = pool_x[best_pool], pool_f[best_pool]
+            v[out] = rng.uniform(-1.0, 1.0, (out.size, dim)) * vmax
+            pool_x[best_pool], pool_f[best_pool] = old_x, old_f
+            result.swaps += int(out.size)
+
+        g = int(np.argmin(pbest_f))
+        if pbest_f[g] < gbest_f:
+            gbest, gbest_f = pbest[g].copy(), float(pbest_f[g])
+        result.trace.append(gbest_f)
+        if callback is not None:
+            callback(it, gbest_f)
+        if stop_when_converged and has_converged(result.trace, window, tol):
+            break
+    result.x, result.fun = gbest, gbest_f
+    result.iterations = len(result.trace)
+    result.evaluations = evaluations
+    result.converged = has_converged(result.trace, window, tol)
+    return result
+
+
+def differential_evolution(f: Objective, lower: np.ndarray, upper: np.ndarray, popsize: int = 15,
+                           iterations: int = 300, seed: int = 0, window: int = 50, tol: float = 1e-4,
+                           callback: Callable[[int, float], None] | None = None) -> OptimizationResult:
+    """scipy's differential evolution on the same vectorised objective (a cross-check of the PSO).
+
+    The population of ``popsize * D`` members is evaluated in one call per generation
+    (``vectorized=True``); no polishing, so that only the objective's own evaluations count.
+    """
+    from scipy.optimize import differential_evolution as scipy_de
+
+    trace: list[float] = []
+    evaluations = 0
+
+    def vectorised(xt: np.ndarray) -> np.ndarray:
+        nonlocal evaluations
+        x = np.atleast_2d(xt.T)
+        evaluations += x.shape[0]
+        values = np.asarray(f(x), dtype=np.float64)
+        return np.where(np.isfinite(values), values, 1e300)
+
+    def on_generation(intermediate_result) -> bool:  # scipy >= 1.12 passes an OptimizeResult
+        trace.append(float(intermediate_result.fun))
+        if callback is not None:
+            callback(len(trace) - 1, trace[-1])
+        return has_converged(trace, window, tol)
+
+    res = scipy_de(vectorised, list(zip(lower, upper)), popsize=popsize, maxiter=iterations, seed=seed,
+                   vectorized=True, updating="deferred", polish=False, tol=0.0, atol=0.0, callback=on_generation)
+    return OptimizationResult(np.asarray(res.x), float(res.fun), trace, evaluations, len(trace),
+                              has_converged(trace, window, tol), method="de")
