@@ -22,6 +22,7 @@ import sys
 import time
 from collections import Counter, deque
 from collections.abc import Sequence
+from dataclasses import replace
 from typing import Any
 
 import numpy as np
@@ -36,7 +37,6 @@ from sensor_msgs.msg import PointCloud2
 from visualization_msgs.msg import MarkerArray
 
 from drs_ros.model import ParameterFile, assess, load_parameters, load_road
-from drs_ros.model.parameters import Guards
 from drs_ros.paths import shipped
 from drs_ros.ros_util import ros_session
 from msg_adapters import rclpy_types, risk_to_cloud, risk_to_markers
@@ -133,13 +133,11 @@ class RiskNode(Node):
         pfile = load_parameters(p["params_file"] or shipped("config/drs_paper.yaml"))
         if pfile.model != "drs":
             raise ValueError(f"{p['params_file']}: risk_node needs a DRS parameter file, got '{pfile.model}'")
-        g = pfile.guards
-        guards = Guards(**{**g.__dict__, "interaction_range": float(p["interaction_range"]),
-                           "level_thresholds": (float(p["level_caution"]), float(p["level_warning"]),
-                                                float(p["level_critical"]))})
+        guards = replace(pfile.guards, interaction_range=float(p["interaction_range"]),
+                         level_thresholds=(float(p["level_caution"]), float(p["level_warning"]),
+                                           float(p["level_critical"])))
         guards.validate("risk_node parameters")
-        return ParameterFile(pfile.model, pfile.parameters, pfile.distance, pfile.restrictions, guards,
-                             pfile.description, pfile.fit)
+        return replace(pfile, guards=guards)
 
     # --- callbacks --------------------------------------------------------------------------
 

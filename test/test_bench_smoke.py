@@ -15,6 +15,7 @@ from test.netns import netns_available
 @pytest.mark.parametrize("script, keys", [
     ("bench/core_tick.py", {"tick_ms", "sim_steps_per_s"}),
     ("bench/replay.py", {"replay_x_realtime"}),
+    ("bench/calibration.py", {"fit_s", "sim_steps_per_s"}),
     pytest.param("bench/node_latency.py", {"latency_ms", "missed_ticks"},
                  marks=pytest.mark.skipif(not netns_available(), reason="needs a private network namespace")),
 ])

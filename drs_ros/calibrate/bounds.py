@@ -6,10 +6,10 @@ from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
-import yaml
 
 from drs_ros.calibrate.errors import CalibrationError
 from drs_ros.model import REGISTRY
+from drs_ros.model.yamlio import load_yaml
 from drs_ros.paths import shipped
 
 MODEL_CHOICES = ("drs-centroid", "drs-clearance", "idm", "drpfm")
@@ -50,10 +50,9 @@ def load_bounds(model: str, path: str | Path | None = None) -> Bounds:
         CalibrationError: On a missing/unknown parameter or lower > upper.
     """
     path = Path(path) if path else shipped(f"config/bounds_{model}.yaml")
-    try:
-        data = yaml.safe_load(path.read_text(encoding="utf-8"))
-    except (OSError, yaml.YAMLError) as exc:
-        raise CalibrationError(f"{path}: cannot read bounds ({exc})") from None
+    data = load_yaml(path, CalibrationError, "bounds file")
+    if not isinstance(data, dict):
+        raise CalibrationError(f"{path}: a bounds file is a YAML mapping with 'bounds'")
     names = REGISTRY[model].parameter_names
     bounds = data.get("bounds") or {}
     unknown = set(bounds) - set(names)

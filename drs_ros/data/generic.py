@@ -22,7 +22,6 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
-import yaml
 
 from drs_ros.data.errors import DataError
 from drs_ros.data.tables import read_numeric_csv
@@ -35,6 +34,7 @@ from drs_ros.data.tracks import (
     recording_from_tracks,
     resample,
 )
+from drs_ros.model.yamlio import load_yaml
 
 PAPER_COLUMNS = {"id": "id", "t": "time", "x": "x", "y": "y", "v": "speed", "a": "acceleration",
                  "length": "length", "width": "width", "lane": "lane"}
@@ -103,14 +103,7 @@ class ColumnMapping:
         Raises:
             DataError: If unreadable or invalid.
         """
-        path = Path(path)
-        try:
-            data = yaml.safe_load(path.read_text(encoding="utf-8"))
-        except OSError as exc:
-            raise DataError(f"{path}: cannot read mapping ({exc.strerror})") from None
-        except yaml.YAMLError as exc:
-            raise DataError(f"{path}: not valid YAML ({exc})".replace("\n", " ")) from None
-        return cls.from_mapping(data or {}, str(path))
+        return cls.from_mapping(load_yaml(path, DataError, "mapping") or {}, str(path))
 
     def with_columns(self, overrides: Mapping[str, str]) -> ColumnMapping:
         """A copy with some field -> header entries replaced."""

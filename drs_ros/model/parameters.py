@@ -25,6 +25,7 @@ from typing import Any, ClassVar
 import yaml
 
 from drs_ros.model.errors import ParameterError
+from drs_ros.model.yamlio import load_yaml
 
 # YAML keys that are not valid Python identifiers map onto these field names.
 _YAML_TO_FIELD = {"lambda": "lambda_"}
@@ -365,16 +366,7 @@ def load_parameters(path: str | Path) -> ParameterFile:
     Raises:
         ParameterError: If the file is missing, not YAML, or invalid (the message names the key).
     """
-    path = Path(path)
-    try:
-        text = path.read_text(encoding="utf-8")
-    except OSError as exc:
-        raise ParameterError(f"{path}: cannot read parameter file ({exc.strerror})") from None
-    try:
-        data = yaml.safe_load(text)
-    except yaml.YAMLError as exc:
-        raise ParameterError(f"{path}: not valid YAML ({exc})".replace("\n", " ")) from None
-    return parse_parameters(data, str(path))
+    return parse_parameters(load_yaml(path, ParameterError, "parameter file"), str(path))
 
 
 def save_parameters(pfile: ParameterFile, path: str | Path, overwrite: bool = False) -> None:

@@ -20,6 +20,7 @@ import numpy as np
 import yaml
 
 from drs_ros.model.errors import RoadError
+from drs_ros.model.yamlio import load_yaml
 
 LINE_KINDS = ("edge", "solid", "dashed")
 
@@ -160,14 +161,7 @@ def load_road(path: str | Path) -> Road:
     Raises:
         RoadError: If the file cannot be read or is malformed.
     """
-    path = Path(path)
-    try:
-        data = yaml.safe_load(path.read_text(encoding="utf-8"))
-    except OSError as exc:
-        raise RoadError(f"{path}: cannot read road file ({exc.strerror})") from None
-    except yaml.YAMLError as exc:
-        raise RoadError(f"{path}: not valid YAML ({exc})".replace("\n", " ")) from None
-    return parse_road(data, str(path))
+    return parse_road(load_yaml(path, RoadError, "road file"), str(path))
 
 
 def save_road(road: Road, path: str | Path) -> None:
