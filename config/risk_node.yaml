@@ -7,7 +7,7 @@
     input_format: cloud          # cloud (PointCloud2) | markers (MarkerArray of CUBEs)
     rate_hz: 10.0
     frame_id: map
-    params_file: ""              # empty: the shipped paper set (config/drs_paper.yaml)
+    params_file: ""              # empty: the project's default DRS set (README, docs/results.md)
     road_file: ""                # empty: no restriction field
     interaction_range: 150.0
     stale_timeout: 0.5

@@ -21,3 +21,10 @@ for model in idm drpfm drs-centroid drs-clearance; do
   $CAL fit --model $model --optimizer de --pairs $PAIRS --drop-invalid --seed 0 --split-seed 0 \
     --out $OUT/fits/${model}_de_seed0.yaml --force
 done
+# DRS has 12 parameters: at 600 iterations its fits miss the convergence rule, so on NGSIM it
+# also gets a longer run (2,000 iterations) per distance variant.
+[ "$DATASET" = ngsim ] || exit 0
+for model in drs-centroid drs-clearance; do
+  $CAL fit --model $model --pairs $PAIRS --drop-invalid --seed 0 --split-seed 0 --iterations 2000 \
+    --out $OUT/fits/${model}_pso2000_seed0.yaml --force
+done

@@ -37,7 +37,7 @@ from sensor_msgs.msg import PointCloud2
 from visualization_msgs.msg import MarkerArray
 
 from drs_ros.model import ParameterFile, assess, load_parameters, load_road
-from drs_ros.paths import shipped
+from drs_ros.paths import DEFAULT_DRS_PARAMETERS, shipped
 from drs_ros.ros_util import ros_session
 from msg_adapters import rclpy_types, risk_to_cloud, risk_to_markers
 from msg_adapters.pipeline import INPUT_FORMATS, InputFrame, ObjectPipeline
@@ -69,7 +69,7 @@ PARAMETERS: dict[str, tuple[Any, ParameterDescriptor]] = {
     "input_format": ("cloud", _text("cloud (PointCloud2, one point per object) or markers (MarkerArray of CUBEs)")),
     "rate_hz": (10.0, _float("assessment rate (Hz): the newest frame is assessed once per tick", 0.1, 100.0)),
     "frame_id": ("map", _text("the only accepted input frame id; outputs keep the input header")),
-    "params_file": ("", _text("DRS parameter YAML; empty: the shipped paper set config/drs_paper.yaml")),
+    "params_file": ("", _text("DRS parameter YAML; empty: the project's default set (README)")),
     "road_file": ("", _text("road YAML with edge/solid/dashed lines; empty: no restriction field")),
     "interaction_range": (150.0, _float("vehicle-vehicle interaction range (m)", 1.0, 1000.0)),
     "stale_timeout": (0.5, _float("seconds without input after which nothing is published and "
@@ -130,7 +130,7 @@ class RiskNode(Node):
             f"{p['input_format']} input on {p['input_topic']}, {p['rate_hz']:g} Hz")
 
     def _model_config(self, p: dict[str, Any]) -> ParameterFile:
-        pfile = load_parameters(p["params_file"] or shipped("config/drs_paper.yaml"))
+        pfile = load_parameters(p["params_file"] or shipped(DEFAULT_DRS_PARAMETERS))
         if pfile.model != "drs":
             raise ValueError(f"{p['params_file']}: risk_node needs a DRS parameter file, got '{pfile.model}'")
         guards = replace(pfile.guards, interaction_range=float(p["interaction_range"]),

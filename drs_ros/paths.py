@@ -7,6 +7,9 @@ from collections.abc import Iterator
 from pathlib import Path
 
 SOURCE_ROOT = Path(__file__).resolve().parents[1]
+# The project-wide default DRS parameter set (risk_node, drs_bag replay, drs_assess); chosen from
+# held-out results, see docs/results.md.
+DEFAULT_DRS_PARAMETERS = "config/drs_clearance_ngsim.yaml"
 
 
 def share_candidates() -> Iterator[Path]:

@@ -130,8 +130,7 @@ def objects_to_frame(points: np.ndarray, max_objects: int = 5000) -> DecodedObje
     else:
         yaw = np.where(speed > HEADING_MIN_SPEED, np.arctan2(vy, vx), 0.0)
     if flags["has_velocity"] and flags["has_yaw"]:
-        # Speed along the heading; a reverse-moving object has speed >= 0 along -heading
-        # only in theory: keep |v|, the model takes v >= 0.
+        # Speed along the heading, as a magnitude: the model's v is >= 0.
         speed = np.abs(vx * np.cos(yaw) + vy * np.sin(yaw))
     accel = (p["ax"] * np.cos(yaw) + p["ay"] * np.sin(yaw)).astype(np.float64) if flags["has_acceleration"] \
         else np.zeros(keep.shape[0])

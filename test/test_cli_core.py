@@ -13,7 +13,7 @@ import pytest
 
 from drs_ros.data import read_pair_csv, read_scene
 from drs_ros.model import PairBatch, assess, load_parameters, load_road, model_from_parameters, simulate
-from test.conftest import FIXTURES, ROOT
+from test.conftest import FIXTURES, ROOT, default_drs_parameters
 
 PAIR = FIXTURES / "pairs" / "fhwa_HV_run-1-veh-68-pair-32.csv"
 
@@ -38,7 +38,7 @@ def test_assess_small_scene_matches_library(tmp_path):
                                    "accel", "accel_lat", "leader_id", "gap", "ttc", "level"]
     assert len(table) == 8
     recording = read_scene(FIXTURES / "scene_small.csv")
-    pfile = load_parameters(ROOT / "config" / "drs_paper.yaml")
+    pfile = default_drs_parameters()
     first = assess(recording.frames[0], pfile)
     rows = table[table.t == 0.0]
     np.testing.assert_allclose(rows.accel, first.accel, rtol=1e-12)
@@ -59,7 +59,7 @@ def test_assess_with_road_and_refusal_to_overwrite(tmp_path):
     again = run("assess", scene, "--road", road, "--out", out)
     assert again.returncode == 1 and "refusing to overwrite" in again.stderr
     recording = read_scene(scene)
-    risk = assess(recording.frames[50], load_parameters(ROOT / "config" / "drs_paper.yaml"), load_road(road))
+    risk = assess(recording.frames[50], default_drs_parameters(), load_road(road))
     rows = table[np.isclose(table.t, recording.times[50])]
     np.testing.assert_allclose(rows.field_restriction, risk.field_restriction, rtol=1e-12)
 

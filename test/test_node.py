@@ -25,7 +25,7 @@ from msg_adapters import (
 from msg_adapters.estimation import TrackEstimator
 from msg_adapters.objects import objects_to_frame
 from msg_adapters.pipeline import ObjectPipeline
-from test.conftest import ROOT
+from test.conftest import ROOT, default_drs_parameters
 from test.netns import requires_netns, run_in_netns
 
 BAGS = ROOT / "bags"
@@ -87,8 +87,8 @@ echo "node_rc=$NODE_RC stop_ms=$(( ($(date +%s%N) - T0) / 1000000 ))"
 
 @pytest.fixture(scope="module")
 def offline(tmp_path_factory):
-    """Offline replays of the sample bags, keyed by bag name."""
-    config = load_parameters(ROOT / "config" / "drs_paper.yaml")
+    """Offline replays of the sample bags with the node's default parameters, keyed by bag name."""
+    config = default_drs_parameters()
     out = {}
     for name in ("sumo_highway", "openacc_platoon"):
         target = tmp_path_factory.mktemp("offline") / name
@@ -188,7 +188,7 @@ def test_bad_input_is_dropped_counted_and_never_published(tmp_path):
     max_objects = 60
     bad_bag = tmp_path / "bad"
     _bad_input_bag(bad_bag, recording.frames[:110], max_objects)
-    config = load_parameters(ROOT / "config" / "drs_paper.yaml")
+    config = default_drs_parameters()
 
     # What the node must do with each message: the same pipeline, offline.
     pipeline = ObjectPipeline(max_objects=max_objects, track_timeout=1.0)

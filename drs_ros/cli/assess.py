@@ -11,14 +11,14 @@ import numpy as np
 from drs_ros.cli.common import parser, progress, run
 from drs_ros.data import RISK_COLUMNS, SCENE_COLUMNS, atomic_path, read_scene, risk_table, write_table
 from drs_ros.model import assess, load_parameters, load_road
-from drs_ros.paths import shipped
+from drs_ros.paths import DEFAULT_DRS_PARAMETERS, shipped
 
 PROG = "drs_assess"
 
 
 def default_params_path() -> Path:
-    """The shipped paper parameter set (``config/drs_paper.yaml``)."""
-    return shipped("config/drs_paper.yaml")
+    """The project's default DRS parameter set (:data:`drs_ros.paths.DEFAULT_DRS_PARAMETERS`)."""
+    return shipped(DEFAULT_DRS_PARAMETERS)
 
 
 def main(argv: Sequence[str] | None = None) -> int:
@@ -32,7 +32,7 @@ OUT columns: {",".join(RISK_COLUMNS)}
 (gap and ttc are inf where there is no leader / no closing).""")
     ap.add_argument("scene", type=Path, help="scene CSV file")
     ap.add_argument("--params", type=Path, default=None,
-                    help="DRS parameter YAML (default: the paper's Table 1, config/drs_paper.yaml)")
+                    help="DRS parameter YAML (default: the project's default set, see README)")
     ap.add_argument("--road", type=Path, default=None, help="road file YAML (restriction lines)")
     ap.add_argument("--out", type=Path, default=None,
                     help="output CSV (.parquet for Parquet); default: print CSV to stdout")

@@ -51,9 +51,9 @@ def _info(args) -> int:
 def _replay(args) -> int:
     from drs_ros.bag.replay import replay_bag
     from drs_ros.model import load_parameters, load_road
-    from drs_ros.paths import shipped
+    from drs_ros.paths import DEFAULT_DRS_PARAMETERS, shipped
 
-    config = load_parameters(args.params or shipped("config/drs_paper.yaml"))
+    config = load_parameters(args.params or shipped(DEFAULT_DRS_PARAMETERS))
     road = load_road(args.road) if args.road else None
     summary = replay_bag(args.bag, args.out, config, road=road, markers=args.markers,
                          input_format=args.input_format, frame_id=args.frame_id,
@@ -118,7 +118,8 @@ def main(argv: Sequence[str] | None = None) -> int:
                        "/drs/markers with --markers) plus risk.parquet, risk.csv and summary.yaml.")
     p.add_argument("bag", type=Path, help="input bag directory")
     p.add_argument("--out", required=True, type=Path, help="output directory (must not exist)")
-    p.add_argument("--params", type=Path, default=None, help="DRS parameter YAML (default config/drs_paper.yaml)")
+    p.add_argument("--params", type=Path, default=None,
+                   help="DRS parameter YAML (default: the project's default set, see README)")
     p.add_argument("--road", type=Path, default=None, help="road YAML (default: the bag's road.yaml)")
     p.add_argument("--markers", action="store_true", help="also write /drs/markers")
     p.add_argument("--input-format", choices=("cloud", "markers"), default="cloud",

@@ -1,0 +1,551 @@
+model: idm
+description: idm fitted by pso (seed 0) on 114 pairs
+parameters:
+  v0: 34.67998426539616
+  a_max: 0.8505429678585542
+  b: 2.292657152992513
+  s0: 8.0
+  T: 0.7039025902249864
+  delta: 8.0
+guards:
+  interaction_range: 150.0
+  max_heading_difference: 90.0
+  k_min: 0.5
+  c_min: 0.05
+  restriction_range: 10.0
+  lane_change_lateral_speed: 0.5
+  leader_lateral_tolerance: 1.8
+  v_cap: 50.0
+  field_max: 1.0e+300
+  accel_saturation: 50.0
+  exponent_clip: 700.0
+  level_thresholds:
+  - -1.5
+  - -3.0
+  - -6.0
+fit:
+  label: idm
+  optimizer: pso
+  seed: 0
+  particles: 40
+  iterations: 300
+  iterations_run: 300
+  evaluations: 12080
+  converged: true
+  convergence_rule: best objective improved by < 1e-4 m over the last 50 iterations
+  objective_m: 10.471545581785948
+  train_rmse_mean_m: 10.471545581785948
+  train_collisions: 0
+  standby_swaps: 0
+  train_fraction: 0.8
+  split_seed: 0
+  n_train: 114
+  n_test: 29
+  data:
+  - ../shared/data/fhwa_stol_pairs
+  excluded:
+  - 'CAV/run-1-veh-68-pair-8: fewer than 50 steps (after any split) (excluded, 43
+    steps)'
+  - 'CAV/run-1-veh-9-pair-6: fewer than 50 steps (after any split) (excluded, 36 steps)'
+  - 'CAV/run-11-veh-30-pair-1498: fewer than 50 steps (after any split) (excluded,
+    26 steps)'
+  - 'CAV/run-11-veh-32-pair-1495: fewer than 50 steps (after any split) (excluded,
+    33 steps)'
+  - 'CAV/run-11-veh-36-pair-1496: fewer than 50 steps (after any split) (excluded,
+    25 steps)'
+  - 'CAV/run-20-veh-2-pair-2049: fewer than 50 steps (after any split) (excluded,
+    37 steps)'
+  - 'CAV/run-21-veh-88-pair-2171: fewer than 50 steps (after any split) (excluded,
+    35 steps)'
+  - 'CAV/run-3-veh-53-pair-219: fewer than 50 steps (after any split) (excluded, 49
+    steps)'
+  - 'CAV/run-7-veh-84-pair-429: fewer than 50 steps (after any split) (excluded, 46
+    steps)'
+  - 'CAV/run-8-veh-206-pair-643: fewer than 50 steps (after any split) (excluded,
+    14 steps)'
+  - 'CAV/run-8-veh-209-pair-645: fewer than 50 steps (after any split) (excluded,
+    46 steps)'
+  - 'CAV/run-8-veh-6-pair-636: fewer than 50 steps (after any split) (excluded, 44
+    steps)'
+  - 'HV/run-1-veh-9-pair-111: fewer than 50 steps (after any split) (excluded, 30
+    steps)'
+  - 'HV/run-11-veh-36-pair-1502: fewer than 50 steps (after any split) (excluded,
+    33 steps)'
+  - 'HV/run-18-veh-11-pair-1651: fewer than 50 steps (after any split) (excluded,
+    21 steps)'
+  - 'HV/run-18-veh-17-pair-1634: fewer than 50 steps (after any split) (excluded,
+    30 steps)'
+  - 'HV/run-18-veh-32-pair-1715: fewer than 50 steps (after any split) (excluded,
+    44 steps)'
+  - 'HV/run-18-veh-4-pair-1656: fewer than 50 steps (after any split) (excluded, 16
+    steps)'
+  - 'HV/run-19-veh-48-pair-1926: fewer than 50 steps (after any split) (excluded,
+    26 steps)'
+  - 'HV/run-19-veh-55-pair-2023: fewer than 50 steps (after any split) (excluded,
+    33 steps)'
+  - 'HV/run-19-veh-78-pair-1858: fewer than 50 steps (after any split) (excluded,
+    19 steps)'
+  - 'HV/run-19-veh-78-pair-1936: fewer than 50 steps (after any split) (excluded,
+    11 steps)'
+  - 'HV/run-20-veh-2-pair-2040: fewer than 50 steps (after any split) (excluded, 14
+    steps)'
+  - 'HV/run-20-veh-2-pair-2044: fewer than 50 steps (after any split) (excluded, 15
+    steps)'
+  - 'HV/run-20-veh-4-pair-2035: fewer than 50 steps (after any split) (excluded, 28
+    steps)'
+  - 'HV/run-21-veh-17-pair-2148: fewer than 50 steps (after any split) (excluded,
+    33 steps)'
+  - 'HV/run-21-veh-71-pair-2293: fewer than 50 steps (after any split) (excluded,
+    32 steps)'
+  - 'HV/run-21-veh-88-pair-2235: fewer than 50 steps (after any split) (excluded,
+    32 steps)'
+  - 'HV/run-21-veh-88-pair-2274: fewer than 50 steps (after any split) (excluded,
+    19 steps)'
+  - 'HV/run-3-veh-31-pair-187: fewer than 50 steps (after any split) (excluded, 28
+    steps)'
+  - 'HV/run-3-veh-35-pair-206: fewer than 50 steps (after any split) (excluded, 33
+    steps)'
+  - 'HV/run-3-veh-35-pair-266: fewer than 50 steps (after any split) (excluded, 18
+    steps)'
+  - 'HV/run-3-veh-53-pair-339: fewer than 50 steps (after any split) (excluded, 28
+    steps)'
+  - 'HV/run-3-veh-71-pair-288: fewer than 50 steps (after any split) (excluded, 32
+    steps)'
+  - 'HV/run-3-veh-71-pair-307: fewer than 50 steps (after any split) (excluded, 34
+    steps)'
+  - 'HV/run-3-veh-83-pair-317: fewer than 50 steps (after any split) (excluded, 15
+    steps)'
+  - 'HV/run-3-veh-83-pair-353: fewer than 50 steps (after any split) (excluded, 30
+    steps)'
+  - 'HV/run-7-veh-21-pair-417: fewer than 50 steps (after any split) (excluded, 26
+    steps)'
+  - 'HV/run-7-veh-84-pair-559: fewer than 50 steps (after any split) (excluded, 45
+    steps)'
+  - 'HV/run-8-veh-150-pair-615: fewer than 50 steps (after any split) (excluded, 34
+    steps)'
+  - 'HV/run-8-veh-180-pair-1089: fewer than 50 steps (after any split) (excluded,
+    13 steps)'
+  - 'HV/run-8-veh-180-pair-1099: fewer than 50 steps (after any split) (excluded,
+    37 steps)'
+  - 'HV/run-8-veh-6-pair-658: fewer than 50 steps (after any split) (excluded, 22
+    steps)'
+  - 'HV/run-8-veh-60-pair-1144: fewer than 50 steps (after any split) (excluded, 14
+    steps)'
+  - 'HV/run-8-veh-60-pair-1160: fewer than 50 steps (after any split) (excluded, 46
+    steps)'
+  train_pairs:
+  - CAV/run-1-veh-16-pair-7
+  - CAV/run-1-veh-77-pair-9
+  - CAV/run-11-veh-105-pair-1497
+  - CAV/run-18-veh-11-pair-1667
+  - CAV/run-18-veh-17-pair-1668
+  - CAV/run-18-veh-32-pair-1670
+  - CAV/run-18-veh-4-pair-1669
+  - CAV/run-19-veh-48-pair-1862
+  - CAV/run-19-veh-51-pair-1860
+  - CAV/run-19-veh-55-pair-1861
+  - CAV/run-19-veh-78-pair-1863
+  - CAV/run-20-veh-30-pair-2052
+  - CAV/run-20-veh-34-pair-2051
+  - CAV/run-20-veh-49-pair-2053
+  - CAV/run-21-veh-17-pair-2168
+  - CAV/run-21-veh-3-pair-2173
+  - CAV/run-21-veh-39-pair-2169
+  - CAV/run-21-veh-48-pair-2170
+  - CAV/run-21-veh-71-pair-2172
+  - CAV/run-3-veh-31-pair-220
+  - CAV/run-3-veh-35-pair-222
+  - CAV/run-3-veh-68-pair-223
+  - CAV/run-3-veh-71-pair-224
+  - CAV/run-3-veh-83-pair-225
+  - CAV/run-7-veh-21-pair-424
+  - CAV/run-7-veh-41-pair-425
+  - CAV/run-7-veh-44-pair-427
+  - CAV/run-7-veh-69-pair-426
+  - CAV/run-8-veh-60-pair-638
+  - CAV/run-8-veh-61-pair-637
+  - CAV/run-9-veh-64-pair-1393
+  - HV/run-1-veh-16-pair-18
+  - HV/run-1-veh-68-pair-32
+  - HV/run-1-veh-77-pair-134
+  - HV/run-1-veh-77-pair-136
+  - HV/run-1-veh-77-pair-58
+  - HV/run-1-veh-9-pair-11
+  - HV/run-1-veh-9-pair-63
+  - HV/run-1-veh-9-pair-82
+  - HV/run-11-veh-105-pair-1612
+  - HV/run-11-veh-30-pair-1479
+  - HV/run-11-veh-30-pair-1493
+  - HV/run-11-veh-30-pair-1504
+  - HV/run-11-veh-30-pair-1590
+  - HV/run-11-veh-32-pair-1501
+  - HV/run-18-veh-17-pair-1648
+  - HV/run-18-veh-17-pair-1660
+  - HV/run-18-veh-17-pair-1696
+  - HV/run-18-veh-17-pair-1736
+  - HV/run-18-veh-4-pair-1662
+  - HV/run-18-veh-4-pair-1671
+  - HV/run-18-veh-4-pair-1719
+  - HV/run-19-veh-48-pair-1886
+  - HV/run-19-veh-48-pair-1912
+  - HV/run-19-veh-48-pair-1953
+  - HV/run-19-veh-48-pair-1968
+  - HV/run-19-veh-51-pair-1916
+  - HV/run-19-veh-51-pair-1979
+  - HV/run-19-veh-55-pair-1918
+  - HV/run-19-veh-55-pair-1943
+  - HV/run-19-veh-78-pair-1967
+  - HV/run-19-veh-78-pair-1998
+  - HV/run-20-veh-30-pair-2103
+  - HV/run-20-veh-34-pair-2102
+  - HV/run-20-veh-49-pair-2046
+  - HV/run-21-veh-17-pair-2184
+  - HV/run-21-veh-3-pair-2218
+  - HV/run-21-veh-39-pair-2165
+  - HV/run-21-veh-48-pair-2155
+  - HV/run-21-veh-71-pair-2143
+  - HV/run-21-veh-71-pair-2234
+  - HV/run-21-veh-88-pair-2142
+  - HV/run-3-veh-31-pair-207
+  - HV/run-3-veh-35-pair-199
+  - HV/run-3-veh-53-pair-198
+  - HV/run-3-veh-53-pair-208
+  - HV/run-3-veh-53-pair-261
+  - HV/run-3-veh-68-pair-232
+  - HV/run-3-veh-68-pair-286
+  - HV/run-3-veh-68-pair-357
+  - HV/run-3-veh-71-pair-218
+  - HV/run-3-veh-71-pair-297
+  - HV/run-3-veh-71-pair-356
+  - HV/run-3-veh-83-pair-325
+  - HV/run-7-veh-21-pair-433
+  - HV/run-7-veh-21-pair-477
+  - HV/run-7-veh-41-pair-436
+  - HV/run-7-veh-41-pair-450
+  - HV/run-7-veh-41-pair-500
+  - HV/run-7-veh-44-pair-475
+  - HV/run-7-veh-44-pair-487
+  - HV/run-7-veh-44-pair-508
+  - HV/run-7-veh-44-pair-563
+  - HV/run-7-veh-49-pair-440
+  - HV/run-7-veh-69-pair-480
+  - HV/run-7-veh-69-pair-492
+  - HV/run-7-veh-69-pair-506
+  - HV/run-7-veh-78-pair-482
+  - HV/run-7-veh-78-pair-568
+  - HV/run-7-veh-84-pair-545
+  - HV/run-7-veh-84-pair-564
+  - HV/run-8-veh-150-pair-1174
+  - HV/run-8-veh-150-pair-940
+  - HV/run-8-veh-150-pair-973
+  - HV/run-8-veh-180-pair-1141
+  - HV/run-8-veh-206-pair-1091
+  - HV/run-8-veh-206-pair-1104
+  - HV/run-8-veh-209-pair-1097
+  - HV/run-8-veh-209-pair-1151
+  - HV/run-8-veh-60-pair-789
+  - HV/run-8-veh-60-pair-805
+  - HV/run-8-veh-61-pair-652
+  - HV/run-8-veh-61-pair-790
+  - HV/run-9-veh-64-pair-1412
+  trace:
+  - 11.324752511998282
+  - 10.999067274720899
+  - 10.63681963808758
+  - 10.582504446607503
+  - 10.582504446607503
+  - 10.582504446607503
+  - 10.582504446607503
+  - 10.55595412978581
+  - 10.544759979860263
+  - 10.539970502932627
+  - 10.514013219501816
+  - 10.510961757339418
+  - 10.510961757339418
+  - 10.510961757339418
+  - 10.510961757339418
+  - 10.500756661256355
+  - 10.500756661256355
+  - 10.500756661256355
+  - 10.500756661256355
+  - 10.500756661256355
+  - 10.500756661256355
+  - 10.500756661256355
+  - 10.500756661256355
+  - 10.500756661256355
+  - 10.500756661256355
+  - 10.500756661256355
+  - 10.500756661256355
+  - 10.495565880707687
+  - 10.495565880707687
+  - 10.489967974325571
+  - 10.489967974325571
+  - 10.489967974325571
+  - 10.489967974325571
+  - 10.489967974325571
+  - 10.489967974325571
+  - 10.489967974325571
+  - 10.489967974325571
+  - 10.482162754994699
+  - 10.482162754994699
+  - 10.482162754994699
+  - 10.482162754994699
+  - 10.47727392433982
+  - 10.47727392433982
+  - 10.47727392433982
+  - 10.47727392433982
+  - 10.47727392433982
+  - 10.47727392433982
+  - 10.47727392433982
+  - 10.47727392433982
+  - 10.47727392433982
+  - 10.47727392433982
+  - 10.47727392433982
+  - 10.47727392433982
+  - 10.47727392433982
+  - 10.47727392433982
+  - 10.47727392433982
+  - 10.47727392433982
+  - 10.47727392433982
+  - 10.47727392433982
+  - 10.47727392433982
+  - 10.47727392433982
+  - 10.47727392433982
+  - 10.47727392433982
+  - 10.474687876252702
+  - 10.474687876252702
+  - 10.474687876252702
+  - 10.474687876252702
+  - 10.474687876252702
+  - 10.474687876252702
+  - 10.474687876252702
+  - 10.472396709573133
+  - 10.472396709573133
+  - 10.472396709573133
+  - 10.472396709573133
+  - 10.472396709573133
+  - 10.472396709573133
+  - 10.472396709573133
+  - 10.472396709573133
+  - 10.472396709573133
+  - 10.472396709573133
+  - 10.472396709573133
+  - 10.472396709573133
+  - 10.472396709573133
+  - 10.472396709573133
+  - 10.472396709573133
+  - 10.472396709573133
+  - 10.472396709573133
+  - 10.472093779071606
+  - 10.472093779071606
+  - 10.472093779071606
+  - 10.472093779071606
+  - 10.472093779071606
+  - 10.472093779071606
+  - 10.472093779071606
+  - 10.472093779071606
+  - 10.472093779071606
+  - 10.472093779071606
+  - 10.472093779071606
+  - 10.471962090489898
+  - 10.47158531948045
+  - 10.47158531948045
+  - 10.47158531948045
+  - 10.47158531948045
+  - 10.47158531948045
+  - 10.47158531948045
+  - 10.47158531948045
+  - 10.47158531948045
+  - 10.47158531948045
+  - 10.47158531948045
+  - 10.47158531948045
+  - 10.47158531948045
+  - 10.47158531948045
+  - 10.47158531948045
+  - 10.47158531948045
+  - 10.471578646364206
+  - 10.471578646364206
+  - 10.471578646364206
+  - 10.47157294516735
+  - 10.47157294516735
+  - 10.47157294516735
+  - 10.47157294516735
+  - 10.47157294516735
+  - 10.471569502300543
+  - 10.471569502300543
+  - 10.471569502300543
+  - 10.471569502300543
+  - 10.471569502300543
+  - 10.471569502300543
+  - 10.471569502300543
+  - 10.471569502300543
+  - 10.471552528496137
+  - 10.471552235304642
+  - 10.471552235304642
+  - 10.471552235304642
+  - 10.471552182634305
+  - 10.471552182634305
+  - 10.471551731358211
+  - 10.471550434177496
+  - 10.471550434177496
+  - 10.471548843695599
+  - 10.471548843695599
+  - 10.471548843695599
+  - 10.47154711205158
+  - 10.47154711205158
+  - 10.47154711205158
+  - 10.47154711205158
+  - 10.47154711205158
+  - 10.47154711205158
+  - 10.47154711205158
+  - 10.47154711205158
+  - 10.47154711205158
+  - 10.471546822242901
+  - 10.471546822242901
+  - 10.471546445934353
+  - 10.471545920963358
+  - 10.471545920963358
+  - 10.471545920963358
+  - 10.471545767047848
+  - 10.471545767047848
+  - 10.471545767047848
+  - 10.471545763776996
+  - 10.471545763776996
+  - 10.471545763776996
+  - 10.471545763776996
+  - 10.471545763776996
+  - 10.471545763776996
+  - 10.471545763776996
+  - 10.471545717690177
+  - 10.471545717690177
+  - 10.471545717690177
+  - 10.471545717690177
+  - 10.471545717690177
+  - 10.471545690921953
+  - 10.471545690921953
+  - 10.47154567360359
+  - 10.47154567360359
+  - 10.47154567360359
+  - 10.471545627097626
+  - 10.471545627097626
+  - 10.471545627097626
+  - 10.471545597519848
+  - 10.471545597519848
+  - 10.471545597519848
+  - 10.471545597519848
+  - 10.471545597519848
+  - 10.471545597519848
+  - 10.471545597519848
+  - 10.471545597519848
+  - 10.471545597519848
+  - 10.471545597519848
+  - 10.471545587794552
+  - 10.471545587794552
+  - 10.471545587794552
+  - 10.471545587794552
+  - 10.471545587794552
+  - 10.471545587794552
+  - 10.471545584065314
+  - 10.47154558372206
+  - 10.47154558372206
+  - 10.47154558372206
+  - 10.47154558372206
+  - 10.47154558372206
+  - 10.471545583422204
+  - 10.471545582539035
+  - 10.471545582539035
+  - 10.47154558246693
+  - 10.47154558246693
+  - 10.471545582237537
+  - 10.471545582237537
+  - 10.471545582237288
+  - 10.471545582116365
+  - 10.471545582093894
+  - 10.471545582093894
+  - 10.471545582078846
+  - 10.471545582073553
+  - 10.47154558205592
+  - 10.47154558205592
+  - 10.471545582046312
+  - 10.47154558187856
+  - 10.471545581830163
+  - 10.471545581830163
+  - 10.47154558182788
+  - 10.47154558182788
+  - 10.47154558182788
+  - 10.471545581796704
+  - 10.471545581788371
+  - 10.471545581788371
+  - 10.47154558178657
+  - 10.47154558178657
+  - 10.47154558178657
+  - 10.47154558178657
+  - 10.47154558178657
+  - 10.47154558178657
+  - 10.47154558178657
+  - 10.47154558178657
+  - 10.47154558178657
+  - 10.471545581786412
+  - 10.471545581786412
+  - 10.471545581786412
+  - 10.471545581786412
+  - 10.471545581786412
+  - 10.471545581786346
+  - 10.471545581786096
+  - 10.471545581786096
+  - 10.471545581786081
+  - 10.47154558178603
+  - 10.47154558178603
+  - 10.47154558178603
+  - 10.47154558178603
+  - 10.47154558178603
+  - 10.47154558178603
+  - 10.47154558178603
+  - 10.47154558178603
+  - 10.47154558178603
+  - 10.47154558178603
+  - 10.47154558178603
+  - 10.471545581786023
+  - 10.471545581786023
+  - 10.471545581786023
+  - 10.471545581786023
+  - 10.471545581786023
+  - 10.471545581786023
+  - 10.471545581786023
+  - 10.471545581786023
+  - 10.471545581786023
+  - 10.47154558178599
+  - 10.47154558178599
+  - 10.47154558178599
+  - 10.47154558178599
+  - 10.47154558178599
+  - 10.47154558178599
+  - 10.47154558178599
+  - 10.47154558178599
+  - 10.47154558178599
+  - 10.47154558178599
+  - 10.47154558178599
+  - 10.47154558178599
+  - 10.47154558178599
+  - 10.47154558178598
+  - 10.47154558178598
+  - 10.47154558178598
+  - 10.47154558178598
+  - 10.47154558178598
+  - 10.47154558178598
+  - 10.47154558178598
+  - 10.47154558178598
+  - 10.47154558178598
+  - 10.47154558178598
+  - 10.47154558178598
+  - 10.47154558178598
+  - 10.47154558178598
+  - 10.47154558178598
+  - 10.471545581785948
+  - 10.471545581785948
+  - 10.471545581785948
+  - 10.471545581785948
+  - 10.471545581785948
+  - 10.471545581785948
+  - 10.471545581785948
+  - 10.471545581785948
