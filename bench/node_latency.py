@@ -27,7 +27,7 @@ import numpy as np
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
-SIZES = (50, 200, 1000)
+SIZES = tuple(int(n) for n in os.environ.get("DRS_BENCH_SIZES", "50,200,1000").split(","))
 WARM_UP_S = 2.0
 
 

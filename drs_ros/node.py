@@ -7,10 +7,13 @@ per-vehicle risk on ``/drs/risk`` (same header stamp and frame as the input),
 optionally boxes on ``/drs/markers``, and ``/diagnostics`` at 1 Hz.
 
 Every message is validated and run through the per-track estimator when it
-arrives (so tracking sees every frame); the assessment happens on the timer.
-A tick that finds no new frame stays due, and the next frame to arrive is
-assessed at once: at the input rate nothing is lost to timer jitter, and above
-it each tick assesses the newest frame (older ones are counted as skipped).
+arrives (so tracking sees every frame). The newest frame is assessed once: on
+arrival when its stamp is at least ``MIN_GAP`` (3/4) of a tick period after
+the last assessed frame's stamp (input at the tick rate: the latency is the
+processing time, and neither timer jitter nor the order in which /clock and
+objects arrive loses a frame), else on the timer's next tick at ``rate_hz``
+once that much node-clock time has passed. Frames superseded before being
+assessed are counted as skipped.
 
 Bad input never stops the node and never reaches the outputs: it is dropped,
 counted by reason in ``/diagnostics``, and logged (throttled).
@@ -44,6 +47,7 @@ from msg_adapters.pipeline import INPUT_FORMATS, InputFrame, ObjectPipeline
 
 NODE_NAME = "risk_node"
 LOG_THROTTLE_S = 5.0
+MIN_GAP = 0.75          # of a tick period, between two assessments
 LATENCY_WINDOW = 200
 
 
@@ -117,7 +121,9 @@ class RiskNode(Node):
         self.create_timer(1.0, self._on_diagnostics, clock=steady)
 
         self._pending: InputFrame | None = None      # newest frame not yet assessed
-        self._due = False                             # a tick found no new frame
+        self._min_gap_ns = int(MIN_GAP * 1e9 / float(p["rate_hz"]))
+        self._last_assess_ns: int | None = None       # node clock at the last assessment
+        self._last_stamp_ns: int | None = None        # stamp of the last assessed frame
         self._last_input = time.monotonic()
         self._received = 0
         self._received_window: deque[float] = deque(maxlen=100)
@@ -160,7 +166,7 @@ class RiskNode(Node):
             if self._pending is not None:
                 self.counters["frames_skipped"] += 1
             self._pending = item
-            if self._due:
+            if self._last_stamp_ns is None or not 0 <= item.stamp_ns - self._last_stamp_ns < self._min_gap_ns:
                 self._assess_pending()
         except Exception as exc:  # noqa: BLE001  (nothing the input does may stop the node)
             self.counters["internal_errors"] += 1
@@ -169,16 +175,18 @@ class RiskNode(Node):
 
     def _on_tick(self) -> None:
         if self._pending is None:
-            # The tick stays due: the next frame to arrive is assessed on arrival.
             self.counters["ticks_without_new_frame"] += 1
-            self._due = True
             return
-        self._assess_pending()
+        elapsed = self.get_clock().now().nanoseconds - (self._last_assess_ns or 0)
+        if elapsed >= self._min_gap_ns or elapsed < 0:     # < 0: the clock went back (a bag loop)
+            self._assess_pending()
 
     def _assess_pending(self) -> None:
-        item, self._pending, self._due = self._pending, None, False
+        item, self._pending = self._pending, None
         if item is None:
             return
+        self._last_assess_ns = self.get_clock().now().nanoseconds
+        self._last_stamp_ns = item.stamp_ns
         if time.monotonic() - self._last_input > self.stale_timeout:
             self.counters["stale_frames_dropped"] += 1
             return
