@@ -1,8 +1,8 @@
 """risk_node: the roadside DRS risk assessment node.
 
 Subscribes to tracked objects (``sensor_msgs/PointCloud2`` on ``/drs/objects``,
-or a ``visualization_msgs/MarkerArray`` with ``input_format: markers``); every
-``1 / rate_hz`` seconds it assesses the newest received frame once and publishes
+or a ``visualization_msgs/MarkerArray`` with ``input_format: markers``); at most
+about ``rate_hz`` times a second it assesses the newest received frame once and publishes
 per-vehicle risk on ``/drs/risk`` (same header stamp and frame as the input),
 optionally boxes on ``/drs/markers``, and ``/diagnostics`` at 1 Hz.
 
