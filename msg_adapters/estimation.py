@@ -26,12 +26,12 @@ from dataclasses import dataclass
 import numpy as np
 
 from drs_ros.model import VehicleFrame
+from msg_adapters.objects import HEADING_MIN_SPEED
 
 ALPHA = 0.5
 BETA = 0.2
 GAMMA = 0.3
 WARM_UP = 10
-HEADING_MIN_SPEED = 0.5
 
 
 @dataclass

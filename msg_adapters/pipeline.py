@@ -40,7 +40,6 @@ class InputFrame:
 
     stamp_ns: int
     frame: VehicleFrame
-    objects_rejected: int
 
 
 class ObjectPipeline:
@@ -62,8 +61,6 @@ class ObjectPipeline:
         self.max_objects = max_objects
         self.estimator = TrackEstimator(track_timeout)
         self.rejected: Counter = Counter()
-        self.loops = 0
-        self._last_stamp_ns: int | None = None
 
     def process(self, msg: Any) -> InputFrame | None:
         """Convert one message; ``None`` when the whole message is rejected."""
@@ -77,10 +74,11 @@ class ObjectPipeline:
         self.rejected.update(decoded.rejected)
         if len(decoded.frame) == 0:
             return None
-        if self._last_stamp_ns is not None and stamp_ns < self._last_stamp_ns:
-            # A bag loop: the estimator resets its tracks on the backward stamp.
-            self.loops += 1
-        self._last_stamp_ns = stamp_ns
         frame = self.estimator.update(stamp_ns * 1e-9, decoded.frame, decoded.has_velocity,
                                       decoded.has_acceleration, decoded.has_yaw)
-        return InputFrame(stamp_ns, frame, sum(decoded.rejected.values()))
+        return InputFrame(stamp_ns, frame)
+
+    @property
+    def loops(self) -> int:
+        """Bag loops seen: stamps that went backwards, each of which reset the estimator's tracks."""
+        return self.estimator.resets

@@ -12,18 +12,14 @@ from pathlib import Path
 
 import pytest
 
+from drs_ros.cli.demo import can_unshare
+
 ROOT = Path(__file__).resolve().parents[1]
 _domains = itertools.count(int(os.environ.get("DRS_TEST_DOMAIN_BASE", "40")))
 
 
-@functools.cache
-def netns_available() -> bool:
-    """Whether ``unshare -n`` works here (it needs root or user namespaces)."""
-    try:
-        res = subprocess.run(["unshare", "-n", "true"], capture_output=True, timeout=10)
-    except (OSError, subprocess.TimeoutExpired):
-        return False
-    return res.returncode == 0
+# Whether a private network namespace can be made here (it needs root or user namespaces).
+netns_available = functools.cache(can_unshare)
 
 
 requires_netns = pytest.mark.skipif(not netns_available(), reason="unshare -n (private network namespace) unavailable")

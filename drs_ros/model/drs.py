@@ -249,7 +249,7 @@ def assess(frame: VehicleFrame, config: ParameterFile, road: Road | None = None)
     log_k = np.log(np.maximum(g.k_min, norm))                   # Eq. 4, k' floored at k_min
     e_log = vehicle_field_log(base[j], slope[j], cos_ji, log_k, p.beta2)
     e_pair = np.exp(np.minimum(e_log, min(clip, log_field_max)))
-    a_pair = np.sign(p.lambda_) * _exp(vehicle_acceleration_log(e_log, (p.alpha * v)[i], cos_ij, 1.0), clip)
+    a_pair = np.sign(p.lambda_) * _exp(vehicle_acceleration_log(e_log, v[i], cos_ij, p.alpha), clip)
     # a_ji points along k': the unit vector R(yaw_j) (x' s, y') / |(x' s, y')| (unit even
     # where k' is floored, so that Eq. k1 holds there too).
     along = np.where(norm > 0, a_pair / np.where(norm > 0, norm, 1.0), 0.0)
