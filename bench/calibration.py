@@ -1,5 +1,6 @@
 """Calibration speed: seconds for one fit of each model on the NGSIM I-80 pairs (40 particles x 150
-iterations, modified PSO) and the follower-steps per second of the vectorised objective.
+iterations, modified PSO, without the L-BFGS-B refinement) and the follower-steps per second of the
+vectorised objective. A real fit's swarm and refinement times are in its record (``fit.seconds``).
 
 Prints one JSON object:
     {"fit_s": {"drs-centroid": .., "drs-clearance": .., "idm": .., "drpfm": ..}, "sim_steps_per_s": ..}
@@ -37,7 +38,8 @@ def main() -> None:
     seconds = 0.0
     for label in MODEL_CHOICES:
         t0 = time.perf_counter()
-        res = fit(label, pairs, particles=40, iterations=iterations, seed=0, train_fraction=1.0)
+        res = fit(label, pairs, particles=40, iterations=iterations, refine_iterations=0, seed=0,
+                  train_fraction=1.0)
         elapsed = time.perf_counter() - t0
         result["fit_s"][label] = round(elapsed, 2)
         steps += res.optimization.evaluations * sum(len(p) for p in pairs)

@@ -1,7 +1,8 @@
 # DRS calibration bounds. Signs follow the paper's conditions: lambda*beta2 > 0 (Eq. k2),
 # lambda*alpha > 0 (Eq. dv3), sigma > 0 (Eq. vd3, the sigma > 0 branch), w2 >= 0 (Eq. 4).
 model: drs
-budget: {particles: 40, iterations: 600}   # 12 parameters: a larger budget than IDM's
+# refine: L-BFGS-B iterations after the swarm (drs_ros/calibrate/refine.py), until the convergence rule holds.
+budget: {particles: 40, iterations: 600, refine: 1000}   # 12 parameters: a larger budget than IDM's
 bounds:
   v0: [5.0, 40.0]
   alpha: [0.001, 6.0]

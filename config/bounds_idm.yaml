@@ -1,6 +1,6 @@
 # IDM calibration bounds (all parameters positive).
 model: idm
-budget: {particles: 40, iterations: 300}
+budget: {particles: 40, iterations: 300, refine: 300}
 bounds:
   v0: [5.0, 40.0]
   a_max: [0.1, 5.0]

@@ -1,30 +1,25 @@
 #!/usr/bin/env bash
-# Every calibration and evaluation run behind docs/results.md, in order. Usage:
-#   bash docs/calibrate_all.sh ngsim|fhwa
-# Needs .venv (make venv) and ../shared/data. Writes docs/results/<dataset>/.
+# Every calibration run behind docs/results.md. Usage:
+#   [SEEDS="0 1 2"] [DE=yes|no] [JOBS=2] bash docs/calibrate_all.sh ngsim|fhwa [MODEL ...]   (default: all four models)
+# Per model: one PSO run per seed in SEEDS and one DE run (seed 0), each followed by the L-BFGS-B
+# refinement (budgets per model in config/bounds_*.yaml). Every run is deterministic for its seed,
+# so order and parallelism (JOBS, default 2: the machine's cores) do not change the results.
+# Needs .venv (make venv) and ../shared/data. Writes docs/results/<dataset>/fits/.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 DATASET=$1
+shift
+MODELS=${*:-drs-centroid drs-clearance drpfm idm}
 case $DATASET in
   ngsim) PAIRS=../shared/data/ngsim_i80/i80_pairs.parquet ;;
   fhwa)  PAIRS=../shared/data/fhwa_stol_pairs ;;
-  *) echo "usage: $0 ngsim|fhwa" >&2; exit 2 ;;
+  *) echo "usage: $0 ngsim|fhwa [MODEL ...]" >&2; exit 2 ;;
 esac
-OUT=docs/results/$DATASET
-CAL=".venv/bin/python -m drs_ros.cli.calibrate"
-mkdir -p $OUT/fits
-for model in idm drpfm drs-centroid drs-clearance; do
-  for seed in 0 1 2; do
-    $CAL fit --model $model --pairs $PAIRS --drop-invalid --seed $seed --split-seed 0 \
-      --out $OUT/fits/${model}_pso_seed$seed.yaml --force
-  done
-  $CAL fit --model $model --optimizer de --pairs $PAIRS --drop-invalid --seed 0 --split-seed 0 \
-    --out $OUT/fits/${model}_de_seed0.yaml --force
-done
-# DRS has 12 parameters: at 600 iterations its fits miss the convergence rule, so on NGSIM it
-# also gets a longer run (2,000 iterations) per distance variant.
-[ "$DATASET" = ngsim ] || exit 0
-for model in drs-centroid drs-clearance; do
-  $CAL fit --model $model --pairs $PAIRS --drop-invalid --seed 0 --split-seed 0 --iterations 2000 \
-    --out $OUT/fits/${model}_pso2000_seed0.yaml --force
-done
+OUT=docs/results/$DATASET/fits
+mkdir -p "$OUT"
+for model in $MODELS; do
+  for seed in ${SEEDS:-0 1 2}; do echo "$model pso $seed"; done
+  [ "${DE:-yes}" = no ] || echo "$model de 0"
+done | xargs -P "${JOBS:-2}" -L 1 sh -c '
+  .venv/bin/python -m drs_ros.cli.calibrate fit --model "$0" --optimizer "$1" --seed "$2" --split-seed 0 \
+    --pairs "'"$PAIRS"'" --drop-invalid --out "'"$OUT"'/$0_$1_seed$2.yaml" --force'

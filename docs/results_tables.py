@@ -16,13 +16,17 @@ def fits_table(dataset: str) -> str:
     rows = []
     for path in sorted((ROOT / dataset / "fits").glob("*.yaml")):
         fit = yaml.safe_load(path.read_text())["fit"]
-        rows.append((fit["label"], fit["optimizer"], fit["seed"], fit["iterations_run"], fit["objective_m"],
-                     fit["train_collisions"], "yes" if fit["converged"] else "no", fit.get("standby_swaps", 0)))
-    out = ["| model | optimizer | seed | iterations | train objective (m) | train collisions | converged | swaps |",
-           "|---|---|---|---|---|---|---|---|"]
+        refined = fit["iterations_run"] - fit["global_iterations_run"]
+        rows.append((fit["label"], fit["optimizer"], fit["seed"], fit["global_iterations_run"],
+                     fit["global_objective_m"], refined, fit["objective_m"], fit["train_collisions"],
+                     "yes" if fit["converged"] else "no", fit.get("standby_swaps", 0)))
+    out = ["| model | optimizer | seed | global iterations | global objective (m) | refinement iterations | "
+           "train objective (m) | train collisions | converged | swaps |",
+           "|---|---|---|---|---|---|---|---|---|---|"]
     order = {m: k for k, m in enumerate(MODELS)}
     for r in sorted(rows, key=lambda r: (order[r[0]], r[1] != "pso", r[2])):
-        out.append(f"| {r[0]} | {r[1]} | {r[2]} | {r[3]} | {r[4]:.4f} | {r[5]} | {r[6]} | {r[7]} |")
+        out.append(f"| {r[0]} | {r[1]} | {r[2]} | {r[3]} | {r[4]:.4f} | {r[5]} | {r[6]:.4f} | {r[7]} | {r[8]} | "
+                   f"{r[9]} |")
     return "\n".join(out)
 
 

@@ -172,7 +172,7 @@ def test_fit_on_bad_pair_names_it(tmp_path, name, edit, message):
 def test_fit_evaluate_and_collisions_are_counted(tmp_path):
     out = tmp_path / "idm.yaml"
     res = run("fit", "--model", "idm", "--pairs", PAIRS_DIR, "--iterations", "30", "--particles", "12",
-              "--train-fraction", "0.67", "--out", out)
+              "--refine-iterations", "0", "--train-fraction", "0.67", "--out", out)
     assert res.returncode == 0, res.stderr
     fitted = load_parameters(out)
     assert fitted.fit["n_train"] == 2 and len(fitted.fit["trace"]) == 30

@@ -1,7 +1,8 @@
 """Calibration and evaluation (paper sections 3-4): modified PSO, DE cross-check, pair validation,
 per-pair RMSE tables and the paper's figures.
 
-Public API: :func:`pso`, :func:`differential_evolution`, :class:`Objective`, :func:`fit`,
+Public API: :func:`pso`, :func:`differential_evolution`, :func:`refine`, :class:`Objective`, :func:`fit`,
+:func:`select_fits`,
 :func:`split_pairs`, :func:`validate_pairs`, :func:`evaluate`, :func:`load_bounds`, and
 :class:`CalibrationError`, the one exception class of this subsystem.
 """
@@ -12,11 +13,37 @@ from drs_ros.calibrate.evaluate import Evaluation, evaluate, per_pair_table, sum
 from drs_ros.calibrate.fit import FitResult, fit, make_model, split_pairs
 from drs_ros.calibrate.objective import COLLISION_PENALTY, Objective, PairErrors
 from drs_ros.calibrate.pso import OptimizationResult, differential_evolution, has_converged, pso
+from drs_ros.calibrate.refine import refine
+from drs_ros.calibrate.select import AGREE_TOLERANCE, Selection, select_fits
 from drs_ros.calibrate.validate import PairIssue, issue_counts, validate_pairs
 
 __all__ = [
-    "COLLISION_PENALTY", "MODEL_CHOICES", "Bounds", "CalibrationError", "Evaluation", "FitResult", "Objective",
-    "OptimizationResult", "PairErrors", "PairIssue", "differential_evolution", "evaluate", "fit", "has_converged",
-    "issue_counts", "load_bounds", "make_model", "per_pair_table", "pso", "split_label", "split_pairs",
-    "summary_table", "tukey", "validate_pairs",
+    "AGREE_TOLERANCE",
+    "COLLISION_PENALTY",
+    "MODEL_CHOICES",
+    "Bounds",
+    "CalibrationError",
+    "Evaluation",
+    "FitResult",
+    "Objective",
+    "OptimizationResult",
+    "PairErrors",
+    "PairIssue",
+    "Selection",
+    "differential_evolution",
+    "evaluate",
+    "fit",
+    "has_converged",
+    "issue_counts",
+    "load_bounds",
+    "make_model",
+    "per_pair_table",
+    "pso",
+    "refine",
+    "select_fits",
+    "split_label",
+    "split_pairs",
+    "summary_table",
+    "tukey",
+    "validate_pairs",
 ]

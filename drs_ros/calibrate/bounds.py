@@ -32,7 +32,8 @@ class Bounds:
         model: ``drs``, ``idm`` or ``drpfm``.
         names: The paper's symbols, in Table 1 order.
         lower, upper: (D,) bounds.
-        particles, iterations: Default PSO budget for this model.
+        particles, iterations: Default global-phase budget for this model.
+        refine_iterations: Default budget of the local refinement (``budget.refine``).
     """
 
     model: str
@@ -41,6 +42,7 @@ class Bounds:
     upper: np.ndarray
     particles: int
     iterations: int
+    refine_iterations: int = 300
 
 
 def load_bounds(model: str, path: str | Path | None = None) -> Bounds:
@@ -69,4 +71,4 @@ def load_bounds(model: str, path: str | Path | None = None) -> Bounds:
         upper.append(hi)
     budget = data.get("budget") or {}
     return Bounds(model, tuple(names), np.array(lower), np.array(upper), int(budget.get("particles", 40)),
-                  int(budget.get("iterations", 150)))
+                  int(budget.get("iterations", 150)), int(budget.get("refine", 300)))

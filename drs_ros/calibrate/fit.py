@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import time
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 
@@ -11,6 +12,7 @@ from drs_ros.calibrate.bounds import Bounds, load_bounds, split_label
 from drs_ros.calibrate.errors import CalibrationError
 from drs_ros.calibrate.objective import Objective
 from drs_ros.calibrate.pso import OptimizationResult, differential_evolution, pso
+from drs_ros.calibrate.refine import refine
 from drs_ros.calibrate.validate import PairIssue
 from drs_ros.model import DRSFollowing, Guards, Pair, ParameterFile, Restrictions
 from drs_ros.model.carfollowing import REGISTRY, CarFollowingModel
@@ -49,11 +51,12 @@ class FitResult:
     optimization: OptimizationResult
     train: list[str]
     test: list[str]
+    phases: list[str]
 
 
 def fit(label: str, pairs: Sequence[Pair], optimizer: str = "pso", particles: int | None = None,
-        iterations: int | None = None, seed: int = 0, train_fraction: float = 0.8, split_seed: int = 0,
-        bounds: Bounds | None = None,
+        iterations: int | None = None, refine_iterations: int | None = None, seed: int = 0,
+        train_fraction: float = 0.8, split_seed: int = 0, bounds: Bounds | None = None,
         issues: Sequence[PairIssue] = (), sources: Sequence[str] = (),
         callback: Callable[[int, float], None] | None = None) -> FitResult:
     """Fit a model on the training split of ``pairs``.
@@ -62,7 +65,10 @@ def fit(label: str, pairs: Sequence[Pair], optimizer: str = "pso", particles: in
         label: ``drs-centroid``, ``drs-clearance``, ``idm`` or ``drpfm``.
         pairs: Validated pairs.
         optimizer: ``pso`` (modified PSO) or ``de`` (scipy differential evolution).
-        particles, iterations: Budget (default: the bounds file's, per model).
+        particles, iterations: Global-phase budget (default: the bounds file's, per model).
+        refine_iterations: Budget of the local refinement that follows (:func:`refine`; default: the
+            bounds file's, 0 skips it). It stops once the convergence rule holds on its iterations, and
+            the fit's ``converged`` is then the refinement's.
         seed: Seeds the optimiser.
         train_fraction: Share of pairs used for fitting.
         split_seed: Seeds the train/test split (fits with several optimiser seeds share one split).
@@ -80,10 +86,14 @@ def fit(label: str, pairs: Sequence[Pair], optimizer: str = "pso", particles: in
     bounds = bounds or load_bounds(model_name)
     particles = particles or bounds.particles
     iterations = iterations or bounds.iterations
+    refine_iterations = bounds.refine_iterations if refine_iterations is None else refine_iterations
+    if refine_iterations < 0:
+        raise CalibrationError(f"--refine-iterations must be >= 0, got {refine_iterations}")
     train, test = split_pairs([p.name for p in pairs], train_fraction, split_seed)
     by_name = {p.name: p for p in pairs}
     model = make_model(label)
     objective = Objective(model, bounds.names, [by_name[n] for n in train])
+    started = time.perf_counter()
     if optimizer == "pso":
         result = pso(objective, bounds.lower, bounds.upper, n_particles=particles, iterations=iterations, seed=seed,
                      callback=callback)
@@ -93,11 +103,33 @@ def fit(label: str, pairs: Sequence[Pair], optimizer: str = "pso", particles: in
                                         iterations=iterations, seed=seed, callback=callback)
     else:
         raise CalibrationError(f"--optimizer must be pso or de, got {optimizer!r}")
+    global_result = result
+    global_seconds = time.perf_counter() - started
+    phases = [optimizer] * len(result.trace)
+    if refine_iterations:
+        offset = len(result.trace)
+
+        def on_refinement(it: int, best: float) -> None:
+            if callback is not None:
+                callback(offset + it, best)
+
+        local = refine(objective, result.x, bounds.lower, bounds.upper, iterations=refine_iterations,
+                       callback=on_refinement)
+        phases += ["refine"] * len(local.trace)
+        better = local.fun < result.fun
+        result = OptimizationResult(local.x if better else result.x, min(local.fun, result.fun),
+                                    result.trace + local.trace, result.evaluations + local.evaluations,
+                                    result.iterations + local.iterations, local.converged, result.swaps,
+                                    f"{optimizer}+refine")
+    refine_seconds = time.perf_counter() - started - global_seconds
     errors = objective.errors(result.x[None, :])
     values = dict(zip(bounds.names, (float(v) for v in result.x)))
     record = {
         "label": label, "optimizer": optimizer, "seed": seed, "particles": particles, "iterations": iterations,
-        "iterations_run": result.iterations, "evaluations": result.evaluations, "converged": result.converged,
+        "refine_iterations": refine_iterations, "iterations_run": result.iterations,
+        "global_iterations_run": global_result.iterations, "global_objective_m": float(global_result.fun),
+        "evaluations": result.evaluations, "converged": result.converged,
+        "seconds": {"global": round(global_seconds, 1), "refine": round(refine_seconds, 1)},
         "convergence_rule": "best objective improved by < 1e-4 m over the last 50 iterations",
         "objective_m": float(result.fun), "train_rmse_mean_m": float(errors.rmse_position.mean()),
         "train_collisions": int(errors.collided.sum()), "standby_swaps": result.swaps,
@@ -110,4 +142,4 @@ def fit(label: str, pairs: Sequence[Pair], optimizer: str = "pso", particles: in
                           restrictions=Restrictions(), guards=Guards(),
                           description=f"{label} fitted by {optimizer} (seed {seed}) on {len(train)} pairs",
                           fit=record)
-    return FitResult(pfile, result, train, test)
+    return FitResult(pfile, result, train, test, phases)

@@ -3,6 +3,9 @@
   fit       fit one model (modified PSO or DE) on a seeded training split
   evaluate  per-pair RMSE tables, summary (mean, median, IQR, adjacent values,
             collisions) and the RMSE boxplot for several parameter files
+  select    choose the reported fit per model among several runs (seeds,
+            optimisers): lowest training objective among converged runs,
+            with the number of runs that agree
   figures   the paper's figures: risk-reflection maps, speed-surrogate maps,
             trajectory estimation and case plots, response-time table
 
@@ -27,10 +30,13 @@ from drs_ros.calibrate import (
     evaluate,
     fit,
     issue_counts,
+    load_bounds,
     per_pair_table,
+    split_label,
     summary_table,
     validate_pairs,
 )
+from drs_ros.calibrate.select import AGREE_TOLERANCE, select_fits
 from drs_ros.calibrate.validate import MIN_STEPS
 from drs_ros.cli.common import parser, progress, run
 from drs_ros.data import atomic_path, write_table
@@ -56,25 +62,32 @@ def _fit(args) -> int:
     pairs, issues = _load(args)
     if args.out.exists() and not args.force:
         raise FileExistsError(f"{args.out} exists; refusing to overwrite (use --force)")
-    bar = progress(range(10**9), total=args.iterations, desc=f"fit {args.model}", unit="it")
+    bounds = load_bounds(split_label(args.model)[0])
+    refine_iterations = bounds.refine_iterations if args.refine_iterations is None else args.refine_iterations
+    # At most: the global phase, then refinement (which stops early once converged).
+    total = (args.iterations or bounds.iterations) + max(0, refine_iterations)
+    bar = progress(range(10**9), total=total, desc=f"fit {args.model}", unit="it")
     with bar:
         def on_iteration(it: int, best: float) -> None:
             bar.update(1)
             bar.set_postfix(best=f"{best:.4f} m")
 
         result = fit(args.model, pairs, optimizer=args.optimizer, particles=args.particles,
-                     iterations=args.iterations, seed=args.seed, train_fraction=args.train_fraction,
-                     split_seed=args.split_seed,
-                     issues=issues, sources=[str(s) for s in args.pairs], callback=on_iteration)
+                     iterations=args.iterations, refine_iterations=refine_iterations, seed=args.seed,
+                     train_fraction=args.train_fraction, split_seed=args.split_seed, bounds=bounds, issues=issues,
+                     sources=[str(s) for s in args.pairs], callback=on_iteration)
     with atomic_path(args.out, overwrite=args.force) as tmp:
         save_parameters(result.parameters, tmp)
     trace_path = args.out.with_suffix(".trace.csv")
     write_table({"iteration": np.arange(len(result.optimization.trace)),
+                 "phase": np.array(result.phases, dtype=object),
                  "best_objective_m": np.array(result.optimization.trace)}, trace_path)
     rec = result.parameters.fit
-    state = "converged" if rec["converged"] else "NOT converged (raise --iterations)"
+    state = "converged" if rec["converged"] else "NOT converged (raise --iterations / --refine-iterations)"
     print(f"{PROG}: {args.model} by {args.optimizer}: objective {rec['objective_m']:.4f} m on {rec['n_train']} "
-          f"training pairs ({rec['train_collisions']} collisions), {rec['iterations_run']} iterations, {state}; "
+          f"training pairs ({rec['train_collisions']} collisions), {rec['global_iterations_run']} + "
+          f"{rec['iterations_run'] - rec['global_iterations_run']} refinement iterations "
+          f"(global phase {rec['global_objective_m']:.4f} m), {state}; "
           f"{len(issues)} validation findings {issue_counts(issues)} -> {args.out} (trace {trace_path})")
     return 0
 
@@ -118,6 +131,32 @@ def _figures(args) -> int:
     return 0
 
 
+def _select(args) -> int:
+    selections = select_fits(args.fits, args.agree_tol)
+    targets = [args.out_dir / f"{sel.label.replace('-', '_')}_{args.suffix}.yaml" for sel in selections]
+    existing = [t for t in targets if t.exists()]
+    if existing and not args.force:
+        raise FileExistsError(f"{existing[0]} exists; refusing to overwrite (use --force)")
+    args.out_dir.mkdir(parents=True, exist_ok=True)
+    for sel, target in zip(selections, targets):
+        with atomic_path(target, overwrite=args.force) as tmp:
+            save_parameters(sel.parameters, tmp)
+        runs = len(sel.candidates)
+        converged = sum(c[4] for c in sel.candidates)
+        if sel.reproducible:
+            state = f"reproducible: {sel.agreeing} of {runs} runs agree within {sel.tolerance:g} m"
+        elif sel.converged:
+            state = f"NOT reproducible: no other converged run within {sel.tolerance:g} m"
+        else:
+            state = "NOT converged: no run met the convergence rule"
+        print(f"{PROG}: {sel.label}: {sel.chosen.name} ({sel.candidates[0][3]:.4f} m; {converged} of {runs} runs "
+              f"converged; {state}) -> {target}")
+        for path, optimizer, seed, objective, ok in sel.candidates:
+            print(f"    {path.name:<40} {optimizer:<4} seed {seed:<3} {objective:9.4f} m  "
+                  f"{'converged' if ok else 'not converged'}")
+    return 0
+
+
 def _pairs_options(p) -> None:
     p.add_argument("--pairs", nargs="+", required=True, type=Path, help="pair CSVs, folders, FHWA folders, "
                    "or the NGSIM pair Parquet")
@@ -138,6 +177,9 @@ def main(argv: Sequence[str] | None = None) -> int:
     p.add_argument("--optimizer", choices=("pso", "de"), default="pso")
     p.add_argument("--particles", type=int, default=None, help="swarm size (default: per model, bounds file)")
     p.add_argument("--iterations", type=int, default=None, help="iterations (default: per model, bounds file)")
+    p.add_argument("--refine-iterations", type=int, default=None,
+                   help="L-BFGS-B refinement after the swarm, stopping once converged (default: per model, "
+                        "bounds file; 0: none)")
     p.add_argument("--seed", type=int, default=0, help="optimiser seed")
     p.add_argument("--split-seed", type=int, default=0, help="train/test split seed (default 0)")
     p.add_argument("--train-fraction", type=float, default=0.8)
@@ -152,6 +194,18 @@ def main(argv: Sequence[str] | None = None) -> int:
     p.add_argument("--params", nargs="+", required=True, type=Path, help="parameter YAMLs (one per model)")
     p.add_argument("--out", required=True, type=Path, help="output folder (must not exist)")
     p.set_defaults(func=_evaluate)
+
+    p = sub.add_parser("select", help="choose the reported fit per model", description="Group fitted "
+                       "parameter files by model and keep, per model, the converged run with the lowest training "
+                       "objective (held-out pairs play no part); runs within --agree-tol of it agree. Writes "
+                       "OUT_DIR/<model>_<suffix>.yaml with the choice recorded in fit.selection.")
+    p.add_argument("fits", nargs="+", type=Path, help="parameter YAMLs written by 'fit'")
+    p.add_argument("--out-dir", required=True, type=Path, help="folder for the chosen files")
+    p.add_argument("--suffix", required=True, help="file-name suffix, e.g. the dataset: drs_centroid_<suffix>.yaml")
+    p.add_argument("--agree-tol", type=float, default=AGREE_TOLERANCE,
+                   help=f"objective difference (m) within which converged runs agree (default {AGREE_TOLERANCE:g})")
+    p.add_argument("--force", action="store_true", help="overwrite existing files")
+    p.set_defaults(func=_select)
 
     p = sub.add_parser("figures", help="the paper's figures", description="Risk-reflection maps, speed-surrogate "
                        "maps and cuts, trajectory-estimation and four-panel case plots, response-time table.")

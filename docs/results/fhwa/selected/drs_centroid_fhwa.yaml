@@ -2,18 +2,18 @@ model: drs
 description: drs-centroid fitted by de (seed 0) on 114 pairs
 distance: centroid
 parameters:
-  v0: 34.41201275707226
-  alpha: 0.07095380746976732
-  beta: 0.16797426715558395
-  lambda: 7.271584202040545
-  gamma: 1.7741942181510773
-  sigma: 0.05834230971970511
-  a_max: 2.2735289840176347
-  beta2: 0.2515283198050795
-  s_l: -0.1245614785917456
-  s_w: -0.9118448319553507
-  w1: 0.0591996249002453
-  w2: 1.9539384666543476
+  v0: 34.40776513017475
+  alpha: 0.07130856539498494
+  beta: 0.168532154599776
+  lambda: 7.2694295807347284
+  gamma: 1.7743944965055176
+  sigma: 0.05869429954628198
+  a_max: 2.274312308751008
+  beta2: 0.2520226519978801
+  s_l: -0.12437358310397273
+  s_w: -0.911875002672541
+  w1: 0.059201540087832495
+  w2: 1.9538674215692138
 restrictions:
   edge: 1.0
   solid: 0.5
@@ -40,12 +40,18 @@ fit:
   seed: 0
   particles: 40
   iterations: 600
-  iterations_run: 600
-  evaluations: 21636
-  converged: false
+  refine_iterations: 1000
+  iterations_run: 656
+  global_iterations_run: 600
+  global_objective_m: 9.076723897712759
+  evaluations: 50462
+  converged: true
+  seconds:
+    global: 282.8
+    refine: 932.6
   convergence_rule: best objective improved by < 1e-4 m over the last 50 iterations
-  objective_m: 9.076723897712759
-  train_rmse_mean_m: 9.076723897712759
+  objective_m: 9.072554377773166
+  train_rmse_mean_m: 9.072554377773166
   train_collisions: 0
   standby_swaps: 0
   train_fraction: 0.8
@@ -860,3 +866,86 @@ fit:
   - 9.076723897712759
   - 9.076723897712759
   - 9.076723897712759
+  - 9.076626466622997
+  - 9.076586848623222
+  - 9.073528947683986
+  - 9.073354975677809
+  - 9.072814800901083
+  - 9.072602931387415
+  - 9.072573539403415
+  - 9.07256018640632
+  - 9.072554377773168
+  - 9.072554377773166
+  - 9.072554377773166
+  - 9.072554377773166
+  - 9.072554377773166
+  - 9.072554377773166
+  - 9.072554377773166
+  - 9.072554377773166
+  - 9.072554377773166
+  - 9.072554377773166
+  - 9.072554377773166
+  - 9.072554377773166
+  - 9.072554377773166
+  - 9.072554377773166
+  - 9.072554377773166
+  - 9.072554377773166
+  - 9.072554377773166
+  - 9.072554377773166
+  - 9.072554377773166
+  - 9.072554377773166
+  - 9.072554377773166
+  - 9.072554377773166
+  - 9.072554377773166
+  - 9.072554377773166
+  - 9.072554377773166
+  - 9.072554377773166
+  - 9.072554377773166
+  - 9.072554377773166
+  - 9.072554377773166
+  - 9.072554377773166
+  - 9.072554377773166
+  - 9.072554377773166
+  - 9.072554377773166
+  - 9.072554377773166
+  - 9.072554377773166
+  - 9.072554377773166
+  - 9.072554377773166
+  - 9.072554377773166
+  - 9.072554377773166
+  - 9.072554377773166
+  - 9.072554377773166
+  - 9.072554377773166
+  - 9.072554377773166
+  - 9.072554377773166
+  - 9.072554377773166
+  - 9.072554377773166
+  - 9.072554377773166
+  - 9.072554377773166
+  selection:
+    rule: lowest training objective among converged runs; agreeing = converged runs
+      within the tolerance
+    chosen: drs-centroid_de_seed0.yaml
+    tolerance_m: 0.01
+    agreeing_runs: 1
+    candidates:
+    - file: drs-centroid_de_seed0.yaml
+      optimizer: de
+      seed: 0
+      objective_m: 9.072554377773166
+      converged: true
+    - file: drs-centroid_pso_seed0.yaml
+      optimizer: pso
+      seed: 0
+      objective_m: 9.189196110805733
+      converged: true
+    - file: drs-centroid_pso_seed1.yaml
+      optimizer: pso
+      seed: 1
+      objective_m: 9.517594972809873
+      converged: true
+    - file: drs-centroid_pso_seed2.yaml
+      optimizer: pso
+      seed: 2
+      objective_m: 9.632997763457132
+      converged: true
