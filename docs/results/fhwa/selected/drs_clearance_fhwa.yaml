@@ -1284,3 +1284,13 @@ fit:
       seed: 0
       objective_m: 9.106088231501401
       converged: true
+    - file: drs-clearance_pso_seed1.yaml
+      optimizer: pso
+      seed: 1
+      objective_m: 9.326776945167108
+      converged: true
+    - file: drs-clearance_pso_seed2.yaml
+      optimizer: pso
+      seed: 2
+      objective_m: 9.407898652357517
+      converged: true
