@@ -1272,12 +1272,17 @@ fit:
       within the tolerance
     chosen: drs-clearance_de_seed0.yaml
     tolerance_m: 0.01
-    agreeing_runs: 1
+    agreeing_runs: 2
     candidates:
     - file: drs-clearance_de_seed0.yaml
       optimizer: de
       seed: 0
       objective_m: 8.886432370479742
+      converged: true
+    - file: drs-clearance_de_seed1.yaml
+      optimizer: de
+      seed: 1
+      objective_m: 8.886668853209164
       converged: true
     - file: drs-clearance_pso_seed0.yaml
       optimizer: pso
