@@ -41,7 +41,7 @@ class Selection:
     @property
     def converged(self) -> bool:
         """Whether the chosen run met the convergence rule."""
-        return any(c[0] == self.chosen and c[4] for c in self.candidates)
+        return bool(self.parameters.fit["converged"])
 
     @property
     def reproducible(self) -> bool:
@@ -77,16 +77,16 @@ def select_fits(paths: Sequence[str | Path], tolerance: float = AGREE_TOLERANCE)
         group.sort(key=lambda r: (not r[1].fit["converged"], r[1].fit["objective_m"]))
         path, best = group[0]
         objective = best.fit["objective_m"]
+        # Converged runs sort first, so a non-converged choice means none converged: 0 agree.
         agreeing = sum(1 for _, p in group if p.fit["converged"] and p.fit["objective_m"] - objective <= tolerance)
         candidates = [(q, p.fit["optimizer"], int(p.fit["seed"]), float(p.fit["objective_m"]), bool(p.fit["converged"]))
                       for q, p in group]
         selection = {
             "rule": "lowest training objective among converged runs; agreeing = converged runs within the tolerance",
-            "chosen": path.name, "tolerance_m": tolerance, "agreeing_runs": agreeing if best.fit["converged"] else 0,
+            "chosen": path.name, "tolerance_m": tolerance, "agreeing_runs": agreeing,
             "candidates": [{"file": q.name, "optimizer": o, "seed": s, "objective_m": f, "converged": c}
                            for q, o, s, f, c in candidates],
         }
         chosen = replace(best, fit={**best.fit, "selection": selection})
-        selections.append(Selection(label, path, chosen, candidates, agreeing if best.fit["converged"] else 0,
-                                    tolerance))
+        selections.append(Selection(label, path, chosen, candidates, agreeing, tolerance))
     return selections

@@ -216,10 +216,6 @@ def main(argv: Sequence[str] | None = None) -> int:
     p.set_defaults(func=_figures)
 
     args = ap.parse_args(argv)
-    if args.command == "fit" and args.iterations is None:
-        from drs_ros.calibrate import load_bounds, split_label
-
-        args.iterations = load_bounds(split_label(args.model)[0]).iterations
     return args.func(args)
 
 
