@@ -1168,12 +1168,17 @@ fit:
       within the tolerance
     chosen: drs-centroid_pso_seed1.yaml
     tolerance_m: 0.01
-    agreeing_runs: 2
+    agreeing_runs: 3
     candidates:
     - file: drs-centroid_pso_seed1.yaml
       optimizer: pso
       seed: 1
       objective_m: 4.270691981898537
+      converged: true
+    - file: drs-centroid_de_seed0_pop120.yaml
+      optimizer: de
+      seed: 0
+      objective_m: 4.275617391271138
       converged: true
     - file: drs-centroid_de_seed0.yaml
       optimizer: de

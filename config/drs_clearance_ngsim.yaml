@@ -1745,6 +1745,11 @@ fit:
       seed: 1
       objective_m: 4.29345633648459
       converged: true
+    - file: drs-clearance_de_seed0_pop120.yaml
+      optimizer: de
+      seed: 0
+      objective_m: 4.310155164496031
+      converged: true
     - file: drs-clearance_pso_seed3.yaml
       optimizer: pso
       seed: 3
