@@ -8,6 +8,8 @@ from pathlib import Path
 import pandas as pd
 import yaml
 
+from drs_ros.calibrate import de_population
+
 ROOT = Path(__file__).resolve().parent / "results"
 MODELS = ("drs-centroid", "drs-clearance", "idm", "drpfm")
 
@@ -19,19 +21,18 @@ def fits_table(dataset: str) -> str:
         fit = data["fit"]
         refined = fit["iterations_run"] - fit["global_iterations_run"]
         population = fit["particles"]
-        if fit["optimizer"] == "de":  # drs_ros.calibrate.fit: round(particles / D) members per parameter
-            n_parameters = len(data["parameters"])
-            population = max(1, round(population / n_parameters)) * n_parameters
-        rows.append((fit["label"], fit["optimizer"], fit["seed"], f"{population} x {fit['iterations']}",
+        if fit["optimizer"] == "de":
+            population = de_population(population, len(data["parameters"]))
+        rows.append((fit["label"], fit["optimizer"], fit["seed"], population, fit["iterations"],
                      fit["global_iterations_run"], fit["global_objective_m"], refined, fit["objective_m"],
                      fit["train_collisions"], "yes" if fit["converged"] else "no", fit.get("standby_swaps", 0)))
     out = ["| model | optimizer | seed | population x max. iterations | global iterations | global objective (m) | "
            "refinement iterations | train objective (m) | train collisions | converged | swaps |",
            "|---|---|---|---|---|---|---|---|---|---|---|"]
     order = {m: k for k, m in enumerate(MODELS)}
-    for r in sorted(rows, key=lambda r: (order[r[0]], r[1] != "pso", len(r[3]), r[3], r[2])):
-        out.append(f"| {r[0]} | {r[1]} | {r[2]} | {r[3]} | {r[4]} | {r[5]:.4f} | {r[6]} | {r[7]:.4f} | {r[8]} | "
-                   f"{r[9]} | {r[10]} |")
+    for r in sorted(rows, key=lambda r: (order[r[0]], r[1] != "pso", r[3], r[2])):
+        out.append(f"| {r[0]} | {r[1]} | {r[2]} | {r[3]} x {r[4]} | {r[5]} | {r[6]:.4f} | {r[7]} | {r[8]:.4f} | "
+                   f"{r[9]} | {r[10]} | {r[11]} |")
     return "\n".join(out)
 
 

@@ -2,19 +2,18 @@
 per-pair RMSE tables and the paper's figures.
 
 Public API: :func:`pso`, :func:`differential_evolution`, :func:`refine`, :class:`Objective`, :func:`fit`,
-:func:`select_fits`,
-:func:`split_pairs`, :func:`validate_pairs`, :func:`evaluate`, :func:`load_bounds`, and
-:class:`CalibrationError`, the one exception class of this subsystem.
+:func:`de_population`, :func:`select_fits`, :func:`split_pairs`, :func:`validate_pairs`, :func:`evaluate`,
+:func:`load_bounds`, and :class:`CalibrationError`, the one exception class of this subsystem.
 """
 
 from drs_ros.calibrate.bounds import MODEL_CHOICES, Bounds, load_bounds, split_label
 from drs_ros.calibrate.errors import CalibrationError
 from drs_ros.calibrate.evaluate import Evaluation, evaluate, per_pair_table, summary_table, tukey
-from drs_ros.calibrate.fit import FitResult, fit, make_model, split_pairs
+from drs_ros.calibrate.fit import FitResult, de_population, fit, make_model, split_pairs
 from drs_ros.calibrate.objective import COLLISION_PENALTY, Objective, PairErrors
 from drs_ros.calibrate.pso import OptimizationResult, differential_evolution, has_converged, pso
 from drs_ros.calibrate.refine import refine
-from drs_ros.calibrate.select import AGREE_TOLERANCE, Selection, select_fits
+from drs_ros.calibrate.select import AGREE_TOLERANCE, Candidate, Selection, select_fits
 from drs_ros.calibrate.validate import PairIssue, issue_counts, validate_pairs
 
 __all__ = [
@@ -23,6 +22,7 @@ __all__ = [
     "MODEL_CHOICES",
     "Bounds",
     "CalibrationError",
+    "Candidate",
     "Evaluation",
     "FitResult",
     "Objective",
@@ -30,6 +30,7 @@ __all__ = [
     "PairErrors",
     "PairIssue",
     "Selection",
+    "de_population",
     "differential_evolution",
     "evaluate",
     "fit",

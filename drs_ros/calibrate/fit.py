@@ -35,6 +35,12 @@ def split_pairs(names: Sequence[str], train_fraction: float, seed: int) -> tuple
     return train, test
 
 
+def de_population(particles: int, n_parameters: int) -> int:
+    """DE population for a budget of about ``particles`` members: scipy's ``popsize`` is per parameter,
+    so the population is a multiple of ``n_parameters`` (at least one member per parameter)."""
+    return max(1, round(particles / n_parameters)) * n_parameters
+
+
 def make_model(label: str, guards: Guards | None = None) -> CarFollowingModel:
     """The car-following model of a result label (``drs-centroid``, ``drs-clearance``, ``idm``, ``drpfm``)."""
     model, distance = split_label(label)
@@ -98,7 +104,7 @@ def fit(label: str, pairs: Sequence[Pair], optimizer: str = "pso", particles: in
         result = pso(objective, bounds.lower, bounds.upper, n_particles=particles, iterations=iterations, seed=seed,
                      callback=callback)
     elif optimizer == "de":
-        popsize = max(1, round(particles / len(bounds.names)))
+        popsize = de_population(particles, len(bounds.names)) // len(bounds.names)
         result = differential_evolution(objective, bounds.lower, bounds.upper, popsize=popsize,
                                         iterations=iterations, seed=seed, callback=callback)
     else:

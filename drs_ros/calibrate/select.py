@@ -11,11 +11,22 @@ from __future__ import annotations
 from collections.abc import Sequence
 from dataclasses import dataclass, replace
 from pathlib import Path
+from typing import NamedTuple
 
 from drs_ros.calibrate.errors import CalibrationError
 from drs_ros.model import ParameterFile, load_parameters
 
 AGREE_TOLERANCE = 0.01   # m of training objective: far below the differences between models
+
+
+class Candidate(NamedTuple):
+    """One run of a model, as the selection sees it."""
+
+    path: Path
+    optimizer: str
+    seed: int
+    objective_m: float
+    converged: bool
 
 
 @dataclass(frozen=True)
@@ -26,7 +37,7 @@ class Selection:
         label: ``drs-centroid``, ``drs-clearance``, ``idm`` or ``drpfm``.
         chosen: Path of the chosen fit.
         parameters: Its parameter file, with ``fit["selection"]`` filled in.
-        candidates: (path, optimizer, seed, objective, converged) of every run, best first.
+        candidates: Every run, best first (converged runs before the others).
         agreeing: Converged runs within ``tolerance`` of the chosen one (itself included).
         tolerance: Agreement tolerance (m).
     """
@@ -34,7 +45,7 @@ class Selection:
     label: str
     chosen: Path
     parameters: ParameterFile
-    candidates: list[tuple[Path, str, int, float, bool]]
+    candidates: list[Candidate]
     agreeing: int
     tolerance: float
 
@@ -79,13 +90,13 @@ def select_fits(paths: Sequence[str | Path], tolerance: float = AGREE_TOLERANCE)
         objective = best.fit["objective_m"]
         # Converged runs sort first, so a non-converged choice means none converged: 0 agree.
         agreeing = sum(1 for _, p in group if p.fit["converged"] and p.fit["objective_m"] - objective <= tolerance)
-        candidates = [(q, p.fit["optimizer"], int(p.fit["seed"]), float(p.fit["objective_m"]), bool(p.fit["converged"]))
-                      for q, p in group]
+        candidates = [Candidate(q, p.fit["optimizer"], int(p.fit["seed"]), float(p.fit["objective_m"]),
+                                bool(p.fit["converged"])) for q, p in group]
         selection = {
             "rule": "lowest training objective among converged runs; agreeing = converged runs within the tolerance",
             "chosen": path.name, "tolerance_m": tolerance, "agreeing_runs": agreeing,
-            "candidates": [{"file": q.name, "optimizer": o, "seed": s, "objective_m": f, "converged": c}
-                           for q, o, s, f, c in candidates],
+            "candidates": [{"file": c.path.name, "optimizer": c.optimizer, "seed": c.seed,
+                            "objective_m": c.objective_m, "converged": c.converged} for c in candidates],
         }
         chosen = replace(best, fit={**best.fit, "selection": selection})
         selections.append(Selection(label, path, chosen, candidates, agreeing, tolerance))

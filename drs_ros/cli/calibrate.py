@@ -142,18 +142,18 @@ def _select(args) -> int:
         with atomic_path(target, overwrite=args.force) as tmp:
             save_parameters(sel.parameters, tmp)
         runs = len(sel.candidates)
-        converged = sum(c[4] for c in sel.candidates)
+        converged = sum(c.converged for c in sel.candidates)
         if sel.reproducible:
             state = f"reproducible: {sel.agreeing} of {runs} runs agree within {sel.tolerance:g} m"
         elif sel.converged:
             state = f"NOT reproducible: no other converged run within {sel.tolerance:g} m"
         else:
             state = "NOT converged: no run met the convergence rule"
-        print(f"{PROG}: {sel.label}: {sel.chosen.name} ({sel.candidates[0][3]:.4f} m; {converged} of {runs} runs "
-              f"converged; {state}) -> {target}")
-        for path, optimizer, seed, objective, ok in sel.candidates:
-            print(f"    {path.name:<40} {optimizer:<4} seed {seed:<3} {objective:9.4f} m  "
-                  f"{'converged' if ok else 'not converged'}")
+        print(f"{PROG}: {sel.label}: {sel.chosen.name} ({sel.candidates[0].objective_m:.4f} m; {converged} of "
+              f"{runs} runs converged; {state}) -> {target}")
+        for c in sel.candidates:
+            print(f"    {c.path.name:<40} {c.optimizer:<4} seed {c.seed:<3} {c.objective_m:9.4f} m  "
+                  f"{'converged' if c.converged else 'not converged'}")
     return 0
 
 
