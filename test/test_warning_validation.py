@@ -9,8 +9,10 @@ import sys
 import numpy as np
 import pandas as pd
 import pytest
+import yaml
 
 from drs_ros.calibrate import warning_validation as wv
+from drs_ros.data import read_scene
 from drs_ros.model import Pair, load_parameters
 from test.helpers import FIXTURES, ROOT
 
@@ -221,3 +223,19 @@ def test_scene_command_fits_and_reports_held_out_errors(tmp_path):
     assert fitted.fit["restrictions_fixed"] == ["solid"] and fitted.restrictions.solid == 0.5
     assert fitted.fit["test"]["samples"] > 0 and fitted.fit["train_frames"] > fitted.fit["test_frames"] > 0
     assert "drs_paper.yaml: held-out RMSE" in res.stdout
+
+
+def test_warnings_on_a_recording_records_the_split_it_used(tmp_path):
+    # The held-out windows of a recording are what the summary says they are (and fewer than all rows).
+    scene_csv = FIXTURES / "scene_sumo_highway.csv"
+    rows = {}
+    for split in ("test", "all"):
+        res = subprocess.run([sys.executable, "-m", "drs_ros.cli.calibrate", "warnings", "--recording", "scene",
+                              str(scene_csv), "--split", split, "--window", "2", "--params",
+                              str(ROOT / "config" / "drs_paper.yaml"), "--out", str(tmp_path / split)],
+                             cwd=ROOT, capture_output=True, text=True, timeout=600)
+        assert res.returncode == 0, res.stderr
+        summary = yaml.safe_load((tmp_path / split / "summary.yaml").read_text())
+        assert summary["split"] == split
+        rows[split] = summary["samples"]
+    assert rows["all"] == read_scene(scene_csv).n_rows > rows["test"] > 0

@@ -240,7 +240,7 @@ def _warnings(args) -> int:
     thresholds = drs.guards.level_thresholds
     validation = warning_validation.validate_warnings(samples, thresholds)
     meta = {"drs_parameters": str(args.params), "idm_parameters": str(args.idm) if args.idm else None,
-            "level_thresholds": list(thresholds), "split": args.split if args.pairs else "all",
+            "level_thresholds": list(thresholds), "split": args.split,
             "units": units, "dt_s": samples.dt}
     warning_validation.write_validation(validation, args.out, meta)
     print(f"{PROG}: {len(samples)} samples ({samples.vehicle_hours:.2f} vehicle-hours, {units} "

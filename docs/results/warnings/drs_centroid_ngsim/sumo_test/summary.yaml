@@ -7,6 +7,6 @@ level_thresholds:
 - -1.55
 - -2.8
 - -6.25
-split: all
+split: test
 units: 300
 dt_s: 0.09999999999999787

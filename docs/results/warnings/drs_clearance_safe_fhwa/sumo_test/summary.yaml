@@ -7,6 +7,6 @@ level_thresholds:
 - -3.65
 - -6.15
 - -6.9
-split: all
+split: test
 units: 300
 dt_s: 0.09999999999999787

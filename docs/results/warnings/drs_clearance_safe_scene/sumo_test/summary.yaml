@@ -7,6 +7,6 @@ level_thresholds:
 - -0.6
 - -2.1
 - -2.7
-split: all
+split: test
 units: 300
 dt_s: 0.09999999999999787

@@ -7,6 +7,6 @@ level_thresholds:
 - -1.5
 - -3.0
 - -6.0
-split: all
+split: test
 units: 300
 dt_s: 0.09999999999999787
