@@ -7,13 +7,14 @@ BIN    := $(VENV)/bin
 STAMP  := $(VENV)/.installed-stamp
 OUT    ?= out
 
-.PHONY: help venv run test lint bench bags clean
+.PHONY: help venv run test lint bench bags clean keystore
 
 help:
 	@echo "make run    - set up .venv, play the SUMO highway bag into risk_node over loopback, record /drs/risk"
 	@echo "make test   - set up .venv, run the whole test suite"
 	@echo "make lint   - ruff"
 	@echo "make bench  - benchmark scripts (JSON on stdout)"
+	@echo "make keystore - SROS2 keystore for risk_node's enclave in ./keystore (SECURITY.md)"
 
 $(STAMP): requirements.txt setup.py setup.cfg
 	$(PYTHON) -m venv $(VENV)
@@ -35,6 +36,10 @@ lint: $(STAMP)
 
 bench: $(STAMP)
 	$(BIN)/python bench/core_tick.py
+
+KEYSTORE ?= keystore
+keystore: $(STAMP)
+	$(BIN)/python -m drs_ros.security keystore --out $(KEYSTORE)
 
 clean:
 	rm -rf $(VENV) build install log $(OUT) *.egg-info

@@ -17,7 +17,6 @@ from __future__ import annotations
 import argparse
 import json
 import os
-import subprocess
 import sys
 import time
 from pathlib import Path
@@ -38,20 +37,14 @@ def _cpu_seconds(pid: int) -> float:
 
 def measure(seconds: float) -> dict:
     import rclpy
-    from rclpy.node import Node
-    from rclpy.qos import QoSProfile, ReliabilityPolicy
     from sensor_msgs.msg import PointCloud2
 
+    from bench import start_node_bench, wait_for_risk_node
     from bench.core_tick import expressway_scene
     from msg_adapters import array_to_cloud, cloud_to_array, frame_to_objects, rclpy_types
 
-    node_proc = subprocess.Popen([sys.executable, "-m", "drs_ros.node", "--ros-args", "-p", "rate_hz:=10.0"],
-                                 cwd=ROOT, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
-    rclpy.init()
-    node = Node("drs_latency_bench")
+    node_proc, node, pub, qos = start_node_bench("drs_latency_bench", ["--ros-args", "-p", "rate_hz:=10.0"])
     types = rclpy_types()
-    qos = QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE)
-    pub = node.create_publisher(PointCloud2, "/drs/objects", qos)
     received: dict[int, float] = {}
 
     def on_risk(msg: PointCloud2) -> None:
@@ -61,10 +54,7 @@ def measure(seconds: float) -> dict:
     node.create_subscription(PointCloud2, "/drs/risk", on_risk, qos)
     result: dict = {"latency_ms": {}, "cpu_ms_per_tick": {}, "missed_ticks": 0, "seconds_per_size": seconds}
     try:
-        deadline = time.monotonic() + 30
-        while (pub.get_subscription_count() == 0 or node.count_publishers("/drs/risk") == 0) \
-                and time.monotonic() < deadline:
-            rclpy.spin_once(node, timeout_sec=0.1)
+        wait_for_risk_node(node, pub)
         rng = np.random.default_rng(0)
         for n in SIZES:
             frame, _ = expressway_scene(n, rng)
@@ -112,13 +102,9 @@ def main() -> None:
     args = ap.parse_args()
     seconds = 3.0 if args.smoke else args.seconds
     if not args.inside:
-        from drs_ros.cli.demo import can_unshare, loopback_env
+        from bench import run_isolated
 
-        env = loopback_env()
-        cmd = [sys.executable, __file__, "--inside", "--seconds", str(seconds)]
-        if can_unshare():
-            cmd = ["unshare", "-n", "bash", "-c", "ip link set lo up && exec " + " ".join(cmd)]
-        sys.exit(subprocess.run(cmd, env=env).returncode)
+        sys.exit(run_isolated(__file__, ["--seconds", str(seconds)]))
     print(json.dumps(measure(seconds)))
 
 

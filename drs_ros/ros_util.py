@@ -4,6 +4,9 @@ from __future__ import annotations
 
 import contextlib
 import importlib
+import itertools
+import os
+import re
 import signal
 import threading
 from collections.abc import Iterator
@@ -12,6 +15,37 @@ from typing import Any
 
 class MessageTypeError(LookupError):
     """A message type is not installed in this ROS environment."""
+
+
+class RosArgumentError(ValueError):
+    """The ROS arguments (``--ros-args ...``) cannot be used: rcl refused them, or a file they name is missing."""
+
+
+def rcl_message(exc: BaseException) -> str:
+    """An rcl/rmw error as one line, without its C source locations."""
+    return re.sub(r",? at /[^,]*\.c(pp)?:\d+", "", str(exc)).replace("\n", " ").strip()
+
+
+def check_security_environment() -> None:
+    """Raises: RosArgumentError if security is enforced without a keystore (rcl only says "error not set")."""
+    enforced = (os.environ.get("ROS_SECURITY_ENABLE", "").lower() == "true"
+                and os.environ.get("ROS_SECURITY_STRATEGY", "") == "Enforce")
+    if enforced and not os.environ.get("ROS_SECURITY_KEYSTORE"):
+        raise RosArgumentError("ROS_SECURITY_ENABLE=true with ROS_SECURITY_STRATEGY=Enforce needs "
+                               "ROS_SECURITY_KEYSTORE (make keystore; see SECURITY.md)")
+
+
+def check_ros_args(args: list[str] | None) -> None:
+    """Raises: RosArgumentError if a ``--params-file`` of ``args`` is not a readable file (rcl's own report
+    is a traceback)."""
+    args = args or []
+    for flag, value in itertools.pairwise(args):
+        if flag == "--params-file":
+            try:
+                with open(value, "rb"):
+                    pass
+            except OSError as exc:
+                raise RosArgumentError(f"--params-file {value}: {exc.strerror}") from None
 
 
 def message_class(msgtype: str) -> type:
@@ -33,13 +67,21 @@ def ros_session(args: list[str] | None = None) -> Iterator[threading.Event]:
 
     Yields:
         An event set by SIGINT or SIGTERM; loops poll it and end cleanly.
+
+    Raises:
+        RosArgumentError: If rclpy cannot start with ``args``.
     """
     import rclpy
     from rclpy.signals import SignalHandlerOptions
 
+    check_ros_args(args)
+    check_security_environment()
     stop = threading.Event()
+    try:
+        rclpy.init(args=args, signal_handler_options=SignalHandlerOptions.NO)
+    except Exception as exc:  # noqa: BLE001  (rclpy's RCLError: the message without rcl's source locations)
+        raise RosArgumentError(rcl_message(exc)) from None
     previous = {sig: signal.signal(sig, lambda *_: stop.set()) for sig in (signal.SIGINT, signal.SIGTERM)}
-    rclpy.init(args=args, signal_handler_options=SignalHandlerOptions.NO)
     try:
         yield stop
     finally:

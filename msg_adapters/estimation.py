@@ -13,10 +13,20 @@ constant-velocity Kalman filter)::
     v = v + (BETA / dt) residual
 
 and the longitudinal acceleration is the exponentially smoothed difference of
-the filtered speed, a = a + GAMMA ((v - v_prev) / dt - a). A new track starts
-with v = 0 and a = 0 and is "warm" after ``WARM_UP`` updates. A track not seen
-for ``timeout`` seconds is pruned; stamps going backwards reset every track
-(a bag loop).
+the filtered speed, a = a + GAMMA ((v - v_prev) / dt - a).
+
+Start-up (two-point initiation): a new track has no velocity; its second
+sighting sets v from the two positions, and the filter runs from there (the
+acceleration from the third sighting, smoothed from 0). A track is "warm" after ``WARM_UP`` updates;
+before that its estimates are transients, and what rests on them is not to be
+acted on (see :func:`msg_adapters.pipeline.settled`).
+
+Time: a track not seen for ``timeout`` seconds is pruned. A frame whose stamp
+is not after the last one but within ``timeout`` of it is late (out of order,
+or a duplicate) and is refused without touching the tracks; a stamp further
+back restarts every track (a bag loop or a restarted source), and a jump
+forward by more than ``timeout`` lets every track expire. Each restart is
+counted with its reason.
 """
 
 from __future__ import annotations
@@ -32,6 +42,10 @@ ALPHA = 0.5
 BETA = 0.2
 GAMMA = 0.3
 WARM_UP = 10
+
+
+class LateFrameError(ValueError):
+    """A frame stamped at or before the last accepted one, by less than the track timeout."""
 
 
 @dataclass
@@ -68,6 +82,7 @@ class TrackEstimator:
         self._tracks = _Tracks.empty()
         self._last_stamp: float | None = None
         self.resets = 0
+        self.last_reset: str | None = None    # why the tracks last restarted
 
     def reset(self) -> None:
         """Forget every track."""
@@ -97,10 +112,11 @@ class TrackEstimator:
 
         Returns:
             The frame with ``v``, ``a`` and ``yaw`` replaced by estimates where missing.
+
+        Raises:
+            LateFrameError: If ``stamp`` is not after the last frame's but within ``timeout`` of it.
         """
-        if self._last_stamp is not None and stamp < self._last_stamp:
-            self.reset()
-            self.resets += 1
+        self._check_time(stamp)
         self._last_stamp = stamp
         t = self._tracks
         alive = stamp - t.stamp <= self.timeout
@@ -135,13 +151,17 @@ class TrackEstimator:
         f = np.flatnonzero(fresh)
         if f.size:
             step = dt[f]
+            # Second sighting: the two-point velocity; later ones: the alpha-beta filter.
+            second = updates[f] == 0
             for pos_arr, vel_arr, z in ((x, vx, zx), (y, vy, zy)):
                 predicted = pos_arr[f] + vel_arr[f] * step
                 residual = z[f] - predicted
-                pos_arr[f] = predicted + ALPHA * residual
-                vel_arr[f] = vel_arr[f] + (BETA / step) * residual
+                pos_arr[f] = np.where(second, z[f], predicted + ALPHA * residual)
+                vel_arr[f] = np.where(second, (z[f] - predicted) / step, vel_arr[f] + (BETA / step) * residual)
             new_speed = np.hypot(vx[f], vy[f])
-            accel[f] = accel[f] + GAMMA * ((new_speed - speed[f]) / step - accel[f])
+            # From the third sighting on (a speed difference exists), smoothed from 0: a difference of two
+            # noisy speeds is too noisy to start from.
+            accel[f] = np.where(second, 0.0, accel[f] + GAMMA * ((new_speed - speed[f]) / step - accel[f]))
             speed[f] = new_speed
             updates[f] += 1
         # A brand-new track starts at its measured position.
@@ -156,6 +176,23 @@ class TrackEstimator:
         inverse = np.empty_like(order)
         inverse[order] = np.arange(n)
         return frame.with_values(v=out_v[inverse], a=out_a[inverse], yaw=out_yaw[inverse])
+
+    def _check_time(self, stamp: float) -> None:
+        """Refuse a late frame; restart the tracks on a jump back (or note the expiry on one forward)."""
+        last = self._last_stamp
+        if last is None:
+            return
+        if stamp <= last and last - stamp < self.timeout:
+            raise LateFrameError(f"frame stamped {last - stamp:.3f} s before the last one")
+        if stamp < last:
+            self.reset()
+            self.resets += 1
+            self.last_reset = (f"stamps went back by {last - stamp:.3f} s (a bag loop or a restarted source): "
+                               "every track restarted")
+        elif stamp - last > self.timeout and self.n_tracks:
+            self.resets += 1
+            self.last_reset = (f"stamps jumped forward by {stamp - last:.3f} s (> track_timeout {self.timeout:g} s):"
+                               " every track restarted")
 
     @staticmethod
     def _merge(t: _Tracks, ids: np.ndarray, stamp: float, *values: np.ndarray) -> _Tracks:

@@ -16,7 +16,7 @@ from typing import Any
 import numpy as np
 
 from drs_ros.model import VehicleFrame
-from drs_ros.model.frame import heading_from_velocity
+from drs_ros.model.frame import heading_from_velocity, implausible
 from msg_adapters.errors import AdapterError
 from msg_adapters.pointcloud import cloud_to_array, packed_dtype
 
@@ -27,15 +27,15 @@ OBJECT_DTYPE = packed_dtype([
 ])
 REQUIRED = {"id": ("u4",), "x": ("f8", "f4"), "y": ("f8", "f4"), "length": ("f4", "f8"), "width": ("f4", "f8")}
 OPTIONAL_FLOAT = ("yaw", "vx", "vy", "ax", "ay")
-MAX_SIZE = 40.0       # m; larger is no road vehicle
 
-# Rejection reasons (counted, for /diagnostics).
+# Rejection reasons (counted, for /diagnostics); a layout error is counted as ``bad_fields_<what>``.
 REASON_FIELDS = "bad_fields"
 REASON_EMPTY = "empty_frame"
 REASON_TOO_MANY = "too_many_objects"
 REASON_NON_FINITE = "non_finite"
-REASON_SIZE = "bad_size"
 REASON_DUPLICATE = "duplicate_id"
+# Objects outside the physical bounds of drs_ros.model.frame: reason "bad_" + the bound's name.
+PLAUSIBILITY_PREFIX = "bad_"
 
 
 @dataclass
@@ -46,6 +46,7 @@ class DecodedObjects:
         frame: Valid objects (v, a, yaw filled from the message where present).
         has_velocity, has_acceleration, has_yaw: Which optional fields the message had.
         rejected: Objects (or whole messages) dropped, by reason.
+        error: Why a whole message was refused (its layout), if it was.
     """
 
     frame: VehicleFrame
@@ -53,6 +54,7 @@ class DecodedObjects:
     has_acceleration: bool
     has_yaw: bool
     rejected: Counter = field(default_factory=Counter)
+    error: str | None = None
 
 
 def frame_to_objects(frame: VehicleFrame) -> np.ndarray:
@@ -71,13 +73,13 @@ def _check_fields(points: np.ndarray) -> None:
     names = points.dtype.names or ()
     for name, kinds in REQUIRED.items():
         if name not in names:
-            raise AdapterError(f"missing required field '{name}'")
+            raise AdapterError(f"missing required field '{name}'", "missing_field")
         dt = points.dtype.fields[name][0]
         if dt.str[1:] not in kinds:
-            raise AdapterError(f"field '{name}' has type {dt.str[1:]}, expected {' or '.join(kinds)}")
+            raise AdapterError(f"field '{name}' has type {dt.str[1:]}, expected {' or '.join(kinds)}", "field_type")
     for name in OPTIONAL_FLOAT:
         if name in names and points.dtype.fields[name][0].kind != "f":
-            raise AdapterError(f"field '{name}' must be floating point")
+            raise AdapterError(f"field '{name}' must be floating point", "field_type")
 
 
 def objects_to_frame(points: np.ndarray, max_objects: int = 5000) -> DecodedObjects:
@@ -85,18 +87,19 @@ def objects_to_frame(points: np.ndarray, max_objects: int = 5000) -> DecodedObje
 
     Whole-message problems (missing or mistyped required fields, no objects, more
     than ``max_objects``) give an empty frame with the reason counted once;
-    per-object problems (non-finite values, size <= 0 or > 40 m, duplicate ids)
-    drop those objects and count each.
+    per-object problems (non-finite values; a position, size, speed or
+    acceleration outside the bounds of :func:`drs_ros.model.frame.implausible`;
+    duplicate ids) drop those objects and count each.
     """
     rejected: Counter = Counter()
     names = points.dtype.names or ()
-    flags = {"has_velocity": "vx" in names and "vy" in names, "has_acceleration": "ax" in names and "ay" in names,
-             "has_yaw": "yaw" in names}
+    flags: dict[str, Any] = {"has_velocity": "vx" in names and "vy" in names,
+                             "has_acceleration": "ax" in names and "ay" in names, "has_yaw": "yaw" in names}
     try:
         _check_fields(points)
-    except AdapterError:
-        rejected[REASON_FIELDS] += 1
-        return DecodedObjects(VehicleFrame.empty(), rejected=rejected, **flags)
+    except AdapterError as exc:
+        rejected[f"{REASON_FIELDS}_{exc.reason}"] += 1
+        return DecodedObjects(VehicleFrame.empty(), rejected=rejected, **flags, error=str(exc))
     n = points.shape[0]
     if n == 0 or n > max_objects:
         rejected[REASON_EMPTY if n == 0 else REASON_TOO_MANY] += 1
@@ -106,17 +109,27 @@ def objects_to_frame(points: np.ndarray, max_objects: int = 5000) -> DecodedObje
     finite = np.ones(n, dtype=bool)
     for name in floats:
         finite &= np.isfinite(points[name])
-    length = points["length"].astype(np.float64)
-    width = points["width"].astype(np.float64)
-    sized = finite & (length > 0) & (width > 0) & (length <= MAX_SIZE) & (width <= MAX_SIZE)
+    def column(name: str) -> np.ndarray:
+        # Non-finite entries (already counted) as 0; signalling NaNs of random bytes cast quietly.
+        with np.errstate(invalid="ignore"):
+            return np.where(finite, points[name].astype(np.float64), 0.0)
+
+    def magnitude(a: str, b: str) -> np.ndarray | None:
+        return np.hypot(column(a), column(b)) if a in names and b in names else None
+
+    bad = implausible(column("x"), column("y"), column("length"), column("width"), magnitude("vx", "vy"),
+                      magnitude("ax", "ay"))
+    plausible = finite.copy()
+    for reason, mask in bad.items():
+        rejected[PLAUSIBILITY_PREFIX + reason] += int(np.count_nonzero(finite & mask))
+        plausible &= ~mask
     ids = points["id"]
     _, inverse, counts = np.unique(ids, return_inverse=True, return_counts=True)
     unique = counts[inverse] == 1
     rejected[REASON_NON_FINITE] += int(np.count_nonzero(~finite))
-    rejected[REASON_SIZE] += int(np.count_nonzero(finite & ~sized))
-    rejected[REASON_DUPLICATE] += int(np.count_nonzero(sized & ~unique))
+    rejected[REASON_DUPLICATE] += int(np.count_nonzero(plausible & ~unique))
     rejected = +rejected
-    keep = np.flatnonzero(sized & unique)
+    keep = np.flatnonzero(plausible & unique)
     p = points[keep]
 
     if flags["has_velocity"]:
@@ -144,8 +157,9 @@ def cloud_to_frame(msg: Any, max_objects: int = 5000) -> DecodedObjects:
     """Decode and validate a ``/drs/objects`` PointCloud2 message."""
     try:
         points = cloud_to_array(msg)
-    except AdapterError:
-        return DecodedObjects(VehicleFrame.empty(), False, False, False, Counter({REASON_FIELDS: 1}))
+    except AdapterError as exc:
+        return DecodedObjects(VehicleFrame.empty(), False, False, False,
+                              Counter({f"{REASON_FIELDS}_{exc.reason}": 1}), error=str(exc))
     return objects_to_frame(points, max_objects)
 
 

@@ -2,7 +2,8 @@
 
 Per message: decode (PointCloud2 or MarkerArray), check the frame id and the
 stamp order, validate the objects, estimate what the message lacks. Every
-rejection is counted by reason in :attr:`ObjectPipeline.rejected`.
+rejection is counted by reason in :attr:`ObjectPipeline.rejected`. After the
+assessment, :func:`settled` tells which vehicles' advice may be published.
 """
 
 from __future__ import annotations
@@ -11,12 +12,15 @@ from collections import Counter
 from dataclasses import dataclass
 from typing import Any
 
-from drs_ros.model import VehicleFrame
-from msg_adapters.estimation import TrackEstimator
+import numpy as np
+
+from drs_ros.model import RiskFrame, VehicleFrame
+from msg_adapters.estimation import LateFrameError, TrackEstimator
 from msg_adapters.objects import DecodedObjects, cloud_to_frame, markers_to_frame
 from msg_adapters.types import NS_PER_S
 
 REASON_FRAME_ID = "wrong_frame_id"
+REASON_LATE = "late_frame"
 INPUT_FORMATS = ("cloud", "markers")
 
 
@@ -37,10 +41,30 @@ def message_frame_id(msg: Any) -> str | None:
 
 @dataclass(frozen=True)
 class InputFrame:
-    """A validated, estimated frame and its stamp."""
+    """A validated, estimated frame and its stamp.
+
+    ``estimating`` marks the vehicles whose speed, acceleration or heading are
+    estimated by a track that is not yet warm (all ``False`` when the message
+    carried them).
+    """
 
     stamp_ns: int
     frame: VehicleFrame
+    estimating: np.ndarray
+
+
+def settled(item: InputFrame, risk: RiskFrame) -> np.ndarray:
+    """Which rows of ``risk`` (the assessment of ``item``) rest on settled kinematics: neither the vehicle's
+    own nor its leader's (the stopping-point and speed terms use the leader's speed and acceleration) is a
+    warm-up transient. Only those are published; the others are counted."""
+    estimating = item.estimating
+    if not estimating.any():
+        return np.ones(len(risk), dtype=bool)
+    ids = item.frame.id
+    order = np.argsort(ids, kind="stable")
+    has_leader = risk.leader_id >= 0
+    where = order[np.clip(np.searchsorted(ids, risk.leader_id.astype(ids.dtype), sorter=order), 0, len(ids) - 1)]
+    return ~estimating & ~(has_leader & estimating[where])
 
 
 class ObjectPipeline:
@@ -62,6 +86,7 @@ class ObjectPipeline:
         self.max_objects = max_objects
         self.estimator = TrackEstimator(track_timeout)
         self.rejected: Counter = Counter()
+        self.last_error: str | None = None      # why the last wholly refused message was refused
 
     def process(self, msg: Any) -> InputFrame | None:
         """Convert one message; ``None`` when the whole message is rejected."""
@@ -73,13 +98,21 @@ class ObjectPipeline:
         decoded: DecodedObjects = (cloud_to_frame(msg, self.max_objects) if self.input_format == "cloud"
                                    else markers_to_frame(msg, self.max_objects))
         self.rejected.update(decoded.rejected)
+        if decoded.error:
+            self.last_error = decoded.error
         if len(decoded.frame) == 0:
             return None
-        frame = self.estimator.update(stamp_ns * 1e-9, decoded.frame, decoded.has_velocity,
-                                      decoded.has_acceleration, decoded.has_yaw)
-        return InputFrame(stamp_ns, frame)
+        try:
+            frame = self.estimator.update(stamp_ns * 1e-9, decoded.frame, decoded.has_velocity,
+                                          decoded.has_acceleration, decoded.has_yaw)
+        except LateFrameError:
+            self.rejected[REASON_LATE] += 1
+            return None
+        complete = decoded.has_velocity and decoded.has_acceleration and decoded.has_yaw
+        estimating = (np.zeros(len(frame), dtype=bool) if complete else ~self.estimator.warm(frame.id))
+        return InputFrame(stamp_ns, frame, estimating)
 
     @property
-    def loops(self) -> int:
-        """Bag loops seen: stamps that went backwards, each of which reset the estimator's tracks."""
+    def resets(self) -> int:
+        """Restarts of every track (stamps back by more than the track timeout, or forward by more)."""
         return self.estimator.resets

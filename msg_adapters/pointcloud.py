@@ -8,6 +8,7 @@ zero-copy where the buffer allows (the returned array views the message data).
 
 from __future__ import annotations
 
+import itertools
 from collections.abc import Sequence
 from typing import Any
 
@@ -46,25 +47,35 @@ def cloud_dtype(msg: Any) -> np.dtype:
 
     Raises:
         AdapterError: On big-endian data, an unknown datatype, a count other than 1,
-            or fields that overrun ``point_step``.
+            fields that overrun ``point_step``, appear twice or overlap.
     """
     if msg.is_bigendian:
-        raise AdapterError("big-endian PointCloud2 is not supported")
+        raise AdapterError("big-endian PointCloud2 is not supported", "big_endian")
     names, formats, offsets = [], [], []
     for f in msg.fields:
         if f.datatype not in DATATYPE_TO_NUMPY:
-            raise AdapterError(f"field '{f.name}' has unknown datatype {f.datatype}")
+            raise AdapterError(f"field '{f.name}' has unknown datatype {f.datatype}", "datatype")
         if f.count != 1:
-            raise AdapterError(f"field '{f.name}' has count {f.count}; only scalar fields are supported")
+            raise AdapterError(f"field '{f.name}' has count {f.count}; only scalar fields are supported", "count")
         dt = DATATYPE_TO_NUMPY[f.datatype]
         if f.offset + dt.itemsize > msg.point_step:
-            raise AdapterError(f"field '{f.name}' overruns point_step {msg.point_step}")
+            raise AdapterError(f"field '{f.name}' overruns point_step {msg.point_step}", "overrun")
         if f.name in names:
-            raise AdapterError(f"field '{f.name}' appears twice")
+            raise AdapterError(f"field '{f.name}' appears twice", "duplicate_field")
         names.append(f.name)
         formats.append(dt)
         offsets.append(f.offset)
+    _check_disjoint(names, formats, offsets)
     return np.dtype({"names": names, "formats": formats, "offsets": offsets, "itemsize": msg.point_step})
+
+
+def _check_disjoint(names: list[str], formats: list[np.dtype], offsets: list[int]) -> None:
+    """Raises: AdapterError if two fields share bytes (numpy would read one field's bytes as the other's)."""
+    spans = sorted(zip(offsets, (dt.itemsize for dt in formats), names))
+    for (start, size, name), (next_start, _, next_name) in itertools.pairwise(spans):
+        if start + size > next_start:
+            raise AdapterError(f"fields '{name}' and '{next_name}' overlap (bytes {start}-{start + size - 1} "
+                               f"and from {next_start})", "overlap")
 
 
 def cloud_to_array(msg: Any) -> np.ndarray:
@@ -76,14 +87,14 @@ def cloud_to_array(msg: Any) -> np.ndarray:
     dtype = cloud_dtype(msg)
     n = int(msg.height) * int(msg.width)
     if msg.point_step <= 0 and n:
-        raise AdapterError("point_step must be > 0")
+        raise AdapterError("point_step must be > 0", "point_step")
     data = msg.data
     buf = data if isinstance(data, np.ndarray) else memoryview(data)
     nbytes = buf.nbytes if hasattr(buf, "nbytes") else len(buf)
     if msg.height > 1 and msg.row_step != msg.width * msg.point_step:
-        raise AdapterError("padded rows (row_step != width * point_step) are not supported")
+        raise AdapterError("padded rows (row_step != width * point_step) are not supported", "padded_rows")
     if nbytes != n * msg.point_step:
-        raise AdapterError(f"data has {nbytes} bytes, expected {n} points x {msg.point_step}")
+        raise AdapterError(f"data has {nbytes} bytes, expected {n} points x {msg.point_step}", "data_length")
     if n == 0:
         return np.empty(0, dtype=dtype)
     return np.frombuffer(buf, dtype=dtype, count=n)

@@ -16,7 +16,10 @@ from test.netns import netns_available
     ("bench/core_tick.py", {"tick_ms", "sim_steps_per_s"}),
     ("bench/replay.py", {"replay_x_realtime"}),
     ("bench/calibration.py", {"fit_s", "sim_steps_per_s"}),
+    ("bench/dense.py", {"max_field_sources", "cases"}),
     pytest.param("bench/node_latency.py", {"latency_ms", "missed_ticks"},
+                 marks=pytest.mark.skipif(not netns_available(), reason="needs a private network namespace")),
+    pytest.param("bench/soak.py", {"frames_sent", "frames_answered", "latency_ms", "rss_mb"},
                  marks=pytest.mark.skipif(not netns_available(), reason="needs a private network namespace")),
 ])
 def test_bench_smoke(script, keys):
@@ -27,4 +30,12 @@ def test_bench_smoke(script, keys):
     for value in data.values():
         if isinstance(value, dict):
             for v in value.values():
-                assert all(x > 0 for x in v.values()) if isinstance(v, dict) else v > 0
+                for x in v.values() if isinstance(v, dict) else [v]:
+                    _check_measured(x)
+
+
+def _check_measured(x) -> None:
+    """A measured time or rate is > 0, a count >= 0; text (diagnostics) and None (not enough data) pass."""
+    if isinstance(x, bool) or x is None or isinstance(x, str):
+        return
+    assert x > 0 if isinstance(x, float) else x >= 0, x

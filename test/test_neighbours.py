@@ -1,11 +1,13 @@
-"""Grid neighbour search equals brute force."""
+"""Neighbour search equals brute force: all pairs, and the nearest k per vehicle on both paths."""
 
 from __future__ import annotations
 
 import numpy as np
+import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
+from drs_ros.model import neighbours
 from drs_ros.model.neighbours import candidate_pairs
 
 
@@ -17,9 +19,56 @@ def test_grid_pairs_equal_brute_force(seed, n, radius, extent):
     if n > 4:
         x[:3] = x[3]  # coincident vehicles
         y[:3] = y[3]
-    i, j, dx, dy = candidate_pairs(x, y, radius)
+    i, j, dx, dy, capped = candidate_pairs(x, y, radius)
+    assert not capped.any()
     np.testing.assert_array_equal(dx, x[i] - x[j])
     np.testing.assert_array_equal(dy, y[i] - y[j])
     d2 = (x[:, None] - x[None, :]) ** 2 + (y[:, None] - y[None, :]) ** 2
     bi, bj = np.nonzero((d2 <= radius * radius) & ~np.eye(n, dtype=bool))
     assert sorted(zip(i.tolist(), j.tolist())) == sorted(zip(bi.tolist(), bj.tolist()))
+
+
+def _brute_nearest(x, y, radius, k, hx, hy, searched=None):
+    """Per vehicle, its k nearest others within the radius with a heading cosine >= 0, by brute force; with
+    ``searched``, only among its ``searched`` nearest of any heading (the KD-tree path's rule)."""
+    n = x.shape[0]
+    d2 = (x[:, None] - x[None, :]) ** 2 + (y[:, None] - y[None, :]) ** 2
+    np.fill_diagonal(d2, np.inf)
+    pairs, capped = set(), np.zeros(n, bool)
+    for i in range(n):
+        candidates = np.argsort(d2[i])[:searched] if searched else np.arange(n)
+        ok = candidates[(d2[i, candidates] <= radius * radius) & (hx[i] * hx[candidates] + hy[i] * hy[candidates] >= 0)]
+        capped[i] = ok.shape[0] > k
+        pairs.update((i, int(j)) for j in ok[np.argsort(d2[i, ok])][:k])
+    return pairs, capped
+
+
+@pytest.mark.parametrize("kd_tree", [False, True], ids=["grid", "kd-tree"])
+@given(seed=st.integers(0, 2**32 - 1), n=st.integers(0, 120), k=st.integers(1, 20), radius=st.floats(1.0, 50.0))
+def test_nearest_k_equal_brute_force_on_both_paths(kd_tree, seed, n, k, radius):
+    # Continuous positions: no distance ties, so "the k nearest" is one set whichever path finds it. Two
+    # directions of travel: the heading filter comes before the cap.
+    rng = np.random.default_rng(seed)
+    x, y = rng.uniform(0, 60, n), rng.uniform(0, 20, n)
+    yaw = np.where(rng.random(n) < 0.5, 0.0, np.pi) + rng.normal(0, 0.1, n)
+    hx, hy = np.cos(yaw), np.sin(yaw)
+    budget = neighbours.CANDIDATE_BUDGET
+    try:
+        neighbours.CANDIDATE_BUDGET = 0 if kd_tree else 10**9
+        i, j, dx, _, capped = candidate_pairs(x, y, radius, hx, hy, 0.0, max_neighbours=k)
+    finally:
+        neighbours.CANDIDATE_BUDGET = budget
+    kd_used = kd_tree and k < n - 1
+    expected, expected_capped = _brute_nearest(x, y, radius, k, hx, hy, 2 * k + 1 if kd_used else None)
+    assert set(zip(i.tolist(), j.tolist())) == expected and len(i) == len(expected)
+    np.testing.assert_array_equal(capped, expected_capped)
+    np.testing.assert_array_equal(dx, x[i] - x[j])
+
+
+def test_a_dense_frame_takes_the_kd_tree_and_its_work_is_bounded():
+    # 5,000 objects in a 100 m square: 25 million pairs within 150 m; with the cap, 64 per vehicle.
+    rng = np.random.default_rng(3)
+    x, y = rng.uniform(0, 100, 5000), rng.uniform(0, 100, 5000)
+    i, _, _, _, capped = candidate_pairs(x, y, 150.0, max_neighbours=64)
+    assert len(i) == 5000 * 64 and capped.all()
+    assert np.bincount(i, minlength=5000).max() == 64

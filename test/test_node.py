@@ -160,10 +160,8 @@ def test_live_replay_equals_offline_replay(tmp_path, offline, bag, rate, window)
     for stamp, points in live.items():
         _assert_points_equal(points, expected[stamp])
     diag = _last_diagnostics(out)
-    ticks_without = int(diag.get("ticks_without_new_frame", -1))
     print(f"\n{bag} at {rate:g}x: {len(played)} input frames, {len(live)} outputs, "
-          f"{len(played) - len(live)} not assessed, ticks without a new frame: {ticks_without}, "
-          f"frames superseded: {diag.get('frames_superseded')}")
+          f"{len(played) - len(live)} not assessed, frames superseded: {diag.get('frames_superseded')}")
     if rate == 1.0:
         assert len(live) == len(played), f"input frames lost at 1x: {sorted(set(played) - set(live))}"
     else:
@@ -240,8 +238,8 @@ def test_bad_input_is_dropped_counted_and_never_published(tmp_path):
             item = pipeline.process(msg)
             if item is not None:
                 expected[item.stamp_ns] = risk_to_array(assess(item.frame, config))
-    assert {"non_finite", "bad_size", "duplicate_id", "bad_fields", "wrong_frame_id", "empty_frame",
-            "too_many_objects"} <= set(pipeline.rejected)
+    assert {"non_finite", "bad_size", "duplicate_id", "bad_fields_missing_field", "bad_fields_field_type",
+            "wrong_frame_id", "empty_frame", "too_many_objects"} <= set(pipeline.rejected)
 
     out = tmp_path / "live"
     res = _chain(bad_bag, out, 1.0, f"-p max_objects:={max_objects}")
@@ -259,7 +257,7 @@ def test_bad_input_is_dropped_counted_and_never_published(tmp_path):
     diag = _last_diagnostics(out)
     for reason, count in pipeline.rejected.items():
         assert int(diag[f"rejected_{reason}"]) == count, reason
-    assert int(diag["bag_loops"]) == pipeline.loops >= 1
+    assert int(diag["track_resets"]) == pipeline.resets >= 1
     assert diag["internal_errors"] == "0"
 
 
@@ -289,7 +287,7 @@ def test_bag_loop_resets_tracks():
         est.update(10.0 + 0.1 * k, frame.with_values(x=frame.x + 2.0 * k), False, False, False)
     assert est.n_tracks == len(frame)
     out = est.update(1.0, frame, False, False, False)
-    assert est.resets == 1 and np.all(out.v == 0)
+    assert est.resets == 1 and np.all(out.v == 0) and "went back by 9.400 s" in est.last_reset
 
 
 def test_markers_input_gives_the_same_risk_as_cloud_input():

@@ -5,7 +5,8 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from drs_ros.bag import read_bag
+from drs_ros.bag import BagError, read_bag
+from drs_ros.bag.recover import recover_bag
 from msg_adapters import cloud_to_array
 from test.helpers import ROOT
 from test.netns import requires_netns, run_in_netns
@@ -50,3 +51,42 @@ wait $REC
         assert a.dtype == b.dtype
         for name in a.dtype.names:
             np.testing.assert_array_equal(a[name], b[name])
+
+
+@requires_netns
+def test_killed_recording_is_recovered_up_to_the_last_flush(tmp_path):
+    # Three recorders of one playback are killed with SIGKILL at random times; each recovered bag holds the
+    # played messages, in order and equal, from the first to at least the last one received 1 s before its kill.
+    # The kill times count from each recorder's first flush (its MCAP file past the header), so that a slow
+    # start of the playback on a loaded machine cannot make them land before any message.
+    rng = np.random.default_rng(20261215)
+    kills = np.sort(rng.uniform(0.3, 6.0, size=3)).round(2)
+    recs = [tmp_path / f"rec{i}" for i in range(3)]
+    start = "\n".join(f"$PY -m drs_ros.cli.bag record --topics /drs/objects /clock --out {r} & R{i}=$!"
+                      for i, r in enumerate(recs))
+    killers = "\n".join(
+        f"(until [ $(stat -c %s {r}/{r.name}.mcap 2>/dev/null || echo 0) -gt 4096 ]; do sleep 0.02; done; "
+        f"sleep {k}; date +%s.%N > {r}.killed; kill -9 $R{i}) &" for i, (r, k) in enumerate(zip(recs, kills)))
+    res = run_in_netns(f"""
+{start}
+{killers}
+$PY -m drs_ros.cli.bag play {BAG} --wait-for-subscribers 20 --delay 1.5 --playback-duration 12
+wait
+""", timeout=300)
+    assert res.returncode == 0, res.stdout + res.stderr
+    played = _messages(BAG)
+    for rec, kill_after in zip(recs, kills):
+        killed_ns = int(float(rec.with_suffix(".killed").read_text()) * 1e9)
+        with pytest.raises(BagError, match="drs_bag recover"):
+            with read_bag(rec):
+                pass
+        recovered = recover_bag(rec)
+        with read_bag(rec) as bag:
+            last_received_ns = bag.end_ns
+        assert last_received_ns >= killed_ns - 10**9, f"killed after {kill_after} s: {recovered.summary()}"
+        got = _messages(rec)
+        for topic in ("/drs/objects", "/clock"):
+            n = len(got[topic])
+            assert n > 0 and [t for t, _ in got[topic]] == [t for t, _ in played[topic][:n]], topic
+        for (_, a), (_, b) in zip(got["/drs/objects"], played["/drs/objects"]):
+            np.testing.assert_array_equal(a, b)

@@ -1,45 +1,77 @@
-"""``drs_bag info``: what a bag holds."""
+"""``drs_bag info``: what a bag holds, counted from its messages (not taken from ``metadata.yaml``)."""
 
 from __future__ import annotations
 
+from collections import Counter
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
-from drs_ros.bag.io import read_bag
+from drs_ros.bag.errors import BagError
+from drs_ros.bag.io import read_bag, typestore
 from drs_ros.bag.layout import NS_PER_S, OBJECTS_TOPIC, POINTCLOUD2, RISK_TOPIC
 
 
 def bag_info(path: str | Path) -> dict[str, Any]:
     """Topics, types, counts, duration, frame rate and object-count range of a bag.
 
+    Counts and times come from reading every message; where ``metadata.yaml`` claims
+    something else, ``metadata_mismatch`` says what (a hand-edited or damaged bag).
+
     Raises:
         BagError: If the bag is missing or unreadable.
     """
     with read_bag(path) as bag:
         topics = bag.topics
-        duration = (bag.end_ns - bag.start_ns) / NS_PER_S if any(t.count for t in topics.values()) else 0.0
+        counts: Counter = Counter()
+        first = last = None
+        sizes: dict[str, list[int]] = {OBJECTS_TOPIC: [], RISK_TOPIC: []}
+        for topic, stamp, msg in _messages(bag, topics):
+            counts[topic] += 1
+            first = stamp if first is None else min(first, stamp)
+            last = stamp if last is None else max(last, stamp)
+            if msg is not None:
+                sizes[topic].append(msg.width * msg.height)
+        duration = (last - first) / NS_PER_S if first is not None and last is not None else 0.0
         info: dict[str, Any] = {
             "path": str(path), "duration_s": round(duration, 3),
-            "start_s": round(bag.start_ns / NS_PER_S, 3) if topics else None,
-            "topics": [{"name": t.name, "type": t.msgtype, "count": t.count} for t in topics.values()],
+            "start_s": round(first / NS_PER_S, 3) if first is not None else None,
+            "topics": [{"name": t.name, "type": t.msgtype, "count": counts[t.name]} for t in topics.values()],
             "road": (bag.path / "road.yaml").is_file(),
         }
-        for topic in (OBJECTS_TOPIC, RISK_TOPIC):
-            if topic in topics and topics[topic].msgtype == POINTCLOUD2 and topics[topic].count:
-                counts = np.array([msg.width * msg.height for _, _, msg in bag.messages([topic])])
-                key = "objects" if topic == OBJECTS_TOPIC else "risk"
-                info[f"{key}_per_frame"] = {"min": int(counts.min()), "max": int(counts.max()),
-                                            "mean": round(float(counts.mean()), 1)}
+        claimed = {name: t.count for name, t in topics.items()}
+        if claimed != {name: counts[name] for name in topics}:
+            info["metadata_mismatch"] = (f"metadata.yaml claims {sum(claimed.values())} messages, the file holds "
+                                         f"{sum(counts.values())}; `drs_bag recover --force` rewrites it")
+        for topic, key in ((OBJECTS_TOPIC, "objects"), (RISK_TOPIC, "risk")):
+            if sizes[topic]:
+                n = np.array(sizes[topic])
+                info[f"{key}_per_frame"] = {"min": int(n.min()), "max": int(n.max()), "mean": round(float(n.mean()), 1)}
                 if duration > 0:
-                    info[f"{key}_rate_hz"] = round((counts.shape[0] - 1) / duration, 3)
+                    info[f"{key}_rate_hz"] = round((n.shape[0] - 1) / duration, 3)
     return info
+
+
+def _messages(bag: Any, topics: dict) -> Any:
+    """(topic, stamp, PointCloud2 or None) of every message: only object and risk clouds are deserialized."""
+    clouds = {t for t in (OBJECTS_TOPIC, RISK_TOPIC) if t in topics and topics[t].msgtype == POINTCLOUD2}
+    ts = typestore()
+    for topic, msgtype, stamp, raw in bag.raw_messages():
+        if topic not in clouds:
+            yield topic, stamp, None
+            continue
+        try:
+            yield topic, stamp, ts.deserialize_cdr(raw, msgtype)
+        except Exception as exc:  # noqa: BLE001  (rosbags raises several types on bad CDR)
+            raise BagError(f"{bag.path}: a {topic} message at {stamp} ns does not deserialize "
+                           f"({type(exc).__name__}: {exc})") from None
 
 
 def format_info(info: dict[str, Any]) -> str:
     """Human-readable lines."""
-    lines = [f"bag:       {info['path']}", f"duration:  {info['duration_s']} s (start {info['start_s']} s)",
+    start = f"start {info['start_s']} s" if info["start_s"] is not None else "no messages"
+    lines = [f"bag:       {info['path']}", f"duration:  {info['duration_s']} s ({start})",
              f"road.yaml: {'yes' if info['road'] else 'no'}", "topics:"]
     width = max((len(t["name"]) for t in info["topics"]), default=0)
     for t in info["topics"]:
@@ -50,4 +82,6 @@ def format_info(info: dict[str, Any]) -> str:
             rate = info.get(f"{key}_rate_hz")
             lines.append(f"{key}: {r['min']}-{r['max']} per frame (mean {r['mean']})"
                          + (f", {rate} Hz" if rate else ""))
+    if "metadata_mismatch" in info:
+        lines.append(f"warning:   {info['metadata_mismatch']}")
     return "\n".join(lines)

@@ -3,14 +3,15 @@
 from __future__ import annotations
 
 import contextlib
+import os
 from collections.abc import Iterator, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
 from drs_ros.bag.errors import BagError
-from drs_ros.bag.layout import ROAD_FILE, TOPIC_TYPES
-from drs_ros.data.atomic import atomic_path
+from drs_ros.bag.layout import RECORDING_MARKER, ROAD_FILE, TOPIC_TYPES
+from drs_ros.data.atomic import atomic_path, process_alive
 from drs_ros.model import Road, RoadError, load_road, save_road
 
 
@@ -28,9 +29,10 @@ _TYPESTORE: Any = None
 
 
 class BagWriter:
-    """A rosbag2 MCAP writer whose output appears only when closed without error.
+    """A rosbag2 MCAP writer.
 
-    Use :func:`write_bag` to get one.
+    Use :func:`write_bag` (the bag appears only when closed without error) or
+    :func:`record_bag` (written in place, recoverable after a crash) to get one.
     """
 
     def __init__(self, writer: Any, path: Path) -> None:
@@ -56,6 +58,30 @@ class BagWriter:
         self._writer.write(self._connections[topic], int(stamp_ns), data)
         self.counts[topic] += 1
 
+    def flush(self) -> None:
+        """Close the open chunk and push the file to disk: what was written so far survives a crash.
+
+        Relies on rosbags' MCAP storage writer (rosbags is pinned): ``close_chunk`` writes the pending
+        chunk with its message index, ``bio`` is the open file.
+        """
+        storage = self._writer.storage
+        if storage.chunk.msgs:
+            storage.close_chunk()
+        storage.bio.flush()
+        os.fsync(storage.bio.fileno())
+
+
+def _open_writer(path: Path) -> Any:
+    """A rosbags MCAP writer on ``path`` (created), zstd-compressed chunks: transparent to every MCAP
+    reader and to rosbag2."""
+    from rosbags.rosbag2 import StoragePlugin, Writer
+    from rosbags.rosbag2.enums import CompressionFormat, CompressionMode
+
+    writer = Writer(path, version=9, storage_plugin=StoragePlugin.MCAP)
+    writer.set_compression(CompressionMode.STORAGE, CompressionFormat.ZSTD)
+    writer.open()
+    return writer
+
 
 @contextlib.contextmanager
 def write_bag(path: str | Path, road: Road | None = None,
@@ -73,15 +99,9 @@ def write_bag(path: str | Path, road: Road | None = None,
     Raises:
         BagError: If ``path`` exists.
     """
-    from rosbags.rosbag2 import StoragePlugin, Writer
-    from rosbags.rosbag2.enums import CompressionFormat, CompressionMode
-
     try:
         with atomic_path(path, directory=True) as tmp:
-            writer = Writer(tmp, version=9, storage_plugin=StoragePlugin.MCAP)
-            # zstd-compressed MCAP chunks: transparent to every MCAP reader and to rosbag2.
-            writer.set_compression(CompressionMode.STORAGE, CompressionFormat.ZSTD)
-            writer.open()
+            writer = _open_writer(tmp)
             try:
                 yield BagWriter(writer, tmp)
             finally:
@@ -92,6 +112,53 @@ def write_bag(path: str | Path, road: Road | None = None,
                 (tmp / name).write_bytes(content)
     except FileExistsError as exc:
         raise BagError(str(exc)) from None
+
+
+@contextlib.contextmanager
+def record_bag(path: str | Path) -> Iterator[BagWriter]:
+    """Write a bag under its final name from the start, so that a crash leaves a recoverable bag.
+
+    While open, the directory holds the MCAP file and a ``.drs_recording`` marker
+    with the writer's pid, and no ``metadata.yaml``; call :meth:`BagWriter.flush`
+    regularly. On close (normal or by exception) the bag is completed and the
+    marker removed. After a kill, ``drs_bag recover`` rebuilds the bag from the
+    flushed chunks.
+
+    Raises:
+        BagError: If ``path`` exists.
+    """
+    path = Path(path)
+    if path.exists():
+        raise BagError(f"{path} exists; refusing to overwrite")
+    path.parent.mkdir(parents=True, exist_ok=True)
+    writer = _open_writer(path)
+    marker = path / RECORDING_MARKER
+    marker.write_text(f"{os.getpid()}\n")
+    try:
+        yield BagWriter(writer, path)
+    finally:
+        writer.close()
+        marker.unlink()
+
+
+def recording_pid(path: Path) -> int | None:
+    """The pid in an unfinished recording's marker, or ``None`` if there is no marker."""
+    try:
+        text = (path / RECORDING_MARKER).read_text().strip()
+    except OSError:
+        return None
+    return int(text) if text.isdigit() else 0
+
+
+def unfinished_reason(path: Path) -> str | None:
+    """Why the bag directory ``path`` cannot be read yet, with what to do; ``None`` if it can be tried."""
+    pid = recording_pid(path)
+    if pid and process_alive(pid):
+        return f"{path}: being recorded (pid {pid}); the bag is complete when the recording ends"
+    if pid is not None or (not (path / "metadata.yaml").is_file() and any(path.glob("*.mcap"))):
+        return (f"{path}: an interrupted recording (no metadata.yaml); `drs_bag recover {path}` rebuilds it "
+                "from the chunks that reached the disk")
+    return None
 
 
 @dataclass(frozen=True)
@@ -195,13 +262,20 @@ def read_bag(path: str | Path) -> Iterator[BagReader]:
     path = Path(path)
     if not path.exists():
         raise BagError(f"{path}: no such bag")
+    if not path.is_dir():
+        raise BagError(f"{path}: not a rosbag2 directory (a bag is a directory with metadata.yaml)")
+    reason = unfinished_reason(path)
+    if reason:
+        raise BagError(reason)
     if not (path / "metadata.yaml").is_file():
         raise BagError(f"{path}: not a rosbag2 directory (no metadata.yaml)")
     try:
         reader = Reader(path)
         reader.open()
     except Exception as exc:  # noqa: BLE001  (rosbags' ReaderError and storage errors)
-        raise BagError(f"{path}: cannot open bag ({type(exc).__name__}: {exc})") from None
+        hint = (f"; if the file was cut short (a copy or a disk that filled up), `drs_bag recover {path}` "
+                "rebuilds it from its complete chunks" if any(path.glob("*.mcap")) else "")
+        raise BagError(f"{path}: cannot open bag ({type(exc).__name__}: {exc}){hint}") from None
     try:
         yield BagReader(reader, path)
     finally:

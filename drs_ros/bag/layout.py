@@ -21,3 +21,5 @@ TOPIC_TYPES = {
     RISK_TOPIC: POINTCLOUD2, RISK_MARKERS_TOPIC: MARKER_ARRAY, DIAGNOSTICS_TOPIC: DIAGNOSTIC_ARRAY,
 }
 ROAD_FILE = "road.yaml"
+# In a bag directory while it is being recorded (holds the recorder's pid); gone when the bag is complete.
+RECORDING_MARKER = ".drs_recording"

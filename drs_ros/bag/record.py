@@ -1,4 +1,4 @@
-"""``drs_bag record``: subscribe to topics and write what arrives to a bag (rclpy), atomically."""
+"""``drs_bag record``: subscribe to topics and write what arrives to a bag (rclpy), crash-safe."""
 
 from __future__ import annotations
 
@@ -8,9 +8,12 @@ from collections.abc import Sequence
 from pathlib import Path
 
 from drs_ros.bag.errors import BagError
-from drs_ros.bag.io import write_bag
+from drs_ros.bag.io import record_bag
 from drs_ros.bag.layout import TOPIC_TYPES
 from drs_ros.ros_util import message_class, qos, ros_session
+
+# Seconds between flushes of the open chunk to disk: a crash loses at most this much of the recording.
+FLUSH_PERIOD_S = 0.5
 
 
 def _resolve_types(node, topics: Sequence[str], explicit: dict[str, str], wait: float, stop) -> dict[str, str]:
@@ -36,8 +39,10 @@ def record(topics: Sequence[str], out: str | Path, duration: float | None = None
     """Record topics until SIGINT/SIGTERM, ``duration``, ``max_messages`` or ``idle_timeout``.
 
     Messages are stored as received (serialized bytes) with the receive time of
-    the node's clock (sim time with ``use_sim_time``). The bag appears only when
-    recording ends normally or by signal; a crash leaves nothing.
+    the node's clock (sim time with ``use_sim_time``). The bag is written under
+    its final name and flushed every ``FLUSH_PERIOD_S``; it is complete when
+    recording ends normally or by signal, and after a kill ``drs_bag recover``
+    rebuilds it from what was flushed.
 
     Raises:
         BagError: If ``out`` exists or a topic's type cannot be determined.
@@ -60,10 +65,10 @@ def record(topics: Sequence[str], out: str | Path, duration: float | None = None
                 for t in topics]
         import rclpy
 
-        with write_bag(out) as bag:
+        with record_bag(out) as bag:
             for t in topics:
                 bag.add_topic(t, topic_types[t])
-            start = time.monotonic()
+            start = flushed = time.monotonic()
             last = None
             total = 0
             while not stop.is_set():
@@ -74,6 +79,9 @@ def record(topics: Sequence[str], out: str | Path, duration: float | None = None
                     total += 1
                     last = time.monotonic()
                 now = time.monotonic()
+                if now - flushed >= FLUSH_PERIOD_S:
+                    bag.flush()
+                    flushed = now
                 if duration is not None and now - start >= duration:
                     break
                 if max_messages is not None and total >= max_messages:

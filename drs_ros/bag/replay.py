@@ -29,7 +29,7 @@ from drs_ros.data import Recording, risk_table, write_table
 from drs_ros.model import ParameterFile, RiskFrame, Road, assess
 from drs_ros.model.drs import LEVEL_NAMES
 from msg_adapters import objects_to_frame, risk_to_cloud, risk_to_markers, rosbags_types
-from msg_adapters.pipeline import ObjectPipeline, message_frame_id
+from msg_adapters.pipeline import ObjectPipeline, message_frame_id, settled
 from msg_adapters.pointcloud import cloud_to_array
 
 TABLE_NAME = "risk.parquet"
@@ -66,6 +66,7 @@ class ReplaySummary:
     level_counts: dict[str, int] = field(default_factory=dict)
     min_ttc_s: float = float("inf")
     rejected: dict[str, int] = field(default_factory=dict)
+    withheld: int = 0           # vehicle rows not written: advice resting on estimator warm-up transients
     duration_s: float = 0.0
     wall_s: float = 0.0
 
@@ -82,7 +83,7 @@ class ReplaySummary:
             "bag": self.bag, "frames": self.frames, "frames_skipped": self.frames_skipped,
             "vehicles": self.vehicles, "rows": self.rows, "levels": self.level_counts,
             "min_ttc_s": None if not np.isfinite(self.min_ttc_s) else round(float(self.min_ttc_s), 3),
-            "rejected": self.rejected, "duration_s": round(self.duration_s, 3),
+            "rejected": self.rejected, "withheld_estimating": self.withheld, "duration_s": round(self.duration_s, 3),
             "wall_s": round(self.wall_s, 3), "frames_per_s": round(self.frames_per_s, 1),
             "x_realtime": round(self.x_realtime, 1),
         }
@@ -136,14 +137,19 @@ def replay_bag(bag_path: str | Path, out: str | Path, config: ParameterFile, roa
                     summary.frames_skipped += 1
                     continue
                 risk = assess(item.frame, config, road)
+                keep = settled(item, risk)
+                frame = item.frame
+                if not keep.all():
+                    summary.withheld += int((~keep).sum())
+                    risk, frame = risk.take(keep), frame.take(keep)
                 header_frame = message_frame_id(msg) or frame_id
                 writer.write(RISK_TOPIC, bag_stamp, risk_to_cloud(risk, item.stamp_ns, header_frame, types))
                 if markers:
                     writer.write(RISK_MARKERS_TOPIC, bag_stamp,
-                                 risk_to_markers(risk, item.frame, item.stamp_ns, header_frame, types))
+                                 risk_to_markers(risk, frame, item.stamp_ns, header_frame, types))
                 times.append(item.stamp_ns / NS_PER_S)
                 risks.append(risk)
-                ids.update(int(i) for i in item.frame.id)
+                ids.update(int(i) for i in frame.id)
             summary.wall_s = time.perf_counter() - start
             if not risks:
                 raise BagError(f"{bag_path}: no valid frame on {topic}")

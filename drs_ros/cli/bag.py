@@ -4,7 +4,9 @@
   info     topics, types, counts, duration, frame rate, objects per frame
   replay   offline assessment of every frame (no DDS): output bag + table + summary
   play     publish a bag with its recorded timing (rclpy)
-  record   record topics into a bag (rclpy)
+  record   record topics into a bag (rclpy), recoverable after a crash
+  recover  rebuild a bag whose recording was killed
+  clean    remove what killed runs left (hidden .NAME.PID.*.partial folders)
 
 Bags are rosbag2 directories in MCAP storage; `ros2 bag play` and Foxglove read
 them too. convert/info/replay need no ROS installation.
@@ -90,6 +92,31 @@ def _record(args) -> int:
     return 0
 
 
+def _recover(args) -> int:
+    from drs_ros.bag.recover import recover_bag
+
+    print(f"{PROG}: {recover_bag(args.bag, force=args.force).summary()}")
+    return 0
+
+
+def _clean(args) -> int:
+    from drs_ros.bag.io import unfinished_reason
+    from drs_ros.data.atomic import remove_stale_partials, stale_partials
+
+    if not args.directory.is_dir():
+        raise BagError(f"{args.directory}: no such directory")
+    found = stale_partials(args.directory) if args.dry_run else remove_stale_partials(args.directory)
+    verb = "would remove" if args.dry_run else "removed"
+    for path in found:
+        print(f"{PROG}: {verb} {path}")
+    for entry in sorted(p for p in args.directory.iterdir() if p.is_dir()):
+        reason = unfinished_reason(entry)
+        if reason:
+            print(f"{PROG}: kept {reason}")
+    print(f"{PROG}: {verb} {len(found)} partial output folder(s) of runs that are gone")
+    return 0
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     """Entry point; returns the exit status."""
     ap = parser(PROG, __doc__)
@@ -143,8 +170,10 @@ def main(argv: Sequence[str] | None = None) -> int:
     p.set_defaults(func=_play)
 
     p = sub.add_parser("record", help="record topics (rclpy)", description="Record topics into a bag until "
-                       "Ctrl-C/SIGTERM, --duration, --max-messages or --idle-timeout. The bag appears when "
-                       "recording ends.")
+                       "Ctrl-C/SIGTERM, --duration, --max-messages or --idle-timeout. The bag is written under "
+                       "its final name and flushed to disk twice a second; it is complete when recording ends. "
+                       "After a kill (SIGKILL, OOM, power loss) `drs_bag recover OUT` rebuilds it, losing at "
+                       "most the last half second.")
     p.add_argument("--topics", nargs="+", required=True, help="topics to record")
     p.add_argument("--out", required=True, type=Path, help="bag directory to create")
     p.add_argument("--type", action="append", default=[], metavar="TOPIC=TYPE",
@@ -155,6 +184,24 @@ def main(argv: Sequence[str] | None = None) -> int:
                    help="stop this many seconds after the last message")
     p.add_argument("--use-sim-time", action="store_true", help="timestamp with /clock time")
     p.set_defaults(func=_record)
+
+    p = sub.add_parser("recover", help="rebuild a killed recording", description="Rebuild a bag whose "
+                       "recording was killed, or whose MCAP file was cut short, from the complete chunks of its "
+                       "MCAP file: writes a complete MCAP file and metadata.yaml in place and reports what was "
+                       "kept and dropped. Refuses a complete bag and one still being recorded.")
+    p.add_argument("bag", type=Path, help="bag directory")
+    p.add_argument("--force", action="store_true",
+                   help="rebuild a bag that opens too (one whose metadata.yaml disagrees with its data)")
+    p.set_defaults(func=_recover)
+
+    p = sub.add_parser("clean", help="remove leftovers of killed runs", description="Remove the hidden "
+                       ".NAME.PID.XXXXXXXX.partial folders that convert, replay, recover and the other commands "
+                       "write into and that a killed run (SIGKILL, OOM) could not remove, when their process "
+                       "is gone. Interrupted recordings are listed, never removed (see recover). Every write "
+                       "also removes its own target's leftovers first.")
+    p.add_argument("directory", type=Path, nargs="?", default=Path("."), help="folder to clean (default .)")
+    p.add_argument("--dry-run", action="store_true", help="only list what would be removed")
+    p.set_defaults(func=_clean)
 
     args = ap.parse_args(argv)
     return args.func(args)

@@ -3,7 +3,9 @@
 from __future__ import annotations
 
 import argparse
+import signal
 import sys
+import threading
 from collections.abc import Callable, Iterable, Sequence
 from typing import Any
 
@@ -11,32 +13,47 @@ from drs_ros.bag.errors import BagError
 from drs_ros.calibrate.errors import CalibrationError
 from drs_ros.data.errors import DataError
 from drs_ros.model.errors import ModelError
-from drs_ros.ros_util import MessageTypeError
+from drs_ros.ros_util import MessageTypeError, RosArgumentError
 from msg_adapters.errors import AdapterError
 
 EXIT_INPUT_ERROR = 1
 EXIT_INTERRUPTED = 130
+EXIT_TERMINATED = 143       # 128 + SIGTERM, as a shell reports it
+
+
+class Terminated(KeyboardInterrupt):
+    """SIGTERM, unwound as Ctrl-C is, so that partial outputs are removed on the way out."""
+
+
+def _raise_terminated(signum: int, frame: Any) -> None:
+    raise Terminated()
 
 
 def run(prog: str, main: Callable[[Sequence[str] | None], int], argv: Sequence[str] | None = None) -> int:
     """Run ``main``, turning expected failures into ``prog: error: ...`` on stderr.
 
     Returns:
-        The exit status: ``main``'s, 1 for an input error, 130 on Ctrl-C.
+        The exit status: ``main``'s, 1 for an input error, 130 on Ctrl-C, 143 on SIGTERM.
     """
+    in_main_thread = threading.current_thread() is threading.main_thread()
+    previous = signal.signal(signal.SIGTERM, _raise_terminated) if in_main_thread else None
     try:
         return main(argv)
     except (DataError, ModelError, BagError, AdapterError, CalibrationError, MessageTypeError,
-            FileExistsError) as exc:
+            RosArgumentError, FileExistsError) as exc:
         print(f"{prog}: error: {exc}", file=sys.stderr)
         return EXIT_INPUT_ERROR
     except OSError as exc:
         where = f"{exc.filename}: " if exc.filename else ""
         print(f"{prog}: error: {where}{exc.strerror or exc}", file=sys.stderr)
         return EXIT_INPUT_ERROR
-    except KeyboardInterrupt:
-        print(f"{prog}: interrupted; no partial output was kept", file=sys.stderr)
-        return EXIT_INTERRUPTED
+    except KeyboardInterrupt as exc:
+        print(f"{prog}: {'terminated' if isinstance(exc, Terminated) else 'interrupted'}; no partial output "
+              "was kept", file=sys.stderr)
+        return EXIT_TERMINATED if isinstance(exc, Terminated) else EXIT_INTERRUPTED
+    finally:
+        if previous is not None:
+            signal.signal(signal.SIGTERM, previous)
 
 
 def parser(prog: str, description: str, epilog: str | None = None) -> argparse.ArgumentParser:

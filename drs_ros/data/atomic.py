@@ -1,4 +1,11 @@
-"""Outputs that appear whole or not at all."""
+"""Outputs that appear whole or not at all.
+
+While an output is written it lives beside its target in a hidden folder
+``.NAME.PID.XXXXXXXX.partial`` (PID: the writing process). An exception,
+Ctrl-C or SIGTERM removes it; a process killed outright (SIGKILL, OOM, power
+loss) cannot, so the next write of the same target, and ``drs_bag clean``,
+remove the folders whose process is gone.
+"""
 
 from __future__ import annotations
 
@@ -9,13 +16,63 @@ import tempfile
 from collections.abc import Iterator
 from pathlib import Path
 
+PARTIAL_SUFFIX = ".partial"
+
+
+def process_alive(pid: int) -> bool:
+    """Whether process ``pid`` exists and is not a zombie (killed, not yet reaped by its parent)."""
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    except PermissionError:       # another user's live process
+        return True
+    try:
+        stat = Path(f"/proc/{pid}/stat").read_text()
+    except OSError:               # no procfs: existence is all that is known
+        return True
+    return stat.rsplit(")", 1)[-1].split()[0] != "Z"
+
+
+def partial_owner(path: Path) -> int | None:
+    """The pid in a ``.NAME.PID.XXXXXXXX.partial`` name, or ``None`` for any other name."""
+    name = path.name
+    if not (name.startswith(".") and name.endswith(PARTIAL_SUFFIX)):
+        return None
+    fields = name[: -len(PARTIAL_SUFFIX)].rsplit(".", 2)
+    return int(fields[1]) if len(fields) == 3 and fields[1].isdigit() else None
+
+
+def stale_partials(directory: str | Path, target_name: str | None = None) -> list[Path]:
+    """Partial-output folders in ``directory`` (of ``target_name`` only, if given) whose writer is gone."""
+    directory = Path(directory)
+    if not directory.is_dir():
+        return []
+    prefix = f".{target_name}." if target_name is not None else "."
+    out = []
+    for entry in sorted(directory.iterdir()):
+        pid = partial_owner(entry)
+        if (pid is not None and entry.name.startswith(prefix) and entry.is_dir() and pid != os.getpid()
+                and not process_alive(pid)):
+            out.append(entry)
+    return out
+
+
+def remove_stale_partials(directory: str | Path, target_name: str | None = None) -> list[Path]:
+    """Remove :func:`stale_partials`; returns what was removed."""
+    removed = stale_partials(directory, target_name)
+    for path in removed:
+        shutil.rmtree(path, ignore_errors=True)
+    return removed
+
 
 @contextlib.contextmanager
 def atomic_path(target: str | Path, overwrite: bool = False, directory: bool = False) -> Iterator[Path]:
     """Yield a temporary path beside ``target``; rename it to ``target`` on success.
 
     On an exception (including KeyboardInterrupt) the temporary file or folder
-    is removed and ``target`` is left untouched.
+    is removed and ``target`` is left untouched. Leftovers of earlier writers of
+    the same target that were killed are removed first.
 
     Args:
         target: Final file or directory path.
@@ -29,7 +86,9 @@ def atomic_path(target: str | Path, overwrite: bool = False, directory: bool = F
     if target.exists() and (directory or not overwrite):
         raise FileExistsError(f"{target} exists; refusing to overwrite")
     target.parent.mkdir(parents=True, exist_ok=True)
-    tmp_root = Path(tempfile.mkdtemp(prefix=f".{target.name}.", suffix=".partial", dir=target.parent))
+    remove_stale_partials(target.parent, target.name)
+    tmp_root = Path(tempfile.mkdtemp(prefix=f".{target.name}.{os.getpid()}.", suffix=PARTIAL_SUFFIX,
+                                     dir=target.parent))
     tmp = tmp_root / target.name
     try:
         yield tmp

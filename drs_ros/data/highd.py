@@ -26,7 +26,7 @@ from pathlib import Path
 import numpy as np
 
 from drs_ros.data.errors import DataError
-from drs_ros.data.tables import read_numeric_csv
+from drs_ros.data.tables import check_text_file, read_numeric_csv
 from drs_ros.data.tracks import Recording, TrackTable, recording_from_tracks, resample
 from drs_ros.model import Road, RoadLine
 from drs_ros.model.frame import CLASS_CAR, CLASS_MOTORCYCLE, CLASS_TRUCK, CLASS_UNKNOWN, heading_from_velocity
@@ -61,6 +61,7 @@ def highd_paths(tracks_csv: str | Path) -> tuple[Path, Path, Path]:
 def _meta_table(path: Path) -> dict[str, np.ndarray]:
     import pandas as pd
 
+    check_text_file(path)
     try:
         df = pd.read_csv(path)
     except (pd.errors.EmptyDataError, pd.errors.ParserError, UnicodeDecodeError) as exc:

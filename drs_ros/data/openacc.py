@@ -18,7 +18,7 @@ from pathlib import Path
 import numpy as np
 
 from drs_ros.data.errors import DataError
-from drs_ros.data.tables import check_increasing, read_numeric_csv
+from drs_ros.data.tables import check_increasing, check_text_file, read_numeric_csv
 from drs_ros.data.tracks import Recording, TrackTable, recording_from_tracks, resample
 from drs_ros.model import Road, RoadLine
 from drs_ros.model.frame import CLASS_CAR
@@ -31,6 +31,7 @@ LANE_WIDTH = 3.5
 def _platoon_size(path: Path) -> int:
     import pandas as pd
 
+    check_text_file(path)
     try:
         header = pd.read_csv(path, nrows=0).columns
     except (pd.errors.EmptyDataError, pd.errors.ParserError, UnicodeDecodeError) as exc:

@@ -6,6 +6,7 @@ from collections.abc import Mapping, Sequence
 from pathlib import Path
 
 from drs_ros.data.errors import DataError
+from drs_ros.data.tables import header_fields
 from drs_ros.data.tracks import Recording, recording_from_tracks, resample
 from drs_ros.model import Pair
 
@@ -74,8 +75,7 @@ def _is_pairs_summary(path: Path) -> bool:
     """Whether a CSV is the ``summary.csv`` of a ``drs_pairs`` output folder (by its header)."""
     if path.name != PAIRS_SUMMARY:
         return False
-    with path.open(encoding="utf-8", errors="replace") as fh:
-        return [h.strip() for h in fh.readline().split(",")] == list(PAIRS_SUMMARY_COLUMNS)
+    return header_fields(path) == list(PAIRS_SUMMARY_COLUMNS)
 
 
 def load_pairs(sources: Sequence[str | Path]) -> list[Pair]:
@@ -109,8 +109,7 @@ def load_pairs(sources: Sequence[str | Path]) -> list[Pair]:
             if f.suffix == ".parquet":
                 pairs.extend(read_ngsim_pairs(f))
                 continue
-            with f.open(encoding="utf-8", errors="replace") as fh:
-                header = [h.strip() for h in fh.readline().split(",")]
+            header = header_fields(f)
             if all(c in header for c in FHWA_COLUMNS):
                 pairs.append(read_fhwa_pair(f))
             else:

@@ -9,6 +9,71 @@ import numpy as np
 
 from drs_ros.data.errors import DataError
 
+# Guards of every CSV read (checked while streaming, before parsing): a longer line or more header columns
+# is no trajectory table (a 2 GB line once ran a reader into the memory limit).
+MAX_LINE_BYTES = 1 << 20
+MAX_COLUMNS = 4096
+_BLOCK = 1 << 23
+NEWLINE = b"\n"
+
+
+def check_text_file(path: str | Path, max_line_bytes: int = MAX_LINE_BYTES, max_columns: int = MAX_COLUMNS) -> None:
+    """Stream a CSV file once in 8 MiB blocks, refusing one that is not UTF-8 text, has a line over
+    ``max_line_bytes`` or a header of more than ``max_columns`` fields. Memory: one block.
+
+    Raises:
+        DataError: naming the line (and column) of the first problem.
+    """
+    path = Path(path)
+    line, carry = 1, b""
+    with path.open("rb") as fh:
+        while block := fh.read(_BLOCK):
+            data = carry + block
+            cut = data.rfind(NEWLINE) + 1           # whole lines now, the rest with the next block
+            whole, carry = data[:cut], data[cut:]
+            if line == 1:
+                header = data.split(NEWLINE, 1)[0][: max_line_bytes + 1]
+                if header.count(b",") + 1 > max_columns:
+                    raise DataError(f"{path}: the header has more than {max_columns} columns; not a trajectory table")
+            _check_lines(path, whole, line, max_line_bytes)
+            if len(carry) > max_line_bytes:
+                _too_long(path, line + whole.count(NEWLINE), max_line_bytes)
+            line += whole.count(NEWLINE)
+    _check_lines(path, carry, line, max_line_bytes)
+
+
+def header_fields(path: str | Path) -> list[str]:
+    """The stripped comma-separated fields of a CSV file's first line, read with the line bound.
+
+    Raises:
+        DataError: If the first line is longer than ``MAX_LINE_BYTES``.
+    """
+    with Path(path).open("rb") as fh:
+        first = fh.readline(MAX_LINE_BYTES + 1)
+    if len(first) > MAX_LINE_BYTES:
+        _too_long(Path(path), 1, MAX_LINE_BYTES)
+    return [h.strip() for h in first.decode("utf-8", errors="replace").split(",")]
+
+
+def _too_long(path: Path, line: int, max_line_bytes: int) -> None:
+    raise DataError(f"{path}: line {line} is longer than {max_line_bytes} bytes; not a trajectory table")
+
+
+def _check_lines(path: Path, data: bytes, first_line: int, max_line_bytes: int) -> None:
+    """Whole lines ``data``, the first of which is line ``first_line``: UTF-8, none too long."""
+    ends = np.flatnonzero(np.frombuffer(data, np.uint8) == NEWLINE[0])
+    lengths = np.diff(ends, prepend=-1)
+    if lengths.size and lengths.max() > max_line_bytes + 1:
+        _too_long(path, first_line + int(lengths.argmax()), max_line_bytes)
+    try:
+        data.decode("utf-8")
+    except UnicodeDecodeError as exc:
+        before = data[:exc.start]
+        line_start = before.rfind(NEWLINE) + 1
+        column = len(before[line_start:].decode("utf-8", errors="replace")) + 1
+        raise DataError(f"{path}: line {first_line + before.count(NEWLINE)}, column {column}: byte "
+                        f"0x{data[exc.start]:02x} is not UTF-8 text") from None
+
 
 def _line(index: int) -> str:
     # Data row index 0 is line 2 of the file (line 1 is the header).
@@ -50,6 +115,7 @@ def read_numeric_csv(path: str | Path, required: Sequence[str], optional: Sequen
     path = Path(path)
     if not path.is_file():
         raise DataError(f"{path}: no such file")
+    check_text_file(path)
     try:
         df = pd.read_csv(path, dtype=str, keep_default_na=False, skip_blank_lines=False,
                          skipinitialspace=True)

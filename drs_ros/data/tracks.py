@@ -15,7 +15,15 @@ import numpy as np
 
 from drs_ros.data.errors import DataError
 from drs_ros.model import Road, VehicleFrame
-from drs_ros.model.frame import FRAME_DTYPES
+from drs_ros.model.frame import (
+    ACCEL_LIMIT,
+    FRAME_DTYPES,
+    LENGTH_RANGE,
+    POSITION_LIMIT,
+    SPEED_LIMIT,
+    WIDTH_RANGE,
+    implausible,
+)
 
 TRACK_COLUMNS = ("t", "id", "x", "y", "yaw", "v", "a", "length", "width", "cls", "lane")
 # Time grid tolerance (s): samples within this of a grid instant are on the grid.
@@ -191,21 +199,26 @@ def heading_from_motion(tracks: TrackTable, window_s: float = 1.0, min_speed: fl
 
 
 def check_plausible(tracks: TrackTable, source: str, units_hint: str = "") -> None:
-    """Refuse values that no road vehicle has: they usually mean wrong units.
+    """Refuse values that no road user has (the bounds of :func:`drs_ros.model.frame.implausible`, the same
+    as on the wire): they usually mean wrong units.
 
     Raises:
-        DataError: Sizes beyond (0, 40] m or speeds beyond 90 m/s.
+        DataError: naming the first offending vehicle, time, value and bound.
     """
     hint = f" (wrong units? {units_hint})" if units_hint else " (wrong units?)"
-    for col, limit in (("length", 40.0), ("width", 40.0)):
-        bad = np.flatnonzero((tracks[col] <= 0) | (tracks[col] > limit))
+    bounds = {"position": f"|x|, |y| <= {POSITION_LIMIT:g} m",
+              "size": f"length in [{LENGTH_RANGE[0]:g}, {LENGTH_RANGE[1]:g}] m, width in "
+                      f"[{WIDTH_RANGE[0]:g}, {WIDTH_RANGE[1]:g}] m",
+              "speed": f"speed <= {SPEED_LIMIT:g} m/s", "acceleration": f"|a| <= {ACCEL_LIMIT:g} m/s^2"}
+    values = {"position": ("x", "y"), "size": ("length", "width"), "speed": ("v",), "acceleration": ("a",)}
+    for reason, mask in implausible(tracks["x"], tracks["y"], tracks["length"], tracks["width"], tracks["v"],
+                                    tracks["a"]).items():
+        bad = np.flatnonzero(mask)
         if bad.size:
-            raise DataError(f"{source}: vehicle {tracks['id'][bad[0]]} at t = {tracks['t'][bad[0]]:g} s has "
-                            f"{col} {tracks[col][bad[0]]:g} m, outside (0, {limit:g}]{hint}")
-    bad = np.flatnonzero(tracks["v"] > 90.0)
-    if bad.size:
-        raise DataError(f"{source}: vehicle {tracks['id'][bad[0]]} at t = {tracks['t'][bad[0]]:g} s has speed "
-                        f"{tracks['v'][bad[0]]:g} m/s > 90{hint}")
+            k = bad[0]
+            shown = ", ".join(f"{col} {tracks[col][k]:g}" for col in values[reason])
+            raise DataError(f"{source}: vehicle {tracks['id'][k]} at t = {tracks['t'][k]:g} s has {shown}, "
+                            f"outside {bounds[reason]}{hint}")
 
 
 def check_unique_samples(tracks: TrackTable, source: str) -> None:

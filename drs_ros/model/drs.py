@@ -228,6 +228,8 @@ class RiskFrame:
     thw: np.ndarray = dataclasses.field(metadata=_wire("<f4"))
     drac: np.ndarray = dataclasses.field(metadata=_wire("<f4"))
     level: np.ndarray = dataclasses.field(metadata=_wire("u1"))
+    # More than guards.max_field_sources vehicles within range: only the nearest acted (node diagnostics).
+    capped: np.ndarray
 
     def __len__(self) -> int:
         return int(self.id.shape[0])
@@ -259,7 +261,7 @@ def _empty_risk() -> RiskFrame:
                      field_restriction=f, field_speed=f, accel=f, accel_lat=f,
                      accel_vehicle=f, accel_restriction=f, accel_speed=f,
                      leader_id=np.empty(0, np.int64), gap=f, ttc=f, thw=f, drac=f,
-                     level=np.empty(0, np.uint8))
+                     level=np.empty(0, np.uint8), capped=np.empty(0, bool))
 
 
 @dataclass(frozen=True)
@@ -274,19 +276,21 @@ class _Pairs:
     lon_ij: np.ndarray      # (p_j - p_i) . h_i: how far j is ahead of i
     lat_ij: np.ndarray      # |(p_j - p_i) x h_i|
     heading_cos: np.ndarray  # h_i . h_j
+    capped: np.ndarray      # (N,) bool: i had more than max_field_sources within range
 
 
 def _pairs(frame: VehicleFrame, hx: np.ndarray, hy: np.ndarray, g: Guards) -> _Pairs:
     """Pairs within the interaction range whose headings differ by at most max_heading_difference."""
-    i, j, dx, dy = candidate_pairs(frame.x, frame.y, g.interaction_range, hx, hy,
-                                   math.cos(math.radians(g.max_heading_difference)) - COS_TOLERANCE)
+    i, j, dx, dy, capped = candidate_pairs(frame.x, frame.y, g.interaction_range, hx, hy,
+                                           math.cos(math.radians(g.max_heading_difference)) - COS_TOLERANCE,
+                                           g.max_field_sources)
     dist = np.sqrt(dx * dx + dy * dy)
     if np.any(dist <= COINCIDENT):
         sel = np.flatnonzero(dist > COINCIDENT)
         i, j, dx, dy, dist = i.take(sel), j.take(sel), dx.take(sel), dy.take(sel), dist.take(sel)
     hxi, hyi = hx.take(i), hy.take(i)
     return _Pairs(i, j, dx, dy, dist, -(dx * hxi + dy * hyi), np.abs(dy * hxi - dx * hyi),
-                  hxi * hx.take(j) + hyi * hy.take(j))
+                  hxi * hx.take(j) + hyi * hy.take(j), capped)
 
 
 def _vehicle_fields(frame: VehicleFrame, hx: np.ndarray, hy: np.ndarray, pairs: _Pairs, config: ParameterFile,
@@ -448,7 +452,7 @@ def assess(frame: VehicleFrame, config: ParameterFile, road: Road | None = None)
         accel_vehicle=np.clip(avx * hx + avy * hy, -FINITE_MAX, FINITE_MAX),
         accel_restriction=awx * hx + awy * hy, accel_speed=a_speed,
         leader_id=leader_id, gap=follow.gap, ttc=follow.ttc, thw=follow.thw, drac=follow.drac,
-        level=risk_level(accel, g.level_thresholds),
+        level=risk_level(accel, g.level_thresholds), capped=pairs.capped,
     )
 
 

@@ -28,6 +28,32 @@ CLASS_UNKNOWN, CLASS_CAR, CLASS_TRUCK, CLASS_MOTORCYCLE = 0, 1, 2, 3
 HEADING_MIN_SPEED = 0.5
 
 
+# What a road user can be (outside: a unit error, a tracker fault or garbage), for the wire and for files.
+POSITION_LIMIT = 1e7            # m from the map origin: UTM northings reach 1e7 m
+LENGTH_RANGE = (0.2, 40.0)      # m: a pedestrian's footprint to a road train
+WIDTH_RANGE = (0.2, 6.0)        # m: ... to an escorted oversize load
+SPEED_LIMIT = 90.0              # m/s: 324 km/h
+ACCEL_LIMIT = 30.0              # m/s^2: 3 g, beyond any tyre-road contact
+
+
+def implausible(x: np.ndarray, y: np.ndarray, length: np.ndarray, width: np.ndarray,
+                speed: np.ndarray | None = None, accel: np.ndarray | None = None) -> dict[str, np.ndarray]:
+    """Per reason (``position``, ``size``, ``speed``, ``acceleration``), the elements outside the bounds
+    above; a reason is only reported where no earlier one applies. Inputs are finite."""
+    out: dict[str, np.ndarray] = {}
+    bad = (np.abs(x) > POSITION_LIMIT) | (np.abs(y) > POSITION_LIMIT)
+    out["position"] = bad
+    size = ((length < LENGTH_RANGE[0]) | (length > LENGTH_RANGE[1]) | (width < WIDTH_RANGE[0])
+            | (width > WIDTH_RANGE[1]))
+    out["size"] = size & ~bad
+    bad = bad | size
+    for name, value, limit in (("speed", speed, SPEED_LIMIT), ("acceleration", accel, ACCEL_LIMIT)):
+        if value is not None:
+            out[name] = (np.abs(value) > limit) & ~bad
+            bad = bad | out[name]
+    return out
+
+
 def heading_from_velocity(vx: np.ndarray, vy: np.ndarray, fallback: np.ndarray | float) -> np.ndarray:
     """The heading of travel atan2(vy, vx) where the speed exceeds ``HEADING_MIN_SPEED``, else ``fallback``."""
     return np.where(np.hypot(vx, vy) > HEADING_MIN_SPEED, np.arctan2(vy, vx), fallback)

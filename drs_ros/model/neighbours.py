@@ -1,49 +1,108 @@
-"""Neighbour search on a uniform grid: all ordered pairs within a radius, never dense N x N."""
+"""Neighbour search: the ordered pairs within a radius, at most ``max_neighbours`` nearest per vehicle.
+
+A uniform grid finds every pair within the radius in O(N log N + candidates).
+A dense frame (thousands of objects in a small area: a jam, a car park, or a
+hostile publisher) would make that N x N in time and memory, so the number of
+neighbours per vehicle is capped at the nearest ``max_neighbours``; when the
+grid's candidate count exceeds :data:`CANDIDATE_BUDGET` per vehicle, the
+nearest ones are found with a KD-tree instead (scipy), whose memory is
+N x ``max_neighbours``. Both give the same pairs.
+"""
 
 from __future__ import annotations
 
+from collections.abc import Callable
+from typing import NamedTuple
+
 import numpy as np
+
+# Grid candidates per vehicle (on average) above which the KD-tree path is taken.
+CANDIDATE_BUDGET = 256
+
+
+class Neighbours(NamedTuple):
+    """Ordered pairs ``(i, j)`` with the offsets ``dx = x[i] - x[j]``, ``dy = y[i] - y[j]``, and per
+    vehicle whether it had more than ``max_neighbours`` within the radius (its farthest were dropped)."""
+
+    i: np.ndarray
+    j: np.ndarray
+    dx: np.ndarray
+    dy: np.ndarray
+    capped: np.ndarray
+
+
+def _empty(n: int) -> Neighbours:
+    index = np.empty(0, dtype=np.intp)
+    return Neighbours(index, index, np.empty(0), np.empty(0), np.zeros(n, bool))
 
 
 def candidate_pairs(x: np.ndarray, y: np.ndarray, radius: float, hx: np.ndarray | None = None,
-                    hy: np.ndarray | None = None, min_heading_cos: float = -1.0
-                    ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+                    hy: np.ndarray | None = None, min_heading_cos: float = -1.0,
+                    max_neighbours: int | None = None) -> Neighbours:
     """Ordered pairs ``(i, j)``, ``i != j``, whose centroids are at most ``radius`` apart.
 
-    Cost is O(N log N + candidates), not O(N^2): vehicles are bucketed into
-    square cells of side ``radius``; every neighbour within the radius lies in
-    the 3 x 3 cells around a vehicle's own. Cell keys are row-major, so each
-    of the three rows of that block is one contiguous key range (one pair of
-    binary searches per row).
+    Grid path: vehicles are bucketed into square cells of side ``radius``; every
+    neighbour within the radius lies in the 3 x 3 cells around a vehicle's own.
+    Cell keys are row-major, so each of the three rows of that block is one
+    contiguous key range (one pair of binary searches per row).
 
     Args:
         x, y: (N,) positions.
         radius: Search radius (m), > 0.
         hx, hy: Optional (N,) unit headings; with them, only pairs whose headings
-            have a cosine >= ``min_heading_cos`` are returned (filtered in the same pass).
+            have a cosine >= ``min_heading_cos`` are returned.
         min_heading_cos: Heading filter threshold.
+        max_neighbours: Keep, per vehicle ``i``, only its nearest ``max_neighbours`` within the radius
+            that pass the heading filter; ``None``: all. (On the KD-tree path the nearest
+            ``2 max_neighbours`` are searched and filtered: a frame that dense in crossing headings
+            may give fewer.)
 
     Returns:
-        ``(i, j, dx, dy)``: index arrays (intp), in no particular order, and the
-        offsets ``dx = x[i] - x[j]``, ``dy = y[i] - y[j]``.
+        The pairs, in no particular order.
     """
     n = x.shape[0]
-    empty = np.empty(0, dtype=np.intp)
     if n < 2:
-        return empty, empty, np.empty(0), np.empty(0)
+        return _empty(n)
     cx = np.floor((x - x.min()) / radius).astype(np.int64) + 1
     cy = np.floor((y - y.min()) / radius).astype(np.int64) + 1
     stride = int(cx.max()) + 2          # x-neighbour cells never wrap into another row
     key = cy * stride + cx
     order = np.argsort(key, kind="stable")
     sorted_key = key[order]
-    idx = np.arange(n)
-    i_parts, j_parts = [], []
+    rows = []
     for dy in (-1, 0, 1):
         row = key + dy * stride
         start = np.searchsorted(sorted_key, row - 1, side="left")
         stop = np.searchsorted(sorted_key, row + 1, side="right")
-        counts = stop - start
+        rows.append((start, stop - start))
+    total = sum(int(counts.sum()) for _, counts in rows)
+    def heading_ok(i: np.ndarray, j: np.ndarray) -> np.ndarray:
+        if hx is None or hy is None:
+            return np.ones(i.shape[0], dtype=bool)
+        return hx.take(i) * hx.take(j) + hy.take(i) * hy.take(j) >= min_heading_cos
+
+    capped = np.zeros(n, bool)
+    if max_neighbours is not None and max_neighbours < n - 1 and total > CANDIDATE_BUDGET * n:
+        i, j, capped = _nearest(x, y, radius, max_neighbours, heading_ok)
+    else:
+        i, j = _grid_candidates(order, rows)
+        d2 = (x.take(i) - x.take(j)) ** 2 + (y.take(i) - y.take(j)) ** 2
+        # One index array and take() is much cheaper than several boolean compressions.
+        sel = np.flatnonzero((d2 <= radius * radius) & (i != j) & heading_ok(i, j))
+        i, j = i.take(sel), j.take(sel)
+        if max_neighbours is not None:
+            capped = np.bincount(i, minlength=n) > max_neighbours
+            if capped.any():
+                sel = _keep_nearest(i, d2.take(sel), capped, max_neighbours, radius)
+                i, j = i.take(sel), j.take(sel)
+    return Neighbours(i, j, x.take(i) - x.take(j), y.take(i) - y.take(j), capped)
+
+
+def _grid_candidates(order: np.ndarray, rows: list[tuple[np.ndarray, np.ndarray]]) -> tuple[np.ndarray, np.ndarray]:
+    """Every (i, j) of the 3 x 3 cell blocks: per block row, vehicle i's run ``order[start:start+count]``."""
+    idx = np.arange(order.shape[0])
+    i_parts, j_parts = [], []
+    for start, counts in rows:
         total = int(counts.sum())
         if total == 0:
             continue
@@ -52,14 +111,38 @@ def candidate_pairs(x: np.ndarray, y: np.ndarray, radius: float, hx: np.ndarray 
         i_parts.append(np.repeat(idx, counts))
         j_parts.append(order[np.repeat(start, counts) + offsets])
     if not i_parts:
-        return empty, empty, np.empty(0), np.empty(0)
-    i = np.concatenate(i_parts)
-    j = np.concatenate(j_parts)
-    dx = x[i] - x[j]
-    dy_ = y[i] - y[j]
-    keep = (dx * dx + dy_ * dy_ <= radius * radius) & (i != j)
-    if hx is not None and hy is not None:
-        keep &= hx[i] * hx[j] + hy[i] * hy[j] >= min_heading_cos
-    # One index array and take() is much cheaper than several boolean compressions.
-    sel = np.flatnonzero(keep)
-    return i.take(sel), j.take(sel), dx.take(sel), dy_.take(sel)
+        return np.empty(0, np.intp), np.empty(0, np.intp)
+    return np.concatenate(i_parts), np.concatenate(j_parts)
+
+
+def _keep_nearest(i: np.ndarray, d2: np.ndarray, capped: np.ndarray, k: int, radius: float) -> np.ndarray:
+    """Indices of the pairs to keep: all of the uncapped vehicles', the ``k`` nearest of each capped one."""
+    sub = np.flatnonzero(capped.take(i))
+    # One sort key, grouped by i and nearest first within a group (d2 <= radius^2 < the group spacing).
+    order = sub.take(np.argsort(i.take(sub) * (radius * radius + 1.0) + d2.take(sub)))
+    counts = np.bincount(i.take(order), minlength=capped.shape[0])[np.flatnonzero(capped)]
+    rank = np.arange(order.shape[0]) - np.repeat(np.cumsum(counts) - counts, counts)
+    return np.concatenate([np.flatnonzero(~capped.take(i)), order[rank < k]])
+
+
+def _nearest(x: np.ndarray, y: np.ndarray, radius: float, k: int,
+             heading_ok: Callable[[np.ndarray, np.ndarray], np.ndarray]) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Each vehicle's ``k`` nearest within ``radius`` with a compatible heading, among its ``2 k + 1`` nearest,
+    from a KD-tree (memory N x 2k, not N x N), and which vehicles have more than ``k`` there."""
+    from scipy.spatial import cKDTree
+
+    n = x.shape[0]
+    points = np.column_stack([x, y])
+    # 2 k + 2 slots: the vehicle itself (or a coincident one) and 2 k + 1 others, room for the heading filter
+    # and to tell a capped vehicle from one with exactly k. The bound is widened by a hair because the tree's
+    # is strict and the grid path's is not; the exact bound is applied below.
+    _, j = cKDTree(points).query(points, k=min(2 * k + 2, n), distance_upper_bound=radius * (1 + 1e-12),
+                                 workers=-1)
+    subject = np.broadcast_to(np.arange(n)[:, None], j.shape)
+    valid = (j < n) & (j != subject)
+    jj = np.where(valid, j, 0)
+    d2 = (x[:, None] - x.take(jj)) ** 2 + (y[:, None] - y.take(jj)) ** 2
+    valid &= (d2 <= radius * radius) & heading_ok(subject.ravel(), jj.ravel()).reshape(j.shape)
+    capped = np.count_nonzero(valid, axis=1) > k
+    valid &= np.cumsum(valid, axis=1) <= k
+    return subject[valid].astype(np.intp), jj[valid].astype(np.intp), capped

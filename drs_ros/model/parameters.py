@@ -112,6 +112,9 @@ class Guards:
     """
 
     interaction_range: float = 150.0          # m: field pairs within this centroid distance
+    # The nearest vehicles within the interaction range whose fields act on a vehicle: bounds the work of a
+    # dense frame (a jam, a car park, a hostile publisher) to N x this; never binds in the shipped bags.
+    max_field_sources: int = 48
     max_heading_difference: float = 90.0      # degrees: field pairs (opposite traffic excluded)
     leader_heading_tolerance: float = 30.0    # degrees: a leader travels the same way (DESIGN.md section 0)
     k_min: float = 0.5                        # m: floor of the virtual distance k' (Eq. 4)
@@ -200,6 +203,12 @@ def _three_numbers(value: Any, key: str) -> tuple[float, float, float]:
     return first, second, third
 
 
+def _count(value: Any, key: str) -> int:
+    as_number = number(value, key)
+    require(as_number == int(as_number), key, f"must be a whole number, got {value!r}")
+    return int(as_number)
+
+
 def guards_from_mapping(values: Any, where: str = "guards") -> Guards:
     """The ``guards`` of a file (defaults for absent keys).
 
@@ -209,7 +218,8 @@ def guards_from_mapping(values: Any, where: str = "guards") -> Guards:
     for key in values if isinstance(values, Mapping) else ():
         if key in _RETIRED_GUARDS:
             raise ParameterError(f"'{where}.{key}' is no longer a parameter: {_RETIRED_GUARDS[key]}", f"{where}.{key}")
-    guards = dataclass_from_mapping(Guards, values, where, convert={"level_thresholds": _three_numbers})
+    guards = dataclass_from_mapping(Guards, values, where, convert={"level_thresholds": _three_numbers,
+                                                                       "max_field_sources": _count})
     guards.validate(where)
     return guards
 

@@ -7,6 +7,9 @@ from typing import Any
 
 import yaml
 
+# A configuration file (parameters, road, mapping) larger than this is not one.
+MAX_YAML_BYTES = 16 << 20
+
 
 def load_yaml(path: str | Path, error: type[Exception], what: str) -> Any:
     """Parse a YAML file.
@@ -21,9 +24,18 @@ def load_yaml(path: str | Path, error: type[Exception], what: str) -> Any:
     """
     path = Path(path)
     try:
-        text = path.read_text(encoding="utf-8")
+        with path.open("rb") as fh:
+            raw = fh.read(MAX_YAML_BYTES + 1)
     except OSError as exc:
         raise error(f"{path}: cannot read {what} ({exc.strerror})") from None
+    if len(raw) > MAX_YAML_BYTES:
+        raise error(f"{path}: larger than {MAX_YAML_BYTES >> 20} MiB; not a {what}")
+    try:
+        text = raw.decode("utf-8")
+    except UnicodeDecodeError as exc:
+        line = raw[:exc.start].count(b"\n") + 1
+        column = exc.start - raw.rfind(b"\n", 0, exc.start)
+        raise error(f"{path}: line {line}, column {column}: byte 0x{raw[exc.start]:02x} is not UTF-8 text") from None
     try:
         return yaml.safe_load(text)
     except yaml.YAMLError as exc:

@@ -1,0 +1,288 @@
+"""Security set-up files for roadside networks, made with openssl (SECURITY.md).
+
+    python -m drs_ros.security keystore --out keystore [--enclave /drs/risk_node] [--domain 0] [--days 365]
+    python -m drs_ros.security tls-client --ca CA.pem --uplink HOST:PORT --out profile.xml
+    python -m drs_ros.security tls-server --cert CERT.pem --key KEY.pem --dh DH.pem --listen HOST:PORT --out FILE
+
+keystore: an SROS2 keystore for risk_node's enclave (``make keystore``); layout as
+``ros2 security create_keystore`` + ``create_enclave`` make it, which rcl and
+rmw_fastrtps look for under ``ROS_SECURITY_KEYSTORE``::
+
+    keystore/public/{identity_ca,permissions_ca}.cert.pem
+    keystore/private/{identity_ca,permissions_ca}.key.pem        (mode 0600)
+    keystore/enclaves/drs/risk_node/identity_ca.cert.pem, permissions_ca.cert.pem,
+        cert.pem, key.pem (0600), governance.p7s, permissions.p7s
+
+Both CAs and the enclave key are ECDSA on prime256v1. The governance document
+(signed S/MIME by the permissions CA) refuses unauthenticated participants,
+controls joining, reading and writing on every topic and encrypts discovery,
+liveliness, metadata and data. The permissions document grants the enclave's
+subject exactly the node's topics (DDS names: ``rt/`` topics, ``rq/``/``rr/``
+parameter services) and denies everything else. Using it needs a DDS built
+with security; the PyPI Fast DDS is not.
+
+tls-client / tls-server: Fast DDS profiles (FASTRTPS_DEFAULT_PROFILES_FILE) for
+a TLS-over-TCP uplink: the roadside node connects out as the TLS client and
+verifies the uplink's certificate against CA.pem; the uplink listens. Fast DDS
+2.14 does not authenticate TLS clients, so never let a roadside node listen.
+"""
+
+from __future__ import annotations
+
+import datetime as dt
+import os
+import subprocess
+import sys
+from collections.abc import Sequence
+from pathlib import Path
+
+from drs_ros.cli.common import parser
+
+PROG = "drs_ros.security"
+DEFAULT_ENCLAVE = "/drs/risk_node"
+CURVE = "prime256v1"
+NODE = "risk_node"
+
+# The node's DDS topics (ROS topic /a/b is DDS topic rt/a/b; a service's request and reply topics are
+# rq/NODE/NAMERequest and rr/NODE/NAMEReply).
+PUBLISHED = ("rt/drs/risk", "rt/drs/markers", "rt/diagnostics", "rt/rosout", "rt/parameter_events",
+             f"rr/{NODE}/*Reply")
+SUBSCRIBED = ("rt/drs/objects", "rt/clock", f"rq/{NODE}/*Request")
+
+
+class KeystoreError(RuntimeError):
+    """A security file cannot be made (it exists, a value is malformed, or openssl failed)."""
+
+
+def _openssl(*args: str, stdin: bytes | None = None) -> bytes:
+    res = subprocess.run(["openssl", *args], input=stdin, capture_output=True)
+    if res.returncode != 0:
+        raise KeystoreError(f"openssl {args[0]} failed: {res.stderr.decode(errors='replace').strip()}")
+    return res.stdout
+
+
+def _private_key(path: Path) -> None:
+    _openssl("ecparam", "-name", CURVE, "-genkey", "-noout", "-out", str(path))
+    path.chmod(0o600)
+
+
+def _ca(directory: Path, name: str, days: int) -> tuple[Path, Path]:
+    key, cert = directory / "private" / f"{name}.key.pem", directory / "public" / f"{name}.cert.pem"
+    _private_key(key)
+    _openssl("req", "-new", "-x509", "-key", str(key), "-out", str(cert), "-days", str(days), "-sha256",
+             "-subj", f"/CN=drs_ros {name.replace('_', ' ')}", "-addext", "basicConstraints=critical,CA:TRUE",
+             "-addext", "keyUsage=critical,digitalSignature,keyCertSign,cRLSign")
+    return key, cert
+
+
+def _smime_sign(document: bytes, key: Path, cert: Path, out: Path) -> None:
+    out.write_bytes(_openssl("smime", "-sign", "-text", "-signer", str(cert), "-inkey", str(key), stdin=document))
+
+
+def governance(domain: int) -> str:
+    """The governance document (OMG DDS Security 1.1 schema)."""
+    return f"""<?xml version="1.0" encoding="UTF-8"?>
+<dds xmlns:xsi="http://www.w3.org/2001/XMLSchema-instance"
+     xsi:noNamespaceSchemaLocation="http://www.omg.org/spec/DDS-SECURITY/20170901/omg_shared_ca_governance.xsd">
+  <domain_access_rules>
+    <domain_rule>
+      <domains><id>{domain}</id></domains>
+      <allow_unauthenticated_participants>false</allow_unauthenticated_participants>
+      <enable_join_access_control>true</enable_join_access_control>
+      <discovery_protection_kind>ENCRYPT</discovery_protection_kind>
+      <liveliness_protection_kind>ENCRYPT</liveliness_protection_kind>
+      <rtps_protection_kind>SIGN</rtps_protection_kind>
+      <topic_access_rules>
+        <topic_rule>
+          <topic_expression>*</topic_expression>
+          <enable_discovery_protection>true</enable_discovery_protection>
+          <enable_liveliness_protection>true</enable_liveliness_protection>
+          <enable_read_access_control>true</enable_read_access_control>
+          <enable_write_access_control>true</enable_write_access_control>
+          <metadata_protection_kind>ENCRYPT</metadata_protection_kind>
+          <data_protection_kind>ENCRYPT</data_protection_kind>
+        </topic_rule>
+      </topic_access_rules>
+    </domain_rule>
+  </domain_access_rules>
+</dds>
+"""
+
+
+def permissions(subject: str, domain: int, not_before: dt.datetime, not_after: dt.datetime) -> str:
+    """The permissions document: the node's topics for ``subject``, everything else denied."""
+    def topics(names: Sequence[str]) -> str:
+        return "".join(f"\n            <topic>{name}</topic>" for name in names)
+
+    stamp = "%Y-%m-%dT%H:%M:%S"
+    return f"""<?xml version="1.0" encoding="UTF-8"?>
+<dds xmlns:xsi="http://www.w3.org/2001/XMLSchema-instance"
+     xsi:noNamespaceSchemaLocation="http://www.omg.org/spec/DDS-SECURITY/20170901/omg_shared_ca_permissions.xsd">
+  <permissions>
+    <grant name="{subject}">
+      <subject_name>CN={subject}</subject_name>
+      <validity>
+        <not_before>{not_before.strftime(stamp)}</not_before>
+        <not_after>{not_after.strftime(stamp)}</not_after>
+      </validity>
+      <allow_rule>
+        <domains><id>{domain}</id></domains>
+        <publish>
+          <topics>{topics(PUBLISHED)}
+          </topics>
+        </publish>
+        <subscribe>
+          <topics>{topics(SUBSCRIBED)}
+          </topics>
+        </subscribe>
+      </allow_rule>
+      <default>DENY</default>
+    </grant>
+  </permissions>
+</dds>
+"""
+
+
+def make_keystore(out: Path, enclave: str = DEFAULT_ENCLAVE, domain: int = 0, days: int = 365) -> Path:
+    """Create the keystore; returns the enclave directory.
+
+    Raises:
+        KeystoreError: If ``out`` exists or openssl fails.
+    """
+    if out.exists():
+        raise KeystoreError(f"{out} exists; refusing to overwrite")
+    if not enclave.startswith("/") or enclave == "/":
+        raise KeystoreError(f"--enclave must be an absolute name like {DEFAULT_ENCLAVE}, got {enclave!r}")
+    for sub in ("public", "private"):
+        (out / sub).mkdir(parents=True)
+    os.chmod(out / "private", 0o700)
+    identity_key, identity_cert = _ca(out, "identity_ca", days)
+    permissions_key, permissions_cert = _ca(out, "permissions_ca", days)
+    directory = out / "enclaves" / enclave.strip("/")
+    directory.mkdir(parents=True)
+    for cert in (identity_cert, permissions_cert):
+        (directory / cert.name).write_bytes(cert.read_bytes())
+    key = directory / "key.pem"
+    _private_key(key)
+    # The common name is the enclave name itself (as sros2 makes it); openssl's -subj needs its slashes escaped.
+    request = _openssl("req", "-new", "-key", str(key), "-subj", "/CN=" + enclave.replace("/", "\\/"))
+    (directory / "cert.pem").write_bytes(_sign_request(request, identity_cert, identity_key, days))
+    now = dt.datetime.now(dt.timezone.utc).replace(microsecond=0, tzinfo=None)
+    _smime_sign(governance(domain).encode(), permissions_key, permissions_cert, directory / "governance.p7s")
+    _smime_sign(permissions(enclave, domain, now, now + dt.timedelta(days=days)).encode(), permissions_key,
+                permissions_cert, directory / "permissions.p7s")
+    return directory
+
+
+def _sign_request(request: bytes, ca_cert: Path, ca_key: Path, days: int) -> bytes:
+    """The enclave certificate: the request signed by the identity CA (serial from random bits)."""
+    serial = "0x" + os.urandom(16).hex()
+    return _openssl("x509", "-req", "-CA", str(ca_cert), "-CAkey", str(ca_key), "-set_serial", serial, "-days",
+                    str(days), "-sha256", stdin=request)
+
+
+TLS_OPTIONS = ("DEFAULT_WORKAROUNDS", "SINGLE_DH_USE", "NO_SSLV2", "NO_SSLV3", "NO_TLSV1", "NO_TLSV1_1")
+
+
+def _tcp_profile(name: str, tls: str, rtps: str, listen: int | None = None) -> str:
+    options = "".join(f"<option>{o}</option>" for o in TLS_OPTIONS)
+    ports = f"\n      <listening_ports><port>{listen}</port></listening_ports>" if listen is not None else ""
+    return f"""<?xml version="1.0" encoding="UTF-8"?>
+<profiles xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
+  <transport_descriptors>
+    <transport_descriptor>
+      <transport_id>{name}</transport_id>
+      <type>TCPv4</type>{ports}
+      <tls>
+        {tls}
+        <options>{options}</options>
+      </tls>
+    </transport_descriptor>
+  </transport_descriptors>
+  <participant profile_name="{name}" is_default_profile="true">
+    <rtps>
+      <userTransports><transport_id>{name}</transport_id></userTransports>
+      <useBuiltinTransports>false</useBuiltinTransports>
+      {rtps}
+    </rtps>
+  </participant>
+</profiles>
+"""
+
+
+def _locator(host: str, port: int) -> str:
+    return (f"<locator><tcpv4><address>{host}</address><physical_port>{port}</physical_port><port>{port}</port>"
+            "</tcpv4></locator>")
+
+
+def tls_client_profile(ca: Path, host: str, port: int) -> str:
+    """The roadside side: TCP only, connects to the uplink and verifies its certificate against ``ca``."""
+    tls = (f"<verify_file>{ca.resolve()}</verify_file>\n        <verify_mode><verify>VERIFY_PEER</verify></verify_mode>"
+           "\n        <handshake_role>CLIENT</handshake_role>")
+    return _tcp_profile("drs_tls_client", tls, f"<builtin><initialPeersList>{_locator(host, port)}"
+                                               "</initialPeersList></builtin>")
+
+
+def tls_server_profile(cert: Path, key: Path, dh: Path, host: str, port: int) -> str:
+    """The uplink side: listens on ``port`` with its certificate; accepts any TLS client (Fast DDS 2.14 cannot
+    verify client certificates)."""
+    tls = (f"<private_key_file>{key.resolve()}</private_key_file>\n        <cert_chain_file>{cert.resolve()}"
+           f"</cert_chain_file>\n        <tmp_dh_file>{dh.resolve()}</tmp_dh_file>\n        <verify_mode><verify>"
+           "VERIFY_NONE</verify></verify_mode>\n        <handshake_role>SERVER</handshake_role>")
+    return _tcp_profile("drs_tls_server", tls, f"<builtin><metatrafficUnicastLocatorList>{_locator(host, port)}"
+                                               "</metatrafficUnicastLocatorList></builtin>", listen=port)
+
+
+def _address(text: str) -> tuple[str, int]:
+    host, _, port = text.rpartition(":")
+    if not host or not port.isdigit():
+        raise KeystoreError(f"expected HOST:PORT, got {text!r}")
+    return host, int(port)
+
+
+def _write_new(path: Path, text: str) -> None:
+    if path.exists():
+        raise KeystoreError(f"{path} exists; refusing to overwrite")
+    path.write_text(text)
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    ap = parser(PROG, __doc__ or "")
+    sub = ap.add_subparsers(dest="command", required=True, metavar="COMMAND")
+    p = sub.add_parser("keystore", help="SROS2 keystore for risk_node's enclave")
+    p.add_argument("--out", type=Path, required=True, help="keystore directory to create (must not exist)")
+    p.add_argument("--enclave", default=DEFAULT_ENCLAVE, help=f"the node's enclave (default {DEFAULT_ENCLAVE})")
+    p.add_argument("--domain", type=int, default=0, help="ROS_DOMAIN_ID the documents allow (default 0)")
+    p.add_argument("--days", type=int, default=365, help="validity of certificates and permissions (default 365)")
+    p = sub.add_parser("tls-client", help="Fast DDS profile: the roadside node as TLS client of the uplink")
+    p.add_argument("--ca", type=Path, required=True, help="CA certificate that signed the uplink's certificate")
+    p.add_argument("--uplink", required=True, help="the uplink's HOST:PORT")
+    p.add_argument("--out", type=Path, required=True, help="profile file to create")
+    p = sub.add_parser("tls-server", help="Fast DDS profile: the uplink's listening side")
+    p.add_argument("--cert", type=Path, required=True, help="the uplink's certificate chain (PEM)")
+    p.add_argument("--key", type=Path, required=True, help="its private key (PEM)")
+    p.add_argument("--dh", type=Path, required=True, help="Diffie-Hellman parameters (PEM; openssl genpkey "
+                   "-genparam -algorithm DH -pkeyopt group:ffdhe2048)")
+    p.add_argument("--listen", required=True, help="HOST:PORT to listen on")
+    p.add_argument("--out", type=Path, required=True, help="profile file to create")
+    args = ap.parse_args(argv)
+    try:
+        if args.command == "keystore":
+            directory = make_keystore(args.out, args.enclave, args.domain, args.days)
+            print(f"{PROG}: keystore {args.out}, enclave {args.enclave} in {directory}\n"
+                  f"use: ROS_SECURITY_KEYSTORE={args.out} ROS_SECURITY_ENABLE=true ROS_SECURITY_STRATEGY=Enforce "
+                  f"ros2 run drs_ros risk_node --ros-args --enclave {args.enclave}")
+        elif args.command == "tls-client":
+            _write_new(args.out, tls_client_profile(args.ca, *_address(args.uplink)))
+            print(f"{PROG}: {args.out}; use: FASTRTPS_DEFAULT_PROFILES_FILE={args.out} ros2 run drs_ros risk_node")
+        else:
+            _write_new(args.out, tls_server_profile(args.cert, args.key, args.dh, *_address(args.listen)))
+            print(f"{PROG}: {args.out}")
+    except (KeystoreError, OSError) as exc:
+        print(f"{PROG}: error: {exc}", file=sys.stderr)
+        return 1
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

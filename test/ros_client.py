@@ -1,0 +1,145 @@
+"""Test helper process: talk to a running risk_node over DDS and print what happened, one JSON line per step.
+
+    python -m test.ros_client '[STEP, ...]'
+
+Steps (objects): ``{"set": {NAME: VALUE}}`` sets parameters in one request (results and reasons printed);
+``{"get": [NAME, ...]}`` prints their values; ``{"publish": "square" | "line", "objects": N, "count": K,
+"rate_hz": R, "frame_id": F}`` publishes K frames of N objects on /drs/objects; ``{"diagnostics": {KEY: MIN}}``
+waits for a /diagnostics status whose integer values are at least MIN and prints all its values;
+``{"risk": N}`` waits for N /drs/risk messages and prints their point counts and stamps; ``{"graph": NODE}`` prints the
+topics NODE publishes and subscribes to and the services it offers. Every wait ends after
+DRS_CLIENT_TIMEOUT_S (default 30) seconds.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import sys
+import time
+from typing import Any
+
+import numpy as np
+import rclpy
+from diagnostic_msgs.msg import DiagnosticArray
+from rclpy.node import Node
+from rclpy.parameter import Parameter, parameter_value_to_python
+from rclpy.parameter_client import AsyncParameterClient
+from rclpy.qos import QoSProfile, ReliabilityPolicy
+from sensor_msgs.msg import PointCloud2
+
+from drs_ros.model import VehicleFrame
+from msg_adapters import array_to_cloud, frame_to_objects, rclpy_types
+
+TIMEOUT_S = float(os.environ.get("DRS_CLIENT_TIMEOUT_S", "30"))
+
+
+def _frame(kind: str, n: int) -> VehicleFrame:
+    rng = np.random.default_rng(0)
+    y = rng.uniform(0, 100, n) if kind == "square" else np.zeros(n)
+    return VehicleFrame.from_arrays(id=np.arange(n), x=rng.uniform(0, 100, n), y=y, yaw=np.zeros(n),
+                                    v=np.full(n, 5.0), a=np.zeros(n), length=np.full(n, 4.5), width=np.full(n, 1.8))
+
+
+class Client:
+    def __init__(self, node: Node) -> None:
+        self.node = node
+        self.params = AsyncParameterClient(node, "risk_node")
+        self.diagnostics: list[dict[str, str]] = []
+        self.risk: list[int] = []
+        self.risk_stamps: list[int] = []
+        qos = QoSProfile(depth=100, reliability=ReliabilityPolicy.RELIABLE)
+        node.create_subscription(DiagnosticArray, "/diagnostics", lambda m: self.diagnostics.append(
+            {kv.key: kv.value for kv in m.status[0].values}), qos)
+        node.create_subscription(PointCloud2, "/drs/risk", self._on_risk, qos)
+        self.objects = node.create_publisher(PointCloud2, "/drs/objects", qos)
+
+    def _on_risk(self, msg: PointCloud2) -> None:
+        self.risk.append(msg.width * msg.height)
+        self.risk_stamps.append(msg.header.stamp.sec * 10**9 + msg.header.stamp.nanosec)
+
+    def _wait(self, future: Any) -> Any:
+        rclpy.spin_until_future_complete(self.node, future, timeout_sec=TIMEOUT_S)
+        return future.result()
+
+    def set(self, values: dict[str, Any]) -> dict:
+        result = self._wait(self.params.set_parameters([Parameter(k, value=v) for k, v in values.items()]))
+        return {"set": values, "results": [{"ok": r.successful, "reason": r.reason} for r in result.results]}
+
+    def get(self, names: list[str]) -> dict:
+        result = self._wait(self.params.get_parameters(names))
+        return {"get": dict(zip(names, (parameter_value_to_python(v) for v in result.values)))}
+
+    def publish(self, kind: str, objects: int, count: int, rate_hz: float, frame_id: str = "map") -> dict:
+        deadline = time.monotonic() + TIMEOUT_S
+        while self.objects.get_subscription_count() == 0 and time.monotonic() < deadline:
+            rclpy.spin_once(self.node, timeout_sec=0.1)
+        points = frame_to_objects(_frame(kind, objects))
+        types = rclpy_types()
+        for _ in range(count):
+            self.objects.publish(array_to_cloud(points, time.time_ns(), frame_id, types))
+            end = time.monotonic() + 1.0 / rate_hz
+            while time.monotonic() < end:
+                rclpy.spin_once(self.node, timeout_sec=max(0.0, end - time.monotonic()))
+        return {"published": count, "objects": objects}
+
+    def wait_diagnostics(self, minimum: dict[str, int]) -> dict:
+        deadline = time.monotonic() + TIMEOUT_S
+        while time.monotonic() < deadline:
+            for d in self.diagnostics:
+                if all(d.get(k, "").isdigit() and int(d[k]) >= v for k, v in minimum.items()):
+                    return {"diagnostics": d}
+            rclpy.spin_once(self.node, timeout_sec=0.1)
+        return {"diagnostics": self.diagnostics[-1] if self.diagnostics else None, "timeout": True}
+
+    def graph(self, name: str) -> dict:
+        deadline = time.monotonic() + TIMEOUT_S
+        while name not in self.node.get_node_names() and time.monotonic() < deadline:
+            rclpy.spin_once(self.node, timeout_sec=0.1)
+        time.sleep(1.0)      # let discovery of the node's endpoints settle
+        rclpy.spin_once(self.node, timeout_sec=0.1)
+
+        def names(pairs: list) -> list[str]:
+            return sorted(topic for topic, _ in pairs)
+
+        return {"graph": {
+            "publishers": names(self.node.get_publisher_names_and_types_by_node(name, "/")),
+            "subscriptions": names(self.node.get_subscriber_names_and_types_by_node(name, "/")),
+            "services": names(self.node.get_service_names_and_types_by_node(name, "/"))}}
+
+    def wait_risk(self, n: int) -> dict:
+        deadline = time.monotonic() + TIMEOUT_S
+        while len(self.risk) < n and time.monotonic() < deadline:
+            rclpy.spin_once(self.node, timeout_sec=0.1)
+        return {"risk": self.risk[:], "stamps_ns": self.risk_stamps[:]}
+
+
+def main() -> None:
+    steps = json.loads(sys.argv[1])
+    rclpy.init()
+    node = Node("drs_test_client")
+    client = Client(node)
+    if not client.params.wait_for_services(TIMEOUT_S):
+        print(json.dumps({"error": "risk_node parameter services not found"}), flush=True)
+        sys.exit(2)
+    for step in steps:
+        if "set" in step:
+            out = client.set(step["set"])
+        elif "get" in step:
+            out = client.get(step["get"])
+        elif "publish" in step:
+            out = client.publish(step["publish"], step["objects"], step.get("count", 1), step.get("rate_hz", 10.0),
+                                 step.get("frame_id", "map"))
+        elif "diagnostics" in step:
+            out = client.wait_diagnostics(step["diagnostics"])
+        elif "graph" in step:
+            out = client.graph(step["graph"])
+        else:
+            out = client.wait_risk(step["risk"])
+        print(json.dumps(out), flush=True)
+    node.destroy_node()
+    rclpy.shutdown()
+
+
+if __name__ == "__main__":
+    main()
