@@ -116,3 +116,27 @@ def test_convert_refuses_to_overwrite(tmp_path):
     (tmp_path / "bag").mkdir()
     res = run("bag", "convert", "--format", "csv", FIXTURES / "paper_layout.csv", "--out", tmp_path / "bag")
     assert_one_error_line(res, "exists; refusing to overwrite")
+
+
+def test_info_gives_the_nominal_rate_the_gaps_and_single_frame_tracks(tmp_path):
+    # 10 Hz from 1 to 3 s, nothing until 6 s, 10 Hz to 6.9 s: 31 frames over 5.9 s (5.1 Hz by count, 10 nominal);
+    # track 9 appears in one frame only.
+    from msg_adapters import array_to_cloud, frame_to_objects
+    from test.helpers import frame, line_pair
+
+    bag = tmp_path / "gappy"
+    stamps = [round(1e9 + k * 1e8) for k in range(21)] + [round(6e9 + k * 1e8) for k in range(10)]
+    types = rosbags_types()
+    with write_bag(bag) as writer:
+        writer.add_topic(OBJECTS_TOPIC)
+        for k, stamp in enumerate(stamps):
+            vehicles = line_pair(20.0, 10.0, 10.0, 0.0)
+            if k == 5:
+                vehicles.append({**vehicles[0], "id": 9, "x": 500.0})
+            writer.write(OBJECTS_TOPIC, stamp, array_to_cloud(frame_to_objects(frame(vehicles)), stamp, "map", types))
+    info = json.loads(run("bag", "info", bag, "--json").stdout)
+    assert info["objects_rate_hz"] == pytest.approx(10.0)
+    assert info["objects_gaps"] == 1 and info["objects_gap_s"] == pytest.approx(3.0)   # 3.0 s to 6.0 s
+    assert info["tracks"] == 3 and info["tracks_seen_once"] == 1
+    text = run("bag", "info", bag).stdout
+    assert "10.0 Hz nominal, 1 gap(s) of 3.0 s in all" in text and "1 seen in one frame only" in text

@@ -11,10 +11,11 @@ import numpy as np
 from drs_ros.bag.errors import BagError
 from drs_ros.bag.io import read_bag, typestore
 from drs_ros.bag.layout import NS_PER_S, OBJECTS_TOPIC, POINTCLOUD2, RISK_TOPIC
+from msg_adapters import AdapterError, cloud_to_array
 
 
 def bag_info(path: str | Path) -> dict[str, Any]:
-    """Topics, types, counts, duration, frame rate and object-count range of a bag.
+    """Topics, types, counts, duration, nominal frame rate and gaps, object-count range and tracks of a bag.
 
     Counts and times come from reading every message; where ``metadata.yaml`` claims
     something else, ``metadata_mismatch`` says what (a hand-edited or damaged bag).
@@ -27,12 +28,17 @@ def bag_info(path: str | Path) -> dict[str, Any]:
         counts: Counter = Counter()
         first = last = None
         sizes: dict[str, list[int]] = {OBJECTS_TOPIC: [], RISK_TOPIC: []}
+        stamps: dict[str, list[int]] = {OBJECTS_TOPIC: [], RISK_TOPIC: []}
+        sightings: Counter = Counter()       # frames per object id
         for topic, stamp, msg in _messages(bag, topics):
             counts[topic] += 1
             first = stamp if first is None else min(first, stamp)
             last = stamp if last is None else max(last, stamp)
             if msg is not None:
                 sizes[topic].append(msg.width * msg.height)
+                stamps[topic].append(stamp)
+                if topic == OBJECTS_TOPIC:
+                    sightings.update(_ids(msg))
         duration = (last - first) / NS_PER_S if first is not None and last is not None else 0.0
         info: dict[str, Any] = {
             "path": str(path), "duration_s": round(duration, 3),
@@ -48,9 +54,34 @@ def bag_info(path: str | Path) -> dict[str, Any]:
             if sizes[topic]:
                 n = np.array(sizes[topic])
                 info[f"{key}_per_frame"] = {"min": int(n.min()), "max": int(n.max()), "mean": round(float(n.mean()), 1)}
-                if duration > 0:
-                    info[f"{key}_rate_hz"] = round((n.shape[0] - 1) / duration, 3)
+                info.update(_rate(key, np.array(stamps[topic])))
+        if sightings:
+            info["tracks"] = len(sightings)
+            info["tracks_seen_once"] = sum(1 for c in sightings.values() if c == 1)
     return info
+
+
+def _rate(key: str, stamps: np.ndarray) -> dict[str, Any]:
+    """The nominal rate (from the median frame interval: gaps do not lower it) and the gaps: intervals
+    longer than 1.5 nominal ones."""
+    if stamps.shape[0] < 2:
+        return {}
+    step = np.diff(np.sort(stamps)) / NS_PER_S
+    nominal = float(np.median(step))
+    if nominal <= 0:
+        return {}
+    gaps = step[step > 1.5 * nominal]
+    return {f"{key}_rate_hz": round(1.0 / nominal, 3), f"{key}_gaps": int(gaps.shape[0]),
+            f"{key}_gap_s": round(float(gaps.sum()), 3)}
+
+
+def _ids(msg: Any) -> list[int]:
+    """The object ids of a /drs/objects cloud (none if its layout has no readable id field)."""
+    try:
+        points = cloud_to_array(msg)
+    except AdapterError:
+        return []
+    return points["id"].tolist() if "id" in (points.dtype.names or ()) else []
 
 
 def _messages(bag: Any, topics: dict) -> Any:
@@ -80,8 +111,13 @@ def format_info(info: dict[str, Any]) -> str:
         if f"{key}_per_frame" in info:
             r = info[f"{key}_per_frame"]
             rate = info.get(f"{key}_rate_hz")
+            gaps = info.get(f"{key}_gaps")
             lines.append(f"{key}: {r['min']}-{r['max']} per frame (mean {r['mean']})"
-                         + (f", {rate} Hz" if rate else ""))
+                         + (f", {rate} Hz nominal" if rate else "")
+                         + (f", {gaps} gap(s) of {info[f'{key}_gap_s']} s in all" if gaps else ""))
+    if info.get("tracks_seen_once"):
+        lines.append(f"tracks:    {info['tracks']}, of which {info['tracks_seen_once']} seen in one frame only "
+                     "(no motion to take a heading from: their heading is the data's, or 0)")
     if "metadata_mismatch" in info:
         lines.append(f"warning:   {info['metadata_mismatch']}")
     return "\n".join(lines)

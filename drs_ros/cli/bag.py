@@ -1,7 +1,7 @@
 """drs_bag: drone trajectory datasets <-> rosbag2 (MCAP) bags for drs_ros.
 
   convert  dataset -> bag with /drs/objects (PointCloud2), /clock, road.yaml
-  info     topics, types, counts, duration, frame rate, objects per frame
+  info     topics, types, counts, duration, nominal rate and gaps, objects per frame, tracks
   replay   offline assessment of every frame (no DDS): output bag + table + summary
   play     publish a bag with its recorded timing (rclpy)
   record   record topics into a bag (rclpy), recoverable after a crash
@@ -134,8 +134,10 @@ def main(argv: Sequence[str] | None = None) -> int:
                    help="seconds added to every time (default: 0, or what makes the bag start at 1 s)")
     p.set_defaults(func=_convert)
 
-    p = sub.add_parser("info", help="what a bag holds", description="Topics, types, message counts, duration, "
-                       "frame rate and objects per frame of a bag.")
+    p = sub.add_parser("info", help="what a bag holds", description="Topics, types, message counts and duration "
+                       "(counted from the messages, with a warning where metadata.yaml disagrees), the nominal "
+                       "frame rate (median interval) and the gaps, objects per frame, and tracks seen in one "
+                       "frame only.")
     p.add_argument("bag", type=Path, help="bag directory")
     p.add_argument("--json", action="store_true", help="print JSON")
     p.set_defaults(func=_info)
