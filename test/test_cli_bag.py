@@ -6,6 +6,8 @@ import json
 import subprocess
 import sys
 
+import numpy as np
+import pandas as pd
 import pytest
 
 from drs_ros.bag import write_bag
@@ -140,3 +142,27 @@ def test_info_gives_the_nominal_rate_the_gaps_and_single_frame_tracks(tmp_path):
     assert info["tracks"] == 3 and info["tracks_seen_once"] == 1
     text = run("bag", "info", bag).stdout
     assert "10.0 Hz nominal, 1 gap(s) of 3.0 s in all" in text and "1 seen in one frame only" in text
+
+
+def test_replay_rows_join_back_to_the_source_through_the_recorded_time_offset(tmp_path):
+    # A 101-frame scene converted with a time offset of 12.3 s: the bag records it; replay's t_source is the
+    # source time again, written at the clock's resolution, and x, y, v are the source's.
+    from drs_ros.data import read_scene
+
+    scene = FIXTURES / "scene_sumo_highway.csv"
+    bag, out = tmp_path / "bag", tmp_path / "replayed"
+    assert run("bag", "convert", "--format", "scene", scene, "--time-offset", 12.3, "--out", bag).returncode == 0
+    info = json.loads(run("bag", "info", bag, "--json").stdout)
+    assert info["source"] == str(scene) and info["time_offset_s"] == 12.3
+    assert run("bag", "replay", bag, "--out", out).returncode == 0
+    table = pd.read_csv(out / "risk.csv")
+    np.testing.assert_allclose(table.t - table.t_source, 12.3, atol=1e-9)
+    assert all(len(repr(t).split(".")[-1]) <= 9 for t in table.t)      # no float-sum tails like ...00000142
+    recording = read_scene(scene)
+    assert sorted(set(table.t_source.round(6))) == sorted(recording.times.round(6).tolist())
+    for t_source, frame in recording:
+        rows = table[np.isclose(table.t_source, t_source, atol=1e-9)].sort_values("id")
+        order = np.argsort(frame.id)
+        np.testing.assert_array_equal(rows.id, frame.id[order])
+        np.testing.assert_allclose(rows[["x", "y"]].to_numpy(), np.c_[frame.x, frame.y][order], atol=1e-9)
+        np.testing.assert_allclose(rows.v, frame.v[order], rtol=1e-6)   # /drs/objects carries float32 speeds

@@ -34,11 +34,16 @@ def test_assess_small_scene_matches_library(tmp_path):
     res = run("assess", FIXTURES / "scene_small.csv", "--out", out)
     assert res.returncode == 0, res.stderr
     table = pd.read_csv(out)
-    assert list(table.columns) == ["t", "id", "x", "y", "field", "field_vehicle", "field_restriction",
-                                   "field_speed", "accel", "accel_lat", "leader_id", "gap", "ttc", "thw", "drac",
-                                   "level"]
+    assert list(table.columns) == ["t", "t_source", "id", "x", "y", "v", "field", "field_vehicle",
+                                   "field_restriction", "field_speed", "accel", "accel_lat", "leader_id", "gap",
+                                   "ttc", "thw", "drac", "level"]
     assert len(table) == 8
     recording = read_scene(FIXTURES / "scene_small.csv")
+    # Every row joins back to the scene: its time, id, position and speed are the input's.
+    scene = pd.read_csv(FIXTURES / "scene_small.csv")
+    joined = table.merge(scene, on=["t", "id"], suffixes=("", "_in"))
+    assert len(joined) == len(table) and (table.t_source == table.t).all()
+    np.testing.assert_array_equal(joined[["x", "y", "v"]].to_numpy(), joined[["x_in", "y_in", "v_in"]].to_numpy())
     pfile = default_drs_parameters()
     first = assess(recording.frames[0], pfile)
     rows = table[table.t == 0.0]

@@ -62,6 +62,8 @@ def test_a_cut_short_bag_says_how_to_recover_and_recover_keeps_an_exact_prefix(t
     assert 0.4 * len(full) < len(got) < 0.7 * len(full)
     assert got == full[:len(got)]
     assert (bag / "road.yaml").read_bytes() == (BAG / "road.yaml").read_bytes()
+    with read_bag(bag) as rebuilt, read_bag(BAG) as original:
+        assert rebuilt.custom_data == original.custom_data and rebuilt.time_offset_s == 0.9
     assert result.messages == len(got) and result.counts["/clock"] + result.counts["/drs/objects"] == len(got)
     assert not any(p.name.endswith(".partial") for p in tmp_path.iterdir())
     with pytest.raises(BagError, match="complete bag; nothing to recover"):

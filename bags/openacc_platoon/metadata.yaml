@@ -1,7 +1,9 @@
 rosbag2_bagfile_information:
   compression_format: ''
   compression_mode: ''
-  custom_data: null
+  custom_data:
+    drs_ros.source: ../shared/data/openacc_cc0_platoon/platoon.csv
+    drs_ros.time_offset_s: '0.0'
   duration:
     nanoseconds: 1983900000000
   files:

@@ -1,7 +1,9 @@
 rosbag2_bagfile_information:
   compression_format: ''
   compression_mode: ''
-  custom_data: null
+  custom_data:
+    drs_ros.source: ../shared/data/sumo_highway/01_tracks.csv
+    drs_ros.time_offset_s: '0.9'
   duration:
     nanoseconds: 179900000000
   files:

@@ -7,7 +7,14 @@ from pathlib import Path
 
 from drs_ros.bag.errors import BagError
 from drs_ros.bag.io import BagWriter, write_bag
-from drs_ros.bag.layout import CLOCK_TOPIC, NS_PER_S, OBJECTS_MARKERS_TOPIC, OBJECTS_TOPIC
+from drs_ros.bag.layout import (
+    CLOCK_TOPIC,
+    NS_PER_S,
+    OBJECTS_MARKERS_TOPIC,
+    OBJECTS_TOPIC,
+    SOURCE_KEY,
+    TIME_OFFSET_KEY,
+)
 from drs_ros.data import Recording
 from msg_adapters import array_to_cloud, frame_to_markers, frame_to_objects, rosbags_types
 
@@ -29,7 +36,8 @@ def recording_to_bag(recording: Recording, out: str | Path, markers: bool = Fals
     """Write a recording as a bag: one ``/drs/objects`` PointCloud2 and one ``/clock`` per frame.
 
     Header stamps and bag timestamps are the frame times plus ``time_offset``
-    (default: :func:`default_time_offset`). The recording's road is stored as
+    (default: :func:`default_time_offset`), recorded with the source in
+    ``metadata.yaml``'s ``custom_data``. The recording's road is stored as
     ``road.yaml`` inside the bag directory.
 
     Args:
@@ -52,7 +60,8 @@ def recording_to_bag(recording: Recording, out: str | Path, markers: bool = Fals
     if float(recording.times[0]) + offset <= 0:
         raise BagError(f"time offset {offset:g} s leaves stamps <= 0; choose a larger --time-offset")
     types = rosbags_types()
-    with write_bag(out, road=recording.road) as bag:
+    custom = {TIME_OFFSET_KEY: repr(float(offset)), SOURCE_KEY: str(recording.source or "")}
+    with write_bag(out, road=recording.road, custom_data=custom) as bag:
         _write_frames(bag, recording, markers, frame_id, offset, types, progress)
         return dict(bag.counts)
 

@@ -10,7 +10,7 @@ import numpy as np
 
 from drs_ros.bag.errors import BagError
 from drs_ros.bag.io import read_bag, typestore
-from drs_ros.bag.layout import NS_PER_S, OBJECTS_TOPIC, POINTCLOUD2, RISK_TOPIC
+from drs_ros.bag.layout import NS_PER_S, OBJECTS_TOPIC, POINTCLOUD2, RISK_TOPIC, SOURCE_KEY
 from msg_adapters import AdapterError, cloud_to_array
 
 
@@ -45,6 +45,7 @@ def bag_info(path: str | Path) -> dict[str, Any]:
             "start_s": round(first / NS_PER_S, 3) if first is not None else None,
             "topics": [{"name": t.name, "type": t.msgtype, "count": counts[t.name]} for t in topics.values()],
             "road": (bag.path / "road.yaml").is_file(),
+            "time_offset_s": bag.time_offset_s, "source": bag.custom_data.get(SOURCE_KEY),
         }
         claimed = {name: t.count for name, t in topics.items()}
         if claimed != {name: counts[name] for name in topics}:
@@ -103,7 +104,11 @@ def format_info(info: dict[str, Any]) -> str:
     """Human-readable lines."""
     start = f"start {info['start_s']} s" if info["start_s"] is not None else "no messages"
     lines = [f"bag:       {info['path']}", f"duration:  {info['duration_s']} s ({start})",
-             f"road.yaml: {'yes' if info['road'] else 'no'}", "topics:"]
+             f"road.yaml: {'yes' if info['road'] else 'no'}"]
+    if info.get("time_offset_s") is not None:
+        lines.append(f"source:    {info.get('source') or 'unknown'}, its times + {info['time_offset_s']:g} s "
+                     "= the stamps")
+    lines.append("topics:")
     width = max((len(t["name"]) for t in info["topics"]), default=0)
     for t in info["topics"]:
         lines.append(f"  {t['name']:<{width}}  {t['type']:<40} {t['count']:>8} msgs")

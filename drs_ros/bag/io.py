@@ -4,13 +4,13 @@ from __future__ import annotations
 
 import contextlib
 import os
-from collections.abc import Iterator, Sequence
+from collections.abc import Iterator, Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
 from drs_ros.bag.errors import BagError
-from drs_ros.bag.layout import RECORDING_MARKER, ROAD_FILE, TOPIC_TYPES
+from drs_ros.bag.layout import RECORDING_MARKER, ROAD_FILE, TIME_OFFSET_KEY, TOPIC_TYPES
 from drs_ros.data.atomic import atomic_path, process_alive
 from drs_ros.model import Road, RoadError, load_road, save_road
 
@@ -84,8 +84,8 @@ def _open_writer(path: Path) -> Any:
 
 
 @contextlib.contextmanager
-def write_bag(path: str | Path, road: Road | None = None,
-              extra_files: Sequence[tuple[str, bytes]] = ()) -> Iterator[BagWriter]:
+def write_bag(path: str | Path, road: Road | None = None, extra_files: Sequence[tuple[str, bytes]] = (),
+              custom_data: Mapping[str, str] | None = None) -> Iterator[BagWriter]:
     """Write a rosbag2 directory (MCAP storage, zstd-compressed chunks) atomically.
 
     The bag is written under a temporary name beside ``path`` and renamed when
@@ -95,6 +95,7 @@ def write_bag(path: str | Path, road: Road | None = None,
         path: The bag directory to create.
         road: Road file to store as ``road.yaml`` inside the bag.
         extra_files: ``(name, content)`` of further files for the bag directory.
+        custom_data: String pairs for ``metadata.yaml``'s ``custom_data`` (where a bag came from).
 
     Raises:
         BagError: If ``path`` exists.
@@ -102,6 +103,8 @@ def write_bag(path: str | Path, road: Road | None = None,
     try:
         with atomic_path(path, directory=True) as tmp:
             writer = _open_writer(tmp)
+            for key, value in (custom_data or {}).items():
+                writer.set_custom_data(key, value)
             try:
                 yield BagWriter(writer, tmp)
             finally:
@@ -139,6 +142,20 @@ def record_bag(path: str | Path) -> Iterator[BagWriter]:
     finally:
         writer.close()
         marker.unlink()
+
+
+def custom_data(path: Path) -> dict[str, str]:
+    """The ``custom_data`` of the bag directory's ``metadata.yaml`` (empty if none or unreadable; read from the
+    file, as rosbags' Reader does not expose it)."""
+    import yaml
+
+    try:
+        meta = yaml.safe_load((path / "metadata.yaml").read_text(encoding="utf-8"))
+    except (OSError, yaml.YAMLError):
+        return {}
+    info = meta.get("rosbag2_bagfile_information") if isinstance(meta, dict) else None
+    custom = info.get("custom_data") if isinstance(info, dict) else None
+    return {str(k): str(v) for k, v in custom.items()} if isinstance(custom, dict) else {}
 
 
 def recording_pid(path: Path) -> int | None:
@@ -189,6 +206,21 @@ class BagReader:
             count = conn.msgcount + (prev.count if prev else 0)
             out[conn.topic] = TopicInfo(conn.topic, conn.msgtype, count)
         return out
+
+    @property
+    def custom_data(self) -> dict[str, str]:
+        """``metadata.yaml``'s ``custom_data`` (empty if none)."""
+        return custom_data(self.path)
+
+    @property
+    def time_offset_s(self) -> float | None:
+        """Seconds ``drs_bag convert`` added to the source's times (``None``: not recorded, e.g. a bag from
+        elsewhere or from before the key existed)."""
+        value = self.custom_data.get(TIME_OFFSET_KEY)
+        try:
+            return float(value) if value is not None else None
+        except ValueError:
+            return None
 
     @property
     def start_ns(self) -> int:

@@ -21,5 +21,8 @@ TOPIC_TYPES = {
     RISK_TOPIC: POINTCLOUD2, RISK_MARKERS_TOPIC: MARKER_ARRAY, DIAGNOSTICS_TOPIC: DIAGNOSTIC_ARRAY,
 }
 ROAD_FILE = "road.yaml"
+# metadata.yaml custom_data of a converted bag: seconds added to the source's times, and the source.
+TIME_OFFSET_KEY = "drs_ros.time_offset_s"
+SOURCE_KEY = "drs_ros.source"
 # In a bag directory while it is being recorded (holds the recorder's pid); gone when the bag is complete.
 RECORDING_MARKER = ".drs_recording"

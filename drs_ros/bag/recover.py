@@ -18,7 +18,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from drs_ros.bag.errors import BagError
-from drs_ros.bag.io import BagWriter, read_bag, recording_pid, write_bag
+from drs_ros.bag.io import BagWriter, custom_data, read_bag, recording_pid, write_bag
 from drs_ros.bag.layout import NS_PER_S, RECORDING_MARKER
 from drs_ros.data.atomic import PARTIAL_SUFFIX, process_alive
 
@@ -101,7 +101,8 @@ def recover_bag(path: str | Path, force: bool = False) -> Recovered:
     """Rebuild the bag directory ``path`` from the complete chunks of its MCAP file, in place.
 
     Files of the directory other than the MCAP file, ``metadata.yaml`` and the
-    recording marker (a ``road.yaml``, say) are kept. ``force`` rebuilds a bag
+    recording marker (a ``road.yaml``, say) are kept, and so is the old
+    ``metadata.yaml``'s ``custom_data`` (the conversion's time offset and source). ``force`` rebuilds a bag
     that opens, too (one whose ``metadata.yaml`` disagrees with its data).
 
     Raises:
@@ -117,7 +118,7 @@ def recover_bag(path: str | Path, force: bool = False) -> Recovered:
     try:
         keep = [(p.name, p.read_bytes()) for p in sorted(path.iterdir())
                 if p.is_file() and p != source and p.name not in ("metadata.yaml", RECORDING_MARKER)]
-        with write_bag(staging / path.name, extra_files=keep) as bag:
+        with write_bag(staging / path.name, extra_files=keep, custom_data=custom_data(path)) as bag:
             _copy_messages(source, bag, out)
             if not out.messages:
                 raise BagError(f"{path}: no complete chunk with messages ({out.tail_error or 'empty file'}); "

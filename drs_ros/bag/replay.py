@@ -67,6 +67,7 @@ class ReplaySummary:
     min_ttc_s: float = float("inf")
     rejected: dict[str, int] = field(default_factory=dict)
     withheld: int = 0           # vehicle rows not written: advice resting on estimator warm-up transients
+    time_offset_s: float | None = None      # added to the source's times at conversion (None: not recorded)
     duration_s: float = 0.0
     wall_s: float = 0.0
 
@@ -83,7 +84,8 @@ class ReplaySummary:
             "bag": self.bag, "frames": self.frames, "frames_skipped": self.frames_skipped,
             "vehicles": self.vehicles, "rows": self.rows, "levels": self.level_counts,
             "min_ttc_s": None if not np.isfinite(self.min_ttc_s) else round(float(self.min_ttc_s), 3),
-            "rejected": self.rejected, "withheld_estimating": self.withheld, "duration_s": round(self.duration_s, 3),
+            "rejected": self.rejected, "withheld_estimating": self.withheld,
+            "time_offset_s": self.time_offset_s, "duration_s": round(self.duration_s, 3),
             "wall_s": round(self.wall_s, 3), "frames_per_s": round(self.frames_per_s, 1),
             "x_realtime": round(self.x_realtime, 1),
         }
@@ -118,6 +120,7 @@ def replay_bag(bag_path: str | Path, out: str | Path, config: ParameterFile, roa
     summary = ReplaySummary(str(bag_path))
     times: list[float] = []
     risks: list[RiskFrame] = []
+    speeds: list[np.ndarray] = []
     ids: set[int] = set()
     with read_bag(bag_path) as bag:
         info = bag.require(topic, msgtype)
@@ -149,11 +152,13 @@ def replay_bag(bag_path: str | Path, out: str | Path, config: ParameterFile, roa
                                  risk_to_markers(risk, frame, item.stamp_ns, header_frame, types))
                 times.append(item.stamp_ns / NS_PER_S)
                 risks.append(risk)
+                speeds.append(frame.v)
                 ids.update(int(i) for i in frame.id)
             summary.wall_s = time.perf_counter() - start
             if not risks:
                 raise BagError(f"{bag_path}: no valid frame on {topic}")
-            table = risk_table(times, risks)
+            summary.time_offset_s = bag.time_offset_s
+            table = risk_table(times, risks, speeds, summary.time_offset_s)
             write_table(table, writer.path / TABLE_NAME)
             write_table(table, writer.path / CSV_NAME)
             summary.frames = len(risks)

@@ -44,7 +44,7 @@ OUT columns: {",".join(RISK_COLUMNS)}
     recording = read_scene(args.scene)
     risks = [assess(frame, pfile, road) for _, frame in
              progress(recording, total=len(recording), desc="assessing", unit="frame")]
-    table = risk_table(recording.times, risks)
+    table = risk_table(recording.times, risks, [frame.v for frame in recording.frames])
     if args.out is None:
         write_table(table, sys.stdout)
     else:

@@ -16,8 +16,12 @@ from drs_ros.model.drs import RISK_SCHEMA
 
 SCENE_COLUMNS = ("t", "id", "x", "y", "yaw", "v", "a", "length", "width")
 SCENE_OPTIONAL = ("lane", "cls")
-# The per-vehicle-per-frame output table: the time, then the published fields of a RiskFrame.
-RISK_COLUMNS = ("t", *(name for name, _ in RISK_SCHEMA))
+# The per-vehicle-per-frame output table: the time (a bag's stamp time), the source's time (the dataset's
+# own clock: the stamp time less the conversion's time offset), then the published fields of a RiskFrame
+# with the input speed beside the position, so that every row joins back to the source.
+RISK_COLUMNS = ("t", "t_source", *(name for name, _ in RISK_SCHEMA[:3]), "v", *(name for name, _ in RISK_SCHEMA[3:]))
+# Times are written at the clock's resolution (ns), not as the float sums that produced them.
+TIME_DECIMALS = 9
 
 
 def _integer(path: Path, values: np.ndarray, column: str, lo: int, hi: int) -> np.ndarray:
@@ -53,12 +57,23 @@ def read_scene(path: str | Path) -> Recording:
     return recording_from_tracks(tracks, source=str(path))
 
 
-def risk_table(times: Sequence[float] | np.ndarray, risks: Sequence[RiskFrame]) -> dict[str, np.ndarray]:
-    """Column arrays of the per-vehicle-per-frame output table (``RISK_COLUMNS``)."""
+def risk_table(times: Sequence[float] | np.ndarray, risks: Sequence[RiskFrame], speeds: Sequence[np.ndarray],
+               time_offset: float | None = 0.0) -> dict[str, np.ndarray]:
+    """Column arrays of the per-vehicle-per-frame output table (``RISK_COLUMNS``).
+
+    Args:
+        times: Frame times (s).
+        risks: The assessment of each frame.
+        speeds: Each frame's input speeds ``v``, row for row with its risk frame.
+        time_offset: What was added to the source's times (a bag's conversion offset); ``None`` when unknown
+            (``t_source`` is then NaN).
+    """
     n = [len(r) for r in risks]
-    out: dict[str, np.ndarray] = {"t": np.repeat(np.asarray(times, dtype=np.float64), n)}
-    for col in RISK_COLUMNS[1:]:
-        parts = [getattr(r, col) for r in risks]
+    t = np.repeat(np.round(np.asarray(times, dtype=np.float64), TIME_DECIMALS), n)
+    source = np.round(t - time_offset, TIME_DECIMALS) if time_offset is not None else np.full(t.shape, np.nan)
+    out: dict[str, np.ndarray] = {"t": t, "t_source": source}
+    for col in RISK_COLUMNS[2:]:
+        parts = list(speeds) if col == "v" else [getattr(r, col) for r in risks]
         out[col] = np.concatenate(parts) if parts else np.empty(0)
     return out
 
