@@ -119,3 +119,79 @@ def test_load_pairs_dispatches_by_content(tmp_path):
     (tmp_path / "empty").mkdir()
     with pytest.raises(DataError, match="no pair CSV files"):
         load_pairs([tmp_path / "empty"])
+
+
+# --- NGSIM as users have it: any header case, the headerless releases, several recordings in one file ------
+
+_NGSIM_ROWS = (FIXTURES / "ngsim_small.csv").read_text().splitlines()[1:]
+
+
+def _ngsim_equal(a, b):
+    for name in ("t", "id", "x", "y", "v", "a", "length", "width", "cls", "lane"):
+        np.testing.assert_array_equal(a[name], b[name], err_msg=name)
+
+
+def test_ngsim_headers_match_regardless_of_case(tmp_path):
+    header = (FIXTURES / "ngsim_small.csv").read_text().splitlines()[0]
+    exports = {"documented": header.replace("v_length", "v_Length"), "lower": header.lower()}
+    reference = read_ngsim_tracks([FIXTURES / "ngsim_small.csv"])
+    for name, line in exports.items():
+        path = tmp_path / f"{name}.csv"
+        path.write_text("\n".join([line, *_NGSIM_ROWS]) + "\n")
+        _ngsim_equal(read_ngsim_tracks([path]), reference)
+
+
+@pytest.mark.parametrize("fields", [18, 24], ids=["I-80/US-101", "Lankershim/Peachtree"])
+def test_ngsim_original_headerless_releases(tmp_path, fields):
+    # The text releases: no header, blank-separated; the arterial ones carry six zone/movement fields more.
+    rows = []
+    for line in _NGSIM_ROWS:
+        cells = line.split(",")
+        rows.append("  ".join(cells[:14] + ["101", "102", "3", "4", "2", "1"][: fields - 18] + cells[14:]))
+    path = tmp_path / "trajectories.txt"
+    path.write_text("\n".join(rows) + "\n")
+    _ngsim_equal(read_ngsim_tracks([path]), read_ngsim_tracks([FIXTURES / "ngsim_small.csv"]))
+    path.write_text("\n".join(r + " 0" for r in rows) + "\n")
+    with pytest.raises(DataError, match=rf"no header line and {fields + 1} fields per line; the original NGSIM "
+                                        r"releases have 18 or 24"):
+        read_ngsim_tracks([path])
+
+
+def _two_locations(path, duplicate=False):
+    """i-80 in two recording periods 45 min apart (vehicle 70 in both; frames restart), and us-101."""
+    header = ("Vehicle_ID,Frame_ID,Total_Frames,Global_Time,Local_X,Local_Y,Global_X,Global_Y,v_Length,v_Width,"
+              "v_Class,v_Vel,v_Acc,Lane_ID,Preceding,Following,Space_Headway,Time_Headway,Location")
+    rows = []
+    for location, epoch_ms, vehicle in (("i-80", 1113433000000, 70), ("i-80", 1113435700000, 70),
+                                        ("us-101", 1118846000000, 5)):
+        for frame in (397, 398, 399):
+            rows.append(f"{vehicle},{frame},3,{epoch_ms + 100 * frame},10.0,{500 + 5 * frame},0,0,15.0,6.0,2,50.0,"
+                        f"0.0,1,0,0,0,0,{location}")
+    if duplicate:
+        rows.append(rows[0])
+    path.write_text("\n".join([header, *rows]) + "\n")
+    return path
+
+
+def test_ngsim_file_with_several_locations_and_periods(tmp_path):
+    path = _two_locations(tmp_path / "all.csv")
+    with pytest.raises(DataError, match=r"holds 2 locations \(i-80, us-101\); choose one with --location"):
+        read_ngsim_tracks([path])
+    with pytest.raises(DataError, match="no rows at location 'peachtree'"):
+        read_ngsim_tracks([path], location="peachtree")
+    tracks = read_ngsim_tracks([path], location="I-80")
+    # Vehicle 70 of the second period is another vehicle: 100070, its frames 2,700 s after the first period's.
+    assert sorted(set(tracks["id"].tolist())) == [70, 100070]
+    first, second = tracks["t"][tracks["id"] == 70], tracks["t"][tracks["id"] == 100070]
+    np.testing.assert_allclose(first, [39.7, 39.8, 39.9])
+    np.testing.assert_allclose(second, first + 2700.0)
+    assert len(read_ngsim_tracks([path], location="us-101")["t"]) == 3
+
+
+def test_ngsim_ids_that_still_collide_name_the_fix(tmp_path):
+    path = _two_locations(tmp_path / "dup.csv", duplicate=True)
+    with pytest.raises(DataError, match=r"vehicle 70 appears twice at t = 39.7 s: two recordings in one time "
+                                        r"base\? Give --location"):
+        read_ngsim_tracks([path], location="i-80")
+    with pytest.raises(DataError, match="--location applies to --format ngsim only"):
+        load_recording("csv", [path], location="i-80")

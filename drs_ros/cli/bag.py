@@ -21,19 +21,17 @@ from pathlib import Path
 
 from drs_ros.bag.errors import BagError
 from drs_ros.cli.common import parser, progress, run
-from drs_ros.cli.inputs import FORMAT_HELP, add_input_options, column_overrides
+from drs_ros.cli.inputs import FORMAT_HELP, add_input_options, load_input
 
 PROG = "drs_bag"
 
 
 def _convert(args) -> int:
     from drs_ros.bag.convert import recording_to_bag
-    from drs_ros.data.readers import load_recording
 
     if args.out.exists():
         raise BagError(f"{args.out} exists; refusing to overwrite")
-    recording = load_recording(args.format, args.inputs, args.rate_hz, args.mapping,
-                               column_overrides(args.column), args.units)
+    recording = load_input(args)
     counts = recording_to_bag(recording, args.out, markers=args.markers, frame_id=args.frame_id,
                               time_offset=args.time_offset,
                               progress=lambda it: progress(it, total=len(recording), desc="writing", unit="frame"))

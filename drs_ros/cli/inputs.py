@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+from typing import Any
 
 from drs_ros.data.errors import DataError
 from drs_ros.data.readers import FORMATS
@@ -10,8 +11,11 @@ from drs_ros.data.readers import FORMATS
 FORMAT_HELP = """input formats:
   highd    levelX/highD layout: INPUT is NN_tracks.csv, NN_tracksMeta.csv and
            NN_recordingMeta.csv are found beside it (exiD/AD4CHE-style exports too)
-  ngsim    NGSIM trajectories (Vehicle_ID, Frame_ID, Local_X, Local_Y, v_length,
-           v_Width, v_Class, v_Vel, v_Acc, Lane_ID, ...), feet unless --units m
+  ngsim    NGSIM trajectories (Vehicle_ID, Frame_ID, Local_X, Local_Y, v_Length,
+           v_Width, v_Class, v_Vel, v_Acc, Lane_ID, ...; any case), feet unless
+           --units m; also the original releases without a header (18 or 24
+           blank-separated fields); a file with several Locations needs
+           --location; repeated recording periods are told apart by Global_Time
   csv      generic trajectory CSV; default columns are the paper's layout
            (id, time, x, y, speed, acceleration, length, width, lane); other
            layouts via --mapping YAML or --column field=header
@@ -20,7 +24,7 @@ FORMAT_HELP = """input formats:
 
 
 def add_input_options(ap: argparse.ArgumentParser) -> None:
-    """--format, INPUT..., --rate-hz, --mapping, --column, --units."""
+    """--format, INPUT..., --rate-hz, --mapping, --column, --units, --location."""
     ap.add_argument("--format", required=True, choices=FORMATS, help="input layout (see below)")
     ap.add_argument("inputs", nargs="+", metavar="INPUT", help="input file(s)")
     ap.add_argument("--rate-hz", type=float, default=10.0,
@@ -29,6 +33,19 @@ def add_input_options(ap: argparse.ArgumentParser) -> None:
     ap.add_argument("--column", action="append", default=[], metavar="FIELD=HEADER",
                     help="map one field to a CSV header (--format csv), repeatable")
     ap.add_argument("--units", default=None, choices=("m", "ft"), help="length unit of the input (ngsim, csv)")
+    ap.add_argument("--location", default=None, help="the NGSIM Location to read (ngsim: us-101, i-80, ...)")
+
+
+def load_input(args: argparse.Namespace) -> Any:
+    """The recording that the options of :func:`add_input_options` describe.
+
+    Raises:
+        DataError: From the reader.
+    """
+    from drs_ros.data.readers import load_recording
+
+    return load_recording(args.format, args.inputs, args.rate_hz, args.mapping, column_overrides(args.column),
+                          args.units, args.location)
 
 
 def column_overrides(items: list[str]) -> dict[str, str]:

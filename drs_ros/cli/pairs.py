@@ -9,10 +9,10 @@ from pathlib import Path
 import numpy as np
 
 from drs_ros.cli.common import parser, run
-from drs_ros.cli.inputs import FORMAT_HELP, add_input_options, column_overrides
+from drs_ros.cli.inputs import FORMAT_HELP, add_input_options, load_input
 from drs_ros.data import PAIR_COLUMNS, DataError, atomic_path, write_pair_csv, write_table
 from drs_ros.data.pairs import MIN_DURATION, MIN_LANE_EPISODE, extract_pairs
-from drs_ros.data.readers import PAIRS_SUMMARY, PAIRS_SUMMARY_COLUMNS, load_recording
+from drs_ros.data.readers import PAIRS_SUMMARY, PAIRS_SUMMARY_COLUMNS
 
 PROG = "drs_pairs"
 
@@ -38,8 +38,7 @@ folder is a pair source for drs_calibrate and drs_simulate as it is.
     ap.add_argument("--min-lane-episode", type=float, default=MIN_LANE_EPISODE,
                     help="lane episodes shorter than this (s) are lane-change blips and cut (default 0.5)")
     args = ap.parse_args(argv)
-    recording = load_recording(args.format, args.inputs, args.rate_hz, args.mapping,
-                               column_overrides(args.column), args.units)
+    recording = load_input(args)
     pairs, segments = extract_pairs(recording, args.min_duration, args.min_lane_episode, args.max_duration)
     if not pairs:
         raise DataError(f"{', '.join(args.inputs)}: no pair of at least {args.min_duration:g} s "

@@ -8,6 +8,19 @@ centre**, ``Local_X`` is the lateral position from the section's left edge.
 We map to ENU with x = Local_Y and y = -Local_X (left of travel is +y), take the
 centroid half a length behind the front, and the heading from the motion.
 ``v_Class``: 1 motorcycle, 2 auto, 3 truck.
+
+Headers are matched regardless of case (``v_Length`` as NGSIM documents it,
+``v_length`` as the data has it, lower-case exports). The original releases
+without a header line (blank-separated text) are read by their field count:
+18 (I-80, US-101) or 24 (Lankershim, Peachtree: with origin/destination
+zones, intersection, section, direction and movement).
+
+One file may hold several recordings: the re-released table has a
+``Location`` column (choose one with ``location``) and, per location, several
+recording periods whose ``Frame_ID`` and ``Vehicle_ID`` both start again. A
+period is the set of samples sharing ``Global_Time - 100 ms x Frame_ID``;
+with more than one, the time runs on from the first period's frame 0 and the
+ids of the k-th period (from 0) get ``k x ID_STRIDE`` added.
 """
 
 from __future__ import annotations
@@ -18,7 +31,7 @@ from pathlib import Path
 import numpy as np
 
 from drs_ros.data.errors import DataError
-from drs_ros.data.tables import read_numeric_csv
+from drs_ros.data.tables import header_fields, read_numeric_csv, read_text_column
 from drs_ros.data.tracks import (
     Recording,
     TrackTable,
@@ -37,30 +50,95 @@ NGSIM_COLUMNS = ("Vehicle_ID", "Frame_ID", "Local_X", "Local_Y", "v_length", "v_
 NGSIM_CLASS = {1: CLASS_MOTORCYCLE, 2: CLASS_CAR, 3: CLASS_TRUCK}
 FRAME_S = 0.1
 UNITS = {"ft": FEET, "m": 1.0}
+# The columns of the original releases without a header line, by field count.
+_COMMON = ("Vehicle_ID", "Frame_ID", "Total_Frames", "Global_Time", "Local_X", "Local_Y", "Global_X", "Global_Y",
+           "v_length", "v_Width", "v_Class", "v_Vel", "v_Acc", "Lane_ID")
+_TAIL = ("Preceding", "Following", "Space_Headway", "Time_Headway")
+HEADERLESS_LAYOUTS = {
+    18: (*_COMMON, *_TAIL),                                                                   # I-80, US-101
+    24: (*_COMMON, "O_Zone", "D_Zone", "Int_ID", "Section_ID", "Direction", "Movement", *_TAIL),  # arterials
+}
+# Added to the ids of the k-th recording period of one file (NGSIM ids stay below 10^4).
+ID_STRIDE = 100_000
 
 
-def read_ngsim_tracks(paths: Sequence[str | Path], units: str = "ft") -> TrackTable:
-    """Read NGSIM trajectory CSVs into one canonical track table.
+def _is_number(text: str) -> bool:
+    try:
+        float(text)
+    except ValueError:
+        return False
+    return True
+
+
+def _columns(path: Path) -> dict[str, np.ndarray]:
+    """The numeric NGSIM columns of one file, with or without a header line."""
+    first = header_fields(path)
+    fields = first[0].split() if len(first) == 1 else first
+    names = None
+    if fields and all(_is_number(f) for f in fields):
+        names = HEADERLESS_LAYOUTS.get(len(fields))
+        if names is None:
+            raise DataError(f"{path}: no header line and {len(fields)} fields per line; the original NGSIM "
+                            f"releases have {' or '.join(str(n) for n in HEADERLESS_LAYOUTS)} (I-80 and US-101, "
+                            "or Lankershim and Peachtree)")
+    return read_numeric_csv(path, NGSIM_COLUMNS, ("Global_Time",), positive=("v_length", "v_Width"),
+                            non_negative=("v_Vel", "Frame_ID"), names=names, ignore_case=True)
+
+
+def _select_location(path: Path, cols: dict[str, np.ndarray], location: str | None) -> dict[str, np.ndarray]:
+    """The rows of one ``Location`` (the file may hold several)."""
+    where = read_text_column(path, "Location") if path.suffix.lower() != ".txt" else None
+    if where is None:
+        return cols
+    places = sorted(set(where.tolist()))
+    if location is None:
+        if len(places) > 1:
+            raise DataError(f"{path}: holds {len(places)} locations ({', '.join(places)}); choose one with "
+                            "--location")
+        return cols
+    keep = np.char.lower(where.astype(str)) == location.lower()
+    if not keep.any():
+        raise DataError(f"{path}: no rows at location {location!r} (it has {', '.join(places)})")
+    return {k: v[keep] for k, v in cols.items()}
+
+
+def _split_periods(cols: dict[str, np.ndarray]) -> tuple[np.ndarray, np.ndarray, int]:
+    """(time, id, periods): one time base over the file's recording periods, ids made unique per period."""
+    t = np.round(cols["Frame_ID"]) * FRAME_S
+    ids = cols["Vehicle_ID"].astype(np.int64)
+    if "Global_Time" not in cols:
+        return t, ids, 1
+    # A period's frame 0 in epoch seconds; samples of one period agree on it to the millisecond.
+    start = np.round((cols["Global_Time"] - 100.0 * np.round(cols["Frame_ID"])) / 1000.0)
+    periods, index = np.unique(start, return_inverse=True)
+    if periods.shape[0] == 1:
+        return t, ids, 1
+    return t + (start - periods[0]), ids + ID_STRIDE * index, int(periods.shape[0])
+
+
+def read_ngsim_tracks(paths: Sequence[str | Path], units: str = "ft", location: str | None = None) -> TrackTable:
+    """Read NGSIM trajectory files into one canonical track table.
 
     Args:
         paths: One or more trajectory files (one time base; ids must not collide).
         units: ``ft`` (the NGSIM release) or ``m`` (metric derivatives).
+        location: The ``Location`` to read from a file that holds several (any case).
 
     Raises:
-        DataError: Missing column, malformed cell, implausible values (wrong units),
-            duplicate (vehicle, frame).
+        DataError: Missing column, malformed cell, implausible values (wrong units), several locations
+            without ``location``, duplicate (vehicle, frame).
     """
     if units not in UNITS:
         raise DataError(f"units must be ft or m, got {units!r}")
     scale = UNITS[units]
     parts = []
-    for path in paths:
-        cols = read_numeric_csv(path, NGSIM_COLUMNS, positive=("v_length", "v_Width"),
-                                non_negative=("v_Vel", "Frame_ID"))
+    for path in map(Path, paths):
+        cols = _select_location(path, _columns(path), location)
+        t, ids, _ = _split_periods(cols)
         length = cols["v_length"] * scale
         cls = np.array([NGSIM_CLASS.get(int(c), CLASS_UNKNOWN) for c in cols["v_Class"]])
         parts.append({
-            "t": np.round(cols["Frame_ID"]) * FRAME_S, "id": cols["Vehicle_ID"].astype(np.int64),
+            "t": t, "id": ids,
             "x": cols["Local_Y"] * scale - 0.5 * length, "y": -cols["Local_X"] * scale,
             "v": cols["v_Vel"] * scale, "a": cols["v_Acc"] * scale, "length": length,
             "width": cols["v_Width"] * scale, "cls": cls, "lane": cols["Lane_ID"].astype(np.int64),
@@ -70,14 +148,19 @@ def read_ngsim_tracks(paths: Sequence[str | Path], units: str = "ft") -> TrackTa
     tracks = TrackTable(merged)
     source = ", ".join(str(p) for p in paths)
     check_plausible(tracks, source, "NGSIM trajectories are in feet: --units ft")
-    check_unique_samples(tracks, source)
+    try:
+        check_unique_samples(tracks, source)
+    except DataError as exc:
+        raise DataError(f"{exc}: two recordings in one time base? Give --location, convert the files (or "
+                        "periods) one at a time, or keep Global_Time so that periods are told apart") from None
     tracks.columns["yaw"] = heading_from_motion(tracks)
     return tracks
 
 
-def read_ngsim(paths: Sequence[str | Path], units: str = "ft", rate_hz: float | None = None) -> Recording:
+def read_ngsim(paths: Sequence[str | Path], units: str = "ft", rate_hz: float | None = None,
+               location: str | None = None) -> Recording:
     """NGSIM trajectories as a recording (10 Hz as recorded unless ``rate_hz``)."""
-    tracks = read_ngsim_tracks(paths, units)
+    tracks = read_ngsim_tracks(paths, units, location)
     if rate_hz is not None:
         tracks = resample(tracks, rate_hz)
     return recording_from_tracks(tracks, source=", ".join(str(p) for p in paths))

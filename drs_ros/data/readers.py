@@ -18,7 +18,7 @@ PAIRS_SUMMARY_COLUMNS = ("pair", "follower_id", "leader_id", "lane", "t_start", 
 
 def load_recording(fmt: str, inputs: Sequence[str | Path], rate_hz: float | None = 10.0,
                    mapping: str | Path | None = None, columns: Mapping[str, str] | None = None,
-                   units: str | None = None) -> Recording:
+                   units: str | None = None, location: str | None = None) -> Recording:
     """Read a dataset as a recording.
 
     Args:
@@ -30,6 +30,7 @@ def load_recording(fmt: str, inputs: Sequence[str | Path], rate_hz: float | None
         mapping: Column-mapping YAML (``csv`` only).
         columns: ``field -> header`` overrides (``csv`` only).
         units: ``ft`` or ``m`` (``ngsim``; for ``csv`` it sets the mapping's length unit).
+        location: The NGSIM ``Location`` to read from a file that holds several (``ngsim`` only).
 
     Raises:
         DataError: On an unknown format, a wrong number of inputs, or any read error.
@@ -50,10 +51,12 @@ def load_recording(fmt: str, inputs: Sequence[str | Path], rate_hz: float | None
         raise DataError("--mapping and --column apply to --format csv only")
     if units is not None and fmt not in ("ngsim", "csv"):
         raise DataError("--units applies to --format ngsim and csv only")
+    if location is not None and fmt != "ngsim":
+        raise DataError("--location applies to --format ngsim only")
     if fmt == "highd":
         return read_highd(inputs[0], rate_hz)
     if fmt == "ngsim":
-        return read_ngsim(inputs, units or "ft", rate_hz)
+        return read_ngsim(inputs, units or "ft", rate_hz, location)
     if fmt == "openacc":
         return read_openacc(inputs[0], rate_hz)
     if fmt == "scene":

@@ -80,27 +80,52 @@ def _line(index: int) -> str:
     return f"line {index + 2}"
 
 
-def _field_count(path: Path, index: int) -> int:
-    """Number of comma-separated fields on data row ``index`` (error path only)."""
+def read_text_column(path: str | Path, name: str) -> np.ndarray | None:
+    """The stripped text cells of the column ``name`` (any case) of a CSV file with a header, or ``None``."""
+    import pandas as pd
+
+    path = Path(path)
+    header = header_fields(path)
+    match = [h for h in header if h.lower() == name.lower()]
+    if not match:
+        return None
+    column = pd.read_csv(path, usecols=lambda c: str(c).strip() == match[0], dtype=str, keep_default_na=False,
+                         skipinitialspace=True)
+    return column.iloc[:, 0].str.strip().to_numpy(dtype=str)
+
+
+def _field_count(path: Path, line: int, whitespace: bool) -> int:
+    """Number of fields on (1-based) line ``line`` (error path only)."""
     import csv
 
     with path.open(newline="", encoding="utf-8", errors="replace") as fh:
-        for k, row in enumerate(csv.reader(fh)):
-            if k == index + 1:
+        rows = (row.split() for row in fh) if whitespace else csv.reader(fh)
+        for k, row in enumerate(rows, start=1):
+            if k == line:
                 return len(row)
     return 0
 
 
+def whitespace_separated(path: str | Path) -> bool:
+    """Whether the first line separates its fields by blanks rather than commas (the original text releases)."""
+    with Path(path).open("rb") as fh:
+        first = fh.readline(MAX_LINE_BYTES + 1)
+    return b"," not in first and len(first.split()) > 1
+
+
 def read_numeric_csv(path: str | Path, required: Sequence[str], optional: Sequence[str] = (),
-                     positive: Sequence[str] = (), non_negative: Sequence[str] = ()) -> dict[str, np.ndarray]:
+                     positive: Sequence[str] = (), non_negative: Sequence[str] = (), *,
+                     names: Sequence[str] | None = None, ignore_case: bool = False) -> dict[str, np.ndarray]:
     """Read the named numeric columns of a CSV file.
 
     Args:
-        path: CSV file with a header line.
+        path: CSV file with a header line (or, with ``names``, without one; then commas or blanks separate).
         required: Columns that must exist.
         optional: Columns read if present.
         positive: Columns whose values must be > 0.
         non_negative: Columns whose values must be >= 0.
+        names: The columns of a file without a header line.
+        ignore_case: Match the header's names to ``required``/``optional`` regardless of case.
 
     Returns:
         ``{column: float64 array}`` for the required and the present optional columns.
@@ -116,14 +141,24 @@ def read_numeric_csv(path: str | Path, required: Sequence[str], optional: Sequen
     if not path.is_file():
         raise DataError(f"{path}: no such file")
     check_text_file(path)
+    whitespace = names is not None and whitespace_separated(path)
     try:
         df = pd.read_csv(path, dtype=str, keep_default_na=False, skip_blank_lines=False,
-                         skipinitialspace=True)
+                         skipinitialspace=True, header=None if names is not None else "infer",
+                         sep=r"\s+" if whitespace else ",")
     except pd.errors.EmptyDataError:
         raise DataError(f"{path}: empty file (no header line)") from None
     except (pd.errors.ParserError, UnicodeDecodeError, ValueError) as exc:
         raise DataError(f"{path}: not a readable CSV table ({str(exc).strip()})") from None
+    if names is not None:
+        if df.shape[1] != len(names):
+            raise DataError(f"{path}: {df.shape[1]} fields per line, expected {len(names)}")
+        df.columns = list(names)
     df.columns = [str(c).strip() for c in df.columns]
+    if ignore_case:
+        wanted = {c.lower(): c for c in (*required, *optional)}
+        df.columns = [wanted.get(c.lower(), c) for c in df.columns]
+    first_line = 1 if names is not None else 2        # the file line of data row 0
     # A trailing blank line is common; blank lines inside the table are errors.
     while len(df) and (df.iloc[-1] == "").all():
         df = df.iloc[:-1]
@@ -140,20 +175,20 @@ def read_numeric_csv(path: str | Path, required: Sequence[str], optional: Sequen
         if bad.any():
             k = int(np.flatnonzero(bad)[0])
             cell = text.iloc[k]
-            fields = _field_count(path, k)
+            fields = _field_count(path, k + first_line, whitespace)
             if fields < len(df.columns):
                 what = f"missing cell: the line has {fields} of {len(df.columns)} fields (truncated file?)"
             elif cell == "":
                 what = "empty cell"
             else:
                 what = f"'{cell}' is not a finite number"
-            raise DataError(f"{path}: {_line(k)}, column '{col}': {what}")
+            raise DataError(f"{path}: line {k + first_line}, column '{col}': {what}")
         if col in positive and (values <= 0).any():
             k = int(np.flatnonzero(values <= 0)[0])
-            raise DataError(f"{path}: {_line(k)}, column '{col}': must be > 0, got {text.iloc[k]}")
+            raise DataError(f"{path}: line {k + first_line}, column '{col}': must be > 0, got {text.iloc[k]}")
         if col in non_negative and (values < 0).any():
             k = int(np.flatnonzero(values < 0)[0])
-            raise DataError(f"{path}: {_line(k)}, column '{col}': must be >= 0, got {text.iloc[k]}")
+            raise DataError(f"{path}: line {k + first_line}, column '{col}': must be >= 0, got {text.iloc[k]}")
         out[col] = values
     return out
 
