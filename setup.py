@@ -24,6 +24,7 @@ setup(
         ("share/ament_index/resource_index/packages", [f"resource/{PACKAGE}"]),
         (f"share/{PACKAGE}", ["package.xml"]),
         (f"share/{PACKAGE}/config", sorted(glob("config/*.yaml") + glob("config/*.xml"))),
+        (f"share/{PACKAGE}/config/mappings", sorted(glob("config/mappings/*.yaml"))),
         *[(f"share/{PACKAGE}/{bag.rstrip('/')}", sorted(glob(f"{bag}*"))) for bag in sorted(glob("bags/*/"))],
     ],
     install_requires=["setuptools", *RUNTIME],

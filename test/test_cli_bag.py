@@ -73,8 +73,8 @@ def _write(path, text):
 
 CASES = {
     "missing file": lambda d: (["--format", "csv", d / "nope.csv"], "nope.csv: no such file"),
-    "missing column": lambda d: (["--format", "csv", _write(d / "c.csv", "id,time,x,y\n1,0,0,0\n")],
-                                 "missing column 'speed'"),
+    "missing column": lambda d: (["--format", "csv", _write(d / "c.csv", "id,time,x,y,speed\n1,0,0,0,1\n")],
+                                 "missing column 'length'"),
     "wrong units hint": lambda d: (["--format", "ngsim", FIXTURES / "ngsim_small.csv", "--units", "m"],
                                    "wrong units?"),
     "truncated csv": lambda d: (

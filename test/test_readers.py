@@ -14,7 +14,7 @@ from drs_ros.data.ngsim import read_ngsim, read_ngsim_pairs, read_ngsim_tracks
 from drs_ros.data.openacc import ASSUMED_LENGTH, read_openacc
 from drs_ros.data.readers import load_pairs, load_recording
 from drs_ros.model.frame import CLASS_CAR, CLASS_TRUCK
-from test.helpers import FIXTURES, SHARED_DATA
+from test.helpers import FIXTURES, ROOT, SHARED_DATA
 
 FT = 0.3048
 
@@ -195,3 +195,91 @@ def test_ngsim_ids_that_still_collide_name_the_fix(tmp_path):
         read_ngsim_tracks([path], location="i-80")
     with pytest.raises(DataError, match="--location applies to --format ngsim only"):
         load_recording("csv", [path], location="i-80")
+
+
+# --- generic CSV as users have it: no speed column, other time units, class names, INTERACTION ----------
+
+INTERACTION = FIXTURES / "interaction_tracks.csv"
+INTERACTION_MAPPING = ROOT / "config" / "mappings" / "interaction.yaml"
+
+
+def test_interaction_mapping_reads_the_levelx_layout():
+    # Speeds from vx/vy, headings from psi_rad, times in ms, class names; the acceleration is estimated, so
+    # each track's warm-up (its first 10 samples) is dropped.
+    rec = load_recording("csv", [INTERACTION], None, INTERACTION_MAPPING)
+    assert rec.estimated == ("a",)
+    np.testing.assert_allclose(rec.times, np.round(np.arange(11, 21) * 0.1, 9))
+    frame = rec.frames[0]
+    np.testing.assert_array_equal(frame.id, [1, 2, 3])
+    np.testing.assert_allclose(frame.v, [8.0, 6.0, 4.0], atol=1e-9)
+    np.testing.assert_allclose(frame.yaw, [0.0, 0.0, math.pi / 2], atol=1e-6)
+    np.testing.assert_allclose(np.concatenate([f.a for f in rec.frames]), 0.0, atol=1e-6)   # constant speeds
+    assert list(frame.cls) == [CLASS_CAR, CLASS_CAR, 0]        # a bicycle is no class of ours: unknown
+
+
+def test_positions_only_are_estimated_with_the_nodes_estimator(tmp_path):
+    from msg_adapters.estimation import WARM_UP, TrackEstimator
+
+    src = tmp_path / "positions.csv"
+    import pandas as pd
+
+    pd.read_csv(INTERACTION).drop(columns=["vx", "vy", "psi_rad", "agent_type"]).to_csv(src, index=False)
+    mapping = tmp_path / "m.yaml"
+    mapping.write_text("columns: {id: track_id, t: timestamp_ms, v: null, a: null, lane: null}\n"
+                       "units: {time: ms}\n")
+    rec = load_recording("csv", [src], None, mapping)
+    assert rec.estimated == ("v", "a")
+    # The node's estimator over the same positions, frame by frame: the same numbers once warm.
+    full = load_recording("csv", [INTERACTION], None, INTERACTION_MAPPING)
+    est = TrackEstimator(timeout=10.0)
+    raw = pd.read_csv(INTERACTION)
+    expected = {}
+    for k, (t, rows) in enumerate(raw.groupby("timestamp_ms")):
+        frame = full.frames[0].take(np.arange(3)).with_values(x=rows.x.to_numpy(), y=rows.y.to_numpy())
+        out = est.update(t / 1000.0, frame, False, False, True)
+        if k >= WARM_UP:
+            expected[round(t / 1000.0, 9)] = (out.v.copy(), out.a.copy())
+    assert sorted(expected) == list(rec.times)
+    for t, frame in rec:
+        np.testing.assert_allclose(frame.v, expected[t][0], rtol=1e-12)
+        np.testing.assert_allclose(frame.a, expected[t][1], rtol=1e-12, atol=1e-12)
+    assert abs(rec.frames[-1].v[0] - 8.0) < 0.05     # and close to the truth by then
+
+
+def test_time_units_and_frame_index(tmp_path):
+    # The same file read with its time as frame numbers x 0.1 s gives the times of the ms reading.
+    by_ms = load_recording("csv", [INTERACTION], None, INTERACTION_MAPPING)
+    by_frame = load_recording("csv", [INTERACTION], None, INTERACTION_MAPPING, {"t": "frame_id"},
+                              time_unit="frame", dt=0.1)
+    np.testing.assert_allclose(by_frame.times, by_ms.times)
+    with pytest.raises(DataError, match=r"units\.time frame needs dt"):
+        load_recording("csv", [INTERACTION], None, INTERACTION_MAPPING, {"t": "frame_id"}, time_unit="frame")
+    with pytest.raises(DataError, match="--time-unit and --dt apply to --format csv only"):
+        load_recording("ngsim", [FIXTURES / "ngsim_small.csv"], time_unit="ms")
+
+
+def test_a_time_unit_error_is_refused_with_a_hint(tmp_path):
+    # timestamp_ms read as seconds: steps of 100 "s" (today a 3,006,001-frame bag of 500 MB).
+    with pytest.raises(DataError, match=r"median time step is 100 s, outside \[0.001, 5\] s: likely milliseconds "
+                                        r"read as seconds"):
+        load_recording("csv", [INTERACTION], None, INTERACTION_MAPPING, time_unit="s")
+    # Positions in feet... read as metres would be fine; in mm read as m: the positions imply 8,000 m/s.
+    mm = tmp_path / "mm.csv"
+    import pandas as pd
+
+    table = pd.read_csv(INTERACTION)
+    table[["x", "y"]] *= 1000.0
+    table.drop(columns=["vx", "vy"]).to_csv(mm, index=False)
+    with pytest.raises(DataError, match=r"positions imply a median speed of .* m/s, over 90: a length or time unit"):
+        load_recording("csv", [mm], None, INTERACTION_MAPPING, {"vx": "", "vy": ""})
+
+
+def test_a_pair_file_with_time_in_ms_is_refused(tmp_path):
+    from drs_ros.data import read_pair_csv, write_pair_csv
+
+    pair = load_pairs([FIXTURES / "pairs"])[0]
+    from dataclasses import replace
+
+    write_pair_csv(replace(pair, t=pair.t * 1000.0), tmp_path / "ms.csv")
+    with pytest.raises(DataError, match=r"median time step is 100 s.*milliseconds read as seconds"):
+        read_pair_csv(tmp_path / "ms.csv")

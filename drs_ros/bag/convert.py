@@ -9,6 +9,8 @@ from drs_ros.bag.errors import BagError
 from drs_ros.bag.io import BagWriter, write_bag
 from drs_ros.bag.layout import (
     CLOCK_TOPIC,
+    ESTIMATED_KEY,
+    ESTIMATED_NOTE,
     NS_PER_S,
     OBJECTS_MARKERS_TOPIC,
     OBJECTS_TOPIC,
@@ -61,6 +63,8 @@ def recording_to_bag(recording: Recording, out: str | Path, markers: bool = Fals
         raise BagError(f"time offset {offset:g} s leaves stamps <= 0; choose a larger --time-offset")
     types = rosbags_types()
     custom = {TIME_OFFSET_KEY: repr(float(offset)), SOURCE_KEY: str(recording.source or "")}
+    if recording.estimated:
+        custom[ESTIMATED_KEY] = ESTIMATED_NOTE.format(fields=", ".join(recording.estimated))
     with write_bag(out, road=recording.road, custom_data=custom) as bag:
         _write_frames(bag, recording, markers, frame_id, offset, types, progress)
         return dict(bag.counts)

@@ -10,7 +10,7 @@ import numpy as np
 
 from drs_ros.bag.errors import BagError
 from drs_ros.bag.io import read_bag, typestore
-from drs_ros.bag.layout import NS_PER_S, OBJECTS_TOPIC, POINTCLOUD2, RISK_TOPIC, SOURCE_KEY
+from drs_ros.bag.layout import ESTIMATED_KEY, NS_PER_S, OBJECTS_TOPIC, POINTCLOUD2, RISK_TOPIC, SOURCE_KEY
 from msg_adapters import AdapterError, cloud_to_array
 
 
@@ -46,6 +46,7 @@ def bag_info(path: str | Path) -> dict[str, Any]:
             "topics": [{"name": t.name, "type": t.msgtype, "count": counts[t.name]} for t in topics.values()],
             "road": (bag.path / "road.yaml").is_file(),
             "time_offset_s": bag.time_offset_s, "source": bag.custom_data.get(SOURCE_KEY),
+            "estimated": bag.custom_data.get(ESTIMATED_KEY),
         }
         claimed = {name: t.count for name, t in topics.items()}
         if claimed != {name: counts[name] for name in topics}:
@@ -108,6 +109,8 @@ def format_info(info: dict[str, Any]) -> str:
     if info.get("time_offset_s") is not None:
         lines.append(f"source:    {info.get('source') or 'unknown'}, its times + {info['time_offset_s']:g} s "
                      "= the stamps")
+    if info.get("estimated"):
+        lines.append(f"estimated: {info['estimated']}")
     lines.append("topics:")
     width = max((len(t["name"]) for t in info["topics"]), default=0)
     for t in info["topics"]:

@@ -24,5 +24,9 @@ ROAD_FILE = "road.yaml"
 # metadata.yaml custom_data of a converted bag: seconds added to the source's times, and the source.
 TIME_OFFSET_KEY = "drs_ros.time_offset_s"
 SOURCE_KEY = "drs_ros.source"
+# ... and the fields estimated from positions (a reader's Recording.estimated), if any.
+ESTIMATED_KEY = "drs_ros.estimated"
+ESTIMATED_NOTE = ("{fields} estimated from positions by risk_node's track estimator (msg_adapters.estimation); "
+                  "each track's warm-up samples dropped")
 # In a bag directory while it is being recorded (holds the recorder's pid); gone when the bag is complete.
 RECORDING_MARKER = ".drs_recording"

@@ -20,6 +20,7 @@ from collections.abc import Sequence
 from pathlib import Path
 
 from drs_ros.bag.errors import BagError
+from drs_ros.bag.layout import ESTIMATED_NOTE
 from drs_ros.cli.common import parser, progress, run
 from drs_ros.cli.inputs import FORMAT_HELP, add_input_options, load_input
 
@@ -37,6 +38,8 @@ def _convert(args) -> int:
                               progress=lambda it: progress(it, total=len(recording), desc="writing", unit="frame"))
     print(f"{PROG}: {len(recording)} frames, {recording.n_rows} objects -> {args.out} "
           f"({', '.join(f'{k}: {v}' for k, v in counts.items())})")
+    if recording.estimated:
+        print(f"{PROG}: {ESTIMATED_NOTE.format(fields=', '.join(recording.estimated))}")
     return 0
 
 

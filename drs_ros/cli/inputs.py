@@ -18,22 +18,28 @@ FORMAT_HELP = """input formats:
            --location; repeated recording periods are told apart by Global_Time
   csv      generic trajectory CSV; default columns are the paper's layout
            (id, time, x, y, speed, acceleration, length, width, lane); other
-           layouts via --mapping YAML or --column field=header
+           layouts via --mapping YAML (config/mappings/ has INTERACTION's) or
+           --column field=header; speed/acceleration may be absent (then from
+           vx/vy, or estimated from positions); time in s, ms, us or frames
+           (--time-unit, --dt); class numbers or names
   openacc  OpenACC platoon (Time, Speed1..N, IVS1..N-1), 4.5 m x 1.8 m cars assumed
   scene    the project's scene CSV (t,id,x,y,yaw,v,a,length,width[,lane,cls])"""
 
 
 def add_input_options(ap: argparse.ArgumentParser) -> None:
-    """--format, INPUT..., --rate-hz, --mapping, --column, --units, --location."""
+    """--format, INPUT..., --rate-hz, --mapping, --column, --units, --location, --time-unit, --dt."""
     ap.add_argument("--format", required=True, choices=FORMATS, help="input layout (see below)")
     ap.add_argument("inputs", nargs="+", metavar="INPUT", help="input file(s)")
     ap.add_argument("--rate-hz", type=float, default=10.0,
                     help="output frame rate; tracks are interpolated onto t = k / rate (default 10)")
     ap.add_argument("--mapping", default=None, help="column mapping YAML (--format csv)")
     ap.add_argument("--column", action="append", default=[], metavar="FIELD=HEADER",
-                    help="map one field to a CSV header (--format csv), repeatable")
+                    help="map one field to a CSV header (--format csv), repeatable; FIELD= drops an optional field")
     ap.add_argument("--units", default=None, choices=("m", "ft"), help="length unit of the input (ngsim, csv)")
     ap.add_argument("--location", default=None, help="the NGSIM Location to read (ngsim: us-101, i-80, ...)")
+    ap.add_argument("--time-unit", default=None, choices=("s", "ms", "us", "frame"),
+                    help="unit of the time column (csv; frame: a frame index, with --dt)")
+    ap.add_argument("--dt", type=float, default=None, metavar="S", help="seconds per frame (csv, --time-unit frame)")
 
 
 def load_input(args: argparse.Namespace) -> Any:
@@ -45,7 +51,7 @@ def load_input(args: argparse.Namespace) -> Any:
     from drs_ros.data.readers import load_recording
 
     return load_recording(args.format, args.inputs, args.rate_hz, args.mapping, column_overrides(args.column),
-                          args.units, args.location)
+                          args.units, args.location, args.time_unit, args.dt)
 
 
 def column_overrides(items: list[str]) -> dict[str, str]:

@@ -12,8 +12,11 @@ from __future__ import annotations
 
 from pathlib import Path
 
+import numpy as np
+
 from drs_ros.data.errors import DataError
 from drs_ros.data.tables import check_increasing, read_numeric_csv
+from drs_ros.data.tracks import check_time_step
 from drs_ros.model import Pair
 from drs_ros.model.frame import CLASS_CAR
 
@@ -36,6 +39,7 @@ def read_fhwa_pair(path: str | Path) -> Pair:
     check_increasing(path, cols["timestamp"], column="timestamp")
     if cols["timestamp"].shape[0] < 2:
         raise DataError(f"{path}: a pair needs at least two rows")
+    check_time_step(cols["timestamp"], np.zeros(cols["timestamp"].shape[0], np.int64), str(path))
     half = 0.5 * ASSUMED_LENGTH
     return Pair(
         name=f"{path.parent.name}/{path.stem}", t=cols["timestamp"] - cols["timestamp"][0],

@@ -8,6 +8,7 @@ import numpy as np
 
 from drs_ros.data.errors import DataError
 from drs_ros.data.tables import check_increasing, read_numeric_csv
+from drs_ros.data.tracks import check_time_step
 from drs_ros.model import Pair
 
 PAIR_COLUMNS = ("t", "leader_x", "leader_v", "leader_a", "leader_length", "leader_width",
@@ -31,6 +32,7 @@ def read_pair_csv(path: str | Path, name: str | None = None) -> Pair:
     check_increasing(path, cols["t"])
     if cols["t"].shape[0] < 2:
         raise DataError(f"{path}: a pair needs at least two rows")
+    check_time_step(cols["t"], np.zeros(cols["t"].shape[0], np.int64), str(path), "the pair CSV's t is in s")
     for col in _SIZES:
         changed = np.flatnonzero(cols[col] != cols[col][0])
         if changed.size:

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from collections.abc import Mapping, Sequence
+from dataclasses import replace
 from pathlib import Path
 
 from drs_ros.data.errors import DataError
@@ -18,7 +19,8 @@ PAIRS_SUMMARY_COLUMNS = ("pair", "follower_id", "leader_id", "lane", "t_start", 
 
 def load_recording(fmt: str, inputs: Sequence[str | Path], rate_hz: float | None = 10.0,
                    mapping: str | Path | None = None, columns: Mapping[str, str] | None = None,
-                   units: str | None = None, location: str | None = None) -> Recording:
+                   units: str | None = None, location: str | None = None, time_unit: str | None = None,
+                   dt: float | None = None) -> Recording:
     """Read a dataset as a recording.
 
     Args:
@@ -31,6 +33,8 @@ def load_recording(fmt: str, inputs: Sequence[str | Path], rate_hz: float | None
         columns: ``field -> header`` overrides (``csv`` only).
         units: ``ft`` or ``m`` (``ngsim``; for ``csv`` it sets the mapping's length unit).
         location: The NGSIM ``Location`` to read from a file that holds several (``ngsim`` only).
+        time_unit, dt: The time column's unit (``s``, ``ms``, ``us`` or ``frame`` with ``dt`` seconds per
+            frame), replacing the mapping's (``csv`` only).
 
     Raises:
         DataError: On an unknown format, a wrong number of inputs, or any read error.
@@ -53,6 +57,8 @@ def load_recording(fmt: str, inputs: Sequence[str | Path], rate_hz: float | None
         raise DataError("--units applies to --format ngsim and csv only")
     if location is not None and fmt != "ngsim":
         raise DataError("--location applies to --format ngsim only")
+    if (time_unit is not None or dt is not None) and fmt != "csv":
+        raise DataError("--time-unit and --dt apply to --format csv only")
     if fmt == "highd":
         return read_highd(inputs[0], rate_hz)
     if fmt == "ngsim":
@@ -70,7 +76,12 @@ def load_recording(fmt: str, inputs: Sequence[str | Path], rate_hz: float | None
     if units is not None:
         if units not in LENGTH_UNITS:
             raise DataError(f"--units must be one of {', '.join(LENGTH_UNITS)}, got {units!r}")
-        cmap = ColumnMapping(cmap.columns, units, cmap.time_unit, cmap.angle_unit, cmap.position, cmap.y_axis)
+        cmap = replace(cmap, length_unit=units)
+    if time_unit is not None or dt is not None:
+        try:
+            cmap = replace(cmap, time_unit=time_unit or cmap.time_unit, dt=dt if dt is not None else cmap.dt)
+        except DataError as exc:
+            raise DataError(str(exc).replace("mapping: ", "--time-unit/--dt: ")) from None
     return read_generic(inputs, cmap, rate_hz)
 
 

@@ -64,12 +64,14 @@ class Recording:
         frames: F vehicle frames.
         road: Restriction lines of the recorded road, or ``None``.
         source: Where the recording came from (free text).
+        estimated: Fields estimated from the positions rather than read (``v``, ``a``).
     """
 
     times: np.ndarray
     frames: tuple[VehicleFrame, ...]
     road: Road | None = None
     source: str = ""
+    estimated: tuple[str, ...] = ()
 
     def __len__(self) -> int:
         return len(self.frames)
@@ -198,13 +200,41 @@ def heading_from_motion(tracks: TrackTable, window_s: float = 1.0, min_speed: fl
     return yaw
 
 
+# The median time step of a trajectory recording lies in this range (s): drone and loop data are sampled at
+# 1-100 Hz; outside it, the time column is almost surely in another unit (ms read as s, or s read as ms).
+TIME_STEP_RANGE = (1e-3, 5.0)
+
+
+def check_time_step(t: np.ndarray, ids: np.ndarray, source: str, units_hint: str = "") -> None:
+    """Refuse a recording whose median time step per track is outside ``TIME_STEP_RANGE``.
+
+    Raises:
+        DataError: naming the step and the likely unit error.
+    """
+    order = np.lexsort((t, ids))
+    same = ids[order][1:] == ids[order][:-1]
+    steps = np.diff(t[order])[same]
+    steps = steps[steps > 0]
+    if steps.size == 0:
+        return
+    step = float(np.median(steps))
+    lo, hi = TIME_STEP_RANGE
+    if not lo <= step <= hi:
+        likely = "milliseconds read as seconds" if step > hi else "seconds read as milliseconds (or finer)"
+        raise DataError(f"{source}: the median time step is {step:g} s, outside [{lo:g}, {hi:g}] s: likely "
+                        f"{likely}{f' ({units_hint})' if units_hint else ''}")
+
+
 def check_plausible(tracks: TrackTable, source: str, units_hint: str = "") -> None:
     """Refuse values that no road user has (the bounds of :func:`drs_ros.model.frame.implausible`, the same
-    as on the wire): they usually mean wrong units.
+    as on the wire), a time step outside ``TIME_STEP_RANGE``, and speeds implied by the positions beyond
+    the speed bound: they usually mean wrong units.
 
     Raises:
         DataError: naming the first offending vehicle, time, value and bound.
     """
+    check_time_step(tracks["t"], tracks["id"], source, units_hint)
+    _check_implied_speed(tracks, source, units_hint)
     hint = f" (wrong units? {units_hint})" if units_hint else " (wrong units?)"
     bounds = {"position": f"|x|, |y| <= {POSITION_LIMIT:g} m",
               "size": f"length in [{LENGTH_RANGE[0]:g}, {LENGTH_RANGE[1]:g}] m, width in "
@@ -219,6 +249,21 @@ def check_plausible(tracks: TrackTable, source: str, units_hint: str = "") -> No
             shown = ", ".join(f"{col} {tracks[col][k]:g}" for col in values[reason])
             raise DataError(f"{source}: vehicle {tracks['id'][k]} at t = {tracks['t'][k]:g} s has {shown}, "
                             f"outside {bounds[reason]}{hint}")
+
+
+def _check_implied_speed(tracks: TrackTable, source: str, units_hint: str) -> None:
+    """Refuse positions whose median per-track speed (|displacement| / time between samples) exceeds the
+    speed bound: a length or time unit error, not traffic."""
+    order = np.lexsort((tracks["t"], tracks["id"]))
+    ids, t = tracks["id"][order], tracks["t"][order]
+    same = (ids[1:] == ids[:-1]) & (np.diff(t) > 0)
+    if not same.any():
+        return
+    moved = np.hypot(np.diff(tracks["x"][order]), np.diff(tracks["y"][order]))[same] / np.diff(t)[same]
+    speed = float(np.median(moved))
+    if speed > SPEED_LIMIT:
+        raise DataError(f"{source}: the positions imply a median speed of {speed:g} m/s, over {SPEED_LIMIT:g}: "
+                        f"a length or time unit error{f' ({units_hint})' if units_hint else ''}")
 
 
 def check_unique_samples(tracks: TrackTable, source: str) -> None:
