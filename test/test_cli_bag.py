@@ -84,6 +84,14 @@ CASES = {
                                      "01_tracksMeta.csv: no such file"),
     "bad mapping": lambda d: (["--format", "csv", FIXTURES / "paper_layout.csv", "--mapping",
                                _write(d / "m.yaml", "units: {length: furlong}\n")], "units.length must be one of"),
+    "time in ms read as s": lambda d: (["--format", "csv", FIXTURES / "interaction_tracks.csv", "--mapping",
+                                        ROOT / "config" / "mappings" / "interaction.yaml", "--time-unit", "s"],
+                                       "likely milliseconds read as seconds"),
+    "frame index without --dt": lambda d: (["--format", "csv", FIXTURES / "interaction_tracks.csv", "--mapping",
+                                            ROOT / "config" / "mappings" / "interaction.yaml", "--column",
+                                            "t=frame_id", "--time-unit", "frame"], "needs dt"),
+    "ngsim headerless, unknown layout": lambda d: (
+        ["--format", "ngsim", _write(d / "t.txt", "1 2 3 4 5\n")], "the original NGSIM releases have 18 or 24"),
 }
 
 
