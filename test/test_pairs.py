@@ -2,11 +2,16 @@
 
 from __future__ import annotations
 
+import subprocess
+import sys
+
 import numpy as np
 import pytest
 
 from drs_ros.data import TrackTable, recording_from_tracks
 from drs_ros.data.pairs import extract_pairs
+from drs_ros.data.readers import load_pairs as _load
+from test.helpers import FIXTURES, ROOT
 
 
 def _scene() -> TrackTable:
@@ -101,3 +106,52 @@ def test_a_drs_pairs_folder_is_a_pair_source(tmp_path):
     assert res.returncode == 0, res.stderr
     pairs = load_pairs([out])
     assert len(pairs) == len(list(out.glob("*.csv"))) - 1 > 0
+
+
+def test_pair_import_round_trips_a_foreign_layout(tmp_path):
+    # A known pair written in another layout (front bumpers in feet, front-to-front spacing, mph, ms, a pair
+    # id column, no accelerations) comes back as the same pair.
+    import pandas as pd
+
+    pair = _load([FIXTURES / "pairs"])[0]
+    ft, mph = 0.3048, 0.44704
+    front_f = pair.follower_x + 0.5 * pair.follower_length
+    front_l = pair.leader_x + 0.5 * pair.leader_length
+    table = pd.DataFrame({
+        "run": ["a"] * len(pair) + ["b"] * len(pair), "time_ms": np.tile(pair.t * 1000.0, 2),
+        "foll_front_ft": np.tile(front_f / ft, 2), "space_headway_ft": np.tile((front_l - front_f) / ft, 2),
+        "foll_mph": np.tile(pair.follower_v / mph, 2), "lead_mph": np.tile(pair.leader_v / mph, 2),
+        "lf_ft": pair.follower_length / ft, "ll_ft": pair.leader_length / ft,
+    })
+    table.to_csv(tmp_path / "table.csv", index=False)
+    (tmp_path / "m.yaml").write_text(
+        "columns: {pair: run, t: time_ms, follower_x: foll_front_ft, spacing: space_headway_ft, follower_v: foll_mph,"
+        " leader_v: lead_mph, follower_length: lf_ft, leader_length: ll_ft}\n"
+        "reference: front\nspacing: front\nunits: {length: ft, time: ms, speed: mph}\n"
+        f"defaults: {{width: {pair.follower_width}}}\n")
+    out = tmp_path / "pairs"
+    res = subprocess.run([sys.executable, "-m", "drs_ros.cli.pairs", "import", str(tmp_path / "table.csv"),
+                          "--mapping", str(tmp_path / "m.yaml"), "--out", str(out)], cwd=ROOT, capture_output=True,
+                         text=True, timeout=120)
+    assert res.returncode == 0, res.stderr
+    got = _load([out])
+    assert [p.name for p in got] == ["table/a", "table/b"]
+    for p in got:
+        np.testing.assert_allclose(p.t, pair.t, atol=1e-9)
+        np.testing.assert_allclose(p.follower_x, pair.follower_x, atol=1e-9)
+        np.testing.assert_allclose(p.leader_x, pair.leader_x, atol=1e-9)
+        np.testing.assert_allclose(p.follower_v, pair.follower_v, atol=1e-9)
+        np.testing.assert_allclose(p.leader_a, np.gradient(pair.leader_v, pair.t), atol=1e-9)
+        assert p.leader_length == pytest.approx(pair.leader_length) and p.follower_width == pair.follower_width
+
+
+def test_pair_import_refuses_a_wrong_reference_in_one_line(tmp_path):
+    # The same spacing read as a bumper gap of centroids that overlap: refused, naming the mapping's kinds.
+    (tmp_path / "t.csv").write_text("t,xf,xl,vf,vl\n0,0,3,10,10\n0.1,1,4,10,10\n")
+    res = subprocess.run([sys.executable, "-m", "drs_ros.cli.pairs", "import", str(tmp_path / "t.csv"),
+                          "--column", "t=t", "--column", "follower_x=xf", "--column", "leader_x=xl",
+                          "--column", "follower_v=vf", "--column", "leader_v=vl", "--out", str(tmp_path / "o")],
+                         cwd=ROOT, capture_output=True, text=True, timeout=120)
+    lines = res.stderr.strip().splitlines()
+    assert res.returncode == 1 and len(lines) == 1 and "bumper gap -1.50 m <= 0" in lines[0]
+    assert "reference (centroid) and spacing (gap)" in lines[0] and not (tmp_path / "o").exists()
