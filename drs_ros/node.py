@@ -379,8 +379,22 @@ class RiskNode(Node):
         self.diag_pub.publish(out)
 
 
+def usage() -> str:
+    """``risk_node --help``: what the node does, its topics and parameters."""
+    params = "\n".join(f"  {name:<18} {descriptor.description}" + (f" (default {default!r})" if default
+                                                                     is not FROM_PARAMETER_FILE else "")
+                       for name, (default, descriptor) in PARAMETERS.items())
+    return (f"usage: {NODE_NAME} [--ros-args [-p NAME:=VALUE]... [--params-file FILE] [-r FROM:=TO]...]\n\n"
+            f"{(__doc__ or '').strip()}\n\nparameters:\n{params}\n")
+
+
 def main(args: Sequence[str] | None = None) -> int:
     """Run risk_node until SIGINT/SIGTERM; returns 0 on a clean stop, 1 on a start-up error."""
+    own = list(args or [])[1:]
+    own = own[:own.index("--ros-args")] if "--ros-args" in own else own
+    if "-h" in own or "--help" in own:
+        print(usage(), end="")
+        return 0
     with contextlib.ExitStack() as session:
         try:
             stop = session.enter_context(ros_session(list(args) if args is not None else None))

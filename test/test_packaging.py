@@ -128,3 +128,44 @@ def test_declared_dependencies_agree_with_the_pins():
     declared = {Requirement(s).name.lower() for s in namespace["RUNTIME"]}
     assert {"numpy", "pyyaml", "pandas", "pyarrow", "matplotlib", "tqdm", "rosbags", "mcap", "mcap-ros2-support",
             "scipy"} <= declared
+
+
+SCRIPTS = ("risk_node", "drs_bag", "drs_assess", "drs_simulate", "drs_pairs", "drs_demo", "drs_calibrate")
+
+
+@requires_netns
+def test_the_wheel_installs_into_a_fresh_venv_and_every_command_runs(tmp_path):
+    # pip install of the wheel (with the ros extra) into an empty venv: every declared dependency comes with
+    # it (the pins as constraints, so the registry's cache serves them); every console script answers --help;
+    # real commands run: an assessment, a conversion and its info, and risk_node's start-up checks.
+    wheels = tmp_path / "wheels"
+    res = subprocess.run([sys.executable, "-m", "pip", "wheel", "--no-deps", "--no-build-isolation", "-q", "-w",
+                          str(wheels), str(ROOT)], capture_output=True, text=True, timeout=300, cwd=tmp_path)
+    assert res.returncode == 0, res.stderr
+    wheel = next(wheels.glob("drs_ros-*.whl"))
+    venv = tmp_path / "venv"
+    subprocess.run([sys.executable, "-m", "venv", str(venv)], check=True, timeout=120)
+    res = subprocess.run([str(venv / "bin" / "python"), "-m", "pip", "install", "-q", "-c",
+                          str(ROOT / "requirements.txt"), f"{wheel}[ros]"], capture_output=True, text=True,
+                         timeout=900)
+    assert res.returncode == 0, res.stdout[-3000:] + res.stderr[-3000:]
+    bin_ = venv / "bin"
+    elsewhere = tmp_path / "elsewhere"          # not the source tree: the installed package must do
+    elsewhere.mkdir()
+    for script in SCRIPTS:
+        res = subprocess.run([str(bin_ / script), "--help"], capture_output=True, text=True, timeout=120,
+                             cwd=elsewhere)
+        assert res.returncode == 0 and "usage:" in res.stdout, (script, res.stdout[-500:], res.stderr[-2000:])
+    res = subprocess.run([str(bin_ / "drs_assess"), str(ROOT / "test" / "fixtures" / "scene_small.csv")],
+                         capture_output=True, text=True, timeout=120, cwd=elsewhere)
+    assert res.returncode == 0 and res.stdout.startswith("t,t_source,id,"), res.stderr
+    bag = tmp_path / "bag"
+    res = subprocess.run([str(bin_ / "drs_bag"), "convert", "--format", "scene",
+                          str(ROOT / "test" / "fixtures" / "scene_sumo_highway.csv"), "--out", str(bag)],
+                         capture_output=True, text=True, timeout=300, cwd=elsewhere)
+    assert res.returncode == 0, res.stderr
+    res = subprocess.run([str(bin_ / "drs_bag"), "info", str(bag)], capture_output=True, text=True, timeout=120)
+    assert res.returncode == 0 and "101 msgs" in res.stdout, res.stdout + res.stderr
+    res = run_in_netns(f"cd {elsewhere}\n{bin_ / 'risk_node'} --ros-args -p rate_Hz:=1.0 2> err.log || "
+                       f"echo rc=$?; cat err.log", timeout=120)
+    assert "rc=1" in res.stdout and "unknown parameter(s) rate_Hz" in res.stdout, res.stdout + res.stderr
