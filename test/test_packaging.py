@@ -169,3 +169,16 @@ def test_the_wheel_installs_into_a_fresh_venv_and_every_command_runs(tmp_path):
     res = run_in_netns(f"cd {elsewhere}\n{bin_ / 'risk_node'} --ros-args -p rate_Hz:=1.0 2> err.log || "
                        f"echo rc=$?; cat err.log", timeout=120)
     assert "rc=1" in res.stdout and "unknown parameter(s) rate_Hz" in res.stdout, res.stdout + res.stderr
+
+
+def test_package_xml_declares_every_ros_package_the_code_imports():
+    import xml.etree.ElementTree as ET
+
+    declared = {e.text for e in ET.parse(ROOT / "package.xml").getroot() if e.tag.endswith("depend")}
+    ros_packages = set()
+    for path in [*ROOT.glob("drs_ros/**/*.py"), *ROOT.glob("msg_adapters/**/*.py")]:
+        text = path.read_text()
+        ros_packages |= set(re.findall(r"^\s*(?:from|import) ([a-z_]+(?:_msgs|_interfaces)|rclpy|ament_index_python)\b",
+                                       text, flags=re.M))
+        ros_packages |= set(re.findall(r'"([a-z_]+_msgs|builtin_interfaces)/msg/', text))
+    assert ros_packages and ros_packages <= declared, sorted(ros_packages - declared)
