@@ -27,7 +27,7 @@ import numpy as np
 
 from drs_ros.data.errors import DataError
 from drs_ros.data.tables import check_text_file, read_numeric_csv
-from drs_ros.data.tracks import Recording, TrackTable, recording_from_tracks, resample
+from drs_ros.data.tracks import Recording, TrackTable, check_plausible, recording_from_tracks, resample
 from drs_ros.model import Road, RoadLine
 from drs_ros.model.frame import CLASS_CAR, CLASS_MOTORCYCLE, CLASS_TRUCK, CLASS_UNKNOWN, heading_from_velocity
 
@@ -159,6 +159,7 @@ def read_highd_tracks(tracks_csv: str | Path) -> HighDTracks:
                              _markings(rec_meta, "lowerLaneMarkings", rec_path),
                              float(np.floor(cols["x"].min())), float(np.ceil((cols["x"] + length).max())))
     preceding = cols["precedingId"].astype(np.int64) if "precedingId" in cols else None
+    check_plausible(tracks, str(tracks_path), "highD positions are in m, frames at recordingMeta's frameRate")
     return HighDTracks(tracks, road, frame_rate, preceding)
 
 

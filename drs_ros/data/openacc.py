@@ -19,7 +19,7 @@ import numpy as np
 
 from drs_ros.data.errors import DataError
 from drs_ros.data.tables import check_increasing, check_text_file, read_numeric_csv
-from drs_ros.data.tracks import Recording, TrackTable, recording_from_tracks, resample
+from drs_ros.data.tracks import Recording, TrackTable, check_time_step, recording_from_tracks, resample
 from drs_ros.model import Road, RoadLine
 from drs_ros.model.frame import CLASS_CAR
 
@@ -73,6 +73,7 @@ def read_openacc(path: str | Path, rate_hz: float | None = None) -> Recording:
         "length": np.full(n * steps, ASSUMED_LENGTH), "width": np.full(n * steps, ASSUMED_WIDTH),
         "cls": np.full(n * steps, CLASS_CAR), "lane": np.ones(n * steps, np.int64),
     })
+    check_time_step(tracks["t"], tracks["id"], str(path), "OpenACC's Time is in s")
     if rate_hz is not None:
         tracks = resample(tracks, rate_hz)
     x_min, x_max = float(front.min()) - 50.0, float(front.max()) + 50.0

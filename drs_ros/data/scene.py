@@ -10,7 +10,7 @@ import numpy as np
 
 from drs_ros.data.errors import DataError
 from drs_ros.data.tables import check_increasing, read_numeric_csv
-from drs_ros.data.tracks import Recording, TrackTable, recording_from_tracks
+from drs_ros.data.tracks import Recording, TrackTable, check_plausible, recording_from_tracks
 from drs_ros.model import RiskFrame
 from drs_ros.model.drs import RISK_SCHEMA
 
@@ -54,6 +54,7 @@ def read_scene(path: str | Path) -> Recording:
         "cls": np.zeros(n, np.int64) if cls_ is None else cls_,
         "lane": np.full(n, -1, np.int64) if lane is None else lane,
     })
+    check_plausible(tracks, str(path), "a scene CSV is in m, s and rad")
     return recording_from_tracks(tracks, source=str(path))
 
 
