@@ -36,6 +36,7 @@ from drs_ros.data.tracks import (
     Recording,
     TrackTable,
     check_plausible,
+    check_time_step,
     check_unique_samples,
     heading_from_motion,
     recording_from_tracks,
@@ -198,6 +199,7 @@ def read_ngsim_pairs(path: str | Path) -> list[Pair]:
         t = g["time"].to_numpy(np.float64)
         if np.any(np.diff(t) <= 0):
             raise DataError(f"{path}: pair {pair_id}: time does not increase")
+        check_time_step(t, np.zeros(t.shape[0], np.int64), f"{path}: pair {pair_id}", "the pair table's time is in s")
         lf, ll = float(g["v_length"].iloc[0]), float(g["preceding_length"].iloc[0])
         pairs.append(Pair(
             name=f"ngsim/{pair_id}", t=t - t[0],
