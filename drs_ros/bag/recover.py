@@ -113,8 +113,10 @@ def recover_bag(path: str | Path, force: bool = False) -> Recovered:
     source = _check_recoverable(path, force)
     out = Recovered(path)
     # The rebuilt bag is staged beside the original in a folder named like every partial output (removed
-    # as stale if this process dies), then swapped in.
+    # as stale if this process dies), then swapped in. The original is set aside under a name no clean-up
+    # removes until the rebuilt bag is in place: a crash between the two renames loses nothing.
     staging = Path(tempfile.mkdtemp(prefix=f".{path.name}.{os.getpid()}.", suffix=PARTIAL_SUFFIX, dir=path.parent))
+    aside = path.parent / f".{path.name}.{os.getpid()}.original"
     try:
         keep = [(p.name, p.read_bytes()) for p in sorted(path.iterdir())
                 if p.is_file() and p != source and p.name not in ("metadata.yaml", RECORDING_MARKER)]
@@ -123,8 +125,13 @@ def recover_bag(path: str | Path, force: bool = False) -> Recovered:
             if not out.messages:
                 raise BagError(f"{path}: no complete chunk with messages ({out.tail_error or 'empty file'}); "
                                "nothing to recover")
-        os.rename(path, staging / "original")
-        os.rename(staging / path.name, path)
+        os.rename(path, aside)
+        try:
+            os.rename(staging / path.name, path)
+        except OSError:
+            os.rename(aside, path)
+            raise
+        shutil.rmtree(aside, ignore_errors=True)
     finally:
         shutil.rmtree(staging, ignore_errors=True)
     return out
