@@ -43,14 +43,15 @@ def _brute_nearest(x, y, radius, k, hx, hy, searched=None):
     return pairs, capped
 
 
+@pytest.mark.parametrize("two_way", [False, True], ids=["one way", "two ways"])
 @pytest.mark.parametrize("kd_tree", [False, True], ids=["grid", "kd-tree"])
 @given(seed=st.integers(0, 2**32 - 1), n=st.integers(0, 120), k=st.integers(1, 20), radius=st.floats(1.0, 50.0))
-def test_nearest_k_equal_brute_force_on_both_paths(kd_tree, seed, n, k, radius):
+def test_nearest_k_equal_brute_force_on_both_paths(kd_tree, two_way, seed, n, k, radius):
     # Continuous positions: no distance ties, so "the k nearest" is one set whichever path finds it. Two
     # directions of travel: the heading filter comes before the cap.
     rng = np.random.default_rng(seed)
     x, y = rng.uniform(0, 60, n), rng.uniform(0, 20, n)
-    yaw = np.where(rng.random(n) < 0.5, 0.0, np.pi) + rng.normal(0, 0.1, n)
+    yaw = np.where(rng.random(n) < (0.5 if two_way else 0.0), 0.0, np.pi) + rng.normal(0, 0.1, n)
     hx, hy = np.cos(yaw), np.sin(yaw)
     budget = neighbours.CANDIDATE_BUDGET
     try:

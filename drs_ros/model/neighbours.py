@@ -11,6 +11,7 @@ N x ``max_neighbours``. Both give the same pairs.
 
 from __future__ import annotations
 
+import math
 from collections.abc import Callable
 from typing import NamedTuple
 
@@ -53,9 +54,9 @@ def candidate_pairs(x: np.ndarray, y: np.ndarray, radius: float, hx: np.ndarray 
             have a cosine >= ``min_heading_cos`` are returned.
         min_heading_cos: Heading filter threshold.
         max_neighbours: Keep, per vehicle ``i``, only its nearest ``max_neighbours`` within the radius
-            that pass the heading filter; ``None``: all. (On the KD-tree path the nearest
-            ``2 max_neighbours`` are searched and filtered: a frame that dense in crossing headings
-            may give fewer.)
+            that pass the heading filter; ``None``: all. (On the KD-tree path with headings that the filter
+            can refuse, the nearest ``2 max_neighbours + 1`` are searched and filtered: a frame that dense in
+            crossing headings may give fewer.)
 
     Returns:
         The pairs, in no particular order.
@@ -83,7 +84,7 @@ def candidate_pairs(x: np.ndarray, y: np.ndarray, radius: float, hx: np.ndarray 
 
     capped = np.zeros(n, bool)
     if max_neighbours is not None and max_neighbours < n - 1 and total > CANDIDATE_BUDGET * n:
-        i, j, capped = _nearest(x, y, radius, max_neighbours, heading_ok)
+        i, j, capped = _nearest(x, y, radius, max_neighbours, heading_ok, _one_way(hx, hy, min_heading_cos))
     else:
         i, j = _grid_candidates(order, rows)
         d2 = (x.take(i) - x.take(j)) ** 2 + (y.take(i) - y.take(j)) ** 2
@@ -126,23 +127,42 @@ def _keep_nearest(i: np.ndarray, d2: np.ndarray, capped: np.ndarray, k: int, rad
 
 
 def _nearest(x: np.ndarray, y: np.ndarray, radius: float, k: int,
-             heading_ok: Callable[[np.ndarray, np.ndarray], np.ndarray]) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """Each vehicle's ``k`` nearest within ``radius`` with a compatible heading, among its ``2 k + 1`` nearest,
-    from a KD-tree (memory N x 2k, not N x N), and which vehicles have more than ``k`` there."""
+             heading_ok: Callable[[np.ndarray, np.ndarray], np.ndarray], one_way: bool
+             ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Each vehicle's ``k`` nearest within ``radius`` with a compatible heading, from a KD-tree (memory N x 2k,
+    not N x N), and which vehicles have more than ``k`` there.
+
+    The search is ``k + 1`` deep when every heading pair passes the filter (``one_way``: then the k nearest
+    are the answer), else ``2 k + 1`` deep, leaving room for the filter.
+    """
     from scipy.spatial import cKDTree
 
     n = x.shape[0]
     points = np.column_stack([x, y])
-    # 2 k + 2 slots: the vehicle itself (or a coincident one) and 2 k + 1 others, room for the heading filter
-    # and to tell a capped vehicle from one with exactly k. The bound is widened by a hair because the tree's
-    # is strict and the grid path's is not; the exact bound is applied below.
-    _, j = cKDTree(points).query(points, k=min(2 * k + 2, n), distance_upper_bound=radius * (1 + 1e-12),
-                                 workers=-1)
+    # The slots hold the vehicle itself (or a coincident one) too, and one more neighbour than kept, which
+    # tells a capped vehicle from one with exactly k. The bound is widened by a hair because the tree's is
+    # strict and the grid path's is not; the exact bound is applied below.
+    slots = min((k + 2) if one_way else (2 * k + 2), n)
+    _, j = cKDTree(points).query(points, k=slots, distance_upper_bound=radius * (1 + 1e-12), workers=-1)
     subject = np.broadcast_to(np.arange(n)[:, None], j.shape)
     valid = (j < n) & (j != subject)
     jj = np.where(valid, j, 0)
     d2 = (x[:, None] - x.take(jj)) ** 2 + (y[:, None] - y.take(jj)) ** 2
-    valid &= (d2 <= radius * radius) & heading_ok(subject.ravel(), jj.ravel()).reshape(j.shape)
+    valid &= d2 <= radius * radius
+    if not one_way:
+        valid &= heading_ok(subject.ravel(), jj.ravel()).reshape(j.shape)
     capped = np.count_nonzero(valid, axis=1) > k
     valid &= np.cumsum(valid, axis=1) <= k
     return subject[valid].astype(np.intp), jj[valid].astype(np.intp), capped
+
+
+def _one_way(hx: np.ndarray | None, hy: np.ndarray | None, min_heading_cos: float) -> bool:
+    """Whether every pair of headings passes the filter: all lie within half its angle of their mean."""
+    if hx is None or hy is None:
+        return True
+    mx, my = float(hx.mean()), float(hy.mean())
+    norm = math.hypot(mx, my)
+    if norm == 0.0:
+        return False
+    half = 0.5 * math.acos(min(1.0, max(-1.0, min_heading_cos)))
+    return bool(np.min((hx * mx + hy * my) / norm) >= math.cos(half))
