@@ -237,3 +237,20 @@ def test_colliding_parameter_sets_are_infeasible_and_refused():
                  train_fraction=1.0)
     assert fitted.parameters.safety == StoppingPoint() and fitted.parameters.fit["safety_scenarios"]["collisions"] == 0
     assert set(fitted.parameters.fit["on_bounds"]) == set()     # lower == upper: no bound to sit on
+
+
+def test_evaluate_compares_two_sets_of_one_model_labelled_by_file_name(tmp_path):
+    # A user's own fit against the shipped one, both of the same model and variant (one label): the tables
+    # use the file names.
+    mine = tmp_path / "my_drs.yaml"
+    mine.write_text((ROOT / "config" / "drs_clearance_safe_ngsim.yaml").read_text())
+    res = run("evaluate", "--pairs", PAIRS_DIR, "--params", mine, ROOT / "config" / "drs_clearance_safe_ngsim.yaml",
+              "--out", tmp_path / "eval")
+    assert res.returncode == 0, res.stderr
+    per_pair = pd.read_csv(tmp_path / "eval" / "per_pair.csv")
+    assert set(per_pair.model) == {"my_drs", "drs_clearance_safe_ngsim"}
+    same = tmp_path / "again"
+    same.mkdir()
+    (same / "my_drs.yaml").write_text(mine.read_text())
+    res = run("evaluate", "--pairs", PAIRS_DIR, "--params", mine, same / "my_drs.yaml", "--out", tmp_path / "e2")
+    assert res.returncode == 1 and "same name and model" in res.stderr
