@@ -62,8 +62,9 @@ def _openssl(*args: str, stdin: bytes | None = None) -> bytes:
 
 
 def _private_key(path: Path) -> None:
+    # Created owner-only before openssl writes into it: the key is never readable by others, not even briefly.
+    os.close(os.open(path, os.O_CREAT | os.O_EXCL | os.O_WRONLY, 0o600))
     _openssl("ecparam", "-name", CURVE, "-genkey", "-noout", "-out", str(path))
-    path.chmod(0o600)
 
 
 def _ca(directory: Path, name: str, days: int) -> tuple[Path, Path]:
@@ -153,9 +154,8 @@ def make_keystore(out: Path, enclave: str = DEFAULT_ENCLAVE, domain: int = 0, da
         raise KeystoreError(f"{out} exists; refusing to overwrite")
     if not enclave.startswith("/") or enclave == "/":
         raise KeystoreError(f"--enclave must be an absolute name like {DEFAULT_ENCLAVE}, got {enclave!r}")
-    for sub in ("public", "private"):
-        (out / sub).mkdir(parents=True)
-    os.chmod(out / "private", 0o700)
+    (out / "public").mkdir(parents=True)
+    (out / "private").mkdir(mode=0o700)
     identity_key, identity_cert = _ca(out, "identity_ca", days)
     permissions_key, permissions_cert = _ca(out, "permissions_ca", days)
     directory = out / "enclaves" / enclave.strip("/")
