@@ -183,7 +183,7 @@ def _read_part(path: Path, mapping: ColumnMapping) -> dict[str, np.ndarray]:
         v = nan
     yaw = y_sign * get["yaw"] * angle if "yaw" in get else nan
     if "yaw" not in get and "vx" in get and "vy" in get:
-        yaw = heading_from_velocity(get["vx"], y_sign * get["vy"], np.nan)
+        yaw = heading_from_velocity(get["vx"] * ls, y_sign * get["vy"] * ls, np.nan)
     return {
         # ns: the clock's resolution, so that 1400 ms is 1.4 s and not 1.4000000000000001.
         "t": np.round(get["t"] * mapping.seconds_per_time_unit, 9), "id": get["id"].astype(np.int64),
