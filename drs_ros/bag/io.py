@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import contextlib
+import functools
 import os
 from collections.abc import Iterator, Mapping, Sequence
 from dataclasses import dataclass
@@ -207,9 +208,9 @@ class BagReader:
             out[conn.topic] = TopicInfo(conn.topic, conn.msgtype, count)
         return out
 
-    @property
+    @functools.cached_property
     def custom_data(self) -> dict[str, str]:
-        """``metadata.yaml``'s ``custom_data`` (empty if none)."""
+        """``metadata.yaml``'s ``custom_data`` (empty if none; read once per open bag)."""
         return custom_data(self.path)
 
     @property

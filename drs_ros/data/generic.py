@@ -148,13 +148,12 @@ class ColumnMapping:
         return replace(self, columns=columns)
 
 
-def _classes(path: Path, header: str, numeric: np.ndarray | None) -> np.ndarray:
-    """Vehicle classes from a column of numbers or of names."""
-    if numeric is not None:
-        return numeric.astype(np.int64)
-    names = read_text_column(path, header)
-    assert names is not None
-    return np.array([CLASS_NAMES.get(str(n).strip().lower(), CLASS_UNKNOWN) for n in names], np.int64)
+def _is_numeric(values: np.ndarray) -> bool:
+    try:
+        np.asarray([v for v in values if v != ""], dtype=np.float64)
+    except ValueError:
+        return False
+    return True
 
 
 def _read_part(path: Path, mapping: ColumnMapping) -> dict[str, np.ndarray]:
@@ -165,10 +164,11 @@ def _read_part(path: Path, mapping: ColumnMapping) -> dict[str, np.ndarray]:
     header = set(header_fields(path))
     cols = mapping.columns
     required = [cols[f] for f in REQUIRED_FIELDS]
-    # Optional fields are read where the file has them; a class column may be text (read below).
-    numeric_cls = cols.get("cls") in header and _numeric_column(path, cols["cls"])
+    # Optional fields are read where the file has them; a class column may hold names instead of numbers.
+    cls_text = read_text_column(path, cols["cls"]) if cols.get("cls") in header else None
+    cls_names = cls_text is not None and not _is_numeric(cls_text)
     optional = [cols[f] for f in OPTIONAL_FIELDS if f in cols and cols[f] in header
-                and (f != "cls" or numeric_cls)]
+                and (f != "cls" or not cls_names)]
     raw = read_numeric_csv(path, required, optional, positive=(cols["length"], cols["width"]),
                            non_negative=(cols["v"],) if cols.get("v") in header else ())
     get = {f: raw[cols[f]] for f in REQUIRED_FIELDS + OPTIONAL_FIELDS if f in cols and cols[f] in raw}
@@ -189,20 +189,11 @@ def _read_part(path: Path, mapping: ColumnMapping) -> dict[str, np.ndarray]:
         "t": np.round(get["t"] * mapping.seconds_per_time_unit, 9), "id": get["id"].astype(np.int64),
         "x": get["x"] * ls, "y": y_sign * get["y"] * ls, "v": v, "a": get["a"] * ls if "a" in get else nan,
         "length": get["length"] * ls, "width": get["width"] * ls,
-        "cls": _classes(path, cols["cls"], get.get("cls")) if cols.get("cls") in header else np.zeros(n, np.int64),
+        "cls": (np.array([CLASS_NAMES.get(name.lower(), CLASS_UNKNOWN) for name in cls_text], np.int64)
+                if cls_names and cls_text is not None else
+                get["cls"].astype(np.int64) if "cls" in get else np.zeros(n, np.int64)),
         "lane": get["lane"].astype(np.int64) if "lane" in get else np.full(n, -1, np.int64), "yaw": yaw,
     }
-
-
-def _numeric_column(path: Path, header: str) -> bool:
-    values = read_text_column(path, header)
-    if values is None:
-        return False
-    try:
-        np.asarray([v for v in values if v != ""], dtype=np.float64)
-    except ValueError:
-        return False
-    return True
 
 
 def estimate_from_positions(tracks: TrackTable) -> TrackTable:

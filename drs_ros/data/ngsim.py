@@ -88,7 +88,7 @@ def _columns(path: Path) -> dict[str, np.ndarray]:
 
 def _select_location(path: Path, cols: dict[str, np.ndarray], location: str | None) -> dict[str, np.ndarray]:
     """The rows of one ``Location`` (the file may hold several)."""
-    where = read_text_column(path, "Location") if path.suffix.lower() != ".txt" else None
+    where = read_text_column(path, "Location")       # None without the column (a headerless file has none)
     if where is None:
         return cols
     places = sorted(set(where.tolist()))
@@ -103,18 +103,18 @@ def _select_location(path: Path, cols: dict[str, np.ndarray], location: str | No
     return {k: v[keep] for k, v in cols.items()}
 
 
-def _split_periods(cols: dict[str, np.ndarray]) -> tuple[np.ndarray, np.ndarray, int]:
-    """(time, id, periods): one time base over the file's recording periods, ids made unique per period."""
+def _split_periods(cols: dict[str, np.ndarray]) -> tuple[np.ndarray, np.ndarray]:
+    """(time, id): one time base over the file's recording periods, ids made unique per period."""
     t = np.round(cols["Frame_ID"]) * FRAME_S
     ids = cols["Vehicle_ID"].astype(np.int64)
     if "Global_Time" not in cols:
-        return t, ids, 1
+        return t, ids
     # A period's frame 0 in epoch seconds; samples of one period agree on it to the millisecond.
     start = np.round((cols["Global_Time"] - 100.0 * np.round(cols["Frame_ID"])) / 1000.0)
     periods, index = np.unique(start, return_inverse=True)
     if periods.shape[0] == 1:
-        return t, ids, 1
-    return t + (start - periods[0]), ids + ID_STRIDE * index, int(periods.shape[0])
+        return t, ids
+    return t + (start - periods[0]), ids + ID_STRIDE * index
 
 
 def read_ngsim_tracks(paths: Sequence[str | Path], units: str = "ft", location: str | None = None) -> TrackTable:
@@ -135,7 +135,7 @@ def read_ngsim_tracks(paths: Sequence[str | Path], units: str = "ft", location: 
     parts = []
     for path in map(Path, paths):
         cols = _select_location(path, _columns(path), location)
-        t, ids, _ = _split_periods(cols)
+        t, ids = _split_periods(cols)
         length = cols["v_length"] * scale
         cls = np.array([NGSIM_CLASS.get(int(c), CLASS_UNKNOWN) for c in cols["v_Class"]])
         parts.append({

@@ -205,16 +205,24 @@ def heading_from_motion(tracks: TrackTable, window_s: float = 1.0, min_speed: fl
 TIME_STEP_RANGE = (1e-3, 5.0)
 
 
-def check_time_step(t: np.ndarray, ids: np.ndarray, source: str, units_hint: str = "") -> None:
+def _by_track(t: np.ndarray, ids: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The rows sorted by track then time, and which successive sorted rows are one track's later sample."""
+    order = np.lexsort((t, ids))
+    same = (ids[order][1:] == ids[order][:-1]) & (np.diff(t[order]) > 0)
+    return order, same
+
+
+def check_time_step(t: np.ndarray, ids: np.ndarray, source: str, units_hint: str = "",
+                    by_track: tuple[np.ndarray, np.ndarray] | None = None) -> None:
     """Refuse a recording whose median time step per track is outside ``TIME_STEP_RANGE``.
+
+    ``by_track``: :func:`_by_track` of ``t, ids`` if the caller has it already (a sort saved).
 
     Raises:
         DataError: naming the step and the likely unit error.
     """
-    order = np.lexsort((t, ids))
-    same = ids[order][1:] == ids[order][:-1]
+    order, same = by_track if by_track is not None else _by_track(t, ids)
     steps = np.diff(t[order])[same]
-    steps = steps[steps > 0]
     if steps.size == 0:
         return
     step = float(np.median(steps))
@@ -233,8 +241,9 @@ def check_plausible(tracks: TrackTable, source: str, units_hint: str = "") -> No
     Raises:
         DataError: naming the first offending vehicle, time, value and bound.
     """
-    check_time_step(tracks["t"], tracks["id"], source, units_hint)
-    _check_implied_speed(tracks, source, units_hint)
+    by_track = _by_track(tracks["t"], tracks["id"])
+    check_time_step(tracks["t"], tracks["id"], source, units_hint, by_track)
+    _check_implied_speed(tracks, by_track, source, units_hint)
     hint = f" (wrong units? {units_hint})" if units_hint else " (wrong units?)"
     bounds = {"position": f"|x|, |y| <= {POSITION_LIMIT:g} m",
               "size": f"length in [{LENGTH_RANGE[0]:g}, {LENGTH_RANGE[1]:g}] m, width in "
@@ -251,15 +260,15 @@ def check_plausible(tracks: TrackTable, source: str, units_hint: str = "") -> No
                             f"outside {bounds[reason]}{hint}")
 
 
-def _check_implied_speed(tracks: TrackTable, source: str, units_hint: str) -> None:
+def _check_implied_speed(tracks: TrackTable, by_track: tuple[np.ndarray, np.ndarray], source: str,
+                         units_hint: str) -> None:
     """Refuse positions whose median per-track speed (|displacement| / time between samples) exceeds the
     speed bound: a length or time unit error, not traffic."""
-    order = np.lexsort((tracks["t"], tracks["id"]))
-    ids, t = tracks["id"][order], tracks["t"][order]
-    same = (ids[1:] == ids[:-1]) & (np.diff(t) > 0)
+    order, same = by_track
     if not same.any():
         return
-    moved = np.hypot(np.diff(tracks["x"][order]), np.diff(tracks["y"][order]))[same] / np.diff(t)[same]
+    moved = (np.hypot(np.diff(tracks["x"][order]), np.diff(tracks["y"][order]))[same]
+             / np.diff(tracks["t"][order])[same])
     speed = float(np.median(moved))
     if speed > SPEED_LIMIT:
         raise DataError(f"{source}: the positions imply a median speed of {speed:g} m/s, over {SPEED_LIMIT:g}: "
