@@ -15,12 +15,19 @@ help:
 	@echo "make lint   - ruff"
 	@echo "make bench  - benchmark scripts (JSON on stdout)"
 	@echo "make keystore - SROS2 keystore for risk_node's enclave in ./keystore (SECURITY.md)"
+	@echo "make venv   - only the set-up: .venv, and the interface packages built into it"
 
-$(STAMP): requirements.txt setup.py setup.cfg
+INTERFACES := $(wildcard msg_adapters/interfaces/*.cmake msg_adapters/interfaces/*/package.xml \
+                          msg_adapters/interfaces/*/CMakeLists.txt msg_adapters/interfaces/*/msg/*.msg)
+
+# The venv, then the Autoware / derived_object_msgs interface packages built into it (cmake + a C compiler;
+# skipped where a ROS installation already has them, or the venv holds a build of the same sources).
+$(STAMP): requirements.txt setup.py setup.cfg $(INTERFACES)
 	$(PYTHON) -m venv $(VENV)
 	$(BIN)/python -m pip install --quiet --upgrade pip
 	$(BIN)/python -m pip install --quiet -r requirements.txt
 	$(BIN)/python -m pip install --quiet --no-deps --no-build-isolation -e .
+	$(BIN)/python -m msg_adapters.interfaces.build
 	touch $@
 
 venv: $(STAMP)

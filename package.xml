@@ -17,6 +17,12 @@
   <exec_depend>diagnostic_msgs</exec_depend>
   <exec_depend>rosgraph_msgs</exec_depend>
   <exec_depend>std_msgs</exec_depend>
+  <exec_depend>shape_msgs</exec_depend>
+  <exec_depend>unique_identifier_msgs</exec_depend>
+  <exec_depend>lifecycle_msgs</exec_depend>
+  <!-- The standard object inputs; msg_adapters/interfaces builds them where no ROS installation has them. -->
+  <exec_depend>autoware_perception_msgs</exec_depend>
+  <exec_depend>derived_object_msgs</exec_depend>
   <exec_depend>python3-numpy</exec_depend>
   <exec_depend>python3-yaml</exec_depend>
   <exec_depend>python3-pandas</exec_depend>

@@ -20,6 +20,8 @@ setup(
     name=PACKAGE,
     version="0.1.0",
     packages=find_packages(include=["drs_ros", "drs_ros.*", "msg_adapters", "msg_adapters.*"]),
+    # The interface packages' sources: rosbags reads the .msg files, msg_adapters.interfaces.build builds them.
+    package_data={"msg_adapters.interfaces": ["*.cmake", "*/package.xml", "*/CMakeLists.txt", "*/msg/*.msg"]},
     data_files=[
         ("share/ament_index/resource_index/packages", [f"resource/{PACKAGE}"]),
         (f"share/{PACKAGE}", ["package.xml"]),
@@ -42,6 +44,7 @@ setup(
             "drs_pairs = drs_ros.cli.pairs:cli",
             "drs_bag = drs_ros.cli.bag:cli",
             "risk_node = drs_ros.node:cli",
+            "risk_lifecycle_node = drs_ros.node:lifecycle_cli",
             "drs_demo = drs_ros.cli.demo:cli",
             "drs_calibrate = drs_ros.cli.calibrate:cli",
         ],

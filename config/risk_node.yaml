@@ -1,10 +1,11 @@
 # risk_node parameters: ros2 run drs_ros risk_node --ros-args --params-file config/risk_node.yaml
+# Topics are not parameters: remap them, e.g. -r objects:=/perception/object_recognition/tracking/objects
+# (default names objects, risk, markers, risk_objects in the namespace /drs).
 /**:
   ros__parameters:
-    input_topic: /drs/objects
-    output_topic: /drs/risk
-    markers_topic: /drs/markers
-    input_format: cloud          # cloud (PointCloud2) | markers (MarkerArray of CUBEs)
+    # cloud (PointCloud2) | markers (MarkerArray of CUBEs) | autoware_tracked (TrackedObjects)
+    # | autoware_detected (DetectedObjects) | derived_objects (derived_object_msgs ObjectArray)
+    input_format: cloud
     rate_hz: 10.0
     frame_id: map
     params_file: ""              # empty: the project's default DRS set (README, docs/results.md)
@@ -13,6 +14,9 @@
     track_timeout: 1.0
     max_objects: 5000
     publish_markers: false
+    publish_mirror: false        # Autoware input: the assessed objects again on risk_objects
+    mirror_min_level: 0
+    min_existence_probability: 0.0
     # interaction_range, level_caution, level_warning, level_critical: unset, so that the parameter
     # file's own guards apply (its level thresholds were chosen from data, docs/risk_validation.md);
     # set one here or with -p to override it.

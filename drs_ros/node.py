@@ -1,10 +1,16 @@
-"""risk_node: the roadside DRS risk assessment node.
+"""risk_node: the roadside DRS risk assessment node (and risk_lifecycle_node, its managed variant).
 
-Subscribes to tracked objects (``sensor_msgs/PointCloud2`` on ``/drs/objects``,
-or a ``visualization_msgs/MarkerArray`` with ``input_format: markers``); at most
-about ``rate_hz`` times a second it assesses the newest received frame once and publishes
-per-vehicle risk on ``/drs/risk`` (same header stamp and frame as the input),
-optionally boxes on ``/drs/markers``, and ``/diagnostics`` at 1 Hz.
+Subscribes to tracked objects on ``objects`` (``input_format``: ``cloud``, the
+project's PointCloud2; ``markers``, a MarkerArray of cubes; ``autoware_tracked`` /
+``autoware_detected``, Autoware's TrackedObjects / DetectedObjects;
+``derived_objects``, a derived_object_msgs ObjectArray) with the sensor-data QoS;
+at most about ``rate_hz`` times a second it assesses the newest received frame once
+and publishes per-vehicle risk on ``risk`` (PointCloud2, same header stamp and frame
+as the input), optionally boxes on ``markers``, with Autoware input optionally the
+assessed objects on ``risk_objects`` (the input's own message type), and
+``/diagnostics`` at 1 Hz. Topic names are relative to the node's namespace,
+``/drs`` unless remapped: ``--ros-args -r objects:=/perception/object_recognition/tracking/objects``
+or ``-r __ns:=/site_3``.
 
 Every message is validated and run through the per-track estimator when it
 arrives (so tracking sees every frame). The newest frame is assessed once: on
@@ -29,7 +35,7 @@ import contextlib
 import sys
 import time
 from collections import Counter, deque
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, replace
 from typing import Any
 
@@ -40,9 +46,10 @@ from rcl_interfaces.msg import FloatingPointRange, IntegerRange, ParameterDescri
 from rclpy.clock import Clock, ClockType
 from rclpy.event_handler import SubscriptionEventCallbacks, UnsupportedEventTypeError
 from rclpy.executors import SingleThreadedExecutor
+from rclpy.lifecycle import LifecycleNode, LifecycleState, TransitionCallbackReturn
 from rclpy.node import Node
 from rclpy.parameter import Parameter
-from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
+from rclpy.qos import HistoryPolicy, QoSProfile, ReliabilityPolicy, qos_profile_sensor_data
 from sensor_msgs.msg import PointCloud2
 from visualization_msgs.msg import MarkerArray
 
@@ -51,10 +58,17 @@ from drs_ros.paths import DEFAULT_DRS_PARAMETERS, shipped
 from drs_ros.ros_util import RosArgumentError, rcl_message, ros_session
 from msg_adapters import rclpy_types, risk_to_cloud, risk_to_markers
 from msg_adapters.pacing import RateSlots
-from msg_adapters.pipeline import INPUT_FORMATS, InputFrame, ObjectPipeline, settled
-from msg_adapters.types import NS_PER_S
+from msg_adapters.pipeline import INPUT_MSGTYPES, InputFrame, ObjectPipeline, check_input_format, settled
+from msg_adapters.types import NS_PER_S, rclpy_class
 
 NODE_NAME = "risk_node"
+NAMESPACE = "/drs"        # the default; -r __ns:=... moves every topic below
+# Relative topic names (remap them: -r objects:=/perception/object_recognition/tracking/objects).
+OBJECTS_TOPIC, RISK_TOPIC, MARKERS_TOPIC, MIRROR_TOPIC = "objects", "risk", "markers", "risk_objects"
+DIAGNOSTICS_TOPIC = "/diagnostics"
+MIRRORED_FORMATS = ("autoware_tracked", "autoware_detected")
+# Parameters of earlier releases that remapping replaced: name -> the topic to remap.
+REMOVED_PARAMETERS = {"input_topic": OBJECTS_TOPIC, "output_topic": RISK_TOPIC, "markers_topic": MARKERS_TOPIC}
 LOG_THROTTLE_S = 5.0
 LATENCY_WINDOW = 200
 # Parameters rclpy itself declares or accepts on every node.
@@ -85,11 +99,9 @@ LEVEL_PARAMETERS = ("level_caution", "level_warning", "level_critical")
 
 # name: (default, descriptor). Declared up front; all but the read-only ones can change live.
 PARAMETERS: dict[str, tuple[Any, ParameterDescriptor]] = {
-    "input_topic": ("/drs/objects", _text("tracked objects topic", read_only=True)),
-    "output_topic": ("/drs/risk", _text("per-vehicle risk output (PointCloud2)", read_only=True)),
-    "markers_topic": ("/drs/markers", _text("risk boxes for RViz/Foxglove (MarkerArray)", read_only=True)),
-    "input_format": ("cloud", _text("cloud (PointCloud2, one point per object) or markers (MarkerArray of CUBEs)",
-                                    read_only=True)),
+    "input_format": ("cloud", _text("what arrives on objects: cloud (PointCloud2, one point per object), markers "
+                                    "(MarkerArray of CUBEs), autoware_tracked (TrackedObjects), autoware_detected "
+                                    "(DetectedObjects) or derived_objects (ObjectArray)", read_only=True)),
     "rate_hz": (10.0, _float("assessment rate (Hz): the newest frame is assessed once per tick", 0.1, 100.0)),
     "frame_id": ("map", _text("the only accepted input frame id; outputs keep the input header")),
     "params_file": ("", _text("DRS parameter YAML; empty: the project's default set (README)")),
@@ -100,7 +112,13 @@ PARAMETERS: dict[str, tuple[Any, ParameterDescriptor]] = {
                                   "/diagnostics warns", 0.01, 60.0)),
     "track_timeout": (1.0, _float("seconds after which an unseen track is forgotten by the estimator", 0.05, 60.0)),
     "max_objects": (5000, _int("messages with more objects are dropped", 1, 100000)),
-    "publish_markers": (False, _text("also publish risk boxes on markers_topic")),
+    "publish_markers": (False, _text("also publish risk boxes on markers")),
+    "publish_mirror": (False, _text("Autoware input: also publish on risk_objects the input objects behind the "
+                                    "risk rows (same message type; objects[k] is the k-th risk row at or above "
+                                    "mirror_min_level)")),
+    "mirror_min_level": (0, _int("lowest level (0 none .. 3 critical) whose objects risk_objects carries", 0, 3)),
+    "min_existence_probability": (0.0, _float("Autoware input: objects less likely to exist are dropped (counted)",
+                                              0.0, 1.0)),
     "level_caution": (FROM_PARAMETER_FILE, _float("advised acceleration (m/s^2) at or below which level is 1; "
                                                   "unset: the parameter file's guards.level_thresholds", -50.0, 0.0)),
     "level_warning": (FROM_PARAMETER_FILE, _float("advised acceleration (m/s^2) at or below which level is 2; "
@@ -122,18 +140,25 @@ class Settings:
     track_timeout: float
     max_objects: int
     publish_markers: bool
+    publish_mirror: bool
+    mirror_min_level: int
+    min_existence_probability: float
 
     @classmethod
     def from_parameters(cls, p: dict[str, Any]) -> Settings:
         """Raises: ValueError, ModelError or OSError naming what is wrong."""
-        if p["input_format"] not in INPUT_FORMATS:
-            raise ValueError(f"input_format must be cloud or markers, got {p['input_format']!r}")
+        check_input_format(p["input_format"])
         if not str(p["frame_id"]):
             raise ValueError("frame_id must not be empty")
+        if p["publish_mirror"] and p["input_format"] not in MIRRORED_FORMATS:
+            raise ValueError(f"publish_mirror needs Autoware input ({' or '.join(MIRRORED_FORMATS)}), "
+                             f"input_format is {p['input_format']}")
         return cls(config=_model_config(p), road=load_road(p["road_file"]) if p["road_file"] else None,
                    frame_id=str(p["frame_id"]), rate_hz=float(p["rate_hz"]),
                    stale_timeout=float(p["stale_timeout"]), track_timeout=float(p["track_timeout"]),
-                   max_objects=int(p["max_objects"]), publish_markers=bool(p["publish_markers"]))
+                   max_objects=int(p["max_objects"]), publish_markers=bool(p["publish_markers"]),
+                   publish_mirror=bool(p["publish_mirror"]), mirror_min_level=int(p["mirror_min_level"]),
+                   min_existence_probability=float(p["min_existence_probability"]))
 
 
 def _model_config(p: dict[str, Any]) -> ParameterFile:
@@ -150,35 +175,64 @@ def _model_config(p: dict[str, Any]) -> ParameterFile:
     return replace(pfile, guards=guards)
 
 
-class RiskNode(Node):
-    """The DRS risk assessment node (see the module docstring)."""
+class _RiskAssessment:
+    """What risk_node and risk_lifecycle_node share: parameters, input, assessment, outputs, diagnostics.
 
-    def __init__(self, **kwargs: Any) -> None:
-        super().__init__(NODE_NAME, **kwargs)
+    Used with an rclpy ``Node`` (or ``LifecycleNode``) as the other base: ``_declare`` in the constructor,
+    ``_start`` to create the subscription, publishers and timers, ``_stop`` to remove them.
+    """
+
+    # Provided by the Node base class.
+    get_logger: Any
+    get_clock: Any
+    create_subscription: Any
+    create_timer: Any
+    destroy_timer: Any
+    destroy_subscription: Any
+    get_fully_qualified_name: Any
+    add_on_set_parameters_callback: Any
+    declare_parameter: Any
+
+    def _declare(self) -> None:
+        """Refuse unknown parameter names, declare ours, take live changes."""
         self._refuse_unknown_parameters()
         # The declared values (None for a parameter declared without a default and not set).
         self._values = {name: self.declare_parameter(name, default, descriptor).value
                         for name, (default, descriptor) in PARAMETERS.items()}
+        self._started = self._active = False
+        # What _start creates (None until then, and again after _stop).
+        self._subscription: Any = None
+        self._tick_timer: Any = None
+        self._diag_timer: Any = None
+        self.risk_pub: Any = None
+        self.markers_pub: Any = None
+        self.mirror_pub: Any = None
+        self.diag_pub: Any = None
+        self._pending: InputFrame | None = None      # newest frame not yet assessed
+        self._pending_message: Any = None            # ... and its message (for risk_objects)
+        self.add_on_set_parameters_callback(self._on_set_parameters)
+
+    def _start(self, create_publisher: Any) -> None:
+        """Validate the parameters, load the files, create the pipeline and every topic and timer.
+
+        Raises: ValueError, ModelError, OSError or AdapterError naming what is wrong (nothing is created then).
+        """
         p = self._values
         settings = Settings.from_parameters(p)
+        msg_type = rclpy_class(INPUT_MSGTYPES[p["input_format"]])     # AdapterError: interfaces not built
         self.pipeline = ObjectPipeline(frame_id=settings.frame_id, input_format=p["input_format"],
-                                       max_objects=settings.max_objects, track_timeout=settings.track_timeout)
+                                       max_objects=settings.max_objects, track_timeout=settings.track_timeout,
+                                       min_existence_probability=settings.min_existence_probability)
         self.types = rclpy_types()
-
-        # Input accepts best-effort and reliable publishers; outputs are reliable.
-        sensor_qos = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=10,
-                                reliability=ReliabilityPolicy.BEST_EFFORT, durability=DurabilityPolicy.VOLATILE)
+        self._create_publisher = create_publisher
+        # Outputs are reliable; the input takes the sensor-data QoS (best effort accepts every publisher).
         self._out_qos = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=10, reliability=ReliabilityPolicy.RELIABLE)
         self.counters: Counter = Counter()
-        self._subscribe(PointCloud2 if p["input_format"] == "cloud" else MarkerArray, p["input_topic"], sensor_qos)
-        self.risk_pub = self.create_publisher(PointCloud2, p["output_topic"], self._out_qos)
-        self.markers_pub: Any = None
-        self.diag_pub = self.create_publisher(DiagnosticArray, "/diagnostics", self._out_qos)
-        self._start_ticks(settings.rate_hz)
-        steady = Clock(clock_type=ClockType.STEADY_TIME)
-        self.create_timer(1.0, self._on_diagnostics, clock=steady)
-
-        self._pending: InputFrame | None = None      # newest frame not yet assessed
+        self._subscribe(msg_type, OBJECTS_TOPIC, qos_profile_sensor_data)
+        self.risk_pub = create_publisher(PointCloud2, RISK_TOPIC, self._out_qos)
+        self.diag_pub = create_publisher(DiagnosticArray, DIAGNOSTICS_TOPIC, self._out_qos)
+        self._stamp_slots = RateSlots(0)
+        self._diag_timer = self.create_timer(1.0, self._on_diagnostics, clock=Clock(clock_type=ClockType.STEADY_TIME))
         self._last_input_ns = self._now_ns()       # node (ROS) clock: sim time under use_sim_time
         self._received = 0
         self._received_window: deque[float] = deque(maxlen=100)
@@ -186,13 +240,31 @@ class RiskNode(Node):
         self._objects: deque[int] = deque(maxlen=LATENCY_WINDOW)
         self._last_capped = self._last_withheld = 0
         self._apply(settings)
-        self.add_on_set_parameters_callback(self._on_set_parameters)
+        self._started = True
         road = f"with {len(settings.road.lines)} lines" if settings.road else "none"
         levels = "/".join(f"{t:g}" for t in settings.config.guards.level_thresholds)
         self.get_logger().info(
-            f"risk_node: {settings.config.label} parameters ({settings.config.description or 'custom'}), road "
-            f"{road}, {p['input_format']} input on {p['input_topic']}, {settings.rate_hz:g} Hz, interaction range "
-            f"{settings.config.guards.interaction_range:g} m, level thresholds {levels} m/s^2")
+            f"{NODE_NAME}: {settings.config.label} parameters ({settings.config.description or 'custom'}), road "
+            f"{road}, {p['input_format']} input on {self._subscription.topic_name}, {settings.rate_hz:g} Hz, "
+            f"interaction range {settings.config.guards.interaction_range:g} m, level thresholds {levels} m/s^2")
+
+    def _stop(self) -> None:
+        """Remove what :meth:`_start` created, also after a start that failed half way."""
+        self._started = self._active = False
+        if self._subscription is not None:
+            self.destroy_subscription(self._subscription)
+        for timer in (self._tick_timer, self._diag_timer):
+            if timer is not None:
+                self.destroy_timer(timer)
+        for pub in (self.risk_pub, self.markers_pub, self.mirror_pub, self.diag_pub):
+            if pub is not None:
+                self._destroy_publisher(pub)
+        self._subscription = self._tick_timer = self._diag_timer = None
+        self.risk_pub = self.markers_pub = self.mirror_pub = self.diag_pub = None
+        self._pending = self._pending_message = None
+
+    def _destroy_publisher(self, pub: Any) -> None:
+        raise NotImplementedError
 
     # --- parameters ---------------------------------------------------------------------------
 
@@ -203,22 +275,30 @@ class RiskNode(Node):
         otherwise ignores an unknown name silently, so a typo like ``rate_Hz`` would do nothing.
         """
         given = getattr(self, "_parameter_overrides", {})
+        removed = sorted(name for name in given if name in REMOVED_PARAMETERS)
+        if removed:
+            raise ValueError("; ".join(f"parameter {name} was replaced by remapping: --ros-args -r "
+                                       f"{REMOVED_PARAMETERS[name]}:={given[name].value}" for name in removed))
         unknown = sorted(name for name in given if name not in PARAMETERS and name not in ROS_PARAMETERS
                          and not name.startswith(ROS_PARAMETER_PREFIXES))
         if unknown:
-            raise ValueError(f"unknown parameter(s) {', '.join(unknown)}; risk_node has {', '.join(PARAMETERS)}")
+            raise ValueError(f"unknown parameter(s) {', '.join(unknown)}; {NODE_NAME} has {', '.join(PARAMETERS)}")
 
     def _apply(self, settings: Settings) -> None:
-        """Make ``settings`` the node's: the pipeline's limits, the tick rate, the markers publisher."""
+        """Make ``settings`` the node's: the pipeline's limits, the tick rate, the optional publishers."""
         self.settings = settings
         self.pipeline.frame_id = settings.frame_id
         self.pipeline.max_objects = settings.max_objects
         self.pipeline.estimator.timeout = settings.track_timeout
-        if self._stamp_slots.period_ns != int(NS_PER_S / settings.rate_hz):
-            self.destroy_timer(self._tick_timer)
+        self.pipeline.min_existence_probability = settings.min_existence_probability
+        if self._tick_timer is None or self._stamp_slots.period_ns != int(NS_PER_S / settings.rate_hz):
+            if self._tick_timer is not None:
+                self.destroy_timer(self._tick_timer)
             self._start_ticks(settings.rate_hz)
         if settings.publish_markers and self.markers_pub is None:
-            self.markers_pub = self.create_publisher(MarkerArray, self._values["markers_topic"], self._out_qos)
+            self.markers_pub = self._create_publisher(MarkerArray, MARKERS_TOPIC, self._out_qos)
+        if settings.publish_mirror and self.mirror_pub is None:
+            self.mirror_pub = self._create_publisher(self._subscription.msg_type, MIRROR_TOPIC, self._out_qos)
 
     def _start_ticks(self, rate_hz: float) -> None:
         self._tick_timer = self.create_timer(1.0 / rate_hz, self._on_tick)
@@ -228,7 +308,8 @@ class RiskNode(Node):
     def _on_set_parameters(self, params: list[Parameter]) -> SetParametersResult:
         """Apply a live change of our parameters, all or nothing; refuse with the reason otherwise.
 
-        rclpy has already refused the read-only ones and values outside their declared ranges.
+        rclpy has already refused the read-only ones and values outside their declared ranges. Before
+        :meth:`_start` (an unconfigured lifecycle node) the values are checked and kept for the start.
         """
         changes = {p.name: p.value for p in params if p.name in PARAMETERS}
         if not changes:
@@ -241,7 +322,8 @@ class RiskNode(Node):
             self.get_logger().warn(reason)
             return SetParametersResult(successful=False, reason=reason)
         self._values = values
-        self._apply(settings)
+        if self._started:
+            self._apply(settings)
         self.get_logger().info("parameters changed: " + ", ".join(f"{k}={v!r}" for k, v in sorted(changes.items())))
         return SetParametersResult(successful=True)
 
@@ -253,11 +335,11 @@ class RiskNode(Node):
             self.counters["messages_lost"] += int(info.total_count_change)
 
         try:
-            self.create_subscription(msg_type, topic, self._on_objects, qos,
-                                     event_callbacks=SubscriptionEventCallbacks(message_lost=lost))
+            self._subscription = self.create_subscription(
+                msg_type, topic, self._on_objects, qos, event_callbacks=SubscriptionEventCallbacks(message_lost=lost))
             self._lost_supported = True
         except UnsupportedEventTypeError:
-            self.create_subscription(msg_type, topic, self._on_objects, qos)
+            self._subscription = self.create_subscription(msg_type, topic, self._on_objects, qos)
             self._lost_supported = False
 
     def _now_ns(self) -> int:
@@ -269,6 +351,8 @@ class RiskNode(Node):
         return self._now_ns() - self._last_input_ns > self.settings.stale_timeout * NS_PER_S
 
     def _on_objects(self, msg: Any) -> None:
+        if not self._active:
+            return      # an inactive lifecycle node takes nothing in
         try:
             before = sum(self.pipeline.rejected.values())
             resets = self.pipeline.resets
@@ -287,7 +371,7 @@ class RiskNode(Node):
             self._received_window.append(time.monotonic())
             if self._pending is not None:
                 self.counters["frames_superseded"] += 1
-            self._pending = item
+            self._pending, self._pending_message = item, msg
             if self._stamp_slots.due(item.stamp_ns):
                 self._assess_pending()
         except Exception as exc:  # noqa: BLE001  (nothing the input does may stop the node)
@@ -296,13 +380,14 @@ class RiskNode(Node):
                                     throttle_duration_sec=LOG_THROTTLE_S)
 
     def _on_tick(self) -> None:
-        if self._pending is not None and self._clock_slots.due(self._now_ns()):
+        if self._active and self._pending is not None and self._clock_slots.due(self._now_ns()):
             self._assess_pending()
 
     # --- assessment -------------------------------------------------------------------------
 
     def _assess_pending(self) -> None:
-        item, self._pending = self._pending, None
+        item, message = self._pending, self._pending_message
+        self._pending = self._pending_message = None
         if item is None:
             return
         self._stamp_slots.take(item.stamp_ns)
@@ -334,6 +419,10 @@ class RiskNode(Node):
             if s.publish_markers and self.markers_pub is not None:
                 self.markers_pub.publish(risk_to_markers(published, frame, item.stamp_ns, s.frame_id, self.types,
                                                          lifetime_ns=int(NS_PER_S * s.stale_timeout)))
+            if s.publish_mirror and self.mirror_pub is not None:
+                rows = item.source_index[keep][published.level >= s.mirror_min_level]
+                self.mirror_pub.publish(type(message)(header=message.header,
+                                                      objects=[message.objects[i] for i in rows]))
         except Exception as exc:  # noqa: BLE001  (a failure on one frame must not stop the node)
             self.counters["internal_errors"] += 1
             self.get_logger().error(f"assessment failed: {type(exc).__name__}: {exc}",
@@ -379,32 +468,99 @@ class RiskNode(Node):
         self.diag_pub.publish(out)
 
 
-def usage() -> str:
+class RiskNode(_RiskAssessment, Node):
+    """The DRS risk assessment node (see the module docstring): starts assessing as soon as it is created."""
+
+    def __init__(self, **kwargs: Any) -> None:
+        kwargs.setdefault("namespace", NAMESPACE)
+        super().__init__(NODE_NAME, **kwargs)
+        self._declare()
+        self._start(self.create_publisher)
+        self._active = True
+
+    def _destroy_publisher(self, pub: Any) -> None:
+        self.destroy_publisher(pub)
+
+
+class RiskLifecycleNode(_RiskAssessment, LifecycleNode):
+    """risk_node as a managed node: ``configure`` loads the parameters and the road and creates the topics,
+    ``activate`` starts taking input and publishing, ``deactivate`` stops both, ``cleanup`` removes the topics.
+    A configure that fails (a bad parameter file, a missing road) leaves the node unconfigured and says why."""
+
+    def __init__(self, **kwargs: Any) -> None:
+        kwargs.setdefault("namespace", NAMESPACE)
+        super().__init__(NODE_NAME, **kwargs)
+        self._declare()
+
+    def _destroy_publisher(self, pub: Any) -> None:
+        self.destroy_lifecycle_publisher(pub)
+
+    def on_configure(self, state: LifecycleState) -> TransitionCallbackReturn:
+        try:
+            self._start(self.create_lifecycle_publisher)
+        except Exception as exc:  # noqa: BLE001  (a failed transition, reported; the node stays unconfigured)
+            self.get_logger().error(f"configure failed: {rcl_message(exc)}")
+            self._stop()
+            return TransitionCallbackReturn.FAILURE
+        return TransitionCallbackReturn.SUCCESS
+
+    def on_activate(self, state: LifecycleState) -> TransitionCallbackReturn:
+        self._last_input_ns = self._now_ns()     # the stale timeout counts from activation
+        self._active = True
+        return super().on_activate(state)
+
+    def on_deactivate(self, state: LifecycleState) -> TransitionCallbackReturn:
+        self._active = False
+        self._pending = self._pending_message = None
+        return super().on_deactivate(state)
+
+    def on_cleanup(self, state: LifecycleState) -> TransitionCallbackReturn:
+        self._stop()
+        return TransitionCallbackReturn.SUCCESS
+
+    def on_shutdown(self, state: LifecycleState) -> TransitionCallbackReturn:
+        self._stop()
+        return TransitionCallbackReturn.SUCCESS
+
+
+LIFECYCLE_PROG = "risk_lifecycle_node"
+
+
+def usage(prog: str = NODE_NAME) -> str:
     """``risk_node --help``: what the node does, its topics and parameters."""
-    params = "\n".join(f"  {name:<18} {descriptor.description}" + (f" (default {default!r})" if default
+    params = "\n".join(f"  {name:<26} {descriptor.description}" + (f" (default {default!r})" if default
                                                                      is not FROM_PARAMETER_FILE else "")
                        for name, (default, descriptor) in PARAMETERS.items())
-    return (f"usage: {NODE_NAME} [--ros-args [-p NAME:=VALUE]... [--params-file FILE] [-r FROM:=TO]...]\n\n"
-            f"{(__doc__ or '').strip()}\n\nparameters:\n{params}\n")
+    topics = "\n".join(f"  {name:<26} {what}" for name, what in (
+        (OBJECTS_TOPIC, "input (subscribed, sensor-data QoS): the type input_format names"),
+        (RISK_TOPIC, "per-vehicle risk (sensor_msgs/PointCloud2, reliable)"),
+        (MARKERS_TOPIC, "risk boxes (visualization_msgs/MarkerArray) with publish_markers"),
+        (MIRROR_TOPIC, "the assessed Autoware objects (the input's type) with publish_mirror"),
+        (DIAGNOSTICS_TOPIC, "diagnostic_msgs/DiagnosticArray at 1 Hz")))
+    managed = ("\nA managed (lifecycle) node: configure, then activate, to start.\n" if prog == LIFECYCLE_PROG
+               else "")
+    return (f"usage: {prog} [--ros-args [-p NAME:=VALUE]... [--params-file FILE] [-r FROM:=TO]...]\n\n"
+            f"{(__doc__ or '').strip()}\n{managed}\ntopics (relative to the namespace, default {NAMESPACE}):\n"
+            f"{topics}\n\nparameters:\n{params}\n")
 
 
-def main(args: Sequence[str] | None = None) -> int:
-    """Run risk_node until SIGINT/SIGTERM; returns 0 on a clean stop, 1 on a start-up error."""
+def main(args: Sequence[str] | None = None, node_class: Callable[[], Node] = RiskNode, prog: str = NODE_NAME) -> int:
+    """Run the node until SIGINT/SIGTERM; returns 0 on a clean stop, 1 on a start-up error."""
     own = list(args or [])[1:]
     own = own[:own.index("--ros-args")] if "--ros-args" in own else own
     if "-h" in own or "--help" in own:
-        print(usage(), end="")
+        print(usage(prog), end="")
         return 0
     with contextlib.ExitStack() as session:
         try:
             stop = session.enter_context(ros_session(list(args) if args is not None else None))
         except RosArgumentError as exc:
-            print(f"{NODE_NAME}: error: {exc}", file=sys.stderr, flush=True)
+            print(f"{prog}: error: {exc}", file=sys.stderr, flush=True)
             return 1
         try:
-            node = RiskNode()
+            node = node_class()
         except Exception as exc:  # noqa: BLE001  (start-up errors: one clear line, no traceback)
-            print(f"{NODE_NAME}: error: {rcl_message(exc)}", file=sys.stderr, flush=True)
+            print(f"{prog}: error: {rcl_message(exc)}", file=sys.stderr, flush=True)
             return 1
         executor = SingleThreadedExecutor()
         executor.add_node(node)
@@ -418,8 +574,13 @@ def main(args: Sequence[str] | None = None) -> int:
 
 
 def cli() -> None:
-    """Console-script wrapper."""
+    """Console-script wrapper: risk_node."""
     sys.exit(main(sys.argv))
+
+
+def lifecycle_cli() -> None:
+    """Console-script wrapper: risk_lifecycle_node."""
+    sys.exit(main(sys.argv, RiskLifecycleNode, LIFECYCLE_PROG))
 
 
 if __name__ == "__main__":

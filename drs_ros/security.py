@@ -41,12 +41,12 @@ from drs_ros.cli.common import parser
 PROG = "drs_ros.security"
 DEFAULT_ENCLAVE = "/drs/risk_node"
 CURVE = "prime256v1"
-NODE = "risk_node"
+NODE = "drs/risk_node"      # the node's fully qualified name (default namespace /drs), without the leading /
 
-# The node's DDS topics (ROS topic /a/b is DDS topic rt/a/b; a service's request and reply topics are
-# rq/NODE/NAMERequest and rr/NODE/NAMEReply).
-PUBLISHED = ("rt/drs/risk", "rt/drs/markers", "rt/diagnostics", "rt/rosout", "rt/parameter_events",
-             f"rr/{NODE}/*Reply")
+# The node's DDS topics in its default namespace (ROS topic /a/b is DDS topic rt/a/b; a service's request
+# and reply topics are rq/NODE/NAMERequest and rr/NODE/NAMEReply).
+PUBLISHED = ("rt/drs/risk", "rt/drs/markers", "rt/drs/risk_objects", "rt/diagnostics", "rt/rosout",
+             "rt/parameter_events", f"rr/{NODE}/*Reply")
 SUBSCRIBED = ("rt/drs/objects", "rt/clock", f"rq/{NODE}/*Request")
 
 

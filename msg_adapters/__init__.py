@@ -1,8 +1,17 @@
-"""Message adapters: PointCloud2 / MarkerArray <-> model arrays, for rclpy and rosbags messages alike.
+"""Message adapters: object messages (PointCloud2, MarkerArray, Autoware TrackedObjects / DetectedObjects,
+derived_object_msgs ObjectArray) <-> model arrays, and risk -> messages, for rclpy and rosbags messages alike.
 
-No rclpy import happens here; :func:`rclpy_types` imports it when called.
+No rclpy import happens here; :func:`rclpy_types` imports it when called. The standard object messages'
+definitions are in :mod:`msg_adapters.interfaces`.
 """
 
+from msg_adapters.autoware import (
+    detected_objects_to_frame,
+    frame_to_detected_objects,
+    frame_to_tracked_objects,
+    tracked_objects_to_frame,
+)
+from msg_adapters.derived_objects import frame_to_object_array, object_array_to_frame
 from msg_adapters.errors import AdapterError
 from msg_adapters.objects import (
     OBJECT_DTYPE,
@@ -20,11 +29,15 @@ from msg_adapters.risk import (
     risk_to_cloud,
     risk_to_markers,
 )
-from msg_adapters.types import MessageTypes, rclpy_types, rosbags_types
+from msg_adapters.track_ids import DetectionAssociation, UuidTrackIds
+from msg_adapters.types import MessageTypes, rclpy_types, rosbags_types, rosbags_typestore
+from msg_adapters.writers import OBJECT_TYPES, frame_to_message
 
 __all__ = [
-    "OBJECT_DTYPE", "RISK_DTYPE", "AdapterError", "DecodedObjects", "MessageTypes", "array_to_cloud",
-    "cloud_dtype", "cloud_to_array", "cloud_to_frame", "frame_to_markers",
-    "frame_to_objects", "markers_to_frame", "objects_to_frame", "packed_dtype", "rclpy_types",
-    "risk_to_array", "risk_to_cloud", "risk_to_markers", "rosbags_types",
+    "OBJECT_DTYPE", "OBJECT_TYPES", "RISK_DTYPE", "AdapterError", "DecodedObjects", "DetectionAssociation",
+    "MessageTypes", "UuidTrackIds", "array_to_cloud", "cloud_dtype", "cloud_to_array", "cloud_to_frame",
+    "detected_objects_to_frame", "frame_to_detected_objects", "frame_to_markers", "frame_to_message",
+    "frame_to_object_array", "frame_to_objects", "frame_to_tracked_objects", "markers_to_frame",
+    "object_array_to_frame", "objects_to_frame", "packed_dtype", "rclpy_types", "risk_to_array", "risk_to_cloud",
+    "risk_to_markers", "rosbags_types", "rosbags_typestore", "tracked_objects_to_frame",
 ]

@@ -55,6 +55,8 @@ class DecodedObjects:
     has_yaw: bool
     rejected: Counter = field(default_factory=Counter)
     error: str | None = None
+    # Row k of ``frame`` is the message's object source_index[k] (a MarkerArray's: among its ADD cubes).
+    source_index: np.ndarray = field(default_factory=lambda: np.empty(0, np.intp))
 
 
 def frame_to_objects(frame: VehicleFrame) -> np.ndarray:
@@ -150,7 +152,7 @@ def objects_to_frame(points: np.ndarray, max_objects: int = 5000) -> DecodedObje
         id=p["id"], x=p["x"], y=p["y"], yaw=yaw, v=speed, a=accel, length=p["length"], width=p["width"],
         cls_=p["class"] if "class" in names else None, lane=p["lane"] if "lane" in names else None,
         validate=False)
-    return DecodedObjects(frame, rejected=rejected, **flags)
+    return DecodedObjects(frame, rejected=rejected, **flags, source_index=keep)
 
 
 def cloud_to_frame(msg: Any, max_objects: int = 5000) -> DecodedObjects:
@@ -163,8 +165,18 @@ def cloud_to_frame(msg: Any, max_objects: int = 5000) -> DecodedObjects:
     return objects_to_frame(points, max_objects)
 
 
-def _yaw_from_quaternion(q: Any) -> float:
+def yaw_from_quaternion(q: Any) -> float:
+    """The rotation about z of a geometry_msgs/Quaternion (its yaw in ZYX Euler angles)."""
     return math.atan2(2.0 * (q.w * q.z + q.x * q.y), 1.0 - 2.0 * (q.y * q.y + q.z * q.z))
+
+
+def footprint_extents(px: np.ndarray, py: np.ndarray, yaw: float) -> tuple[float, float]:
+    """Length and width of the points' bounding box along and across heading ``yaw`` (0, 0 without points)."""
+    if px.size == 0:
+        return 0.0, 0.0
+    c, s = math.cos(yaw), math.sin(yaw)
+    along, across = c * px + s * py, -s * px + c * py
+    return float(np.ptp(along)), float(np.ptp(across))
 
 
 def markers_to_frame(msg: Any, max_objects: int = 5000) -> DecodedObjects:
@@ -177,7 +189,7 @@ def markers_to_frame(msg: Any, max_objects: int = 5000) -> DecodedObjects:
     for k, m in enumerate(cubes):
         points[k]["id"] = m.id % 2**32
         points[k]["x"], points[k]["y"] = m.pose.position.x, m.pose.position.y
-        points[k]["yaw"] = _yaw_from_quaternion(m.pose.orientation)
+        points[k]["yaw"] = yaw_from_quaternion(m.pose.orientation)
         points[k]["length"], points[k]["width"] = m.scale.x, m.scale.y
         points[k]["lane"] = -1
     # Markers carry no velocity: drop the velocity fields so that they are estimated.

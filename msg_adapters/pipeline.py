@@ -1,6 +1,6 @@
 """Incoming object messages -> frames ready for assessment, as risk_node and the replay both do it.
 
-Per message: decode (PointCloud2 or MarkerArray), check the frame id and the
+Per message: decode (any of :data:`INPUT_MSGTYPES`), check the frame id and the
 stamp order, validate the objects, estimate what the message lacks. Every
 rejection is counted by reason in :attr:`ObjectPipeline.rejected`. After the
 assessment, :func:`settled` tells which vehicles' advice may be published.
@@ -15,17 +15,48 @@ from typing import Any
 import numpy as np
 
 from drs_ros.model import RiskFrame, VehicleFrame
+from msg_adapters.autoware import (
+    DETECTED_OBJECTS,
+    TRACKED_OBJECTS,
+    detected_objects_to_frame,
+    tracked_objects_to_frame,
+)
+from msg_adapters.derived_objects import OBJECT_ARRAY, object_array_to_frame
 from msg_adapters.estimation import LateFrameError, TrackEstimator
 from msg_adapters.objects import DecodedObjects, cloud_to_frame, markers_to_frame
-from msg_adapters.types import NS_PER_S
+from msg_adapters.track_ids import DetectionAssociation, UuidTrackIds
+from msg_adapters.types import MARKER_ARRAY, NS_PER_S, POINTCLOUD2
 
 REASON_FRAME_ID = "wrong_frame_id"
 REASON_LATE = "late_frame"
-INPUT_FORMATS = ("cloud", "markers")
+# input_format -> the message type it reads.
+INPUT_MSGTYPES = {
+    "cloud": POINTCLOUD2, "markers": MARKER_ARRAY, "autoware_tracked": TRACKED_OBJECTS,
+    "autoware_detected": DETECTED_OBJECTS, "derived_objects": OBJECT_ARRAY,
+}
+INPUT_FORMATS = tuple(INPUT_MSGTYPES)
+
+
+def input_format_of(msgtype: str) -> str:
+    """The input_format that reads ``msgtype``.
+
+    Raises:
+        ValueError: If none does.
+    """
+    for name, known in INPUT_MSGTYPES.items():
+        if known == msgtype:
+            return name
+    raise ValueError(f"no input format reads {msgtype}; known: {', '.join(INPUT_MSGTYPES.values())}")
+
+
+def check_input_format(input_format: str) -> None:
+    """Raises: ValueError naming the formats, if ``input_format`` is none of them."""
+    if input_format not in INPUT_FORMATS:
+        raise ValueError(f"input_format must be one of {' | '.join(INPUT_FORMATS)}, got {input_format!r}")
 
 
 def message_stamp_ns(msg: Any) -> int:
-    """Header stamp of a PointCloud2, or of the first marker of a MarkerArray (0 if none)."""
+    """Header stamp of an object message (MarkerArray: of its first marker; 0 if it has none)."""
     header = msg.header if hasattr(msg, "header") else (msg.markers[0].header if msg.markers else None)
     if header is None:
         return 0
@@ -51,6 +82,7 @@ class InputFrame:
     stamp_ns: int
     frame: VehicleFrame
     estimating: np.ndarray
+    source_index: np.ndarray      # row k of frame is the message's object source_index[k]
 
 
 def settled(item: InputFrame, risk: RiskFrame) -> np.ndarray:
@@ -72,19 +104,22 @@ class ObjectPipeline:
 
     Args:
         frame_id: The only accepted header frame id.
-        input_format: ``cloud`` (PointCloud2) or ``markers`` (MarkerArray).
+        input_format: One of :data:`INPUT_FORMATS`.
         max_objects: Messages with more objects are dropped.
         track_timeout: Seconds after which an unseen track is forgotten.
+        min_existence_probability: Autoware objects less likely to exist are dropped (counted).
     """
 
     def __init__(self, frame_id: str = "map", input_format: str = "cloud", max_objects: int = 5000,
-                 track_timeout: float = 1.0) -> None:
-        if input_format not in INPUT_FORMATS:
-            raise ValueError(f"input_format must be cloud or markers, got {input_format!r}")
+                 track_timeout: float = 1.0, min_existence_probability: float = 0.0) -> None:
+        check_input_format(input_format)
         self.frame_id = frame_id
         self.input_format = input_format
         self.max_objects = max_objects
+        self.min_existence_probability = min_existence_probability
         self.estimator = TrackEstimator(track_timeout)
+        self.uuid_ids = UuidTrackIds()
+        self.association = DetectionAssociation()
         self.rejected: Counter = Counter()
         self.last_error: str | None = None      # why the last wholly refused message was refused
 
@@ -95,8 +130,7 @@ class ObjectPipeline:
             self.rejected[REASON_FRAME_ID] += 1
             return None
         stamp_ns = message_stamp_ns(msg)
-        decoded: DecodedObjects = (cloud_to_frame(msg, self.max_objects) if self.input_format == "cloud"
-                                   else markers_to_frame(msg, self.max_objects))
+        decoded = self._decode(msg, stamp_ns)
         self.rejected.update(decoded.rejected)
         if decoded.error:
             self.last_error = decoded.error
@@ -110,7 +144,19 @@ class ObjectPipeline:
             return None
         complete = decoded.has_velocity and decoded.has_acceleration and decoded.has_yaw
         estimating = (np.zeros(len(frame), dtype=bool) if complete else ~self.estimator.warm(frame.id))
-        return InputFrame(stamp_ns, frame, estimating)
+        return InputFrame(stamp_ns, frame, estimating, decoded.source_index)
+
+    def _decode(self, msg: Any, stamp_ns: int) -> DecodedObjects:
+        fmt, limit = self.input_format, self.max_objects
+        if fmt == "cloud":
+            return cloud_to_frame(msg, limit)
+        if fmt == "markers":
+            return markers_to_frame(msg, limit)
+        if fmt == "autoware_tracked":
+            return tracked_objects_to_frame(msg, self.uuid_ids, stamp_ns, limit, self.min_existence_probability)
+        if fmt == "autoware_detected":
+            return detected_objects_to_frame(msg, self.association, stamp_ns, limit, self.min_existence_probability)
+        return object_array_to_frame(msg, limit)
 
     @property
     def resets(self) -> int:

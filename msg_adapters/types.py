@@ -7,13 +7,19 @@ A :class:`MessageTypes` hides that; rclpy is imported only by :func:`rclpy_types
 
 from __future__ import annotations
 
+import importlib
+import math
 from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
 
+from msg_adapters.errors import AdapterError
+
 NS_PER_S = 1_000_000_000
+POINTCLOUD2 = "sensor_msgs/msg/PointCloud2"
+MARKER_ARRAY = "visualization_msgs/msg/MarkerArray"
 
 
 @dataclass(frozen=True)
@@ -29,8 +35,19 @@ class MessageTypes:
     name: str
     classes: dict[str, type]
     to_bytes: Callable[[np.ndarray], Any]
+    floats: Callable[[Any], Any]                   # what a float64[] field wants
+    load: Callable[[str], type] | None = None      # finds a class not in ``classes`` (kept there after)
 
     def cls(self, msgtype: str) -> type:
+        """The class of ``pkg/msg/Name``.
+
+        Raises:
+            AdapterError: If this provider has no such message (its package is not installed).
+        """
+        if msgtype not in self.classes:
+            if self.load is None:
+                raise AdapterError(f"{self.name} has no message type {msgtype}", "not_installed")
+            self.classes[msgtype] = self.load(msgtype)
         return self.classes[msgtype]
 
     def time(self, stamp_ns: int) -> Any:
@@ -49,20 +66,27 @@ class MessageTypes:
     def clock(self, stamp_ns: int) -> Any:
         return self.cls("rosgraph_msgs/msg/Clock")(clock=self.time(stamp_ns))
 
+    def vector3(self, x: float = 0.0, y: float = 0.0, z: float = 0.0) -> Any:
+        return self.cls("geometry_msgs/msg/Vector3")(x=float(x), y=float(y), z=float(z))
+
+    def pose(self, x: float, y: float, z: float, yaw: float) -> Any:
+        """A geometry_msgs/Pose at (x, y, z) heading ``yaw`` about z."""
+        c = self.cls
+        half = 0.5 * float(yaw)
+        return c("geometry_msgs/msg/Pose")(
+            position=c("geometry_msgs/msg/Point")(x=float(x), y=float(y), z=float(z)),
+            orientation=c("geometry_msgs/msg/Quaternion")(x=0.0, y=0.0, z=math.sin(half), w=math.cos(half)))
+
     def marker(self, *, header: Any, ns: str, id: int, type: int, action: int, x: float, y: float, z: float,
                yaw: float, scale: tuple[float, float, float], rgba: tuple[float, float, float, float],
                text: str = "", lifetime_ns: int = 0) -> Any:
         """A complete visualization_msgs/Marker (every field set, as rosbags requires)."""
         c = self.cls
-        half = 0.5 * yaw
-        pose = c("geometry_msgs/msg/Pose")(
-            position=c("geometry_msgs/msg/Point")(x=float(x), y=float(y), z=float(z)),
-            orientation=c("geometry_msgs/msg/Quaternion")(x=0.0, y=0.0, z=float(np.sin(half)),
-                                                          w=float(np.cos(half))))
+        pose = self.pose(x, y, z, yaw)
         sec, nsec = divmod(int(lifetime_ns), NS_PER_S)
         return c("visualization_msgs/msg/Marker")(
             header=header, ns=ns, id=int(id), type=int(type), action=int(action), pose=pose,
-            scale=c("geometry_msgs/msg/Vector3")(x=float(scale[0]), y=float(scale[1]), z=float(scale[2])),
+            scale=self.vector3(*scale),
             color=c("std_msgs/msg/ColorRGBA")(r=float(rgba[0]), g=float(rgba[1]), b=float(rgba[2]),
                                               a=float(rgba[3])),
             lifetime=c("builtin_interfaces/msg/Duration")(sec=sec, nanosec=nsec), frame_locked=False,
@@ -85,14 +109,43 @@ MSGTYPES = (
 )
 
 
-def rosbags_types(typestore: Any = None) -> MessageTypes:
-    """Providers backed by a rosbags typestore (ROS 2 Jazzy by default)."""
-    if typestore is None:
-        from rosbags.typesys import Stores, get_typestore
+def rosbags_typestore() -> Any:
+    """A ROS 2 Jazzy rosbags typestore with the standard object messages of :mod:`msg_adapters.interfaces`."""
+    from rosbags.typesys import Stores, get_typestore
 
-        typestore = get_typestore(Stores.ROS2_JAZZY)
-    return MessageTypes("rosbags", {m: typestore.types[m] for m in MSGTYPES},
-                        lambda arr: np.ascontiguousarray(arr, dtype=np.uint8))
+    from msg_adapters.interfaces import register
+
+    return register(get_typestore(Stores.ROS2_JAZZY))
+
+
+def rosbags_types(typestore: Any = None) -> MessageTypes:
+    """Providers backed by a rosbags typestore (default :func:`rosbags_typestore`)."""
+    store = rosbags_typestore() if typestore is None else typestore
+
+    def load(msgtype: str) -> type:
+        if msgtype not in store.types:
+            raise AdapterError(f"the rosbags typestore has no message type {msgtype}", "not_installed")
+        return store.types[msgtype]
+
+    return MessageTypes("rosbags", {m: store.types[m] for m in MSGTYPES},
+                        lambda arr: np.ascontiguousarray(arr, dtype=np.uint8),
+                        lambda values: np.asarray(values, dtype=np.float64), load)
+
+
+def rclpy_class(msgtype: str) -> type:
+    """The rclpy class of ``pkg/msg/Name``.
+
+    Raises:
+        AdapterError: If the package is not installed for rclpy.
+    """
+    package, kind, name = msgtype.split("/")
+    try:
+        return getattr(importlib.import_module(f"{package}.{kind}"), name)
+    except (ImportError, AttributeError):
+        raise AdapterError(
+            f"message type {msgtype} is not installed for rclpy: build it with `python -m "
+            f"msg_adapters.interfaces.build` (`make` does), or source a ROS workspace that has {package}",
+            "not_installed") from None
 
 
 def rclpy_types() -> MessageTypes:
@@ -108,4 +161,5 @@ def rclpy_types() -> MessageTypes:
     classes = (Time, Duration, Header, ColorRGBA, PointField, PointCloud2, Clock, Point, Quaternion, Pose,
                Vector3, Marker, MarkerArray, DiagnosticArray, DiagnosticStatus, KeyValue, CompressedImage,
                MeshFile)
-    return MessageTypes("rclpy", dict(zip(MSGTYPES, classes, strict=True)), lambda arr: arr.tobytes())
+    return MessageTypes("rclpy", dict(zip(MSGTYPES, classes, strict=True)), lambda arr: arr.tobytes(),
+                        lambda values: [float(v) for v in values], rclpy_class)

@@ -7,7 +7,10 @@ Steps (objects): ``{"set": {NAME: VALUE}}`` sets parameters in one request (resu
 "rate_hz": R, "frame_id": F}`` publishes K frames of N objects on /drs/objects; ``{"diagnostics": {KEY: MIN}}``
 waits for a /diagnostics status whose integer values are at least MIN and prints all its values;
 ``{"risk": N}`` waits for N /drs/risk messages and prints their point counts and stamps; ``{"graph": NODE}`` prints the
-topics NODE publishes and subscribes to and the services it offers. Every wait ends after
+topics NODE (a fully qualified name, ``/drs/risk_node``) publishes and subscribes to and the services it offers;
+``{"lifecycle": TRANSITION}`` asks the (lifecycle) node for a transition (configure, activate, deactivate,
+cleanup, active_shutdown, ...) and prints whether it succeeded; ``{"state": true}`` prints its state;
+``{"spin": S}`` takes messages for S seconds. Every wait ends after
 DRS_CLIENT_TIMEOUT_S (default 30) seconds.
 """
 
@@ -22,6 +25,8 @@ from typing import Any
 import numpy as np
 import rclpy
 from diagnostic_msgs.msg import DiagnosticArray
+from lifecycle_msgs.msg import Transition
+from lifecycle_msgs.srv import ChangeState, GetState
 from rclpy.node import Node
 from rclpy.parameter import Parameter, parameter_value_to_python
 from rclpy.parameter_client import AsyncParameterClient
@@ -32,6 +37,7 @@ from drs_ros.model import VehicleFrame
 from msg_adapters import array_to_cloud, frame_to_objects, rclpy_types
 
 TIMEOUT_S = float(os.environ.get("DRS_CLIENT_TIMEOUT_S", "30"))
+RISK_NODE = "/drs/risk_node"      # risk_node's fully qualified name in its default namespace
 
 
 def _frame(kind: str, n: int) -> VehicleFrame:
@@ -44,7 +50,7 @@ def _frame(kind: str, n: int) -> VehicleFrame:
 class Client:
     def __init__(self, node: Node) -> None:
         self.node = node
-        self.params = AsyncParameterClient(node, "risk_node")
+        self.params = AsyncParameterClient(node, RISK_NODE)
         self.diagnostics: list[dict[str, str]] = []
         self.risk: list[int] = []
         self.risk_stamps: list[int] = []
@@ -92,9 +98,11 @@ class Client:
             rclpy.spin_once(self.node, timeout_sec=0.1)
         return {"diagnostics": self.diagnostics[-1] if self.diagnostics else None, "timeout": True}
 
-    def graph(self, name: str) -> dict:
+    def graph(self, fqn: str) -> dict:
+        namespace, name = fqn.rsplit("/", 1)
+        namespace = namespace or "/"
         deadline = time.monotonic() + TIMEOUT_S
-        while name not in self.node.get_node_names() and time.monotonic() < deadline:
+        while (name, namespace) not in self.node.get_node_names_and_namespaces() and time.monotonic() < deadline:
             rclpy.spin_once(self.node, timeout_sec=0.1)
         time.sleep(1.0)      # let discovery of the node's endpoints settle
         rclpy.spin_once(self.node, timeout_sec=0.1)
@@ -103,9 +111,24 @@ class Client:
             return sorted(topic for topic, _ in pairs)
 
         return {"graph": {
-            "publishers": names(self.node.get_publisher_names_and_types_by_node(name, "/")),
-            "subscriptions": names(self.node.get_subscriber_names_and_types_by_node(name, "/")),
-            "services": names(self.node.get_service_names_and_types_by_node(name, "/"))}}
+            "publishers": names(self.node.get_publisher_names_and_types_by_node(name, namespace)),
+            "subscriptions": names(self.node.get_subscriber_names_and_types_by_node(name, namespace)),
+            "services": names(self.node.get_service_names_and_types_by_node(name, namespace))}}
+
+    def lifecycle(self, transition: str) -> dict:
+        """Ask risk_node (a lifecycle node) for a transition by label (configure, activate, ...)."""
+        request = ChangeState.Request()
+        request.transition.id = getattr(Transition, f"TRANSITION_{transition.upper()}")
+        client = self.node.create_client(ChangeState, f"{RISK_NODE}/change_state")
+        client.wait_for_service(TIMEOUT_S)
+        result = self._wait(client.call_async(request))
+        return {"lifecycle": transition, "ok": bool(result and result.success)}
+
+    def state(self) -> dict:
+        client = self.node.create_client(GetState, f"{RISK_NODE}/get_state")
+        client.wait_for_service(TIMEOUT_S)
+        result = self._wait(client.call_async(GetState.Request()))
+        return {"state": result.current_state.label if result else None}
 
     def wait_risk(self, n: int) -> dict:
         deadline = time.monotonic() + TIMEOUT_S
@@ -134,6 +157,15 @@ def main() -> None:
             out = client.wait_diagnostics(step["diagnostics"])
         elif "graph" in step:
             out = client.graph(step["graph"])
+        elif "lifecycle" in step:
+            out = client.lifecycle(step["lifecycle"])
+        elif "state" in step:
+            out = client.state()
+        elif "spin" in step:
+            end = time.monotonic() + float(step["spin"])
+            while time.monotonic() < end:
+                rclpy.spin_once(node, timeout_sec=0.1)
+            out = {"spun": step["spin"]}
         else:
             out = client.wait_risk(step["risk"])
         print(json.dumps(out), flush=True)

@@ -114,7 +114,7 @@ def test_bag_whose_topic_has_the_wrong_type(tmp_path):
         bag.write(OBJECTS_TOPIC, 10**9, rosbags_types().clock(10**9))
     res = run("bag", "replay", bad, "--out", tmp_path / "out")
     assert_one_error_line(
-        res, "topic /drs/objects has type rosgraph_msgs/msg/Clock, expected sensor_msgs/msg/PointCloud2")
+        res, "topic /drs/objects has type rosgraph_msgs/msg/Clock, which no input format reads")
     assert not (tmp_path / "out").exists()
     assert_one_error_line(run("bag", "info", tmp_path / "missing"), "no such bag")
     (tmp_path / "notabag").mkdir()

@@ -62,13 +62,12 @@ def test_ament_index_resolves_risk_node(colcon_install):
 @requires_netns
 def test_ros2_run_with_params_file_wildcard_key(colcon_install, tmp_path):
     params = tmp_path / "params.yaml"
-    params.write_text("/**:\n  ros__parameters:\n    input_topic: /tracker/objects\n    rate_hz: 20.0\n"
-                      "    publish_markers: true\n")
+    params.write_text("/**:\n  ros__parameters:\n    rate_hz: 20.0\n    publish_markers: true\n")
     exe = _ros2_run_path(colcon_install)
     res = run_in_netns(f"""
 set +eu   # colcon's setup.bash reads unset variables
 source {colcon_install}/setup.bash
-{exe} --ros-args --params-file {params} > {tmp_path}/node.log 2>&1 &
+{exe} --ros-args --params-file {params} -r objects:=/tracker/objects > {tmp_path}/node.log 2>&1 &
 NODE=$!
 for i in $(seq 100); do grep -q "risk_node:" {tmp_path}/node.log && break; sleep 0.1; done
 sleep 0.5
@@ -88,7 +87,7 @@ cat {tmp_path}/node.log
 def test_bad_node_parameter_is_one_clear_line(tmp_path):
     res = run_in_netns(f"set +e; $PY -m drs_ros.node --ros-args -p input_format:=lidar 2> {tmp_path}/err.log; "
                        f"echo rc=$?; cat {tmp_path}/err.log", timeout=60)
-    assert "rc=1" in res.stdout and "input_format must be cloud or markers" in res.stdout
+    assert "rc=1" in res.stdout and "input_format must be one of cloud | markers | autoware_tracked" in res.stdout
     assert "Traceback" not in res.stdout
 
 
@@ -101,6 +100,9 @@ def test_pip_wheel_carries_data_files_and_scripts(tmp_path):
     data = [n for n in names if ".data/data/" in n]
     assert any(n.endswith("share/ament_index/resource_index/packages/drs_ros") for n in data)
     assert any(n.endswith("share/drs_ros/config/risk_node.yaml") for n in data)
+    # The interface definitions travel as package data: rosbags reads them in an installed package.
+    assert "msg_adapters/interfaces/autoware_perception_msgs/msg/TrackedObjects.msg" in names
+    assert "msg_adapters/interfaces/derived_object_msgs/CMakeLists.txt" in names
     assert any(n.endswith("share/drs_ros/package.xml") for n in data)
     entry_points = zipfile.ZipFile(wheel).read(next(n for n in names if n.endswith("entry_points.txt"))).decode()
     for script in ("risk_node", "drs_bag", "drs_assess", "drs_simulate", "drs_pairs", "drs_demo"):
@@ -130,7 +132,8 @@ def test_declared_dependencies_agree_with_the_pins():
             "scipy"} <= declared
 
 
-SCRIPTS = ("risk_node", "drs_bag", "drs_assess", "drs_simulate", "drs_pairs", "drs_demo", "drs_calibrate")
+SCRIPTS = ("risk_node", "risk_lifecycle_node", "drs_bag", "drs_assess", "drs_simulate", "drs_pairs", "drs_demo",
+           "drs_calibrate")
 
 
 @requires_netns
@@ -166,6 +169,15 @@ def test_the_wheel_installs_into_a_fresh_venv_and_every_command_runs(tmp_path):
     assert res.returncode == 0, res.stderr
     res = subprocess.run([str(bin_ / "drs_bag"), "info", str(bag)], capture_output=True, text=True, timeout=120)
     assert res.returncode == 0 and "101 msgs" in res.stdout, res.stdout + res.stderr
+    # An Autoware bag, converted and replayed from the installed package's definitions (nothing built here).
+    aw = tmp_path / "aw"
+    res = subprocess.run([str(bin_ / "drs_bag"), "convert", "--format", "scene", "--objects-type", "autoware_tracked",
+                          str(ROOT / "test" / "fixtures" / "scene_sumo_highway.csv"), "--out", str(aw)],
+                         capture_output=True, text=True, timeout=300, cwd=elsewhere)
+    assert res.returncode == 0, res.stderr
+    res = subprocess.run([str(bin_ / "drs_bag"), "replay", str(aw), "--out", str(tmp_path / "aw_out")],
+                         capture_output=True, text=True, timeout=300, cwd=elsewhere)
+    assert res.returncode == 0 and "101 frames (0 skipped)" in res.stdout, res.stdout + res.stderr
     res = run_in_netns(f"cd {elsewhere}\n{bin_ / 'risk_node'} --ros-args -p rate_Hz:=1.0 2> err.log || "
                        f"echo rc=$?; cat err.log", timeout=120)
     assert "rc=1" in res.stdout and "unknown parameter(s) rate_Hz" in res.stdout, res.stdout + res.stderr
@@ -182,3 +194,17 @@ def test_package_xml_declares_every_ros_package_the_code_imports():
                                        text, flags=re.M))
         ros_packages |= set(re.findall(r'"([a-z_]+_msgs|builtin_interfaces)/msg/', text))
     assert ros_packages and ros_packages <= declared, sorted(ros_packages - declared)
+
+
+def test_colcon_skips_interface_packages_an_underlay_already_has(tmp_path):
+    # The venv (make built both packages into it) stands for a sourced ROS installation: colcon, asked to build
+    # the interface packages, finds them there and installs nothing of its own.
+    env = dict(os.environ, PATH=f"{BIN}:{os.environ['PATH']}", AMENT_PREFIX_PATH=sys.prefix)
+    res = subprocess.run([str(BIN / "colcon"), "build", "--base-paths", str(ROOT / "msg_adapters" / "interfaces"),
+                          "--cmake-args", "-DBUILD_TESTING=OFF"], cwd=tmp_path, env=env, capture_output=True,
+                         text=True, timeout=600)
+    assert res.returncode == 0, res.stdout + res.stderr
+    for package in ("autoware_perception_msgs", "derived_object_msgs"):
+        log = (tmp_path / "log" / "latest_build" / package / "stdout.log").read_text()
+        assert f"{package} is already installed in {Path(sys.prefix).resolve()}: not building it again" in log
+        assert not list((tmp_path / "install" / package).glob("lib/*.so"))

@@ -213,12 +213,12 @@ def test_live_parameter_changes_apply_or_are_refused_with_a_reason(tmp_path):
     garbage.write_text("lines: [1, 2\n")
     steps = [
         {"set": {"rate_hz": 5.0}},
-        {"set": {"input_topic": "/elsewhere"}},
+        {"set": {"input_format": "markers"}},
         {"set": {"params_file": str(tmp_path / "missing.yaml")}},
         {"set": {"road_file": str(garbage)}},
         {"set": {"level_caution": -5.0}},                       # below the file's warning threshold
         {"set": {"level_caution": -0.5, "level_warning": -1.0}},
-        {"get": ["rate_hz", "input_topic", "params_file", "level_caution", "level_warning"]},
+        {"get": ["rate_hz", "input_format", "params_file", "level_caution", "level_warning"]},
         {"set": {"max_objects": 3}},
         {"publish": "line", "objects": 10, "count": 2},
         {"diagnostics": {"rejected_too_many_objects": 2}},
@@ -231,7 +231,7 @@ def test_live_parameter_changes_apply_or_are_refused_with_a_reason(tmp_path):
     assert "missing.yaml" in reasons[2] and "garbage.yaml" in reasons[3]
     assert "level_thresholds" in reasons[4]
     values = lines[6]["get"]
-    assert values["rate_hz"] == 5.0 and values["input_topic"] == "/drs/objects" and values["params_file"] == ""
+    assert values["rate_hz"] == 5.0 and values["input_format"] == "cloud" and values["params_file"] == ""
     assert values["level_caution"] == -0.5 and values["level_warning"] == -1.0
     assert int(lines[-1]["diagnostics"]["rejected_too_many_objects"]) >= 2      # max_objects 3 took effect
     assert "parameters changed: rate_hz=5.0" in log and "refused params_file" in log

@@ -72,21 +72,22 @@ def _dds(ros_topic: str) -> str:
 
 @requires_netns
 def test_permissions_grant_exactly_the_topics_the_node_uses(tmp_path):
-    # The node with every optional endpoint (markers, /clock), as the live graph shows it.
+    # The node with every optional endpoint (markers, the Autoware mirror, /clock), as the live graph shows it.
     res = run_in_netns(f"""
-$PY -m drs_ros.node --ros-args -p publish_markers:=true -p use_sim_time:=true > {tmp_path}/node.log 2>&1 &
+$PY -m drs_ros.node --ros-args -p publish_markers:=true -p use_sim_time:=true -p input_format:=autoware_tracked \
+    -p publish_mirror:=true > {tmp_path}/node.log 2>&1 &
 NODE=$!
-$PY -m test.ros_client '[{{"graph": "risk_node"}}]' > {tmp_path}/graph.json
+$PY -m test.ros_client '[{{"graph": "/drs/risk_node"}}]' > {tmp_path}/graph.json
 kill -INT $NODE; wait $NODE
 """, timeout=120)
     assert res.returncode == 0, res.stdout + res.stderr
     graph = json.loads((tmp_path / "graph.json").read_text())["graph"]
     published = {_dds(t) for t in graph["publishers"]}
     subscribed = {_dds(t) for t in graph["subscriptions"]}
-    services = [s.rsplit("/", 1)[-1] for s in graph["services"] if s.startswith("/risk_node/")]
-    assert services and all(s.startswith("/risk_node/") for s in graph["services"])
-    published |= {f"rr/risk_node/{s}Reply" for s in services}
-    subscribed |= {f"rq/risk_node/{s}Request" for s in services}
+    services = [s.rsplit("/", 1)[-1] for s in graph["services"] if s.startswith("/drs/risk_node/")]
+    assert services and all(s.startswith("/drs/risk_node/") for s in graph["services"])
+    published |= {f"rr/drs/risk_node/{s}Reply" for s in services}
+    subscribed |= {f"rq/drs/risk_node/{s}Request" for s in services}
 
     def covered(names, patterns):
         return {n for n in names if any(fnmatch.fnmatchcase(n, p) for p in patterns)}
@@ -175,6 +176,8 @@ def test_tls_uplink(tmp_path, tls_files, case):
     # wiretap on the loopback interface. Delivered: risk frames reach the uplink; in clear: the frame id is on
     # the wire.
     delivered, in_clear = CASES[case]
+    # The uplink waits longer where delivery is expected: a TCP client's connection retries to a server that
+    # started after it took more than 8 s once in a few runs here.
     node_profile, server_profile = _profiles(tls_files, case)
     (tmp_path / "uplink.xml").write_text(server_profile)
     node_env = ""
@@ -189,7 +192,7 @@ sleep 0.3
 {node_env} $PY -m drs_ros.node --ros-args -p frame_id:={MARKER} > {tmp_path}/node.log 2>&1 &
 NODE=$!
 set +e
-FASTRTPS_DEFAULT_PROFILES_FILE={tmp_path}/uplink.xml DRS_CLIENT_TIMEOUT_S=8 \\
+FASTRTPS_DEFAULT_PROFILES_FILE={tmp_path}/uplink.xml DRS_CLIENT_TIMEOUT_S={20 if delivered else 8} \\
   $PY -m test.ros_client '{json.dumps(steps)}' > {tmp_path}/uplink.jsonl
 kill -INT $NODE; wait $NODE; kill $TAP
 """, timeout=180)

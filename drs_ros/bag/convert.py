@@ -1,4 +1,5 @@
-"""Recordings -> rosbag2 MCAP bags with ``/drs/objects``, ``/clock`` and optionally markers."""
+"""Recordings -> rosbag2 MCAP bags with ``/drs/objects`` (of any writable objects type), ``/clock``, optionally
+markers."""
 
 from __future__ import annotations
 
@@ -18,7 +19,9 @@ from drs_ros.bag.layout import (
     TIME_OFFSET_KEY,
 )
 from drs_ros.data import Recording
-from msg_adapters import array_to_cloud, frame_to_markers, frame_to_objects, rosbags_types
+from msg_adapters import frame_to_markers, rosbags_types
+from msg_adapters.pipeline import INPUT_MSGTYPES
+from msg_adapters.writers import OBJECT_TYPES, frame_to_message
 
 # Bags start no earlier than this (s): a stamp of 0 reads as "time not set" to ROS tools.
 MIN_START = 1.0
@@ -33,9 +36,9 @@ def default_time_offset(recording: Recording) -> float:
 
 
 def recording_to_bag(recording: Recording, out: str | Path, markers: bool = False, frame_id: str = "map",
-                     time_offset: float | None = None,
-                     progress: Callable[[Iterable], Iterable] | None = None) -> dict[str, int]:
-    """Write a recording as a bag: one ``/drs/objects`` PointCloud2 and one ``/clock`` per frame.
+                     time_offset: float | None = None, progress: Callable[[Iterable], Iterable] | None = None,
+                     objects_type: str = "cloud") -> dict[str, int]:
+    """Write a recording as a bag: one ``/drs/objects`` message and one ``/clock`` per frame.
 
     Header stamps and bag timestamps are the frame times plus ``time_offset``
     (default: :func:`default_time_offset`), recorded with the source in
@@ -49,6 +52,8 @@ def recording_to_bag(recording: Recording, out: str | Path, markers: bool = Fals
         frame_id: Header frame id.
         time_offset: Seconds added to every frame time.
         progress: Wraps the frame iterator (a progress bar).
+        objects_type: The message type of ``/drs/objects``: ``cloud`` (PointCloud2), ``autoware_tracked``
+            (TrackedObjects), ``autoware_detected`` (DetectedObjects) or ``derived_objects`` (ObjectArray).
 
     Returns:
         Message counts by topic.
@@ -56,6 +61,8 @@ def recording_to_bag(recording: Recording, out: str | Path, markers: bool = Fals
     Raises:
         BagError: If ``out`` exists or the recording is empty.
     """
+    if objects_type not in OBJECT_TYPES:
+        raise BagError(f"objects type must be one of {', '.join(OBJECT_TYPES)}, got {objects_type!r}")
     if len(recording) == 0:
         raise BagError(f"{recording.source or 'recording'}: no frames to write")
     offset = default_time_offset(recording) if time_offset is None else time_offset
@@ -66,14 +73,14 @@ def recording_to_bag(recording: Recording, out: str | Path, markers: bool = Fals
     if recording.estimated:
         custom[ESTIMATED_KEY] = ESTIMATED_NOTE.format(fields=", ".join(recording.estimated))
     with write_bag(out, road=recording.road, custom_data=custom) as bag:
-        _write_frames(bag, recording, markers, frame_id, offset, types, progress)
+        _write_frames(bag, recording, markers, frame_id, offset, types, progress, objects_type)
         return dict(bag.counts)
 
 
 def _write_frames(bag: BagWriter, recording: Recording, markers: bool, frame_id: str, offset: float, types,
-                  progress) -> None:
+                  progress, objects_type: str) -> None:
     bag.add_topic(CLOCK_TOPIC)
-    bag.add_topic(OBJECTS_TOPIC)
+    bag.add_topic(OBJECTS_TOPIC, INPUT_MSGTYPES[objects_type])
     if markers:
         bag.add_topic(OBJECTS_MARKERS_TOPIC)
     frames: Iterable = recording
@@ -82,6 +89,6 @@ def _write_frames(bag: BagWriter, recording: Recording, markers: bool, frame_id:
     for t, frame in frames:
         stamp = round((t + offset) * NS_PER_S)
         bag.write(CLOCK_TOPIC, stamp, types.clock(stamp))
-        bag.write(OBJECTS_TOPIC, stamp, array_to_cloud(frame_to_objects(frame), stamp, frame_id, types))
+        bag.write(OBJECTS_TOPIC, stamp, frame_to_message(objects_type, frame, stamp, frame_id, types))
         if markers:
             bag.write(OBJECTS_MARKERS_TOPIC, stamp, frame_to_markers(frame, stamp, frame_id, types))

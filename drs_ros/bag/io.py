@@ -14,15 +14,14 @@ from drs_ros.bag.errors import BagError
 from drs_ros.bag.layout import RECORDING_MARKER, ROAD_FILE, TIME_OFFSET_KEY, TOPIC_TYPES
 from drs_ros.data.atomic import atomic_path, process_alive
 from drs_ros.model import Road, RoadError, load_road, save_road
+from msg_adapters.types import rosbags_typestore
 
 
 def typestore() -> Any:
-    """The ROS 2 Jazzy typestore (cached)."""
+    """The ROS 2 Jazzy typestore with the standard object messages (cached)."""
     global _TYPESTORE
     if _TYPESTORE is None:
-        from rosbags.typesys import Stores, get_typestore
-
-        _TYPESTORE = get_typestore(Stores.ROS2_JAZZY)
+        _TYPESTORE = rosbags_typestore()
     return _TYPESTORE
 
 
@@ -231,13 +230,14 @@ class BagReader:
     def end_ns(self) -> int:
         return int(self._reader.end_time)
 
-    def require(self, topic: str, msgtype: str | None = None) -> TopicInfo:
-        """The topic, checked to exist with the expected type.
+    def require(self, topic: str, msgtype: str | None = None, any_type: bool = False) -> TopicInfo:
+        """The topic, checked to exist with the expected type (default: the project's layout's, if it has one;
+        ``any_type``: not checked).
 
         Raises:
             BagError: If the topic is missing or has another type.
         """
-        msgtype = msgtype or TOPIC_TYPES.get(topic)
+        msgtype = None if any_type else msgtype or TOPIC_TYPES.get(topic)
         info = self.topics.get(topic)
         if info is None:
             raise BagError(f"{self.path}: no topic {topic} (has: {', '.join(sorted(self.topics)) or 'none'})")

@@ -2,7 +2,10 @@
 
 from __future__ import annotations
 
-from msg_adapters.types import NS_PER_S as NS_PER_S  # re-exported: its one definition
+# Re-exported: their one definition.
+from msg_adapters.types import MARKER_ARRAY as MARKER_ARRAY
+from msg_adapters.types import NS_PER_S as NS_PER_S
+from msg_adapters.types import POINTCLOUD2 as POINTCLOUD2
 
 OBJECTS_TOPIC = "/drs/objects"
 OBJECTS_MARKERS_TOPIC = "/drs/objects_markers"
@@ -11,8 +14,6 @@ RISK_TOPIC = "/drs/risk"
 RISK_MARKERS_TOPIC = "/drs/markers"
 DIAGNOSTICS_TOPIC = "/diagnostics"
 
-POINTCLOUD2 = "sensor_msgs/msg/PointCloud2"
-MARKER_ARRAY = "visualization_msgs/msg/MarkerArray"
 CLOCK = "rosgraph_msgs/msg/Clock"
 DIAGNOSTIC_ARRAY = "diagnostic_msgs/msg/DiagnosticArray"
 

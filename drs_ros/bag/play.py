@@ -47,7 +47,7 @@ def play(bag_path: str | Path, rate: float = 1.0, loop: bool = False, clock: boo
         available = bag.topics
         wanted = list(topics) if topics else sorted(available)
         for topic in wanted:
-            bag.require(topic, None)
+            bag.require(topic, any_type=True)
         if clock:
             wanted = [t for t in wanted if t != CLOCK_TOPIC]
         published = dict.fromkeys(wanted, 0)

@@ -1,4 +1,5 @@
-"""Offline replay: every ``/drs/objects`` frame of a bag through the assessment, no DDS, no rclpy.
+"""Offline replay: every ``/drs/objects`` frame of a bag (any input format) through the assessment, no DDS, no
+rclpy.
 
 The frames go through :class:`msg_adapters.pipeline.ObjectPipeline`, exactly as
 in ``risk_node``, so a live run and a replay of the same bag give the same outputs.
@@ -10,6 +11,7 @@ import time
 from collections.abc import Callable, Iterable
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 import yaml
@@ -17,7 +19,6 @@ import yaml
 from drs_ros.bag.errors import BagError
 from drs_ros.bag.io import read_bag, write_bag
 from drs_ros.bag.layout import (
-    MARKER_ARRAY,
     NS_PER_S,
     OBJECTS_MARKERS_TOPIC,
     OBJECTS_TOPIC,
@@ -29,7 +30,7 @@ from drs_ros.data import Recording, risk_table, write_table
 from drs_ros.model import ParameterFile, RiskFrame, Road, assess
 from drs_ros.model.drs import LEVEL_NAMES
 from msg_adapters import objects_to_frame, risk_to_cloud, risk_to_markers, rosbags_types
-from msg_adapters.pipeline import ObjectPipeline, message_frame_id, settled
+from msg_adapters.pipeline import INPUT_MSGTYPES, ObjectPipeline, input_format_of, message_frame_id, settled
 from msg_adapters.pointcloud import cloud_to_array
 
 TABLE_NAME = "risk.parquet"
@@ -91,8 +92,17 @@ class ReplaySummary:
         }
 
 
+def _objects_format(bag: Any) -> str:
+    info = bag.require(OBJECTS_TOPIC, any_type=True)
+    try:
+        return input_format_of(info.msgtype)
+    except ValueError:
+        raise BagError(f"{bag.path}: topic {OBJECTS_TOPIC} has type {info.msgtype}, which no input format reads "
+                       f"(known: {', '.join(INPUT_MSGTYPES.values())})") from None
+
+
 def replay_bag(bag_path: str | Path, out: str | Path, config: ParameterFile, road: Road | None = None,
-               markers: bool = False, input_format: str = "cloud", frame_id: str = "map",
+               markers: bool = False, input_format: str | None = None, frame_id: str = "map",
                progress: Callable[[Iterable, int], Iterable] | None = None) -> ReplaySummary:
     """Assess every input frame of a bag and write an output bag plus a table and a summary.
 
@@ -107,14 +117,20 @@ def replay_bag(bag_path: str | Path, out: str | Path, config: ParameterFile, roa
         config: DRS parameter file.
         road: Road; default the bag's ``road.yaml``.
         markers: Also write ``/drs/markers``.
-        input_format: ``cloud`` or ``markers``.
+        input_format: One of :data:`msg_adapters.pipeline.INPUT_FORMATS`; ``markers`` reads
+            ``/drs/objects_markers``; default: the format of ``/drs/objects``'s message type.
         frame_id: Accepted input frame id.
         progress: Wraps the message iterator and its length (a progress bar).
 
     Raises:
         BagError: Missing bag or topic, wrong topic type, ``out`` exists.
     """
-    topic, msgtype = (OBJECTS_TOPIC, POINTCLOUD2) if input_format == "cloud" else (OBJECTS_MARKERS_TOPIC, MARKER_ARRAY)
+    with read_bag(bag_path) as bag:
+        input_format = input_format or _objects_format(bag)
+    topic = OBJECTS_MARKERS_TOPIC if input_format == "markers" else OBJECTS_TOPIC
+    msgtype = INPUT_MSGTYPES.get(input_format)
+    if msgtype is None:
+        raise BagError(f"input format must be one of {', '.join(INPUT_MSGTYPES)}, got {input_format!r}")
     types = rosbags_types()
     pipeline = ObjectPipeline(frame_id=frame_id, input_format=input_format, max_objects=2**31)
     summary = ReplaySummary(str(bag_path))

@@ -23,6 +23,8 @@ from drs_ros.bag.errors import BagError
 from drs_ros.bag.layout import ESTIMATED_NOTE
 from drs_ros.cli.common import parser, progress, run
 from drs_ros.cli.inputs import FORMAT_HELP, add_input_options, load_input
+from msg_adapters.pipeline import INPUT_FORMATS
+from msg_adapters.writers import OBJECT_TYPES
 
 PROG = "drs_bag"
 
@@ -34,7 +36,7 @@ def _convert(args) -> int:
         raise BagError(f"{args.out} exists; refusing to overwrite")
     recording = load_input(args)
     counts = recording_to_bag(recording, args.out, markers=args.markers, frame_id=args.frame_id,
-                              time_offset=args.time_offset,
+                              time_offset=args.time_offset, objects_type=args.objects_type,
                               progress=lambda it: progress(it, total=len(recording), desc="writing", unit="frame"))
     print(f"{PROG}: {len(recording)} frames, {recording.n_rows} objects -> {args.out} "
           f"({', '.join(f'{k}: {v}' for k, v in counts.items())})")
@@ -129,6 +131,10 @@ def main(argv: Sequence[str] | None = None) -> int:
                        epilog=FORMAT_HELP, formatter_class=ap.formatter_class)
     add_input_options(p)
     p.add_argument("--out", required=True, type=Path, help="bag directory to create")
+    p.add_argument("--objects-type", choices=OBJECT_TYPES, default="cloud",
+                   help="message type of /drs/objects: cloud (sensor_msgs/PointCloud2, the default), "
+                        "autoware_tracked (autoware_perception_msgs/TrackedObjects), autoware_detected "
+                        "(DetectedObjects) or derived_objects (derived_object_msgs/ObjectArray)")
     p.add_argument("--markers", action="store_true", help="also write /drs/objects_markers (MarkerArray)")
     p.add_argument("--frame-id", default="map", help="header frame id (default map)")
     p.add_argument("--time-offset", type=float, default=None,
@@ -152,8 +158,9 @@ def main(argv: Sequence[str] | None = None) -> int:
                    help="DRS parameter YAML (default: the project's default set, see README)")
     p.add_argument("--road", type=Path, default=None, help="road YAML (default: the bag's road.yaml)")
     p.add_argument("--markers", action="store_true", help="also write /drs/markers")
-    p.add_argument("--input-format", choices=("cloud", "markers"), default="cloud",
-                   help="read /drs/objects (cloud) or /drs/objects_markers (markers)")
+    p.add_argument("--input-format", choices=INPUT_FORMATS, default=None,
+                   help="how to read the objects: markers reads /drs/objects_markers, the others /drs/objects "
+                        "(default: the format of /drs/objects's message type)")
     p.add_argument("--frame-id", default="map", help="accepted input frame id (default map)")
     p.set_defaults(func=_replay)
 
