@@ -13,7 +13,7 @@ help:
 	@echo "make run    - set up .venv, play the SUMO highway bag into risk_node over loopback, record /drs/risk"
 	@echo "make test   - set up .venv, run the whole test suite"
 	@echo "make lint   - ruff"
-	@echo "make bench  - benchmark scripts (JSON on stdout)"
+	@echo "make bench  - the benchmark scripts that need no DDS (JSON on stdout)"
 	@echo "make keystore - SROS2 keystore for risk_node's enclave in ./keystore (SECURITY.md)"
 	@echo "make venv   - only the set-up: .venv, and the interface packages built into it"
 
@@ -41,8 +41,10 @@ test: $(STAMP)
 lint: $(STAMP)
 	$(BIN)/ruff check .
 
+# The benchmarks that need no DDS (node_latency.py and soak.py start risk_node: run them by hand).
+BENCHES := core_tick replay dense calibration vs_sumo scale
 bench: $(STAMP)
-	$(BIN)/python bench/core_tick.py
+	@for b in $(BENCHES); do echo "# bench/$$b.py"; $(BIN)/python bench/$$b.py || exit 1; done
 
 KEYSTORE ?= keystore
 keystore: $(STAMP)

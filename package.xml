@@ -29,7 +29,8 @@
   <exec_depend>python3-scipy</exec_depend>
   <exec_depend>python3-matplotlib</exec_depend>
   <exec_depend>python3-tqdm</exec_depend>
-  <!-- rosbags, mcap and mcap-ros2-support have no rosdep keys: pip install . (setup.py) installs them. -->
+  <!-- rosbags, mcap, mcap-ros2-support and dask[distributed] (batch work) have no rosdep keys here:
+       pip install . (setup.py) installs them. -->
 
   <test_depend>python3-pytest</test_depend>
 

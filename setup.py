@@ -9,12 +9,14 @@ PACKAGE = "drs_ros"
 RUNTIME = [
     "numpy>=2.2.6,<3", "pyyaml>=6.0.3,<7", "pandas>=2.3.3,<3", "pyarrow>=22.0.0,<23", "matplotlib>=3.10.7,<4",
     "tqdm>=4.70.1,<5", "rosbags>=0.11.9,<0.12", "mcap>=1.6.0,<2", "mcap-ros2-support>=0.6.0,<0.7",
-    "scipy>=1.15.3,<2",
+    "scipy>=1.15.3,<2", "dask[distributed]>=2026.8.0,<2027", "distributed>=2026.8.0,<2027",
 ]
 # ROS 2 Jazzy from the PyPI wheels (risk_node, drs_bag play/record); a system ROS installation provides them too.
 ROS = ["ros-jazzy-rclpy>=7.1.6,<8", "ros-jazzy-rmw-fastrtps-cpp>=8.4.3,<9", "ros-jazzy-common-interfaces>=5.3.6,<6",
        "ros-jazzy-ament-index-python>=1.8.1,<2"]
 TEST = ["pytest>=9.2.0,<10", "hypothesis>=6.170.15,<7", "ruff==0.17.5", "mypy==2.4.1"]
+# Real SUMO for bench/vs_sumo.py and its test.
+SUMO = ["libsumo>=1.28.0,<1.29", "eclipse-sumo>=1.28.0,<1.29"]
 
 setup(
     name=PACKAGE,
@@ -30,7 +32,7 @@ setup(
         *[(f"share/{PACKAGE}/{bag.rstrip('/')}", sorted(glob(f"{bag}*"))) for bag in sorted(glob("bags/*/"))],
     ],
     install_requires=["setuptools", *RUNTIME],
-    extras_require={"ros": ROS, "test": TEST},
+    extras_require={"ros": ROS, "test": TEST, "sumo": SUMO},
     zip_safe=True,
     maintainer="drs_ros maintainers",
     maintainer_email="drs-ros@example.org",

@@ -17,6 +17,8 @@ from test.netns import netns_available
     ("bench/replay.py", {"replay_x_realtime"}),
     ("bench/calibration.py", {"fit_s", "sim_steps_per_s"}),
     ("bench/dense.py", {"max_field_sources", "cases"}),
+    ("bench/scale.py", {"replay", "per_pair", "highd_projection"}),
+    ("bench/vs_sumo.py", {"cases", "max_position_difference_m", "follower_steps_per_s"}),
     pytest.param("bench/node_latency.py", {"latency_ms", "missed_ticks"},
                  marks=pytest.mark.skipif(not netns_available(), reason="needs a private network namespace")),
     pytest.param("bench/soak.py", {"frames_sent", "frames_answered", "latency_ms", "rss_mb"},
@@ -29,13 +31,16 @@ def test_bench_smoke(script, keys):
     assert keys <= set(data)
     for value in data.values():
         if isinstance(value, dict):
-            for v in value.values():
-                for x in v.values() if isinstance(v, dict) else [v]:
-                    _check_measured(x)
+            _check_measured(value)
 
 
 def _check_measured(x) -> None:
-    """A measured time or rate is > 0, a count >= 0; text (diagnostics) and None (not enough data) pass."""
+    """A measured time or rate is > 0, a count >= 0 (at any depth); text (diagnostics) and None (not enough
+    data) pass."""
+    if isinstance(x, dict):
+        for v in x.values():
+            _check_measured(v)
+        return
     if isinstance(x, bool) or x is None or isinstance(x, str):
         return
     assert x > 0 if isinstance(x, float) else x >= 0, x

@@ -117,12 +117,12 @@ def test_declared_dependencies_agree_with_the_pins():
     for line in (ROOT / "requirements.txt").read_text().splitlines():
         line = line.split("#", 1)[0].strip()
         if line:
-            name, version = line.split("==")
-            pins[name.lower()] = version
+            pinned = Requirement(line)
+            pins[pinned.name.lower()] = str(pinned.specifier).removeprefix("==")
     namespace: dict = {}
     source = (ROOT / "setup.py").read_text()
     exec(source[:source.index("setup(")].replace("from setuptools import find_packages, setup", ""), namespace)
-    for spec in namespace["RUNTIME"] + namespace["ROS"] + namespace["TEST"]:
+    for spec in namespace["RUNTIME"] + namespace["ROS"] + namespace["TEST"] + namespace["SUMO"]:
         req = Requirement(spec)
         assert req.name.lower() in pins, f"{req.name} is declared in setup.py but not pinned in requirements.txt"
         assert req.specifier.contains(pins[req.name.lower()]), (spec, pins[req.name.lower()])

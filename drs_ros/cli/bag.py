@@ -53,11 +53,28 @@ def _info(args) -> int:
     return 0
 
 
+def _replay_many(args) -> int:
+    from drs_ros.bag.batch import TABLE_NAME, replay_many
+
+    report = replay_many(args.bag, args.out, params=args.params, road=args.road, markers=args.markers,
+                         input_format=args.input_format, frame_id=args.frame_id, workers=args.workers,
+                         scheduler=args.scheduler, progress=progress)
+    rows = sum(r["rows"] for r in report.results.values())
+    print(f"{PROG}: {len(report.results)} bags, {rows} rows ({report.describe('replayed')}) -> "
+          f"{args.out / TABLE_NAME}")
+    return 0
+
+
 def _replay(args) -> int:
     from drs_ros.bag.replay import replay_bag
     from drs_ros.model import load_parameters, load_road
     from drs_ros.paths import DEFAULT_DRS_PARAMETERS, shipped
 
+    if len(args.bag) > 1:
+        return _replay_many(args)
+    if args.workers is not None or args.scheduler is not None:
+        raise BagError("--workers and --scheduler replay several bags; one bag replays here")
+    args.bag = args.bag[0]
     config = load_parameters(args.params or shipped(DEFAULT_DRS_PARAMETERS))
     road = load_road(args.road) if args.road else None
     summary = replay_bag(args.bag, args.out, config, road=road, markers=args.markers,
@@ -151,9 +168,12 @@ def main(argv: Sequence[str] | None = None) -> int:
 
     p = sub.add_parser("replay", help="offline assessment of a bag", description="Run the DRS assessment over "
                        "every /drs/objects frame of a bag without DDS. OUTDIR is a bag with /drs/risk (and "
-                       "/drs/markers with --markers) plus risk.parquet, risk.csv and summary.yaml.")
-    p.add_argument("bag", type=Path, help="input bag directory")
-    p.add_argument("--out", required=True, type=Path, help="output directory (must not exist)")
+                       "/drs/markers with --markers) plus risk.parquet, risk.csv and summary.yaml. Several bags run in "
+                       "parallel on Dask (a local cluster, or --scheduler), one such folder each inside OUTDIR plus "
+                       "replays.csv; rerun the same command to finish a batch that was killed.")
+    p.add_argument("bag", type=Path, nargs="+", help="input bag directory (several: replayed in parallel on Dask)")
+    p.add_argument("--out", required=True, type=Path, help="output directory (must not exist; several bags: a "
+                   "folder with one replay per bag and replays.csv, resumed when it holds an earlier run)")
     p.add_argument("--params", type=Path, default=None,
                    help="DRS parameter YAML (default: the project's default set, see README)")
     p.add_argument("--road", type=Path, default=None, help="road YAML (default: the bag's road.yaml)")
@@ -162,6 +182,10 @@ def main(argv: Sequence[str] | None = None) -> int:
                    help="how to read the objects: markers reads /drs/objects_markers, the others /drs/objects "
                         "(default: the format of /drs/objects's message type)")
     p.add_argument("--frame-id", default="map", help="accepted input frame id (default map)")
+    p.add_argument("--workers", type=int, default=None, help="several bags: local Dask worker processes "
+                   "(default: one per CPU)")
+    p.add_argument("--scheduler", default=None, metavar="tcp://HOST:PORT", help="several bags: run on this Dask "
+                   "scheduler (workers need drs_ros and the bags at the same paths)")
     p.set_defaults(func=_replay)
 
     p = sub.add_parser("play", help="publish a bag (rclpy)", description="Publish the recorded messages as "

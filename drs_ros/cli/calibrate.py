@@ -77,6 +77,10 @@ def _load(args) -> tuple[list, list]:
 
 
 def _fit(args) -> int:
+    if args.per_pair:
+        return _fit_per_pair(args)
+    if args.workers is not None or args.scheduler is not None:
+        raise CalibrationError("--workers and --scheduler run --per-pair fits; a single fit runs here")
     pairs, issues = _load(args)
     if args.out.exists() and not args.force:
         raise FileExistsError(f"{args.out} exists; refusing to overwrite (use --force)")
@@ -108,6 +112,20 @@ def _fit(args) -> int:
           f"{rec['iterations_run'] - rec['global_iterations_run']} refinement iterations "
           f"(global phase {rec['global_objective_m']:.4f} m), {state}; "
           f"{len(issues)} validation findings {issue_counts(issues)} -> {args.out} (trace {trace_path})")
+    return 0
+
+
+def _fit_per_pair(args) -> int:
+    from drs_ros.calibrate.per_pair import TABLE_FILE, PerPairSettings, fit_per_pair
+
+    pairs, issues = _load(args)
+    settings = PerPairSettings(args.model, str(args.bounds) if args.bounds else None, args.optimizer,
+                               args.particles, args.iterations, args.refine_iterations, args.seed)
+    report = fit_per_pair(pairs, settings, args.out, workers=args.workers, scheduler=args.scheduler,
+                          progress=progress)
+    fitted = sum(r["status"] == "ok" for r in report.results.values())
+    print(f"{PROG}: {args.model} per pair: {fitted} of {len(report.results)} pairs fitted collision-free "
+          f"({report.describe('fitted')}), {len(issues)} validation findings -> {args.out / TABLE_FILE}")
     return 0
 
 
@@ -407,8 +425,17 @@ def main(argv: Sequence[str] | None = None) -> int:
     p.add_argument("--split-seed", type=int, default=SPLIT_SEED, help=f"train/test split seed (default {SPLIT_SEED})")
     p.add_argument("--train-fraction", type=float, default=TRAIN_FRACTION,
                    help=f"share of the pairs fitted on (default {TRAIN_FRACTION:g})")
-    p.add_argument("--out", required=True, type=Path, help="parameter YAML to write")
+    p.add_argument("--out", required=True, type=Path, help="parameter YAML to write (--per-pair: a folder)")
     p.add_argument("--force", action="store_true", help="overwrite --out")
+    p.add_argument("--per-pair", action="store_true",
+                   help="one parameter set per pair (each pair alone, the same seed and budget), on Dask; --out is "
+                        "a folder: per_pair.csv, summary.yaml (parameter distributions), "
+                        "parameter_distributions.png; rerun the same command to resume a killed batch")
+    p.add_argument("--workers", type=int, default=None,
+                   help="--per-pair: local Dask worker processes (default: one per CPU)")
+    p.add_argument("--scheduler", default=None, metavar="tcp://HOST:PORT",
+                   help="--per-pair: run on this Dask scheduler instead of a local cluster (workers need drs_ros and "
+                        "the pair files at the same paths)")
     p.set_defaults(func=_fit)
 
     p = sub.add_parser("evaluate", help="RMSE tables and boxplot", description="Per-pair RMSE of position, "

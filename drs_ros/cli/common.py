@@ -10,6 +10,7 @@ from collections.abc import Callable, Iterable, Sequence
 from typing import Any
 
 from drs_ros.bag.errors import BagError
+from drs_ros.batch import BatchError
 from drs_ros.calibrate.errors import CalibrationError
 from drs_ros.data.errors import DataError
 from drs_ros.model.errors import ModelError
@@ -40,7 +41,7 @@ def run(prog: str, main: Callable[[Sequence[str] | None], int], argv: Sequence[s
     try:
         return main(argv)
     except (DataError, ModelError, BagError, AdapterError, CalibrationError, MessageTypeError,
-            RosArgumentError, FileExistsError) as exc:
+            RosArgumentError, BatchError, FileExistsError) as exc:
         print(f"{prog}: error: {exc}", file=sys.stderr)
         return EXIT_INPUT_ERROR
     except OSError as exc:

@@ -1,0 +1,64 @@
+"""``drs_bag replay`` over many bags, on Dask (:mod:`drs_ros.batch`): one replay per bag in ``<out>/<bag name>/``
+and ``<out>/replays.csv``, a row per bag (frames, vehicles, rows, levels, minimum TTC: no timings, so that the
+table is the same whatever ran it). Rerunning the same command resumes a killed batch."""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Sequence
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import yaml
+
+from drs_ros.bag.errors import BagError
+from drs_ros.bag.replay import SUMMARY_NAME, replay_bag
+from drs_ros.batch import BatchReport, Item, run_items
+from drs_ros.data import write_table
+from drs_ros.data.atomic import atomic_path
+from drs_ros.model import load_parameters, load_road
+from drs_ros.model.drs import LEVEL_NAMES
+from drs_ros.paths import DEFAULT_DRS_PARAMETERS, shipped
+
+TABLE_NAME = "replays.csv"
+
+
+def replay_item(bag: str, target: str, params: str | None, road: str | None, markers: bool,
+                input_format: str | None, frame_id: str) -> dict[str, Any]:
+    """One bag's replay (on a worker); a replay already complete in ``target`` is read, not redone."""
+    done = Path(target) / SUMMARY_NAME
+    if done.is_file():
+        return dict(yaml.safe_load(done.read_text()))
+    config = load_parameters(params or shipped(DEFAULT_DRS_PARAMETERS))
+    summary = replay_bag(bag, target, config, road=load_road(road) if road else None, markers=markers,
+                         input_format=input_format, frame_id=frame_id)
+    return summary.to_mapping()
+
+
+def replay_many(bags: Sequence[Path], out: Path, params: Path | None = None, road: Path | None = None,
+                markers: bool = False, input_format: str | None = None, frame_id: str = "map",
+                workers: int | None = None, scheduler: str | None = None,
+                progress: Callable[..., Any] | None = None) -> BatchReport:
+    """Replay every bag on Dask into ``out`` and write ``replays.csv``.
+
+    Raises:
+        BagError: If two bags share a folder name.
+    """
+    names = [Path(b).resolve().name for b in bags]
+    if len(set(names)) != len(names):
+        raise BagError("bags to replay together need distinct folder names (their outputs are <out>/<name>)")
+    items = [Item(name, replay_item, (str(bag), str(out / name), str(params) if params else None,
+                                      str(road) if road else None, markers, input_format, frame_id))
+             for name, bag in zip(names, bags, strict=True)]
+    report = run_items(items, out, workers, scheduler, desc="replaying bags", progress=progress)
+    rows = list(report.results.values())
+    columns: dict[str, np.ndarray] = {
+        "bag": np.array(list(report.results), dtype=object),
+        **{key: np.array([r[key] for r in rows]) for key in ("frames", "frames_skipped", "vehicles", "rows",
+                                                              "withheld_estimating")},
+        **{f"level_{name}": np.array([r["levels"].get(name, 0) for r in rows]) for name in LEVEL_NAMES},
+        "min_ttc_s": np.array([np.nan if r["min_ttc_s"] is None else r["min_ttc_s"] for r in rows]),
+    }
+    with atomic_path(out / TABLE_NAME, overwrite=True) as tmp:
+        write_table(columns, tmp)
+    return report

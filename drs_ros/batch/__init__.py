@@ -1,0 +1,10 @@
+"""Batch work on Dask: many independent items (bags to replay, pairs to fit), a local cluster by default or an
+existing one, progress with ETA, resumable (finished items are kept and skipped on a rerun), and results that do
+not depend on how many workers ran them.
+
+Public API: :func:`run_items`, :class:`Item`, :class:`BatchError`, :func:`dask_client`.
+"""
+
+from drs_ros.batch.engine import BatchError, BatchReport, Item, dask_client, run_items
+
+__all__ = ["BatchError", "BatchReport", "Item", "dask_client", "run_items"]
