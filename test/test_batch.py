@@ -132,3 +132,23 @@ def test_many_bags_replay_on_dask_as_each_alone(tmp_path):
     assert (table["frames"] == 101).all()
     res = _cli("drs_ros.cli.bag", "replay", *bags, "--out", tmp_path / "out1", "--workers", 1)
     assert res.returncode == 0 and "none replayed, 3 finished earlier" in res.stdout, res.stdout + res.stderr
+
+
+def test_seeded_fits_on_dask_equal_the_single_fits_and_do_not_depend_on_the_workers(tmp_path):
+    from drs_ros.model import load_parameters
+
+    seeds = ["--seeds", "0", "3", "--model", "idm", "--pairs", FIXTURES / "pairs", *BUDGET, "--train-fraction", "1"]
+    for workers in (1, 2):
+        res = _cli("drs_ros.cli.calibrate", "fit", *seeds, "--workers", workers, "--out", tmp_path / f"s{workers}")
+        assert res.returncode == 0, res.stderr[-3000:]
+    assert (tmp_path / "s1" / "fits.csv").read_bytes() == (tmp_path / "s2" / "fits.csv").read_bytes()
+    # Seed 3 on Dask is the plain single fit with --seed 3.
+    res = _cli("drs_ros.cli.calibrate", "fit", "--seed", "3", *seeds[3:], "--out", tmp_path / "alone.yaml")
+    assert res.returncode == 0, res.stderr[-3000:]
+    alone = load_parameters(tmp_path / "alone.yaml")
+    batched = load_parameters(tmp_path / "s2" / "idm_seed3.yaml")
+    assert batched.parameters.to_mapping() == alone.parameters.to_mapping()
+    assert batched.fit["objective_m"] == alone.fit["objective_m"]
+    res = _cli("drs_ros.cli.calibrate", "select", *sorted((tmp_path / "s2").glob("*_seed*.yaml")), "--out-dir",
+               tmp_path / "chosen", "--suffix", "t")
+    assert res.returncode == 0, res.stderr[-3000:]

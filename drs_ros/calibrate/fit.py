@@ -5,6 +5,7 @@ from __future__ import annotations
 import time
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
+from pathlib import Path
 
 import numpy as np
 
@@ -14,7 +15,8 @@ from drs_ros.calibrate.objective import INFEASIBLE, Objective, check_properties
 from drs_ros.calibrate.pso import CONVERGENCE_RULE, OptimizationResult, differential_evolution, pso
 from drs_ros.calibrate.refine import refine
 from drs_ros.calibrate.validate import PairIssue
-from drs_ros.model import Guards, Pair, ParameterFile
+from drs_ros.data import atomic_path, write_table
+from drs_ros.model import Guards, Pair, ParameterFile, save_parameters
 from drs_ros.model import safety as safety_properties
 
 # The project's train/test split of a pair set: every fit, the joint fit and the held-out
@@ -180,3 +182,20 @@ def _refinement(objective: Objective, bounds: Bounds, result: OptimizationResult
     return OptimizationResult(local.x if better else result.x, min(local.fun, result.fun), result.trace + local.trace,
                               result.evaluations + local.evaluations, result.iterations + local.iterations,
                               local.converged, result.swaps, f"{optimizer}+refine")
+
+
+def save_fit(result: FitResult, path: Path, overwrite: bool = False) -> Path:
+    """Write a fit's parameter file (atomically) and its trace beside it (``PARAMS.trace.csv``); returns the
+    trace's path.
+
+    Raises:
+        FileExistsError: If ``path`` exists and ``overwrite`` is not set.
+    """
+    with atomic_path(path, overwrite=overwrite) as tmp:
+        save_parameters(result.parameters, tmp)
+    trace_path = path.with_suffix(".trace.csv")
+    with atomic_path(trace_path, overwrite=True) as tmp:
+        write_table({"iteration": np.arange(len(result.optimization.trace)),
+                     "phase": np.array(result.phases, dtype=object),
+                     "best_objective_m": np.array(result.optimization.trace)}, tmp)
+    return trace_path

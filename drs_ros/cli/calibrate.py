@@ -51,7 +51,7 @@ from drs_ros.calibrate import (
     validate_pairs,
     warning_validation,
 )
-from drs_ros.calibrate.fit import SPLIT_SEED, TRAIN_FRACTION
+from drs_ros.calibrate.fit import SPLIT_SEED, TRAIN_FRACTION, save_fit
 from drs_ros.calibrate.select import AGREE_TOLERANCE, select_fits
 from drs_ros.calibrate.validate import MIN_STEPS
 from drs_ros.cli.common import parser, progress, run
@@ -77,10 +77,14 @@ def _load(args) -> tuple[list, list]:
 
 
 def _fit(args) -> int:
+    if args.per_pair and args.seeds:
+        raise CalibrationError("--per-pair takes one --seed; --seeds fits the whole pair set once per seed")
     if args.per_pair:
         return _fit_per_pair(args)
+    if args.seeds:
+        return _fit_seeds(args)
     if args.workers is not None or args.scheduler is not None:
-        raise CalibrationError("--workers and --scheduler run --per-pair fits; a single fit runs here")
+        raise CalibrationError("--workers and --scheduler run --per-pair or --seeds fits; a single fit runs here")
     pairs, issues = _load(args)
     if args.out.exists() and not args.force:
         raise FileExistsError(f"{args.out} exists; refusing to overwrite (use --force)")
@@ -98,12 +102,7 @@ def _fit(args) -> int:
                      iterations=args.iterations, refine_iterations=refine_iterations, seed=args.seed,
                      train_fraction=args.train_fraction, split_seed=args.split_seed, bounds=bounds, issues=issues,
                      sources=[str(s) for s in args.pairs], callback=on_iteration)
-    with atomic_path(args.out, overwrite=args.force) as tmp:
-        save_parameters(result.parameters, tmp)
-    trace_path = args.out.with_suffix(".trace.csv")
-    write_table({"iteration": np.arange(len(result.optimization.trace)),
-                 "phase": np.array(result.phases, dtype=object),
-                 "best_objective_m": np.array(result.optimization.trace)}, trace_path)
+    trace_path = save_fit(result, args.out, overwrite=args.force)
     rec = result.parameters.fit
     state = "converged" if rec["converged"] else "NOT converged (raise --iterations / --refine-iterations)"
     bound = ", ".join(f"{k} on its {v} bound" for k, v in rec["on_bounds"].items()) or "none on a bound"
@@ -126,6 +125,25 @@ def _fit_per_pair(args) -> int:
     fitted = sum(r["status"] == "ok" for r in report.results.values())
     print(f"{PROG}: {args.model} per pair: {fitted} of {len(report.results)} pairs fitted collision-free "
           f"({report.describe('fitted')}), {len(issues)} validation findings -> {args.out / TABLE_FILE}")
+    return 0
+
+
+def _fit_seeds(args) -> int:
+    from drs_ros.calibrate.seeds import TABLE_FILE, SeedSettings, fit_seeds
+
+    pairs, issues = _load(args)
+    settings = SeedSettings(args.model, str(args.bounds) if args.bounds else None, args.optimizer, args.particles,
+                            args.iterations, args.refine_iterations, args.train_fraction, args.split_seed,
+                            tuple(str(s) for s in args.pairs))
+    report = fit_seeds(pairs, issues, settings, args.seeds, args.out, workers=args.workers,
+                       scheduler=args.scheduler, progress=progress)
+    results = list(report.results.values())
+    ok = [r for r in results if r["status"] == "ok"]
+    best = min(ok, key=lambda r: r["objective_m"], default=None)
+    best_text = f"; lowest objective {best['objective_m']:.4f} m (seed {best['seed']})" if best else ""
+    print(f"{PROG}: {args.model} x {len(results)} seeds: {len(ok)} collision-free, "
+          f"{sum(r['converged'] for r in ok)} converged ({report.describe('fitted')}){best_text} -> "
+          f"{args.out / TABLE_FILE}; choose with: {PROG} select {args.out}/*_seed*.yaml")
     return 0
 
 
@@ -431,11 +449,14 @@ def main(argv: Sequence[str] | None = None) -> int:
                    help="one parameter set per pair (each pair alone, the same seed and budget), on Dask; --out is "
                         "a folder: per_pair.csv, summary.yaml (parameter distributions), "
                         "parameter_distributions.png; rerun the same command to resume a killed batch")
+    p.add_argument("--seeds", type=int, nargs="+", default=None, metavar="SEED",
+                   help="fit once per optimiser seed (the same split and budget), on Dask; --out is a folder: "
+                        "<model>_seed<S>.yaml per seed and fits.csv, for 'select'; rerun to resume")
     p.add_argument("--workers", type=int, default=None,
-                   help="--per-pair: local Dask worker processes (default: one per CPU)")
+                   help="--per-pair / --seeds: local Dask worker processes (default: one per CPU)")
     p.add_argument("--scheduler", default=None, metavar="tcp://HOST:PORT",
-                   help="--per-pair: run on this Dask scheduler instead of a local cluster (workers need drs_ros and "
-                        "the pair files at the same paths)")
+                   help="--per-pair / --seeds: run on this Dask scheduler instead of a local cluster (workers need "
+                        "drs_ros; the pair files and --out at the same paths)")
     p.set_defaults(func=_fit)
 
     p = sub.add_parser("evaluate", help="RMSE tables and boxplot", description="Per-pair RMSE of position, "

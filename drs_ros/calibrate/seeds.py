@@ -1,0 +1,108 @@
+"""One model fitted with several optimiser seeds, on Dask: the runs ``drs_calibrate select`` chooses from.
+
+``fit_seeds`` runs :func:`drs_ros.calibrate.fit.fit` once per seed (the same pairs, split and budget) through
+:func:`drs_ros.batch.run_items` and writes into ``out``: ``<label>_seed<S>.yaml`` and its ``.trace.csv`` per
+seed, and ``fits.csv`` (seed, status, objective, convergence, file). A seed that finds no collision-free set is
+recorded as ``infeasible``. Finished seeds are kept in ``items/``: rerunning resumes.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Sequence
+from dataclasses import asdict, dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import yaml
+
+from drs_ros.batch import BatchReport, Item, run_items
+from drs_ros.calibrate.bounds import load_bounds, model_for
+from drs_ros.calibrate.errors import CalibrationError
+from drs_ros.calibrate.fit import fit, save_fit
+from drs_ros.calibrate.validate import PairIssue
+from drs_ros.data import write_table
+from drs_ros.data.atomic import atomic_path
+from drs_ros.model.simulate import Pair
+
+SETTINGS_FILE = "batch.yaml"
+TABLE_FILE = "fits.csv"
+
+
+@dataclass(frozen=True)
+class SeedSettings:
+    """What every seed's fit shares (recorded in ``batch.yaml``)."""
+
+    label: str
+    bounds: str | None
+    optimizer: str
+    particles: int | None
+    iterations: int | None
+    refine_iterations: int | None
+    train_fraction: float
+    split_seed: int
+    sources: tuple[str, ...]
+
+
+def fit_file(label: str, seed: int) -> str:
+    return f"{label.replace('-', '_')}_seed{seed}.yaml"
+
+
+def fit_seed(pairs: Sequence[Pair], issues: Sequence[PairIssue], settings: SeedSettings, seed: int,
+             out: str) -> dict[str, Any]:
+    """One seed's fit, written to ``out`` (runs on a worker)."""
+    bounds = load_bounds(model_for(settings.label).name, settings.bounds) if settings.bounds else None
+    try:
+        result = fit(settings.label, pairs, optimizer=settings.optimizer, particles=settings.particles,
+                     iterations=settings.iterations, refine_iterations=settings.refine_iterations, seed=seed,
+                     train_fraction=settings.train_fraction, split_seed=settings.split_seed, bounds=bounds,
+                     issues=issues, sources=settings.sources)
+    except CalibrationError as exc:
+        return {"seed": seed, "status": "infeasible", "reason": str(exc)}
+    path = Path(out) / fit_file(settings.label, seed)
+    save_fit(result, path, overwrite=True)
+    record = result.parameters.fit or {}
+    return {"seed": seed, "status": "ok", "objective_m": float(record["objective_m"]),
+            "converged": bool(record["converged"]), "file": path.name}
+
+
+def _check_settings(out: Path, settings: SeedSettings, seeds: Sequence[int]) -> None:
+    recorded = {**asdict(settings), "sources": list(settings.sources), "seeds": sorted(seeds)}
+    path = out / SETTINGS_FILE
+    if path.is_file():
+        if yaml.safe_load(path.read_text()) != recorded:
+            raise CalibrationError(f"{out} holds fits with other settings, seeds or data ({path}); use another "
+                                   "--out, or the same options to resume it")
+        return
+    if out.exists() and any(out.iterdir()):
+        raise CalibrationError(f"{out} exists and is not a folder of seeded fits; refusing to write into it")
+    out.mkdir(parents=True, exist_ok=True)
+    with atomic_path(path) as tmp:
+        tmp.write_text(yaml.safe_dump(recorded, sort_keys=True))
+
+
+def fit_seeds(pairs: Sequence[Pair], issues: Sequence[PairIssue], settings: SeedSettings, seeds: Sequence[int],
+              out: Path, workers: int | None = None, scheduler: str | None = None,
+              progress: Callable[..., Any] | None = None) -> BatchReport:
+    """Fit once per seed on Dask (resuming a batch in ``out``) and write ``fits.csv``.
+
+    Raises:
+        CalibrationError: On repeated seeds, or ``out`` holding something else.
+    """
+    if len(set(seeds)) != len(seeds):
+        raise CalibrationError("--seeds must not repeat a seed")
+    _check_settings(out, settings, seeds)
+    items = [Item(f"seed{seed}", fit_seed, (list(pairs), list(issues), settings, seed, str(out))) for seed in seeds]
+    report = run_items(items, out, workers, scheduler, desc=f"fit {settings.label} x {len(seeds)} seeds",
+                       progress=progress)
+    results = sorted(report.results.values(), key=lambda r: r["seed"])
+    columns = {
+        "seed": np.array([r["seed"] for r in results]),
+        "status": np.array([r["status"] for r in results], dtype=object),
+        "objective_m": np.array([r.get("objective_m", np.nan) for r in results]),
+        "converged": np.array([bool(r.get("converged", False)) for r in results]),
+        "file": np.array([r.get("file", "") for r in results], dtype=object),
+    }
+    with atomic_path(out / TABLE_FILE, overwrite=True) as tmp:
+        write_table(columns, tmp)
+    return report
