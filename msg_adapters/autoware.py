@@ -97,14 +97,16 @@ def _read(objects: Any, tracked: bool) -> tuple[np.ndarray, dict[str, bool]]:
         linear = kin.twist_with_covariance.twist.linear
         tx, ty = float(linear.x), float(linear.y)
         orientation[k] = kin.orientation_availability
+        accel = kin.acceleration_with_covariance if tracked else None
+        ax, ay = (float(accel.accel.linear.x), float(accel.accel.linear.y)) if accel is not None else (0.0, 0.0)
         if kin.orientation_availability == ORIENTATION_SIGN_UNKNOWN and tx < 0.0:
-            yaw, tx, ty = yaw + math.pi, -tx, -ty          # the same map-frame velocity, heading forwards
+            # Heading forwards: the object-frame vectors turn with it (the same map-frame velocity and
+            # acceleration).
+            yaw, tx, ty, ax, ay = yaw + math.pi, -tx, -ty, -ax, -ay
         c, s = math.cos(yaw), math.sin(yaw)
-        if tracked:
-            accel = kin.acceleration_with_covariance
+        if accel is not None:
             variance = float(accel.covariance[0])
             accel_ok &= math.isfinite(variance) and variance > 0.0
-            ax, ay = float(accel.accel.linear.x), float(accel.accel.linear.y)
             points[k]["ax"], points[k]["ay"] = c * ax - s * ay, s * ax + c * ay
         else:
             twist_ok &= bool(kin.has_twist)

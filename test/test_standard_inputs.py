@@ -194,11 +194,13 @@ def _tracked(**kinematics) -> object:
 def test_sign_unknown_orientation_turns_a_backwards_heading_forwards():
     msg = _tracked(orientation_availability=1)
     kin = msg.objects[0].kinematics
-    kin.twist_with_covariance.twist.linear.x = -12.0       # moving backwards along the reported heading
+    kin.twist_with_covariance.twist.linear.x = -12.0       # moving backwards along the reported heading ...
+    kin.acceleration_with_covariance.accel.linear.x = 1.0   # ... and slowing down: -1 m/s^2 along the travel
     q = kin.pose_with_covariance.pose.orientation
     reported = math.atan2(2 * q.w * q.z, 1 - 2 * q.z * q.z)
     item = ObjectPipeline(input_format="autoware_tracked").process(msg)
     assert item.frame.v[0] == pytest.approx(12.0)
+    assert item.frame.a[0] == pytest.approx(-1.0, abs=1e-6)
     assert math.cos(item.frame.yaw[0] - reported) == pytest.approx(-1.0, abs=1e-6)
 
 
