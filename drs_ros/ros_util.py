@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import contextlib
-import importlib
 import itertools
 import os
 import re
@@ -11,6 +10,9 @@ import signal
 import threading
 from collections.abc import Iterator
 from typing import Any
+
+from msg_adapters.errors import AdapterError
+from msg_adapters.types import rclpy_class
 
 
 class MessageTypeError(LookupError):
@@ -55,10 +57,9 @@ def message_class(msgtype: str) -> type:
         MessageTypeError: If the package is not installed.
     """
     try:
-        pkg, kind, name = msgtype.split("/")
-        return getattr(importlib.import_module(f"{pkg}.{kind}"), name)
-    except (ValueError, ImportError, AttributeError):
-        raise MessageTypeError(f"message type {msgtype} is not available in this ROS installation") from None
+        return rclpy_class(msgtype)
+    except AdapterError as exc:
+        raise MessageTypeError(str(exc)) from None
 
 
 @contextlib.contextmanager

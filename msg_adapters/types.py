@@ -138,14 +138,17 @@ def rclpy_class(msgtype: str) -> type:
     Raises:
         AdapterError: If the package is not installed for rclpy.
     """
-    package, kind, name = msgtype.split("/")
+    from msg_adapters.interfaces import PACKAGES
+
     try:
+        package, kind, name = msgtype.split("/")
         return getattr(importlib.import_module(f"{package}.{kind}"), name)
-    except (ImportError, AttributeError):
-        raise AdapterError(
-            f"message type {msgtype} is not installed for rclpy: build it with `python -m "
-            f"msg_adapters.interfaces.build` (`make` does), or source a ROS workspace that has {package}",
-            "not_installed") from None
+    except (ValueError, ImportError, AttributeError):
+        package = msgtype.split("/", 1)[0]
+        hint = (f": build it with `python -m msg_adapters.interfaces.build` (`make` does), or source a ROS "
+                f"workspace that has {package}" if package in PACKAGES else "")
+        raise AdapterError(f"message type {msgtype} is not available in this ROS installation{hint}",
+                           "not_installed") from None
 
 
 def rclpy_types() -> MessageTypes:
