@@ -58,6 +58,30 @@ class BatchReport:
         return f"{done}, {self.skipped} finished earlier"
 
 
+SETTINGS_FILE = "batch.yaml"
+
+
+def claim_folder(out: Path, settings: Mapping[str, Any], what: str) -> None:
+    """Make ``out`` the folder of one batch with these ``settings`` (recorded in ``batch.yaml``), or accept it
+    as that batch to resume.
+
+    Raises:
+        BatchError: If ``out`` holds a batch with other settings, or anything else.
+    """
+    path = out / SETTINGS_FILE
+    recorded = yaml.safe_load(yaml.safe_dump(dict(settings), sort_keys=True))   # as the file will read back
+    if path.is_file():
+        if yaml.safe_load(path.read_text()) != recorded:
+            raise BatchError(f"{out} holds {what} with other settings ({path}); use another --out, or the same "
+                             "options to resume it")
+        return
+    if out.exists() and any(out.iterdir()):
+        raise BatchError(f"{out} exists and is not {what}; refusing to write into it")
+    out.mkdir(parents=True, exist_ok=True)
+    with atomic_path(path) as tmp:
+        tmp.write_text(yaml.safe_dump(recorded, sort_keys=True))
+
+
 def _item_path(out: Path, key: str) -> Path:
     return out / ITEMS_DIR / f"{key}.yaml"
 

@@ -23,7 +23,7 @@ from typing import Any
 import numpy as np
 import yaml
 
-from drs_ros.batch import BatchReport, Item, run_items
+from drs_ros.batch import BatchReport, Item, claim_folder, run_items
 from drs_ros.calibrate.bounds import load_bounds, model_for
 from drs_ros.calibrate.errors import CalibrationError
 from drs_ros.calibrate.fit import fit
@@ -31,7 +31,6 @@ from drs_ros.data import write_table
 from drs_ros.data.atomic import atomic_path
 from drs_ros.model.simulate import Pair
 
-SETTINGS_FILE = "batch.yaml"
 TABLE_FILE = "per_pair.csv"
 SUMMARY_FILE = "summary.yaml"
 FIGURE_FILE = "parameter_distributions.png"
@@ -71,21 +70,6 @@ def fit_one_pair(pair: Pair, settings: PerPairSettings) -> dict[str, Any]:
             "parameters": {k: float(v) for k, v in result.parameters.parameters.to_mapping().items()}}
 
 
-def _check_settings(out: Path, settings: PerPairSettings, names: Sequence[str]) -> None:
-    recorded = {**asdict(settings), "pairs": sorted(names)}
-    path = out / SETTINGS_FILE
-    if path.is_file():
-        if yaml.safe_load(path.read_text()) != recorded:
-            raise CalibrationError(f"{out} holds a per-pair batch with other settings or pairs ({path}); "
-                                   "use another --out, or the same options to resume it")
-        return
-    if out.exists() and any(out.iterdir()):
-        raise CalibrationError(f"{out} exists and is not a per-pair batch; refusing to write into it")
-    out.mkdir(parents=True, exist_ok=True)
-    with atomic_path(path) as tmp:
-        tmp.write_text(yaml.safe_dump(recorded, sort_keys=True))
-
-
 def fit_per_pair(pairs: Sequence[Pair], settings: PerPairSettings, out: Path, workers: int | None = None,
                  scheduler: str | None = None, progress: Callable[..., Any] | None = None) -> BatchReport:
     """Fit every pair alone on Dask (resuming a batch in ``out``) and write the table, summary and figure.
@@ -96,7 +80,7 @@ def fit_per_pair(pairs: Sequence[Pair], settings: PerPairSettings, out: Path, wo
     keys = [pair_key(p.name) for p in pairs]
     if len(set(keys)) != len(keys):
         raise CalibrationError("pair names must stay unique as file names")
-    _check_settings(out, settings, [p.name for p in pairs])
+    claim_folder(out, {**asdict(settings), "pairs": sorted(p.name for p in pairs)}, "a per-pair batch")
     items = [Item(key, fit_one_pair, (pair, settings)) for key, pair in zip(keys, pairs, strict=True)]
     report = run_items(items, out, workers, scheduler, desc=f"fit {settings.label} per pair", progress=progress)
     results = list(report.results.values())

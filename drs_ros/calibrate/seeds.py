@@ -14,9 +14,8 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
-import yaml
 
-from drs_ros.batch import BatchReport, Item, run_items
+from drs_ros.batch import BatchReport, Item, claim_folder, run_items
 from drs_ros.calibrate.bounds import load_bounds, model_for
 from drs_ros.calibrate.errors import CalibrationError
 from drs_ros.calibrate.fit import fit, save_fit
@@ -25,7 +24,6 @@ from drs_ros.data import write_table
 from drs_ros.data.atomic import atomic_path
 from drs_ros.model.simulate import Pair
 
-SETTINGS_FILE = "batch.yaml"
 TABLE_FILE = "fits.csv"
 
 
@@ -66,21 +64,6 @@ def fit_seed(pairs: Sequence[Pair], issues: Sequence[PairIssue], settings: SeedS
             "converged": bool(record["converged"]), "file": path.name}
 
 
-def _check_settings(out: Path, settings: SeedSettings, seeds: Sequence[int]) -> None:
-    recorded = {**asdict(settings), "sources": list(settings.sources), "seeds": sorted(seeds)}
-    path = out / SETTINGS_FILE
-    if path.is_file():
-        if yaml.safe_load(path.read_text()) != recorded:
-            raise CalibrationError(f"{out} holds fits with other settings, seeds or data ({path}); use another "
-                                   "--out, or the same options to resume it")
-        return
-    if out.exists() and any(out.iterdir()):
-        raise CalibrationError(f"{out} exists and is not a folder of seeded fits; refusing to write into it")
-    out.mkdir(parents=True, exist_ok=True)
-    with atomic_path(path) as tmp:
-        tmp.write_text(yaml.safe_dump(recorded, sort_keys=True))
-
-
 def fit_seeds(pairs: Sequence[Pair], issues: Sequence[PairIssue], settings: SeedSettings, seeds: Sequence[int],
               out: Path, workers: int | None = None, scheduler: str | None = None,
               progress: Callable[..., Any] | None = None) -> BatchReport:
@@ -91,7 +74,8 @@ def fit_seeds(pairs: Sequence[Pair], issues: Sequence[PairIssue], settings: Seed
     """
     if len(set(seeds)) != len(seeds):
         raise CalibrationError("--seeds must not repeat a seed")
-    _check_settings(out, settings, seeds)
+    claim_folder(out, {**asdict(settings), "sources": list(settings.sources), "seeds": sorted(seeds)},
+                 "a folder of seeded fits")
     items = [Item(f"seed{seed}", fit_seed, (list(pairs), list(issues), settings, seed, str(out))) for seed in seeds]
     report = run_items(items, out, workers, scheduler, desc=f"fit {settings.label} x {len(seeds)} seeds",
                        progress=progress)
