@@ -24,9 +24,11 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
+from drs_ros.bag import recording_to_bag
 from drs_ros.bag.batch import replay_many
 from drs_ros.calibrate.per_pair import PerPairSettings, fit_per_pair
 from drs_ros.calibrate.validate import validate_pairs
+from drs_ros.data import read_scene
 from drs_ros.data.readers import load_pairs
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -42,13 +44,18 @@ def _efficiency(per_s: dict[int, float]) -> float:
     return round(per_s[2] / (2 * per_s[1]), 3)
 
 
-def bench_replay(tmp: Path, copies: int) -> dict:
+def bench_replay(tmp: Path, copies: int, smoke: bool = False) -> dict:
+    """``copies`` of the SUMO highway bag (smoke: of a 10 s bag converted from its first 101 frames)."""
+    source = SUMO_BAG
+    if smoke:
+        source = tmp / "sumo_10s"
+        recording_to_bag(read_scene(ROOT / "test" / "fixtures" / "scene_sumo_highway.csv"), source)
     bags = []
     for k in range(copies):
         bag = tmp / f"sumo_{k}"
-        shutil.copytree(SUMO_BAG, bag)
+        shutil.copytree(source, bag)
         bags.append(bag)
-    out: dict = {"bags": copies, "workers": {}}
+    out: dict = {"bags": copies, "source": source.name, "workers": {}}
     per_s = {}
     for workers in (1, 2):
         start = time.perf_counter()
@@ -95,7 +102,7 @@ def main() -> None:
     args = ap.parse_args()
     with tempfile.TemporaryDirectory() as tmp_name:
         tmp = Path(tmp_name)
-        replay = bench_replay(tmp, 2 if args.smoke else 6)
+        replay = bench_replay(tmp, 2 if args.smoke else 6, smoke=args.smoke)
         per_pair = bench_per_pair(tmp, 2 if args.smoke else 16, 6 if args.smoke else 20,
                                   6 if args.smoke else 40)
     one = replay["workers"]["1"]["rows_per_s"]
