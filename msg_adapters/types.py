@@ -7,6 +7,7 @@ A :class:`MessageTypes` hides that; rclpy is imported only by :func:`rclpy_types
 
 from __future__ import annotations
 
+import functools
 import importlib
 import math
 from collections.abc import Callable
@@ -109,8 +110,10 @@ MSGTYPES = (
 )
 
 
+@functools.cache
 def rosbags_typestore() -> Any:
-    """A ROS 2 Jazzy rosbags typestore with the standard object messages of :mod:`msg_adapters.interfaces`."""
+    """The ROS 2 Jazzy rosbags typestore with the standard object messages of :mod:`msg_adapters.interfaces`
+    (one per process: building it parses every definition)."""
     from rosbags.typesys import Stores, get_typestore
 
     from msg_adapters.interfaces import register

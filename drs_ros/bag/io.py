@@ -16,16 +16,8 @@ from drs_ros.data.atomic import atomic_path, process_alive
 from drs_ros.model import Road, RoadError, load_road, save_road
 from msg_adapters.types import rosbags_typestore
 
-
-def typestore() -> Any:
-    """The ROS 2 Jazzy typestore with the standard object messages (cached)."""
-    global _TYPESTORE
-    if _TYPESTORE is None:
-        _TYPESTORE = rosbags_typestore()
-    return _TYPESTORE
-
-
-_TYPESTORE: Any = None
+# The typestore bags are read and written with (msg_adapters' one, cached).
+typestore = rosbags_typestore
 
 
 class BagWriter:

@@ -11,13 +11,12 @@ import time
 from collections.abc import Callable, Iterable
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any
 
 import numpy as np
 import yaml
 
 from drs_ros.bag.errors import BagError
-from drs_ros.bag.io import read_bag, write_bag
+from drs_ros.bag.io import BagReader, read_bag, write_bag
 from drs_ros.bag.layout import (
     NS_PER_S,
     OBJECTS_MARKERS_TOPIC,
@@ -92,7 +91,7 @@ class ReplaySummary:
         }
 
 
-def _objects_format(bag: Any) -> str:
+def _objects_format(bag: BagReader) -> str:
     info = bag.require(OBJECTS_TOPIC, any_type=True)
     try:
         return input_format_of(info.msgtype)
@@ -125,20 +124,19 @@ def replay_bag(bag_path: str | Path, out: str | Path, config: ParameterFile, roa
     Raises:
         BagError: Missing bag or topic, wrong topic type, ``out`` exists.
     """
-    with read_bag(bag_path) as bag:
-        input_format = input_format or _objects_format(bag)
-    topic = OBJECTS_MARKERS_TOPIC if input_format == "markers" else OBJECTS_TOPIC
-    msgtype = INPUT_MSGTYPES.get(input_format)
-    if msgtype is None:
-        raise BagError(f"input format must be one of {', '.join(INPUT_MSGTYPES)}, got {input_format!r}")
     types = rosbags_types()
-    pipeline = ObjectPipeline(frame_id=frame_id, input_format=input_format, max_objects=2**31)
     summary = ReplaySummary(str(bag_path))
     times: list[float] = []
     risks: list[RiskFrame] = []
     speeds: list[np.ndarray] = []
     ids: set[int] = set()
     with read_bag(bag_path) as bag:
+        input_format = input_format or _objects_format(bag)
+        topic = OBJECTS_MARKERS_TOPIC if input_format == "markers" else OBJECTS_TOPIC
+        msgtype = INPUT_MSGTYPES.get(input_format)
+        if msgtype is None:
+            raise BagError(f"input format must be one of {', '.join(INPUT_MSGTYPES)}, got {input_format!r}")
+        pipeline = ObjectPipeline(frame_id=frame_id, input_format=input_format, max_objects=2**31)
         info = bag.require(topic, msgtype)
         if road is None:
             road = bag.road()
