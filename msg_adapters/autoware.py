@@ -45,7 +45,7 @@ from msg_adapters.objects import (
     yaw_from_quaternion,
 )
 from msg_adapters.track_ids import DetectionAssociation, UuidTrackIds
-from msg_adapters.types import MessageTypes
+from msg_adapters.types import BOX_HEIGHT_M, MessageTypes
 
 TRACKED_OBJECTS = "autoware_perception_msgs/msg/TrackedObjects"
 DETECTED_OBJECTS = "autoware_perception_msgs/msg/DetectedObjects"
@@ -62,7 +62,6 @@ ORIENTATION_UNAVAILABLE, ORIENTATION_SIGN_UNKNOWN, ORIENTATION_AVAILABLE = 0, 1,
 REASON_LOW_EXISTENCE = "low_existence_probability"
 # Written objects' UUIDs: uuid5 of the track id in this namespace (stable across runs and tools).
 UUID_NAMESPACE = uuid_module.uuid5(uuid_module.NAMESPACE_URL, "https://drs-ros.example.org/track")
-HEIGHT_M = 1.5      # written box height: the model has none
 
 
 def _size(shape: Any, yaw: float) -> tuple[float, float]:
@@ -179,7 +178,7 @@ def _object_fields(frame: VehicleFrame, k: int, types: MessageTypes, tracked: bo
     label = c(PKG + "ObjectClassification")(label=FROM_MODEL_CLASS.get(int(frame.cls[k]), UNKNOWN),
                                             probability=1.0)
     shape = c(PKG + "Shape")(type=BOUNDING_BOX, footprint=c("geometry_msgs/msg/Polygon")(points=[]),
-                             dimensions=types.vector3(frame.length[k], frame.width[k], HEIGHT_M))
+                             dimensions=types.vector3(frame.length[k], frame.width[k], BOX_HEIGHT_M))
     if tracked:
         accel = c("geometry_msgs/msg/AccelWithCovariance")(
             accel=c("geometry_msgs/msg/Accel")(linear=types.vector3(a), angular=types.vector3()),

@@ -31,7 +31,7 @@ from msg_adapters.objects import (
     objects_to_frame,
     yaw_from_quaternion,
 )
-from msg_adapters.types import MessageTypes
+from msg_adapters.types import BOX_HEIGHT_M, MessageTypes
 
 OBJECT_ARRAY = "derived_object_msgs/msg/ObjectArray"
 OBJECT = "derived_object_msgs/msg/Object"
@@ -44,7 +44,6 @@ FROM_MODEL_CLASS = {v: k for k, v in TO_MODEL_CLASS.items()}
 BOX, SPHERE, CYLINDER, CONE = 1, 2, 3, 4
 RADIUS_INDEX = {SPHERE: 0, CYLINDER: 1, CONE: 1}
 REASON_OBJECT_FRAME = "object_frame_id"
-HEIGHT_M = 1.5      # written box height: the model has none
 
 
 def _size(obj: Any, yaw: float) -> tuple[float, float]:
@@ -104,7 +103,7 @@ def frame_to_object_array(frame: VehicleFrame, stamp_ns: int, frame_id: str, typ
                                                angular=types.vector3()),
             polygon=c("geometry_msgs/msg/Polygon")(points=[]),
             shape=c("shape_msgs/msg/SolidPrimitive")(
-                type=BOX, dimensions=types.floats([frame.length[k], frame.width[k], HEIGHT_M]),
+                type=BOX, dimensions=types.floats([frame.length[k], frame.width[k], BOX_HEIGHT_M]),
                 polygon=c("geometry_msgs/msg/Polygon")(points=[])),
             classification=cls, classification_certainty=255 if cls else 0, classification_age=0))
     return c(OBJECT_ARRAY)(header=header, objects=objects)

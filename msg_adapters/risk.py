@@ -9,7 +9,7 @@ import numpy as np
 from drs_ros.model import RiskFrame, VehicleFrame
 from drs_ros.model.drs import RISK_SCHEMA
 from msg_adapters.pointcloud import array_to_cloud, packed_dtype
-from msg_adapters.types import MessageTypes
+from msg_adapters.types import BOX_HEIGHT_M, MessageTypes
 
 RISK_DTYPE = packed_dtype(RISK_SCHEMA)
 # Marker colours by level: none, caution, warning, critical.
@@ -47,7 +47,8 @@ def risk_to_markers(risk: RiskFrame, frame: VehicleFrame, stamp_ns: int, frame_i
         level = int(risk.level[k])
         markers.append(types.marker(
             header=header, ns="drs/boxes", id=int(risk.id[k]) % 2**31, type=CUBE, action=ADD,
-            x=frame.x[k], y=frame.y[k], z=0.75, yaw=frame.yaw[k], scale=(frame.length[k], frame.width[k], 1.5),
+            x=frame.x[k], y=frame.y[k], z=BOX_HEIGHT_M / 2, yaw=frame.yaw[k],
+            scale=(frame.length[k], frame.width[k], BOX_HEIGHT_M),
             rgba=LEVEL_RGBA[level], lifetime_ns=lifetime_ns))
         markers.append(types.marker(
             header=header, ns="drs/labels", id=int(risk.id[k]) % 2**31, type=TEXT_VIEW_FACING, action=ADD,
@@ -60,7 +61,7 @@ def frame_to_markers(frame: VehicleFrame, stamp_ns: int, frame_id: str, types: M
     """Objects as a MarkerArray of CUBEs (the ``input_format: markers`` convention)."""
     header = types.header(stamp_ns, frame_id)
     markers = [types.marker(header=header, ns="objects", id=int(frame.id[k]) % 2**31, type=CUBE, action=ADD,
-                            x=frame.x[k], y=frame.y[k], z=0.75, yaw=frame.yaw[k],
-                            scale=(frame.length[k], frame.width[k], 1.5), rgba=(0.3, 0.5, 1.0, 0.8))
+                            x=frame.x[k], y=frame.y[k], z=BOX_HEIGHT_M / 2, yaw=frame.yaw[k],
+                            scale=(frame.length[k], frame.width[k], BOX_HEIGHT_M), rgba=(0.3, 0.5, 1.0, 0.8))
                for k in range(len(frame))]
     return types.cls("visualization_msgs/msg/MarkerArray")(markers=markers)

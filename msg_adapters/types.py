@@ -21,6 +21,8 @@ from msg_adapters.errors import AdapterError
 NS_PER_S = 1_000_000_000
 POINTCLOUD2 = "sensor_msgs/msg/PointCloud2"
 MARKER_ARRAY = "visualization_msgs/msg/MarkerArray"
+# The height of every vehicle box written (markers, Autoware shapes, ObjectArray primitives): the model has none.
+BOX_HEIGHT_M = 1.5
 
 
 @dataclass(frozen=True)
