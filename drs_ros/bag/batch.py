@@ -13,9 +13,8 @@ import yaml
 
 from drs_ros.bag.errors import BagError
 from drs_ros.bag.replay import SUMMARY_NAME, replay_bag
-from drs_ros.batch import BatchReport, Item, run_items
-from drs_ros.data import write_table
-from drs_ros.data.atomic import atomic_path
+from drs_ros.batch import BatchReport, Item, item_key, run_items
+from drs_ros.data import replace_table
 from drs_ros.model import load_parameters, load_road
 from drs_ros.model.drs import LEVEL_NAMES
 from drs_ros.paths import DEFAULT_DRS_PARAMETERS, shipped
@@ -47,18 +46,18 @@ def replay_many(bags: Sequence[Path], out: Path, params: Path | None = None, roa
     names = [Path(b).resolve().name for b in bags]
     if len(set(names)) != len(names):
         raise BagError("bags to replay together need distinct folder names (their outputs are <out>/<name>)")
-    items = [Item(name, replay_item, (str(bag), str(out / name), str(params) if params else None,
-                                      str(road) if road else None, markers, input_format, frame_id))
+    name_of = {item_key(name): name for name in names}
+    items = [Item(item_key(name), replay_item, (str(bag), str(out / name), str(params) if params else None,
+                                                str(road) if road else None, markers, input_format, frame_id))
              for name, bag in zip(names, bags, strict=True)]
     report = run_items(items, out, workers, scheduler, desc="replaying bags", progress=progress)
     rows = list(report.results.values())
     columns: dict[str, np.ndarray] = {
-        "bag": np.array(list(report.results), dtype=object),
+        "bag": np.array([name_of[key] for key in report.results], dtype=object),
         **{key: np.array([r[key] for r in rows]) for key in ("frames", "frames_skipped", "vehicles", "rows",
                                                               "withheld_estimating")},
         **{f"level_{name}": np.array([r["levels"].get(name, 0) for r in rows]) for name in LEVEL_NAMES},
         "min_ttc_s": np.array([np.nan if r["min_ttc_s"] is None else r["min_ttc_s"] for r in rows]),
     }
-    with atomic_path(out / TABLE_NAME, overwrite=True) as tmp:
-        write_table(columns, tmp)
+    replace_table(columns, out / TABLE_NAME)
     return report

@@ -2,9 +2,10 @@
 existing one, progress with ETA, resumable (finished items are kept and skipped on a rerun), and results that do
 not depend on how many workers ran them.
 
-Public API: :func:`run_items`, :func:`claim_folder`, :class:`Item`, :class:`BatchError`, :func:`dask_client`.
+Public API: :func:`run_items`, :func:`claim_folder`, :func:`item_key`, :class:`Item`, :class:`BatchError`,
+:func:`dask_client`.
 """
 
-from drs_ros.batch.engine import BatchError, BatchReport, Item, claim_folder, dask_client, run_items
+from drs_ros.batch.engine import BatchError, BatchReport, Item, claim_folder, dask_client, item_key, run_items
 
-__all__ = ["BatchError", "BatchReport", "Item", "claim_folder", "dask_client", "run_items"]
+__all__ = ["BatchError", "BatchReport", "Item", "claim_folder", "dask_client", "item_key", "run_items"]

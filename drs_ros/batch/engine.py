@@ -27,7 +27,13 @@ from drs_ros.data.atomic import atomic_path
 
 ITEMS_DIR = "items"
 CONNECT_TIMEOUT_S = 10
-KEY_PATTERN = re.compile(r"^[A-Za-z0-9_.+-]+$")
+KEY_CHARS = "A-Za-z0-9_.+-"          # what an item key, a file name, may hold
+KEY_PATTERN = re.compile(f"^[{KEY_CHARS}]+$")
+
+
+def item_key(name: str) -> str:
+    """``name`` as an item key: every character an item key may not hold replaced by ``_``."""
+    return re.sub(f"[^{KEY_CHARS}]", "_", name)
 
 
 class BatchError(Exception):
@@ -112,9 +118,9 @@ def dask_client(workers: int | None = None, scheduler: str | None = None) -> Ite
         with client:
             yield client
         return
+    if workers is not None and workers < 1:
+        raise BatchError(f"--workers must be >= 1, got {workers}")
     n = workers or os.cpu_count() or 1
-    if n < 1:
-        raise BatchError(f"--workers must be >= 1, got {n}")
     with LocalCluster(n_workers=n, threads_per_worker=1, processes=True, dashboard_address=None,
                       silence_logs=logging.ERROR) as cluster, Client(cluster) as client:
         yield client

@@ -15,7 +15,7 @@ from drs_ros.calibrate.objective import INFEASIBLE, Objective, check_properties
 from drs_ros.calibrate.pso import CONVERGENCE_RULE, OptimizationResult, differential_evolution, pso
 from drs_ros.calibrate.refine import refine
 from drs_ros.calibrate.validate import PairIssue
-from drs_ros.data import atomic_path, write_table
+from drs_ros.data import atomic_path, replace_table
 from drs_ros.model import Guards, Pair, ParameterFile, save_parameters
 from drs_ros.model import safety as safety_properties
 
@@ -194,8 +194,7 @@ def save_fit(result: FitResult, path: Path, overwrite: bool = False) -> Path:
     with atomic_path(path, overwrite=overwrite) as tmp:
         save_parameters(result.parameters, tmp)
     trace_path = path.with_suffix(".trace.csv")
-    with atomic_path(trace_path, overwrite=True) as tmp:
-        write_table({"iteration": np.arange(len(result.optimization.trace)),
-                     "phase": np.array(result.phases, dtype=object),
-                     "best_objective_m": np.array(result.optimization.trace)}, tmp)
+    replace_table({"iteration": np.arange(len(result.optimization.trace)),
+                   "phase": np.array(result.phases, dtype=object),
+                   "best_objective_m": np.array(result.optimization.trace)}, trace_path)
     return trace_path

@@ -14,7 +14,6 @@ pair) through :func:`drs_ros.batch.run_items`, then writes into ``out``:
 
 from __future__ import annotations
 
-import re
 from collections.abc import Callable, Sequence
 from dataclasses import asdict, dataclass
 from pathlib import Path
@@ -23,11 +22,11 @@ from typing import Any
 import numpy as np
 import yaml
 
-from drs_ros.batch import BatchReport, Item, claim_folder, run_items
+from drs_ros.batch import BatchReport, Item, claim_folder, item_key, run_items
 from drs_ros.calibrate.bounds import load_bounds, model_for
 from drs_ros.calibrate.errors import CalibrationError
 from drs_ros.calibrate.fit import fit
-from drs_ros.data import write_table
+from drs_ros.data import replace_table
 from drs_ros.data.atomic import atomic_path
 from drs_ros.model.simulate import Pair
 
@@ -48,11 +47,6 @@ class PerPairSettings:
     iterations: int | None
     refine_iterations: int | None
     seed: int
-
-
-def pair_key(name: str) -> str:
-    """A pair name as an item key (file-name safe)."""
-    return re.sub(r"[^A-Za-z0-9_.+-]", "_", name)
 
 
 def fit_one_pair(pair: Pair, settings: PerPairSettings) -> dict[str, Any]:
@@ -77,7 +71,7 @@ def fit_per_pair(pairs: Sequence[Pair], settings: PerPairSettings, out: Path, wo
     Raises:
         CalibrationError: On duplicate pair keys, or ``out`` holding something else.
     """
-    keys = [pair_key(p.name) for p in pairs]
+    keys = [item_key(p.name) for p in pairs]
     if len(set(keys)) != len(keys):
         raise CalibrationError("pair names must stay unique as file names")
     claim_folder(out, {**asdict(settings), "pairs": sorted(p.name for p in pairs)}, "a per-pair batch")
@@ -105,22 +99,20 @@ def _write_table(results: Sequence[dict], path: Path) -> None:
     }
     for name in names:
         columns[name] = np.array([r["parameters"][name] if good else np.nan for r, good in zip(results, ok)])
-    with atomic_path(path, overwrite=True) as tmp:
-        write_table(columns, tmp)
+    replace_table(columns, path)
 
 
 def _write_summary(results: Sequence[dict], settings: PerPairSettings, path: Path) -> None:
     fitted = [r for r in results if r["status"] == "ok"]
-    distributions = {}
-    for name in _parameter_names(results):
-        values = np.array([r["parameters"][name] for r in fitted])
-        distributions[name] = {f"q{round(100 * q):02d}": float(np.quantile(values, q)) for q in QUANTILES}
+    def quantiles(values: Sequence[float]) -> dict[str, float]:
+        return {f"q{round(100 * q):02d}": float(np.quantile(values, q)) for q in QUANTILES} if len(values) else {}
+
     summary = {"settings": asdict(settings), "pairs": len(results), "fitted": len(fitted),
                "infeasible": [r["pair"] for r in results if r["status"] != "ok"],
                "converged": sum(bool(r["converged"]) for r in fitted),
-               "objective_m": ({f"q{round(100 * q):02d}": float(np.quantile([r["objective_m"] for r in fitted], q))
-                                for q in QUANTILES} if fitted else {}),
-               "parameters": distributions}
+               "objective_m": quantiles([r["objective_m"] for r in fitted]),
+               "parameters": {name: quantiles([r["parameters"][name] for r in fitted])
+                              for name in _parameter_names(results)}}
     with atomic_path(path, overwrite=True) as tmp:
         tmp.write_text(yaml.safe_dump(summary, sort_keys=False))
 

@@ -20,8 +20,7 @@ from drs_ros.calibrate.bounds import load_bounds, model_for
 from drs_ros.calibrate.errors import CalibrationError
 from drs_ros.calibrate.fit import fit, save_fit
 from drs_ros.calibrate.validate import PairIssue
-from drs_ros.data import write_table
-from drs_ros.data.atomic import atomic_path
+from drs_ros.data import replace_table
 from drs_ros.model.simulate import Pair
 
 TABLE_FILE = "fits.csv"
@@ -87,6 +86,5 @@ def fit_seeds(pairs: Sequence[Pair], issues: Sequence[PairIssue], settings: Seed
         "converged": np.array([bool(r.get("converged", False)) for r in results]),
         "file": np.array([r.get("file", "") for r in results], dtype=object),
     }
-    with atomic_path(out / TABLE_FILE, overwrite=True) as tmp:
-        write_table(columns, tmp)
+    replace_table(columns, out / TABLE_FILE)
     return report

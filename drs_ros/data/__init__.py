@@ -8,7 +8,15 @@ Public API: :func:`read_scene`, :class:`Recording`, :func:`read_pair_csv`,
 from drs_ros.data.atomic import atomic_path
 from drs_ros.data.errors import DataError
 from drs_ros.data.pair_csv import PAIR_COLUMNS, read_pair_csv, write_pair_csv
-from drs_ros.data.scene import RISK_COLUMNS, SCENE_COLUMNS, read_scene, risk_table, write_scene, write_table
+from drs_ros.data.scene import (
+    RISK_COLUMNS,
+    SCENE_COLUMNS,
+    read_scene,
+    replace_table,
+    risk_table,
+    write_scene,
+    write_table,
+)
 from drs_ros.data.tables import check_increasing, read_numeric_csv
 from drs_ros.data.tracks import TRACK_COLUMNS, Recording, TrackTable, recording_from_tracks, resample
 
@@ -26,6 +34,7 @@ __all__ = [
     "read_pair_csv",
     "read_scene",
     "recording_from_tracks",
+    "replace_table",
     "resample",
     "risk_table",
     "write_pair_csv",

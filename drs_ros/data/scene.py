@@ -8,6 +8,7 @@ from typing import TextIO
 
 import numpy as np
 
+from drs_ros.data.atomic import atomic_path
 from drs_ros.data.errors import DataError
 from drs_ros.data.tables import check_increasing, read_numeric_csv
 from drs_ros.data.tracks import Recording, TrackTable, check_plausible, recording_from_tracks
@@ -92,6 +93,13 @@ def write_table(columns: dict[str, np.ndarray], path: str | Path | TextIO) -> No
         df.to_parquet(path, index=False)
     else:
         df.to_csv(path, index=False)
+
+
+def replace_table(columns: dict[str, np.ndarray], path: str | Path) -> None:
+    """:func:`write_table` to ``path`` atomically, replacing an existing file: a reader sees the old table or
+    the new one, never part of one."""
+    with atomic_path(path, overwrite=True) as tmp:
+        write_table(columns, tmp)
 
 
 def write_scene(recording: Recording, path: str | Path | TextIO) -> None:
