@@ -7,7 +7,9 @@ from pathlib import Path
 
 import numpy as np
 
+from drs_ros.bag import read_bag
 from drs_ros.model import DRSParameters, Guards, ParameterFile, Restrictions, VehicleFrame, load_parameters
+from msg_adapters import cloud_to_array
 
 ROOT = Path(__file__).resolve().parents[1]
 FIXTURES = Path(__file__).resolve().parent / "fixtures"
@@ -66,3 +68,14 @@ def default_drs_parameters() -> ParameterFile:
     from drs_ros.paths import DEFAULT_DRS_PARAMETERS
 
     return load_parameters(ROOT / DEFAULT_DRS_PARAMETERS)
+
+
+def risk_outputs(bag_dir: Path, topic: str = "/drs/risk") -> tuple[dict[int, np.ndarray], list[int]]:
+    """{header stamp ns: points} of a bag's risk PointCloud2 topic, plus the list of stamps in bag order."""
+    by_stamp, order = {}, []
+    with read_bag(bag_dir) as bag:
+        for _, _, msg in bag.messages([topic]):
+            stamp = msg.header.stamp.sec * 10**9 + msg.header.stamp.nanosec
+            order.append(stamp)
+            by_stamp[stamp] = cloud_to_array(msg).copy()
+    return by_stamp, order

@@ -16,7 +16,6 @@ from drs_ros.model import assess, load_parameters
 from msg_adapters import (
     OBJECT_DTYPE,
     array_to_cloud,
-    cloud_to_array,
     frame_to_markers,
     frame_to_objects,
     risk_to_array,
@@ -25,22 +24,11 @@ from msg_adapters import (
 from msg_adapters.estimation import TrackEstimator
 from msg_adapters.objects import objects_to_frame
 from msg_adapters.pipeline import ObjectPipeline
-from test.helpers import ROOT, default_drs_parameters
+from test.helpers import ROOT, default_drs_parameters, risk_outputs
 from test.netns import requires_netns, run_in_netns
 
 BAGS = ROOT / "bags"
 FLOAT_FIELDS = ("x", "y", "field", "field_vehicle", "field_restriction", "field_speed", "accel", "accel_lat")
-
-
-def _outputs(bag_dir, topic="/drs/risk"):
-    """{header stamp ns: points} of a recorded /drs/risk bag, plus the list of stamps in order."""
-    by_stamp, order = {}, []
-    with read_bag(bag_dir) as bag:
-        for _, _, msg in bag.messages([topic]):
-            stamp = msg.header.stamp.sec * 10**9 + msg.header.stamp.nanosec
-            order.append(stamp)
-            by_stamp[stamp] = cloud_to_array(msg).copy()
-    return by_stamp, order
 
 
 def _last_diagnostics(bag_dir) -> dict[str, str]:
@@ -104,7 +92,7 @@ def test_stale_timeout_runs_on_message_time(tmp_path):
     assert statuses, "no diagnostics recorded"
     assert all(s.level == 0 for s in statuses), [s.message for s in statuses]
     assert _last_diagnostics(out)["stale_frames_dropped"] == "0"
-    assert len(_outputs(out)[1]) >= 4
+    assert len(risk_outputs(out)[1]) >= 4
 
 
 def _chain(bag, out, rate, node_args="", play_args="", diagnostics=True, settle=2.0):
@@ -135,7 +123,7 @@ def offline(tmp_path_factory):
     for name in ("sumo_highway", "openacc_platoon"):
         target = tmp_path_factory.mktemp("offline") / name
         replay_bag(BAGS / name, target, config)
-        out[name] = _outputs(target)[0]
+        out[name] = risk_outputs(target)[0]
     return out
 
 
@@ -150,7 +138,7 @@ def test_live_replay_equals_offline_replay(tmp_path, offline, bag, rate, window)
     assert res.returncode == 0, res.stdout + res.stderr
     match = re.search(r"node_rc=(\d+) stop_ms=(\d+)", res.stdout)
     assert match and match.group(1) == "0" and int(match.group(2)) < 1000, res.stdout
-    live, order = _outputs(out)
+    live, order = risk_outputs(out)
     assert len(order) == len(set(order)), "an output frame was published twice"
     expected = offline[bag]
     with read_bag(BAGS / bag) as b:
@@ -245,7 +233,7 @@ def test_bad_input_is_dropped_counted_and_never_published(tmp_path):
     res = _chain(bad_bag, out, 1.0, f"-p max_objects:={max_objects}")
     assert res.returncode == 0, res.stdout + res.stderr
     assert "node_rc=0" in res.stdout
-    live, order = _outputs(out)
+    live, order = risk_outputs(out)
     assert len(order) == len(set(order))
     assert len(live) >= 0.8 * 110
     for stamp, points in live.items():

@@ -10,8 +10,7 @@ import pytest
 
 from drs_ros.bag import read_bag, replay_bag
 from drs_ros.bag.convert import recording_to_bag
-from msg_adapters import cloud_to_array
-from test.helpers import default_drs_parameters
+from test.helpers import default_drs_parameters, risk_outputs
 from test.netns import requires_netns, run_in_netns
 from test.test_standard_inputs import _laneless_recording, assert_same_risk
 
@@ -35,9 +34,7 @@ def bags(tmp_path_factory):
 
 
 def _risk(bag_dir, topic="/drs/risk") -> dict[int, np.ndarray]:
-    with read_bag(bag_dir) as bag:
-        return {msg.header.stamp.sec * 10**9 + msg.header.stamp.nanosec: cloud_to_array(msg).copy()
-                for _, _, msg in bag.messages([topic])}
+    return risk_outputs(bag_dir, topic)[0]
 
 
 def _common(got: dict, want: dict) -> tuple[dict, dict]:

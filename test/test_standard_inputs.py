@@ -18,7 +18,7 @@ from drs_ros.bag.convert import recording_to_bag
 from drs_ros.bag.io import typestore
 from drs_ros.data import Recording, read_scene
 from drs_ros.model import VehicleFrame
-from msg_adapters import cloud_to_array, rclpy_types, rosbags_types
+from msg_adapters import rclpy_types, rosbags_types
 from msg_adapters.autoware import (
     frame_to_detected_objects,
     frame_to_tracked_objects,
@@ -29,7 +29,7 @@ from msg_adapters.interfaces import definitions
 from msg_adapters.pipeline import INPUT_MSGTYPES, ObjectPipeline
 from msg_adapters.track_ids import DetectionAssociation, UuidTrackIds
 from msg_adapters.writers import frame_to_message
-from test.helpers import FIXTURES, default_drs_parameters
+from test.helpers import FIXTURES, default_drs_parameters, risk_outputs
 
 # Field names and types as the upstream releases define them (autoware_msgs 1.10.0 autoware_perception_msgs;
 # astuff_sensor_msgs 4.0.0 derived_object_msgs), in rosidl's spelling (float32 -> float, bool -> boolean).
@@ -267,11 +267,7 @@ def _replayed(tmp_path, fmt: str, rec: Recording) -> dict[int, np.ndarray]:
             assert len(via_rclpy.objects) == len(via_rosbags.objects) > 0
     out = tmp_path / f"out_{fmt}"
     replay_bag(bag, out, default_drs_parameters())
-    by_stamp = {}
-    with read_bag(out) as reader:
-        for _, _, msg in reader.messages(["/drs/risk"]):
-            by_stamp[msg.header.stamp.sec * 10**9 + msg.header.stamp.nanosec] = cloud_to_array(msg).copy()
-    return by_stamp
+    return risk_outputs(out)[0]
 
 
 def assert_same_risk(got: dict[int, np.ndarray], want: dict[int, np.ndarray], same_ids: bool) -> None:
