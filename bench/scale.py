@@ -27,7 +27,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 from drs_ros.bag import recording_to_bag
 from drs_ros.bag.batch import replay_many
 from drs_ros.calibrate.per_pair import PerPairSettings, fit_per_pair
-from drs_ros.calibrate.validate import validate_pairs
+from drs_ros.calibrate.validate import MIN_STEPS, validate_pairs
 from drs_ros.data import read_scene
 from drs_ros.data.readers import load_pairs
 
@@ -71,7 +71,7 @@ def bench_replay(tmp: Path, copies: int, smoke: bool = False) -> dict:
 
 def bench_per_pair(tmp: Path, n_pairs: int, particles: int, iterations: int) -> dict:
     source = FHWA_HV if FHWA_HV.is_dir() else FIXTURE_PAIRS
-    pairs, _ = validate_pairs(load_pairs([source]), 50)
+    pairs, _ = validate_pairs(load_pairs([source]), MIN_STEPS)
     pairs = pairs[:n_pairs]
     settings = PerPairSettings("idm", None, "pso", particles, iterations, 0, 0)
     out: dict = {"pairs": len(pairs), "source": str(source.relative_to(ROOT.parent)),

@@ -16,6 +16,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import subprocess
 import sys
 import tempfile
 import time
@@ -76,8 +77,6 @@ def _network(folder: Path) -> Path:
     (folder / "e.edg.xml").write_text(f'<edges><edge id="road" from="a" to="b" numLanes="1" speed="{LANE_SPEED}"/>'
                                       '</edges>')
     net = folder / "road.net.xml"
-    import subprocess
-
     subprocess.run([str(Path(sumo.SUMO_HOME) / "bin" / "netconvert"), "-n", str(folder / "n.nod.xml"), "-e",
                     str(folder / "e.edg.xml"), "-o", str(net), "--no-internal-links", "--no-warnings"],
                    check=True, capture_output=True)

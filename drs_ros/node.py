@@ -231,7 +231,6 @@ class _RiskAssessment:
         self._subscribe(msg_type, OBJECTS_TOPIC, qos_profile_sensor_data)
         self.risk_pub = create_publisher(PointCloud2, RISK_TOPIC, self._out_qos)
         self.diag_pub = create_publisher(DiagnosticArray, DIAGNOSTICS_TOPIC, self._out_qos)
-        self._stamp_slots = RateSlots(0)
         self._diag_timer = self.create_timer(1.0, self._on_diagnostics, clock=Clock(clock_type=ClockType.STEADY_TIME))
         self._last_input_ns = self._now_ns()       # node (ROS) clock: sim time under use_sim_time
         self._received = 0
