@@ -1,12 +1,15 @@
 """Model-core speed: per-tick DRS assessment time and car-following simulation throughput.
 
 Prints one JSON object:
-    {"tick_ms": {"10": .., "100": .., "200": .., "1000": .., "5000": ..}, "sim_steps_per_s": ..}
+    {"tick_ms": {"10": .., "100": .., "200": .., "1000": .., "5000": ..},
+     "tick_ms_default_heap": {...}, "sim_steps_per_s": ..}
 
 Scene: a two-way expressway, 3 lanes per direction, 30 m mean headway per lane,
 cars and trucks, small heading noise, lanes known, with edge/dashed road lines.
-tick_ms is the median over repeated runs (one core, numpy only). Simulation:
-40 parameter sets x 150 pairs x 600 steps of DRS car following.
+tick_ms is the median over repeated runs (one core, numpy only), with the heap
+settings the commands and risk_node use (drs_ros.heap); tick_ms_default_heap is
+the same in a child process with glibc's defaults. Simulation: 40 parameter
+sets x 150 pairs x 600 steps of DRS car following.
 """
 
 from __future__ import annotations
@@ -16,6 +19,7 @@ import json
 import math
 import os
 import statistics
+import subprocess
 import sys
 import time
 from pathlib import Path
@@ -24,6 +28,7 @@ import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
+from drs_ros.heap import ENV_SWITCH, keep_heap
 from drs_ros.model import (
     DRSFollowing,
     Pair,
@@ -38,6 +43,7 @@ from drs_ros.model import (
 
 ROOT = Path(__file__).resolve().parents[1]
 LANE_WIDTH = 3.75
+SIZES = (10, 100, 200, 1000, 5000)
 
 
 def expressway_scene(n: int, rng: np.random.Generator) -> tuple[VehicleFrame, Road]:
@@ -92,16 +98,26 @@ def sim_steps_per_s(n_sets: int, n_pairs: int, n_steps: int, rng: np.random.Gene
     return n_sets * n_pairs * n_steps / (time.perf_counter() - t0)
 
 
+def tick_table(repeats: int, rng: np.random.Generator) -> dict[str, float]:
+    return {str(n): round(tick_ms(n, repeats if n < 5000 else max(3, repeats // 5), rng), 3) for n in SIZES}
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--repeats", type=int, default=30, help="runs per size (median reported)")
     ap.add_argument("--smoke", action="store_true", help="few repeats, small simulation (CI smoke run)")
+    ap.add_argument("--ticks-only", action="store_true", help=argparse.SUPPRESS)   # the default-heap child
     args = ap.parse_args()
-    rng = np.random.default_rng(0)
     repeats = 3 if args.smoke else args.repeats
-    sizes = (10, 100, 200, 1000, 5000)
-    result = {"tick_ms": {str(n): round(tick_ms(n, repeats if n < 5000 else max(3, repeats // 5), rng), 3)
-                          for n in sizes}}
+    if args.ticks_only:
+        print(json.dumps(tick_table(repeats, np.random.default_rng(0))))
+        return
+    child = subprocess.run([sys.executable, __file__, "--ticks-only", "--repeats", str(repeats)], check=True,
+                           capture_output=True, text=True, env={**os.environ, ENV_SWITCH: "0"})
+    result: dict[str, object] = {"heap_kept": keep_heap()}
+    rng = np.random.default_rng(0)
+    result["tick_ms"] = tick_table(repeats, rng)
+    result["tick_ms_default_heap"] = json.loads(child.stdout)
     shape = (4, 15, 60) if args.smoke else (40, 150, 600)
     result["sim_steps_per_s"] = round(sim_steps_per_s(*shape, rng))
     result["cpu"] = os.cpu_count()

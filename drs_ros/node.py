@@ -53,6 +53,7 @@ from rclpy.qos import HistoryPolicy, QoSProfile, ReliabilityPolicy, qos_profile_
 from sensor_msgs.msg import PointCloud2
 from visualization_msgs.msg import MarkerArray
 
+from drs_ros.heap import keep_heap
 from drs_ros.model import ParameterFile, Road, assess, load_parameters, load_road
 from drs_ros.paths import DEFAULT_DRS_PARAMETERS, shipped
 from drs_ros.ros_util import RosArgumentError, rcl_message, ros_session
@@ -550,6 +551,7 @@ def main(args: Sequence[str] | None = None, node_class: Callable[[], Node] = Ris
     if "-h" in own or "--help" in own:
         print(usage(prog), end="")
         return 0
+    keep_heap()     # a tick's pair arrays come back from the heap, not as page faults (drs_ros.heap)
     with contextlib.ExitStack() as session:
         try:
             stop = session.enter_context(ros_session(list(args) if args is not None else None))

@@ -105,7 +105,7 @@ def _real_like_pairs(seed: int = 3) -> list[Pair]:
 def _loop_simulation(model, params: dict, pair: Pair):
     """Scalar per-pair loop of the ballistic update, for comparison."""
     x, v = pair.follower_x[0], pair.follower_v[0]
-    xs, vs, hit = [], [], -1
+    xs, vs, gaps, hit = [], [], [], -1
     lo, hi = model.guards.accel_min, model.guards.accel_max
     for k in range(len(pair)):
         f = FollowerState(np.array(x), np.array(v), np.array(pair.follower_length),
@@ -116,6 +116,7 @@ def _loop_simulation(model, params: dict, pair: Pair):
         gap = pair.leader_x[k] - x - 0.5 * (pair.leader_length + pair.follower_length)
         if gap <= 0 and hit < 0:
             hit = k
+        gaps.append(gap)
         xs.append(x)
         vs.append(v)
         v_next = max(0.0, v + a * pair.dt)
@@ -123,7 +124,7 @@ def _loop_simulation(model, params: dict, pair: Pair):
         v = v_next
     xs, vs = np.array(xs), np.array(vs)
     return (math.sqrt(np.mean((xs - pair.follower_x) ** 2)), math.sqrt(np.mean((vs - pair.follower_v) ** 2)),
-            hit, xs)
+            hit, xs, min(gaps), vs[-1])
 
 
 @pytest.mark.parametrize("model, sets", [
@@ -140,12 +141,15 @@ def test_vectorised_simulator_equals_per_pair_loop(model, sets):
     assert sim.x.shape == (len(sets), len(pairs), 600)
     for p_idx, s in enumerate(sets):
         for k, pair in enumerate(pairs):
-            rmse_x, rmse_v, hit, xs = _loop_simulation(model, {n: np.float64(v) for n, v in s.items()}, pair)
+            scalars = {n: np.float64(v) for n, v in s.items()}
+            rmse_x, rmse_v, hit, xs, min_gap, final_v = _loop_simulation(model, scalars, pair)
             np.testing.assert_allclose(sim.x[p_idx, k, : len(pair)], xs, rtol=1e-12, atol=1e-9)
             assert sim.rmse_position[p_idx, k] == pytest.approx(rmse_x, rel=1e-9, abs=1e-12)
             assert sim.rmse_speed[p_idx, k] == pytest.approx(rmse_v, rel=1e-9, abs=1e-12)
             assert sim.collision_step[p_idx, k] == hit
             assert sim.collided[p_idx, k] == (hit >= 0)
+            assert sim.min_gap[p_idx, k] == pytest.approx(min_gap, rel=1e-9, abs=1e-9)
+            assert sim.final_v[p_idx, k] == pytest.approx(final_v, rel=1e-9, abs=1e-12)
 
 
 def test_collision_is_detected_at_the_first_non_positive_gap():

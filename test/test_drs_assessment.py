@@ -281,3 +281,41 @@ def test_empty_frame():
     from drs_ros.model import VehicleFrame
 
     assert len(assess(VehicleFrame.empty(), drs_file(PAPER))) == 0
+
+
+def _assert_identical(got, expected):
+    from dataclasses import fields as dc_fields
+
+    for f in dc_fields(expected):
+        a, b = getattr(got, f.name), getattr(expected, f.name)
+        assert a.dtype == b.dtype, f.name
+        np.testing.assert_array_equal(a, b, err_msg=f.name, strict=True)
+
+
+@pytest.mark.parametrize("distance", ["centroid", "clearance"])
+@pytest.mark.parametrize("safe", [False, True], ids=["paper", "safe"])
+def test_many_frames_at_once_are_bit_identical_to_one_at_a_time(distance, safe):
+    # Frames of every kind in one batch: empty, a single vehicle, coincident vehicles, sparse two-way traffic,
+    # and a jam dense enough for the KD-tree path (capped vehicles) beside frames on the grid path; the frames
+    # overlap in space, so a pair across frames would change the numbers.
+    from drs_ros.model import VehicleFrame, assess_frames, neighbours
+
+    rng = np.random.default_rng(11)
+    config = replace(drs_file(PAPER, distance), safety=StoppingPoint() if safe else None)
+    scenes = [frame(random_scene(rng, n, length=300.0)) for n in (30, 1, 45, 2, 60)]
+    jam = random_scene(rng, 400, length=60.0)
+    coincident = random_scene(rng, 12, length=100.0)
+    coincident[1].update(x=coincident[0]["x"], y=coincident[0]["y"])
+    frames = [scenes[0], VehicleFrame.empty(), scenes[1], frame(jam), scenes[2], frame(coincident), scenes[3],
+              scenes[4], VehicleFrame.empty()]
+    road = _road()
+    one_at_a_time = [assess(f, config, road) for f in frames]
+    assert one_at_a_time[3].capped.any() and not one_at_a_time[0].capped.any()
+    budget = neighbours.CANDIDATE_BUDGET
+    for start, stop in ((0, len(frames)), (3, 4), (0, 3), (4, 8)):
+        got = assess_frames(frames[start:stop], config, road)
+        assert len(got) == stop - start
+        for risk, expected in zip(got, one_at_a_time[start:stop], strict=True):
+            _assert_identical(risk, expected)
+    assert [len(r) for r in assess_frames(frames, config, None)] == [len(f) for f in frames]
+    assert neighbours.CANDIDATE_BUDGET == budget

@@ -19,7 +19,8 @@ def test_grid_pairs_equal_brute_force(seed, n, radius, extent):
     if n > 4:
         x[:3] = x[3]  # coincident vehicles
         y[:3] = y[3]
-    i, j, dx, dy, capped = candidate_pairs(x, y, radius)
+    pairs = candidate_pairs(x, y, radius)
+    i, j, dx, dy, capped = pairs.i, pairs.j, pairs.dx, pairs.dy, pairs.capped
     assert not capped.any()
     np.testing.assert_array_equal(dx, x[i] - x[j])
     np.testing.assert_array_equal(dy, y[i] - y[j])
@@ -56,7 +57,8 @@ def test_nearest_k_equal_brute_force_on_both_paths(kd_tree, two_way, seed, n, k,
     budget = neighbours.CANDIDATE_BUDGET
     try:
         neighbours.CANDIDATE_BUDGET = 0 if kd_tree else 10**9
-        i, j, dx, _, capped = candidate_pairs(x, y, radius, hx, hy, 0.0, max_neighbours=k)
+        pairs = candidate_pairs(x, y, radius, hx, hy, 0.0, max_neighbours=k)
+        i, j, dx, capped = pairs.i, pairs.j, pairs.dx, pairs.capped
     finally:
         neighbours.CANDIDATE_BUDGET = budget
     kd_used = kd_tree and k < n - 1
@@ -70,6 +72,34 @@ def test_a_dense_frame_takes_the_kd_tree_and_its_work_is_bounded():
     # 5,000 objects in a 100 m square: 25 million pairs within 150 m; with the cap, 64 per vehicle.
     rng = np.random.default_rng(3)
     x, y = rng.uniform(0, 100, 5000), rng.uniform(0, 100, 5000)
-    i, _, _, _, capped = candidate_pairs(x, y, 150.0, max_neighbours=64)
+    pairs = candidate_pairs(x, y, 150.0, max_neighbours=64)
+    i, capped = pairs.i, pairs.capped
     assert len(i) == 5000 * 64 and capped.all()
     assert np.bincount(i, minlength=5000).max() == 64
+
+
+@given(seed=st.integers(0, 2**32 - 1), sizes=st.lists(st.integers(0, 80), min_size=1, max_size=6),
+       k=st.sampled_from([None, 3, 30]), dense_budget=st.booleans())
+def test_groups_are_searched_as_if_alone_in_the_same_order(seed, sizes, k, dense_budget):
+    # Overlapping frames searched at once give each frame's own pairs, in its own order, indices shifted; a
+    # budget of 0 sends every frame with more than k + 1 vehicles down the KD-tree path, frame by frame.
+    rng = np.random.default_rng(seed)
+    frames = [(rng.uniform(0, 80, n), rng.uniform(0, 20, n), rng.uniform(-np.pi, np.pi, n)) for n in sizes]
+    budget = neighbours.CANDIDATE_BUDGET
+    try:
+        neighbours.CANDIDATE_BUDGET = 0 if dense_budget else budget
+        alone = [candidate_pairs(x, y, 25.0, np.cos(h), np.sin(h), 0.0, k) for x, y, h in frames]
+        x, y, h = (np.concatenate([f[c] for f in frames]) for c in range(3))
+        together = candidate_pairs(x, y, 25.0, np.cos(h), np.sin(h), 0.0, k,
+                                   group=np.repeat(np.arange(len(sizes)), sizes))
+    finally:
+        neighbours.CANDIDATE_BUDGET = budget
+    first = np.concatenate([[0], np.cumsum(sizes)])
+    owner = np.repeat(np.arange(len(sizes)), sizes)[together.i]
+    for g, pairs in enumerate(alone):
+        mine = np.flatnonzero(owner == g)
+        np.testing.assert_array_equal(together.i[mine], pairs.i + first[g])
+        np.testing.assert_array_equal(together.j[mine], pairs.j + first[g])
+        np.testing.assert_array_equal(together.dx[mine], pairs.dx)
+        np.testing.assert_array_equal(together.capped[first[g]:first[g + 1]], pairs.capped)
+    assert len(together.i) == sum(len(p.i) for p in alone)

@@ -5,7 +5,7 @@ Public API:
 - frames: :class:`VehicleFrame`;
 - parameters: :func:`load_parameters`, :class:`ParameterFile`, the dataclasses;
 - roads: :func:`load_road`, :class:`Road`, :class:`RoadLine`;
-- DRS assessment: :func:`assess` -> :class:`RiskFrame`;
+- DRS assessment: :func:`assess` (one frame), :func:`assess_frames` (many at once) -> :class:`RiskFrame`;
 - car following: :data:`REGISTRY`, :func:`create_model` (the one factory, from a result label),
   :func:`model_from_parameters`, :func:`result_labels`, :func:`simulate`;
 - errors: :class:`ModelError` and its subclasses.
@@ -27,7 +27,7 @@ from drs_ros.model.carfollowing import (
     model_from_parameters,
     result_labels,
 )
-from drs_ros.model.drs import RiskFrame, assess, risk_level
+from drs_ros.model.drs import RiskFrame, assess, assess_frames, risk_level
 from drs_ros.model.errors import FrameError, ModelError, ParameterError, RoadError
 from drs_ros.model.frame import VehicleFrame
 from drs_ros.model.parameters import (
@@ -47,7 +47,7 @@ __all__ = [
     "DRSFollowing", "DRSParameters", "FollowerState", "FrameError", "Guards", "IDMParameters",
     "LeaderState", "ModelError", "Pair", "PairBatch", "ParameterError", "ParameterFile",
     "Restrictions", "RiskFrame", "Road", "RoadError", "RoadLine", "Simulation", "VehicleFrame",
-    "assess", "create_model", "load_parameters", "load_road", "model_class", "model_from_parameters",
+    "assess", "assess_frames", "create_model", "load_parameters", "load_road", "model_class", "model_from_parameters",
     "parse_parameters", "parse_road", "result_labels", "risk_level", "save_parameters", "save_road", "simulate",
     "time_to_collision",
 ]

@@ -22,14 +22,16 @@ Eq. 12-17 -> (19)-(24); Eq. vd1-vd3 -> (25)-(27); Eq. 18 -> (28).
 from __future__ import annotations
 
 import dataclasses
+import itertools
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass, fields
 from typing import TYPE_CHECKING, cast
 
 import numpy as np
 
 from drs_ros.model.errors import ParameterError
-from drs_ros.model.frame import VehicleFrame
+from drs_ros.model.frame import FRAME_DTYPES, VehicleFrame
 from drs_ros.model.neighbours import candidate_pairs
 from drs_ros.model.parameters import Guards, ParameterFile, Restrictions, StoppingPoint
 from drs_ros.model.road import Road, nearest_points
@@ -67,10 +69,20 @@ def doppler_stretch_log(v: ArrayLike, w1: ArrayLike, w2: ArrayLike) -> np.ndarra
     return np.asarray(w1 * v - np.log1p(w2 * np.asarray(v)))
 
 
+def virtual_offset(x_stretched: ArrayLike, y_local: ArrayLike) -> np.ndarray:
+    """|(x' s, y')|: the virtual distance of Eq. 4 before its floor.
+
+    The square root of the squares costs a quarter of ``np.hypot``, which is only needed where a square
+    overflows (a stretch above about 1e150, possible with ``exponent_clip`` above 345).
+    """
+    norm = np.sqrt(x_stretched * x_stretched + y_local * y_local)
+    return norm if np.isfinite(norm).all() else np.hypot(x_stretched, y_local)
+
+
 def virtual_distance(x_local: ArrayLike, y_local: ArrayLike, stretch: ArrayLike,
                      k_min: float) -> np.ndarray:
     """Virtual distance k' of Eq. 4: sqrt((x' s)^2 + y'^2), floored at ``k_min``."""
-    return np.maximum(k_min, np.hypot(x_local * stretch, y_local))
+    return np.maximum(k_min, virtual_offset(np.asarray(x_local) * stretch, y_local))
 
 
 def size_log(length: ArrayLike, width: ArrayLike, s_l: ArrayLike, s_w: ArrayLike) -> np.ndarray:
@@ -234,11 +246,13 @@ class RiskFrame:
     def __len__(self) -> int:
         return int(self.id.shape[0])
 
-    def take(self, index: np.ndarray) -> RiskFrame:
-        """Subset or permutation of the vehicles."""
-        return RiskFrame(**{f.name: getattr(self, f.name)[index] for f in fields(self)})
+    def take(self, index: np.ndarray | slice) -> RiskFrame:
+        """Subset or permutation of the vehicles (a slice gives views)."""
+        return RiskFrame(**{name: getattr(self, name)[index] for name in RISK_FIELDS})
 
 
+# RiskFrame's fields, in order (dataclasses.fields() costs more than the take of a small frame).
+RISK_FIELDS: tuple[str, ...] = tuple(f.name for f in fields(RiskFrame))
 # The one output schema of a RiskFrame: the published fields and their wire types, in order. The
 # ``/drs/risk`` PointCloud2 and the risk.csv / risk.parquet / drs_assess tables (after ``t``) use it.
 RISK_SCHEMA: tuple[tuple[str, np.dtype], ...] = tuple(
@@ -273,35 +287,38 @@ class _Pairs:
     dx: np.ndarray          # d = p_i - p_j
     dy: np.ndarray
     dist: np.ndarray
+    hxi: np.ndarray         # h_i and h_j
+    hyi: np.ndarray
+    hxj: np.ndarray
+    hyj: np.ndarray
     lon_ij: np.ndarray      # (p_j - p_i) . h_i: how far j is ahead of i
-    lat_ij: np.ndarray      # |(p_j - p_i) x h_i|
-    heading_cos: np.ndarray  # h_i . h_j
     capped: np.ndarray      # (N,) bool: i had more than max_field_sources within range
 
 
-def _pairs(frame: VehicleFrame, hx: np.ndarray, hy: np.ndarray, g: Guards) -> _Pairs:
-    """Pairs within the interaction range whose headings differ by at most max_heading_difference."""
-    i, j, dx, dy, capped = candidate_pairs(frame.x, frame.y, g.interaction_range, hx, hy,
-                                           math.cos(math.radians(g.max_heading_difference)) - COS_TOLERANCE,
-                                           g.max_field_sources)
-    dist = np.sqrt(dx * dx + dy * dy)
-    if np.any(dist <= COINCIDENT):
-        sel = np.flatnonzero(dist > COINCIDENT)
-        i, j, dx, dy, dist = i.take(sel), j.take(sel), dx.take(sel), dy.take(sel), dist.take(sel)
-    hxi, hyi = hx.take(i), hy.take(i)
-    return _Pairs(i, j, dx, dy, dist, -(dx * hxi + dy * hyi), np.abs(dy * hxi - dx * hyi),
-                  hxi * hx.take(j) + hyi * hy.take(j), capped)
+def _pairs(frame: VehicleFrame, hx: np.ndarray, hy: np.ndarray, g: Guards, group: np.ndarray | None = None
+           ) -> _Pairs:
+    """Pairs within the interaction range whose headings differ by at most max_heading_difference (with
+    ``group``, of several frames at once: pairs only within a frame)."""
+    found = candidate_pairs(frame.x, frame.y, g.interaction_range, hx, hy,
+                            math.cos(math.radians(g.max_heading_difference)) - COS_TOLERANCE,
+                            g.max_field_sources, group)
+    if np.any(found.d2 <= COINCIDENT * COINCIDENT):
+        found = found.take(np.flatnonzero(found.d2 > COINCIDENT * COINCIDENT))
+    i, j, dx, dy = found.i, found.j, found.dx, found.dy
+    hxi, hyi, hxj, hyj = cast("tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]",
+                              (found.hxi, found.hyi, found.hxj, found.hyj))
+    return _Pairs(i, j, dx, dy, np.sqrt(found.d2), hxi, hyi, hxj, hyj, -(dx * hxi + dy * hyi), found.capped)
 
 
-def _vehicle_fields(frame: VehicleFrame, hx: np.ndarray, hy: np.ndarray, pairs: _Pairs, config: ParameterFile,
-                    size_l: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+def _vehicle_fields(frame: VehicleFrame, pairs: _Pairs, config: ParameterFile, size_l: np.ndarray
+                    ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Sum over sources j of |E_ji| (Eq. 5) and of the map-frame a_ji (Eq. 8) for every vehicle i."""
     p = cast("DRSParameters", config.parameters)
     g = config.guards
     clip = g.exponent_clip
     n = len(frame)
     i, j, dx, dy, dist = pairs.i, pairs.j, pairs.dx, pairs.dy, pairs.dist
-    hxi, hyi, hxj, hyj = hx.take(i), hy.take(i), hx.take(j), hy.take(j)
+    hxi, hyi, hxj, hyj = pairs.hxi, pairs.hyi, pairs.hxj, pairs.hyj
     x_loc = hxj * dx + hyj * dy         # Eq. 4: i in j's frame
     y_loc = hxj * dy - hyj * dx
     cos_ji = x_loc / dist               # cos(phi_ji)
@@ -313,20 +330,26 @@ def _vehicle_fields(frame: VehicleFrame, hx: np.ndarray, hy: np.ndarray, pairs: 
         scale = np.maximum(g.k_min, dist - e_i - e_j) / dist
         x_loc, y_loc = x_loc * scale, y_loc * scale
     # Per-source terms, gathered per pair: the Doppler stretch of Eq. 4 and Eq. 2/5's exponents.
-    stretch = _exp(doppler_stretch_log(frame.v, p.w1, p.w2), clip)[j]
+    stretch = _exp(doppler_stretch_log(frame.v, p.w1, p.w2), clip).take(j)
     base, slope = source_terms(size_l, frame.v, frame.a, p.alpha, p.beta, p.lambda_)
     xs = x_loc * stretch
-    norm = np.sqrt(xs * xs + y_loc * y_loc)
-    log_k = np.log(virtual_distance(x_loc, y_loc, stretch, g.k_min))         # Eq. 4
-    e_log = vehicle_field_log(base[j], slope[j], cos_ji, log_k, p.beta2)    # Eq. 5
+    norm = virtual_offset(xs, y_loc)
+    log_k = np.log(np.maximum(g.k_min, norm))                                   # Eq. 4: log k'
+    e_log = vehicle_field_log(base.take(j), slope.take(j), cos_ji, log_k, p.beta2)    # Eq. 5
     e_pair = np.exp(np.minimum(e_log, min(clip, math.log(g.field_max))))
-    a_pair = np.sign(p.lambda_) * _exp(vehicle_acceleration_log(e_log, frame.v[i], cos_ij, p.alpha), clip)  # Eq. 8
+    a_pair = np.sign(p.lambda_) * _exp(vehicle_acceleration_log(e_log, frame.v.take(i), cos_ij, p.alpha),
+                                       clip)                                    # Eq. 8
     # a_ji points along k': the unit vector R(yaw_j) (x' s, y') / |(x' s, y')| (unit even
     # where k' is floored, so that Eq. k1 holds there too).
     along = np.where(norm > 0, a_pair / np.where(norm > 0, norm, 1.0), 0.0)
-    return (np.bincount(i, weights=e_pair, minlength=n),
-            np.bincount(i, weights=along * (hxj * xs - hyj * y_loc), minlength=n),
-            np.bincount(i, weights=along * (hyj * xs + hxj * y_loc), minlength=n))
+    return (_sum_over_sources(i, e_pair, n), _sum_over_sources(i, along * (hxj * xs - hyj * y_loc), n),
+            _sum_over_sources(i, along * (hyj * xs + hxj * y_loc), n))
+
+
+def _sum_over_sources(i: np.ndarray, value: np.ndarray, n: int) -> np.ndarray:
+    """Per vehicle, the sum of ``value`` over its pairs, in the pairs' order (float64 even with no pair:
+    ``np.bincount`` of nothing is integer)."""
+    return np.bincount(i, weights=value, minlength=n).astype(np.float64, copy=False)
 
 
 def _leaders(frame: VehicleFrame, pairs: _Pairs, g: Guards) -> tuple[np.ndarray, np.ndarray]:
@@ -338,15 +361,18 @@ def _leaders(frame: VehicleFrame, pairs: _Pairs, g: Guards) -> tuple[np.ndarray,
         ``(leader, lon)``: leader index (-1 none) and its centroid distance ahead along i's heading.
     """
     n = len(frame)
-    i, j = pairs.i, pairs.j
-    lanes_known = (frame.lane[i] >= 0) & (frame.lane[j] >= 0)
-    same_lane = np.where(lanes_known, frame.lane[i] == frame.lane[j], pairs.lat_ij < g.leader_lateral_tolerance)
-    same_way = pairs.heading_cos >= math.cos(math.radians(g.leader_heading_tolerance)) - COS_TOLERANCE
+    same_way = (pairs.hxi * pairs.hxj + pairs.hyi * pairs.hyj
+                >= math.cos(math.radians(g.leader_heading_tolerance)) - COS_TOLERANCE)
+    ahead = np.flatnonzero((pairs.lon_ij > 0) & same_way)
+    i, j = pairs.i.take(ahead), pairs.j.take(ahead)
+    lane_i, lane_j = frame.lane.take(i), frame.lane.take(j)
+    lat_ij = np.abs(pairs.dy.take(ahead) * pairs.hxi.take(ahead) - pairs.dx.take(ahead) * pairs.hyi.take(ahead))
+    same_lane = np.where((lane_i >= 0) & (lane_j >= 0), lane_i == lane_j, lat_ij < g.leader_lateral_tolerance)
     leader = np.full(n, -1, dtype=np.intp)
     lead_lon = np.full(n, np.nan)
-    sel = np.flatnonzero((pairs.lon_ij > 0) & same_lane & same_way)
+    sel = ahead.take(np.flatnonzero(same_lane))
     if sel.size:
-        ci, cjj, clon = i.take(sel), j.take(sel), pairs.lon_ij.take(sel)
+        ci, cjj, clon = pairs.i.take(sel), pairs.j.take(sel), pairs.lon_ij.take(sel)
         nearest = np.full(n, np.inf)
         np.minimum.at(nearest, ci, clon)
         # Ties (equal longitudinal distance) go to the smallest index j, deterministically.
@@ -410,19 +436,48 @@ def assess(frame: VehicleFrame, config: ParameterFile, road: Road | None = None)
     Raises:
         ParameterError: If ``config`` is not a DRS parameter file.
     """
+    _require_drs(config)
+    return _assess(frame, config, road, None) if len(frame) else _empty_risk()
+
+
+def assess_frames(frames: Sequence[VehicleFrame], config: ParameterFile, road: Road | None = None
+                  ) -> list[RiskFrame]:
+    """:func:`assess` of each frame, in one vectorised pass over all their vehicles (offline work: one call
+    per frame costs more in per-call overhead than in arithmetic for frames of tens of vehicles).
+
+    The results are bit-identical to ``[assess(f, config, road) for f in frames]``: vehicles interact only
+    within their frame, and every per-vehicle sum runs over its pairs in the same order.
+
+    Raises:
+        ParameterError: If ``config`` is not a DRS parameter file.
+    """
+    _require_drs(config)
+    sizes = np.array([len(f) for f in frames], dtype=np.int64)
+    if not sizes.any():
+        return [_empty_risk() for _ in frames]
+    merged = VehicleFrame(**{name: np.concatenate([getattr(fr, name) for fr in frames]) for name in FRAME_DTYPES})
+    risk = _assess(merged, config, road, np.repeat(np.arange(len(frames)), sizes))
+    bounds = np.concatenate([[0], np.cumsum(sizes)])
+    return [risk.take(slice(int(a), int(b))) if b > a else _empty_risk() for a, b in itertools.pairwise(bounds)]
+
+
+def _require_drs(config: ParameterFile) -> None:
     if config.model != "drs":
         raise ParameterError(f"assessment needs a DRS parameter file, got model '{config.model}'", "model")
+
+
+def _assess(frame: VehicleFrame, config: ParameterFile, road: Road | None, group: np.ndarray | None
+            ) -> RiskFrame:
+    """:func:`assess` of a non-empty frame; with ``group``, of several frames at once (pairs only within one)."""
     p = cast("DRSParameters", config.parameters)
     g: Guards = config.guards
     n = len(frame)
-    if n == 0:
-        return _empty_risk()
     hx, hy = np.cos(frame.yaw), np.sin(frame.yaw)
     size_l = size_log(frame.length, frame.width, p.s_l, p.s_w)
-    pairs = _pairs(frame, hx, hy, g)
+    pairs = _pairs(frame, hx, hy, g, group)
 
     # Interactive vehicle risk surrogate (Eq. 2-8).
-    field_vehicle, avx, avy = _vehicle_fields(frame, hx, hy, pairs, config, size_l)
+    field_vehicle, avx, avy = _vehicle_fields(frame, pairs, config, size_l)
     # The leader (Eq. 12's interaction vehicle) and the surrogate measures behind it.
     follow = _following(frame, hx, hy, *_leaders(frame, pairs, g))
     has_leader = follow.leader >= 0

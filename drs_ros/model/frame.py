@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from dataclasses import dataclass, fields, replace
+from dataclasses import dataclass, replace
 
 import numpy as np
 
@@ -142,9 +142,9 @@ class VehicleFrame:
         if np.unique(self.id).shape[0] != self.id.shape[0]:
             raise FrameError("duplicate vehicle ids in one frame")
 
-    def take(self, index: np.ndarray) -> VehicleFrame:
-        """The sub-frame (or permutation) selected by an index or boolean mask."""
-        return VehicleFrame(**{f.name: getattr(self, f.name)[index] for f in fields(self)})
+    def take(self, index: np.ndarray | slice) -> VehicleFrame:
+        """The sub-frame (or permutation) selected by an index, a boolean mask or a slice (views)."""
+        return VehicleFrame(**{name: getattr(self, name)[index] for name in FRAME_DTYPES})
 
     def with_values(self, **changes: np.ndarray) -> VehicleFrame:
         """A copy with some fields replaced (cast to the canonical dtypes)."""

@@ -209,37 +209,43 @@ def simulate(model: CarFollowingModel, params: Mapping[str, object], batch: Pair
     f_len, f_wid, f_cls = batch.follower_length, batch.follower_width, batch.follower_cls
     sse_x = np.zeros(shape)
     sse_v = np.zeros(shape)
-    collided = np.zeros(shape, dtype=bool)
     collision_step = np.full(shape, -1, dtype=np.int64)
     min_gap = np.full(shape, np.inf)
     final_v = np.zeros(shape)
+    # Per step, whether every pair still runs (until the shortest ends); the pairs at their last step, by step.
+    running: np.ndarray = np.asarray(batch.mask.all(axis=0))
     last_step = batch.n_steps - 1
+    ending = {int(step): np.flatnonzero(last_step == step) for step in np.unique(last_step)}
     traj = {name: np.empty((n_sets, k, t_max)) for name in ("x", "v", "a", "gap")} if record else None
     for step in range(t_max):
-        valid = batch.mask[:, step]
         leader = LeaderState(lead.x[:, step], lead.v[:, step], lead.a[:, step], lead.length, lead.width, lead.cls)
         acc = model.guards.clip_accel(model.acceleration(FollowerState(x, v, f_len, f_wid, f_cls), leader, p))
         gap = bumper_gap_between(lead.x[:, step] - x, lead.length, f_len)
-        new_collision = (gap <= 0) & valid & ~collided
-        collision_step[new_collision] = step
-        collided |= new_collision
-        np.minimum(min_gap, np.where(valid, gap, np.inf), out=min_gap)
-        final_v = np.where(last_step == step, v, final_v)
-        err_x = np.where(valid, x - batch.follower_x[:, step], 0.0)
-        err_v = np.where(valid, v - batch.follower_v[:, step], 0.0)
-        sse_x += err_x * err_x
-        sse_v += err_v * err_v
         if traj is not None:
             traj["x"][:, :, step] = x
             traj["v"][:, :, step] = v
             traj["a"][:, :, step] = acc
             traj["gap"][:, :, step] = gap
+        err_x = x - batch.follower_x[:, step]
+        err_v = v - batch.follower_v[:, step]
+        if not running[step]:           # the padded steps of pairs that have ended count for nothing
+            valid = batch.mask[:, step]
+            gap = np.where(valid, gap, np.inf)
+            err_x, err_v = np.where(valid, err_x, 0.0), np.where(valid, err_v, 0.0)
+        hit = gap <= 0
+        if hit.any():
+            collision_step[hit & (collision_step < 0)] = step
+        np.minimum(min_gap, gap, out=min_gap)
+        if step in ending:
+            final_v[:, ending[step]] = v[:, ending[step]]
+        sse_x += err_x * err_x
+        sse_v += err_v * err_v
         v_next = np.maximum(0.0, v + acc * dt)
         x = x + 0.5 * (v + v_next) * dt
         v = v_next
     n = batch.n_steps[None, :]
     return Simulation(
         rmse_position=np.sqrt(sse_x / n), rmse_speed=np.sqrt(sse_v / n),
-        collided=collided, collision_step=collision_step, min_gap=min_gap, final_v=final_v,
+        collided=collision_step >= 0, collision_step=collision_step, min_gap=min_gap, final_v=final_v,
         **(traj or {}),
     )
