@@ -1,11 +1,13 @@
 """Bag tool speed: offline replay (x real time) and conversion throughput (rows/s).
 
 Prints one JSON object:
-    {"replay_x_realtime": {"<bag name>": ..}, "replay_frames_per_s": {..}, "convert_rows_per_s": ..}
+    {"replay_x_realtime": {"<bag name>": ..}, "replay_frames_per_s": {..},
+     "replay_x_realtime_frame_by_frame": {..}, "convert_rows_per_s": ..}
 
 Replays both committed sample bags and a synthetic 1,000-vehicle bag (10 s at
-10 Hz on a two-way 6-lane expressway); converts the SUMO highway tracks of
-../shared/data (skipped when absent).
+10 Hz on a two-way 6-lane expressway), batched (the default) and frame by frame
+(batch_frames=1, as risk_node assesses), with the heap settings the commands
+use; converts the SUMO highway tracks of ../shared/data (skipped when absent).
 """
 
 from __future__ import annotations
@@ -26,6 +28,7 @@ from drs_ros.bag import recording_to_bag, replay_bag
 from drs_ros.data import Recording
 from drs_ros.data.highd import read_highd_tracks
 from drs_ros.data.tracks import recording_from_tracks, resample
+from drs_ros.heap import keep_heap
 from drs_ros.model import load_parameters
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -46,7 +49,8 @@ def main() -> None:
     ap.add_argument("--smoke", action="store_true", help="small synthetic bag only (CI smoke run)")
     args = ap.parse_args()
     config = load_parameters(ROOT / "config" / "drs_paper.yaml")
-    result: dict = {"replay_x_realtime": {}, "replay_frames_per_s": {}}
+    result: dict = {"heap_kept": keep_heap(), "replay_x_realtime": {}, "replay_frames_per_s": {},
+                    "replay_x_realtime_frame_by_frame": {}}
     with tempfile.TemporaryDirectory() as tmp:
         bags = {} if args.smoke else {p.name: p for p in sorted((ROOT / "bags").iterdir()) if p.is_dir()}
         synthetic = Path(tmp) / "synthetic_1000"
@@ -56,6 +60,8 @@ def main() -> None:
             summary = replay_bag(path, Path(tmp) / f"out_{name}", config)
             result["replay_x_realtime"][name] = round(summary.x_realtime, 1)
             result["replay_frames_per_s"][name] = round(summary.frames_per_s, 1)
+            alone = replay_bag(path, Path(tmp) / f"alone_{name}", config, batch_frames=1)
+            result["replay_x_realtime_frame_by_frame"][name] = round(alone.x_realtime, 1)
         if SUMO_TRACKS.is_file() and not args.smoke:
             t0 = time.perf_counter()
             data = read_highd_tracks(SUMO_TRACKS)

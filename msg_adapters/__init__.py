@@ -17,9 +17,11 @@ from msg_adapters.objects import (
     OBJECT_DTYPE,
     DecodedObjects,
     cloud_to_frame,
+    clouds_to_frames,
     frame_to_objects,
     markers_to_frame,
     objects_to_frame,
+    objects_to_frames,
 )
 from msg_adapters.pointcloud import array_to_cloud, cloud_dtype, cloud_to_array, packed_dtype
 from msg_adapters.risk import (
@@ -36,8 +38,8 @@ from msg_adapters.writers import OBJECT_TYPES, frame_to_message
 __all__ = [
     "OBJECT_DTYPE", "OBJECT_TYPES", "RISK_DTYPE", "AdapterError", "DecodedObjects", "DetectionAssociation",
     "MessageTypes", "UuidTrackIds", "array_to_cloud", "cloud_dtype", "cloud_to_array", "cloud_to_frame",
-    "detected_objects_to_frame", "frame_to_detected_objects", "frame_to_markers", "frame_to_message",
-    "frame_to_object_array", "frame_to_objects", "frame_to_tracked_objects", "markers_to_frame",
-    "object_array_to_frame", "objects_to_frame", "packed_dtype", "rclpy_types", "risk_to_array", "risk_to_cloud",
-    "risk_to_markers", "rosbags_types", "rosbags_typestore", "tracked_objects_to_frame",
+    "clouds_to_frames", "detected_objects_to_frame", "frame_to_detected_objects", "frame_to_markers",
+    "frame_to_message", "frame_to_object_array", "frame_to_objects", "frame_to_tracked_objects", "markers_to_frame",
+    "object_array_to_frame", "objects_to_frame", "objects_to_frames", "packed_dtype", "rclpy_types", "risk_to_array",
+    "risk_to_cloud", "risk_to_markers", "rosbags_types", "rosbags_typestore", "tracked_objects_to_frame",
 ]

@@ -21,6 +21,8 @@ acceleration from the third sighting, smoothed from 0). A track is "warm" after 
 before that its estimates are transients, and what rests on them is not to be
 acted on (see :func:`msg_adapters.pipeline.settled`).
 
+A frame that carries everything needs none of this: :meth:`TrackEstimator.skip` checks its stamp only.
+
 Time: a track not seen for ``timeout`` seconds is pruned. A frame whose stamp
 is not after the last one but within ``timeout`` of it is late (out of order,
 or a duplicate) and is refused without touching the tracks; a stamp further
@@ -176,6 +178,18 @@ class TrackEstimator:
         inverse = np.empty_like(order)
         inverse[order] = np.arange(n)
         return frame.with_values(v=out_v[inverse], a=out_a[inverse], yaw=out_yaw[inverse])
+
+    def skip(self, stamp: float) -> None:
+        """A frame that carries speed, acceleration and heading: nothing to estimate. Only its stamp is checked
+        (late frames are refused as by :meth:`update`); the tracks are dropped, so that positions-only frames
+        after it start from fresh sightings rather than from states of before it.
+
+        Raises:
+            LateFrameError: As :meth:`update`.
+        """
+        self._check_time(stamp)
+        self._last_stamp = stamp
+        self._tracks = _Tracks.empty()
 
     def _check_time(self, stamp: float) -> None:
         """Refuse a late frame; restart the tracks on a jump back (or note the expiry on one forward)."""

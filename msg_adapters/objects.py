@@ -8,10 +8,12 @@ UINT8 and ``lane`` INT16. Also accepted: a MarkerArray of CUBE markers.
 
 from __future__ import annotations
 
+import itertools
 import math
 from collections import Counter
+from collections.abc import Sequence
 from dataclasses import dataclass, field
-from typing import Any
+from typing import Any, cast
 
 import numpy as np
 
@@ -93,24 +95,59 @@ def objects_to_frame(points: np.ndarray, max_objects: int = 5000) -> DecodedObje
     acceleration outside the bounds of :func:`drs_ros.model.frame.implausible`;
     duplicate ids) drop those objects and count each.
     """
-    rejected: Counter = Counter()
-    names = points.dtype.names or ()
-    flags: dict[str, Any] = {"has_velocity": "vx" in names and "vy" in names,
-                             "has_acceleration": "ax" in names and "ay" in names, "has_yaw": "yaw" in names}
+    return objects_to_frames([points], max_objects)[0]
+
+
+def objects_to_frames(messages: Sequence[np.ndarray], max_objects: int = 5000) -> list[DecodedObjects]:
+    """:func:`objects_to_frame` of each message's points, the messages of one layout validated together (the
+    per-call overhead is most of the cost for tens of objects); the results are the same, bit for bit."""
+    out: list[DecodedObjects | None] = [None] * len(messages)
+    layouts: dict[np.dtype, list[int]] = {}
+    for k, points in enumerate(messages):
+        refused = _refused(points, max_objects)
+        if refused is None:
+            layouts.setdefault(points.dtype, []).append(k)
+        out[k] = refused
+    for members in layouts.values():
+        for k, decoded in zip(members, _validated([messages[k] for k in members]), strict=True):
+            out[k] = decoded
+    return cast("list[DecodedObjects]", out)
+
+
+def _flags(names: Sequence[str]) -> dict[str, Any]:
+    return {"has_velocity": "vx" in names and "vy" in names, "has_acceleration": "ax" in names and "ay" in names,
+            "has_yaw": "yaw" in names}
+
+
+def _refused(points: np.ndarray, max_objects: int) -> DecodedObjects | None:
+    """The result for a message refused whole (its layout, no objects, too many), else ``None``."""
+    flags = _flags(points.dtype.names or ())
     try:
         _check_fields(points)
     except AdapterError as exc:
-        rejected[f"{REASON_FIELDS}_{exc.reason}"] += 1
-        return DecodedObjects(VehicleFrame.empty(), rejected=rejected, **flags, error=str(exc))
+        return DecodedObjects(VehicleFrame.empty(), rejected=Counter({f"{REASON_FIELDS}_{exc.reason}": 1}),
+                              **flags, error=str(exc))
     n = points.shape[0]
     if n == 0 or n > max_objects:
-        rejected[REASON_EMPTY if n == 0 else REASON_TOO_MANY] += 1
-        return DecodedObjects(VehicleFrame.empty(), rejected=rejected, **flags)
+        return DecodedObjects(VehicleFrame.empty(), rejected=Counter({REASON_EMPTY if n == 0 else REASON_TOO_MANY: 1}),
+                              **flags)
+    return None
 
+
+def _validated(messages: list[np.ndarray]) -> list[DecodedObjects]:
+    """The per-object checks and the frames of messages of one layout, each non-empty and within the limit."""
+    names = messages[0].dtype.names or ()
+    flags = _flags(names)
+    sizes = np.array([m.shape[0] for m in messages])
+    # Joined as bytes: numpy's concatenation of structured arrays re-derives the dtype per array.
+    points = (np.concatenate([np.ascontiguousarray(m).view(np.uint8) for m in messages]).view(messages[0].dtype)
+              if len(messages) > 1 else messages[0])
+    message = np.repeat(np.arange(len(messages)), sizes)
     floats = [name for name in ("x", "y", "length", "width", *OPTIONAL_FLOAT) if name in names]
-    finite = np.ones(n, dtype=bool)
+    finite = np.ones(points.shape[0], dtype=bool)
     for name in floats:
         finite &= np.isfinite(points[name])
+
     def column(name: str) -> np.ndarray:
         # Non-finite entries (already counted) as 0; signalling NaNs of random bytes cast quietly.
         with np.errstate(invalid="ignore"):
@@ -122,23 +159,42 @@ def objects_to_frame(points: np.ndarray, max_objects: int = 5000) -> DecodedObje
     bad = implausible(column("x"), column("y"), column("length"), column("width"), magnitude("vx", "vy"),
                       magnitude("ax", "ay"))
     plausible = finite.copy()
+    counted: list[tuple[str, np.ndarray]] = []
     for reason, mask in bad.items():
-        rejected[PLAUSIBILITY_PREFIX + reason] += int(np.count_nonzero(finite & mask))
+        counted.append((PLAUSIBILITY_PREFIX + reason, finite & mask))
         plausible &= ~mask
-    ids = points["id"]
-    _, inverse, counts = np.unique(ids, return_inverse=True, return_counts=True)
+    # An id may appear once per message: unique over (message, id).
+    _, inverse, counts = np.unique(message.astype(np.uint64) << np.uint64(32) | points["id"].astype(np.uint64),
+                                   return_inverse=True, return_counts=True)
     unique = counts[inverse] == 1
-    rejected[REASON_NON_FINITE] += int(np.count_nonzero(~finite))
-    rejected[REASON_DUPLICATE] += int(np.count_nonzero(plausible & ~unique))
-    rejected = +rejected
+    counted += [(REASON_NON_FINITE, ~finite), (REASON_DUPLICATE, plausible & ~unique)]
     keep = np.flatnonzero(plausible & unique)
-    p = points[keep]
+    frames = _frames(points[keep], names, flags)
+    bounds = np.searchsorted(message.take(keep), np.arange(len(messages) + 1))
+    first = np.concatenate([[0], np.cumsum(sizes)])
+    rejected = _counts_per_message(counted, message, len(messages))
+    return [DecodedObjects(frames.take(slice(int(a), int(b))), rejected=rejected[k], **flags,
+                           source_index=keep[a:b] - first[k])
+            for k, (a, b) in enumerate(itertools.pairwise(bounds))]
 
+
+def _counts_per_message(counted: list[tuple[str, np.ndarray]], message: np.ndarray, n: int) -> list[Counter]:
+    """Per message, a Counter of the reasons that dropped objects, in the order given (zeros left out)."""
+    out: list[Counter] = [Counter() for _ in range(n)]
+    for reason, mask in counted:
+        per_message = np.bincount(message[mask], minlength=n)
+        for k in np.flatnonzero(per_message):
+            out[k][reason] = int(per_message[k])
+    return out
+
+
+def _frames(p: np.ndarray, names: Sequence[str], flags: dict[str, Any]) -> VehicleFrame:
+    """The kept objects as one frame: heading, speed along it and acceleration along it from the fields."""
     if flags["has_velocity"]:
         vx, vy = p["vx"].astype(np.float64), p["vy"].astype(np.float64)
         speed = np.hypot(vx, vy)
     else:
-        vx = vy = speed = np.zeros(keep.shape[0])
+        vx = vy = speed = np.zeros(p.shape[0])
     if flags["has_yaw"]:
         yaw = p["yaw"].astype(np.float64)
     else:
@@ -147,22 +203,31 @@ def objects_to_frame(points: np.ndarray, max_objects: int = 5000) -> DecodedObje
         # Speed along the heading, as a magnitude: the model's v is >= 0.
         speed = np.abs(vx * np.cos(yaw) + vy * np.sin(yaw))
     accel = (p["ax"] * np.cos(yaw) + p["ay"] * np.sin(yaw)).astype(np.float64) if flags["has_acceleration"] \
-        else np.zeros(keep.shape[0])
-    frame = VehicleFrame.from_arrays(
+        else np.zeros(p.shape[0])
+    return VehicleFrame.from_arrays(
         id=p["id"], x=p["x"], y=p["y"], yaw=yaw, v=speed, a=accel, length=p["length"], width=p["width"],
         cls_=p["class"] if "class" in names else None, lane=p["lane"] if "lane" in names else None,
         validate=False)
-    return DecodedObjects(frame, rejected=rejected, **flags, source_index=keep)
 
 
 def cloud_to_frame(msg: Any, max_objects: int = 5000) -> DecodedObjects:
     """Decode and validate a ``/drs/objects`` PointCloud2 message."""
-    try:
-        points = cloud_to_array(msg)
-    except AdapterError as exc:
-        return DecodedObjects(VehicleFrame.empty(), False, False, False,
-                              Counter({f"{REASON_FIELDS}_{exc.reason}": 1}), error=str(exc))
-    return objects_to_frame(points, max_objects)
+    return clouds_to_frames([msg], max_objects)[0]
+
+
+def clouds_to_frames(messages: Sequence[Any], max_objects: int = 5000) -> list[DecodedObjects]:
+    """:func:`cloud_to_frame` of each message, validated together (:func:`objects_to_frames`)."""
+    out: list[DecodedObjects | None] = [None] * len(messages)
+    points: dict[int, np.ndarray] = {}
+    for k, msg in enumerate(messages):
+        try:
+            points[k] = cloud_to_array(msg)
+        except AdapterError as exc:
+            out[k] = DecodedObjects(VehicleFrame.empty(), False, False, False,
+                                    Counter({f"{REASON_FIELDS}_{exc.reason}": 1}), error=str(exc))
+    for k, decoded in zip(points, objects_to_frames(list(points.values()), max_objects), strict=True):
+        out[k] = decoded
+    return cast("list[DecodedObjects]", out)
 
 
 def yaw_from_quaternion(q: Any) -> float:

@@ -9,6 +9,7 @@ assessment, :func:`settled` tells which vehicles' advice may be published.
 from __future__ import annotations
 
 from collections import Counter
+from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import Any
 
@@ -23,7 +24,7 @@ from msg_adapters.autoware import (
 )
 from msg_adapters.derived_objects import OBJECT_ARRAY, object_array_to_frame
 from msg_adapters.estimation import LateFrameError, TrackEstimator
-from msg_adapters.objects import DecodedObjects, cloud_to_frame, markers_to_frame
+from msg_adapters.objects import DecodedObjects, clouds_to_frames, markers_to_frame
 from msg_adapters.track_ids import DetectionAssociation, UuidTrackIds
 from msg_adapters.types import MARKER_ARRAY, NS_PER_S, POINTCLOUD2
 
@@ -61,6 +62,13 @@ def message_stamp_ns(msg: Any) -> int:
     if header is None:
         return 0
     return int(header.stamp.sec) * NS_PER_S + int(header.stamp.nanosec)
+
+
+def object_count(msg: Any) -> int:
+    """How many objects an object message carries (before validation)."""
+    if hasattr(msg, "point_step"):
+        return int(msg.height) * int(msg.width)
+    return len(msg.markers if hasattr(msg, "markers") else msg.objects)
 
 
 def message_frame_id(msg: Any) -> str | None:
@@ -125,31 +133,56 @@ class ObjectPipeline:
 
     def process(self, msg: Any) -> InputFrame | None:
         """Convert one message; ``None`` when the whole message is rejected."""
+        return self.process_many([msg])[0]
+
+    def process_many(self, messages: Sequence[Any]) -> list[InputFrame | None]:
+        """:meth:`process` of each message in turn, PointCloud2 payloads decoded together (offline replay)."""
+        accepted = [k for k, msg in enumerate(messages) if self._frame_id_ok(msg)]
+        stamps = {k: message_stamp_ns(messages[k]) for k in accepted}
+        decoded = dict(zip(accepted, self._decode_all([messages[k] for k in accepted], [stamps[k] for k in accepted]),
+                           strict=True))
+        out: list[InputFrame | None] = []
+        for k in range(len(messages)):
+            if k not in decoded:
+                self.rejected[REASON_FRAME_ID] += 1
+                out.append(None)
+            else:
+                out.append(self._estimated(decoded[k], stamps[k]))
+        return out
+
+    def _frame_id_ok(self, msg: Any) -> bool:
         frame_id = message_frame_id(msg)
-        if frame_id is not None and frame_id != self.frame_id:
-            self.rejected[REASON_FRAME_ID] += 1
-            return None
-        stamp_ns = message_stamp_ns(msg)
-        decoded = self._decode(msg, stamp_ns)
+        return frame_id is None or frame_id == self.frame_id
+
+    def _estimated(self, decoded: DecodedObjects, stamp_ns: int) -> InputFrame | None:
+        """Count the decoding's rejections and estimate what the message lacks; ``None``: nothing to assess."""
         self.rejected.update(decoded.rejected)
         if decoded.error:
             self.last_error = decoded.error
         if len(decoded.frame) == 0:
             return None
+        complete = decoded.has_velocity and decoded.has_acceleration and decoded.has_yaw
         try:
-            frame = self.estimator.update(stamp_ns * 1e-9, decoded.frame, decoded.has_velocity,
-                                          decoded.has_acceleration, decoded.has_yaw)
+            if complete:
+                self.estimator.skip(stamp_ns * 1e-9)
+                frame = decoded.frame
+            else:
+                frame = self.estimator.update(stamp_ns * 1e-9, decoded.frame, decoded.has_velocity,
+                                              decoded.has_acceleration, decoded.has_yaw)
         except LateFrameError:
             self.rejected[REASON_LATE] += 1
             return None
-        complete = decoded.has_velocity and decoded.has_acceleration and decoded.has_yaw
-        estimating = (np.zeros(len(frame), dtype=bool) if complete else ~self.estimator.warm(frame.id))
+        estimating = np.zeros(len(frame), dtype=bool) if complete else ~self.estimator.warm(frame.id)
         return InputFrame(stamp_ns, frame, estimating, decoded.source_index)
+
+    def _decode_all(self, messages: list[Any], stamps: list[int]) -> list[DecodedObjects]:
+        """The messages decoded in order (PointCloud2 payloads validated together)."""
+        if self.input_format == "cloud":
+            return clouds_to_frames(messages, self.max_objects)
+        return [self._decode(msg, stamp_ns) for msg, stamp_ns in zip(messages, stamps, strict=True)]
 
     def _decode(self, msg: Any, stamp_ns: int) -> DecodedObjects:
         fmt, limit = self.input_format, self.max_objects
-        if fmt == "cloud":
-            return cloud_to_frame(msg, limit)
         if fmt == "markers":
             return markers_to_frame(msg, limit)
         if fmt == "autoware_tracked":

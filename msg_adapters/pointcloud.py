@@ -8,8 +8,9 @@ zero-copy where the buffer allows (the returned array views the message data).
 
 from __future__ import annotations
 
+import functools
 import itertools
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from typing import Any
 
 import numpy as np
@@ -51,22 +52,29 @@ def cloud_dtype(msg: Any) -> np.dtype:
     """
     if msg.is_bigendian:
         raise AdapterError("big-endian PointCloud2 is not supported", "big_endian")
+    return _layout_dtype(tuple((str(f.name), int(f.offset), int(f.datatype), int(f.count)) for f in msg.fields),
+                         int(msg.point_step))
+
+
+@functools.lru_cache(maxsize=256)
+def _layout_dtype(fields: tuple[tuple[str, int, int, int], ...], point_step: int) -> np.dtype:
+    """:func:`cloud_dtype` of one layout (a stream repeats its layout: the checks run once per layout)."""
     names, formats, offsets = [], [], []
-    for f in msg.fields:
-        if f.datatype not in DATATYPE_TO_NUMPY:
-            raise AdapterError(f"field '{f.name}' has unknown datatype {f.datatype}", "datatype")
-        if f.count != 1:
-            raise AdapterError(f"field '{f.name}' has count {f.count}; only scalar fields are supported", "count")
-        dt = DATATYPE_TO_NUMPY[f.datatype]
-        if f.offset + dt.itemsize > msg.point_step:
-            raise AdapterError(f"field '{f.name}' overruns point_step {msg.point_step}", "overrun")
-        if f.name in names:
-            raise AdapterError(f"field '{f.name}' appears twice", "duplicate_field")
-        names.append(f.name)
+    for name, offset, datatype, count in fields:
+        if datatype not in DATATYPE_TO_NUMPY:
+            raise AdapterError(f"field '{name}' has unknown datatype {datatype}", "datatype")
+        if count != 1:
+            raise AdapterError(f"field '{name}' has count {count}; only scalar fields are supported", "count")
+        dt = DATATYPE_TO_NUMPY[datatype]
+        if offset + dt.itemsize > point_step:
+            raise AdapterError(f"field '{name}' overruns point_step {point_step}", "overrun")
+        if name in names:
+            raise AdapterError(f"field '{name}' appears twice", "duplicate_field")
+        names.append(name)
         formats.append(dt)
-        offsets.append(f.offset)
+        offsets.append(offset)
     _check_disjoint(names, formats, offsets)
-    return np.dtype({"names": names, "formats": formats, "offsets": offsets, "itemsize": msg.point_step})
+    return np.dtype({"names": names, "formats": formats, "offsets": offsets, "itemsize": point_step})
 
 
 def _check_disjoint(names: list[str], formats: list[np.dtype], offsets: list[int]) -> None:
@@ -100,6 +108,24 @@ def cloud_to_array(msg: Any) -> np.ndarray:
     return np.frombuffer(buf, dtype=dtype, count=n)
 
 
+@functools.lru_cache(maxsize=256)
+def point_fields(dtype: np.dtype) -> tuple[tuple[str, int, int], ...]:
+    """``(name, offset, datatype)`` of each field of a structured dtype, as PointFields describe them.
+
+    Raises:
+        AdapterError: On a field type PointCloud2 cannot carry.
+    """
+    out = []
+    layout: Mapping[str, tuple] = dtype.fields or {}
+    for name in dtype.names or ():
+        dt, offset = layout[name][:2]
+        key = dt.newbyteorder("<") if dt.itemsize > 1 else dt
+        if key not in NUMPY_TO_DATATYPE or dt.byteorder == ">":
+            raise AdapterError(f"field '{name}' of type {dt} has no PointField datatype")
+        out.append((name, int(offset), NUMPY_TO_DATATYPE[key]))
+    return tuple(out)
+
+
 def array_to_cloud(points: np.ndarray, stamp_ns: int, frame_id: str, types: MessageTypes) -> Any:
     """Encode a structured array as a PointCloud2 (height 1, little-endian, dense).
 
@@ -113,13 +139,8 @@ def array_to_cloud(points: np.ndarray, stamp_ns: int, frame_id: str, types: Mess
         AdapterError: On a field type PointCloud2 cannot carry.
     """
     dtype = points.dtype
-    fields = []
-    for name in dtype.names or ():
-        dt, offset = dtype.fields[name][:2]
-        key = dt.newbyteorder("<") if dt.itemsize > 1 else dt
-        if key not in NUMPY_TO_DATATYPE or dt.byteorder == ">":
-            raise AdapterError(f"field '{name}' of type {dt} has no PointField datatype")
-        fields.append(types.point_field(name=name, offset=offset, datatype=NUMPY_TO_DATATYPE[key], count=1))
+    fields = [types.point_field(name=name, offset=offset, datatype=datatype, count=1)
+              for name, offset, datatype in point_fields(dtype)]
     data = np.ascontiguousarray(points).view(np.uint8).reshape(-1)
     return types.point_cloud2(
         header=types.header(stamp_ns, frame_id), height=1, width=int(points.shape[0]), fields=fields,

@@ -7,9 +7,10 @@ from pathlib import Path
 
 import numpy as np
 
-from drs_ros.bag import read_bag
+from drs_ros.bag import read_bag, write_bag
+from drs_ros.bag.layout import OBJECTS_TOPIC
 from drs_ros.model import DRSParameters, Guards, ParameterFile, Restrictions, VehicleFrame, load_parameters
-from msg_adapters import cloud_to_array
+from msg_adapters import OBJECT_DTYPE, array_to_cloud, cloud_to_array, frame_to_objects, rosbags_types
 
 ROOT = Path(__file__).resolve().parents[1]
 FIXTURES = Path(__file__).resolve().parent / "fixtures"
@@ -79,3 +80,57 @@ def risk_outputs(bag_dir: Path, topic: str = "/drs/risk") -> tuple[dict[int, np.
             order.append(stamp)
             by_stamp[stamp] = cloud_to_array(msg).copy()
     return by_stamp, order
+
+
+def bad_input_bag(path, good_frames, max_objects):
+    """Good frames at 10 Hz with every kind of bad message interleaved (stamps between them)."""
+    types = rosbags_types()
+    sequence = []     # (stamp_ns, points or None for a custom message, frame_id, note)
+    base = 5 * 10**9
+    for k, frame in enumerate(good_frames):
+        stamp = base + k * 10**8
+        pts = frame_to_objects(frame)
+        sequence.append((stamp, pts, "map", "good"))
+        mid = stamp + 5 * 10**7
+        bad = pts.copy()
+        case = k % 11
+        if case == 0:
+            bad["x"][0] = np.nan
+            sequence.append((mid, bad, "map", "nan"))
+        elif case == 1:
+            bad["length"][1] = np.inf
+            bad["vx"][2] = -np.inf
+            sequence.append((mid, bad, "map", "inf"))
+        elif case == 2:
+            bad["width"][0] = 0.0
+            bad["length"][1] = 55.0
+            sequence.append((mid, bad, "map", "size"))
+        elif case == 3:
+            bad["id"][1] = bad["id"][0]
+            sequence.append((mid, bad, "map", "duplicate"))
+        elif case == 4:
+            sequence.append((mid, bad[[n for n in OBJECT_DTYPE.names if n != "width"]], "map", "missing field"))
+        elif case == 5:
+            wrong = np.zeros(bad.shape[0], dtype=[("id", "<f4"), ("x", "<f8"), ("y", "<f8"), ("length", "<f4"),
+                                                  ("width", "<f4")])
+            for n in wrong.dtype.names:
+                wrong[n] = bad[n]
+            sequence.append((mid, wrong, "map", "wrong type"))
+        elif case == 6:
+            sequence.append((mid, bad, "odom", "frame id"))
+        elif case == 7:
+            sequence.append((mid, bad[:0], "map", "empty"))
+        elif case == 8:
+            many = np.zeros(max_objects + 1, dtype=OBJECT_DTYPE)
+            many["id"] = np.arange(max_objects + 1)
+            many["x"] = np.arange(max_objects + 1) * 30.0
+            many["length"], many["width"] = 4.5, 1.8
+            sequence.append((mid, many, "map", "too many"))
+        elif case == 9:
+            sequence.append((stamp - 3 * 10**9 + 7 * 10**6, bad, "map", "backwards"))   # a unique stamp
+    with write_bag(path) as bag:
+        bag.add_topic(OBJECTS_TOPIC)
+        for order, (stamp, pts, frame_id, _) in enumerate(sequence):
+            bag_time = base + order * 5 * 10**7      # playback order and spacing
+            bag.write(OBJECTS_TOPIC, bag_time, array_to_cloud(pts, stamp, frame_id, types))
+    return sequence

@@ -142,3 +142,60 @@ def test_replay_refuses_wrong_topic_type(tmp_path, paper_drs):
     with pytest.raises(BagError, match="topic /drs/objects has type rosgraph_msgs/msg/Clock"):
         replay_bag(bad, tmp_path / "out", paper_drs)
     assert not (tmp_path / "out").exists()
+
+
+def _positions_only_bag(path, frames):
+    """The frames with id, position and size only: the estimator fills in the rest (warm-up rows withheld)."""
+    from msg_adapters import array_to_cloud, frame_to_objects, rosbags_types
+
+    fields = ["id", "x", "y", "length", "width"]
+    with write_bag(path) as bag:
+        bag.add_topic(OBJECTS_TOPIC)
+        for k, frame in enumerate(frames):
+            stamp = 10**9 + k * 10**8
+            bag.write(OBJECTS_TOPIC, stamp, array_to_cloud(frame_to_objects(frame)[fields], stamp, "map",
+                                                           rosbags_types()))
+
+
+def _replay_outputs(out):
+    with read_bag(out) as bag:
+        clouds = [(stamp, msg.header.stamp.sec, msg.header.stamp.nanosec, msg.header.frame_id,
+                   bytes(cloud_to_array(msg).tobytes())) for _, stamp, msg in bag.messages([RISK_TOPIC])]
+    timings = ("wall_s:", "frames_per_s:", "x_realtime:")
+    summary = [line for line in (out / "summary.yaml").read_text().splitlines() if not line.startswith(timings)]
+    return clouds, (out / "risk.csv").read_bytes(), summary
+
+
+@pytest.mark.parametrize("kind", ["sumo_highway", "positions_only", "faults"])
+def test_batched_replay_is_identical_to_frame_by_frame(tmp_path, paper_drs, kind):
+    # Frame by frame (batch_frames=1) is how risk_node assesses; batches of 7 and the default 64 must give the
+    # same bytes in every /drs/risk message, risk.csv and the summary. "faults" interleaves every kind of bad
+    # message (refused layouts, wrong frame id, stamps 3 s back, NaN, duplicates) with good frames.
+    from drs_ros.bag.replay import BATCH_FRAMES
+    from test.helpers import bad_input_bag
+
+    recording = read_bag_recording(BAGS / "sumo_highway")
+    bag = BAGS / "sumo_highway"
+    if kind == "positions_only":
+        bag = tmp_path / "positions_only"
+        _positions_only_bag(bag, recording.frames[:300])
+    elif kind == "faults":
+        bag = tmp_path / "faults"
+        bad_input_bag(bag, recording.frames[:110], max_objects=50)
+    outputs = {}
+    for batch in (1, 7, BATCH_FRAMES):
+        summary = replay_bag(bag, tmp_path / f"out_{batch}", paper_drs, batch_frames=batch)
+        outputs[batch] = _replay_outputs(tmp_path / f"out_{batch}")
+    assert outputs[1][0] and summary.rows > 0
+    if kind == "positions_only":
+        assert summary.withheld > 0
+    if kind == "faults":
+        assert {"wrong_frame_id", "duplicate_id", "non_finite", "empty_frame"} <= set(summary.rejected)
+    assert outputs[7] == outputs[1]
+    assert outputs[BATCH_FRAMES] == outputs[1]
+
+
+def test_replay_refuses_a_batch_below_one(tmp_path, paper_drs):
+    with pytest.raises(BagError, match="batch_frames must be >= 1, got 0"):
+        replay_bag(BAGS / "openacc_platoon", tmp_path / "out", paper_drs, batch_frames=0)
+    assert not (tmp_path / "out").exists()

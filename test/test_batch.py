@@ -152,3 +152,60 @@ def test_seeded_fits_on_dask_equal_the_single_fits_and_do_not_depend_on_the_work
     res = _cli("drs_ros.cli.calibrate", "select", *sorted((tmp_path / "s2").glob("*_seed*.yaml")), "--out-dir",
                tmp_path / "chosen", "--suffix", "t")
     assert res.returncode == 0, res.stderr[-3000:]
+
+
+def test_evaluate_per_set_on_dask_equals_evaluate_on_each_set_alone(tmp_path):
+    # Three sets: the fixture pairs, a folder of three FHWA pairs, and a folder whose only pair is too short
+    # to use (its set is reported invalid, the others are not held up). Each valid set's rows are the plain
+    # evaluate's rows for that set alone; a rerun computes nothing and writes the same tables.
+    fhwa = tmp_path / "fhwa3"
+    fhwa.mkdir()
+    for name in sorted(p.name for p in FHWA_HV.glob("*.csv"))[:3]:
+        (fhwa / name).write_bytes((FHWA_HV / name).read_bytes())
+    short = tmp_path / "short"
+    short.mkdir()
+    first = sorted(FHWA_HV.glob("*.csv"))[0]
+    (short / first.name).write_text("\n".join(first.read_text().splitlines()[:20]) + "\n")
+    params = [ROOT / "config" / "idm_paper.yaml", ROOT / "config" / "drs_paper.yaml"]
+    sets = [FIXTURES / "pairs", fhwa, short]
+    res = _cli("drs_ros.cli.calibrate", "evaluate", "--per-set", "--pairs", *sets, "--params", *params,
+               "--workers", 2, "--out", tmp_path / "sets")
+    assert res.returncode == 0, res.stderr[-3000:]
+    assert "2 of 3 pair sets evaluated" in res.stdout and "short: invalid" in res.stdout
+    per_set = pd.read_csv(tmp_path / "sets" / "per_pair.csv")
+    status = pd.read_csv(tmp_path / "sets" / "sets.csv").set_index("set")["status"]
+    assert status[str(short)] == "invalid" and (status.drop(str(short)) == "ok").all()
+    for source in sets[:2]:
+        res = _cli("drs_ros.cli.calibrate", "evaluate", "--pairs", source, "--params", *params, "--out",
+                   tmp_path / f"alone_{source.name}")
+        assert res.returncode == 0, res.stderr[-3000:]
+        alone = pd.read_csv(tmp_path / f"alone_{source.name}" / "per_pair.csv")
+        mine = per_set[per_set["set"] == str(source.resolve())].drop(columns="set").reset_index(drop=True)
+        pd.testing.assert_frame_equal(mine, alone)
+        assert (tmp_path / "sets" / "figures" / f"{source.name}_rmse_boxplot.png").is_file()
+    tables = {name: (tmp_path / "sets" / name).read_bytes() for name in ("per_pair.csv", "summary.csv", "sets.csv")}
+    res = _cli("drs_ros.cli.calibrate", "evaluate", "--per-set", "--pairs", *sets, "--params", *params,
+               "--workers", 1, "--out", tmp_path / "sets")
+    assert res.returncode == 0, res.stderr[-3000:]
+    assert "none evaluated, 3 finished earlier" in res.stdout
+    assert tables == {name: (tmp_path / "sets" / name).read_bytes() for name in tables}
+
+
+def test_an_interrupted_batch_says_that_its_finished_items_are_kept(tmp_path, capsys):
+    # Ctrl-C in the client's loop (here: the progress bar raises it after the first result).
+    from drs_ros.cli.common import EXIT_INTERRUPTED, run
+
+    def interrupt_after_one(done, **_):
+        for k, future in enumerate(done):
+            if k == 1:
+                raise KeyboardInterrupt
+            yield future
+
+    items = [Item(f"n{k}", _square, (k,)) for k in range(4)]
+    code = run("probe", lambda argv: bool(run_items(items, tmp_path, workers=1, progress=interrupt_after_one)))
+    assert code == EXIT_INTERRUPTED
+    err = capsys.readouterr().err
+    assert f"probe: interrupted; the finished items are kept in {tmp_path / 'items'}: run the same command" in err
+    assert (tmp_path / "items" / "n0.yaml").is_file() or list((tmp_path / "items").glob("*.yaml"))
+    again = run_items(items, tmp_path, workers=1)
+    assert again.skipped >= 1 and [r["square"] for r in again.results.values()] == [0, 1, 4, 9]

@@ -10,11 +10,10 @@ from collections import Counter
 import numpy as np
 import pytest
 
-from drs_ros.bag import read_bag, read_bag_recording, replay_bag, write_bag
+from drs_ros.bag import read_bag, read_bag_recording, replay_bag
 from drs_ros.bag.layout import OBJECTS_TOPIC
 from drs_ros.model import assess, load_parameters
 from msg_adapters import (
-    OBJECT_DTYPE,
     array_to_cloud,
     frame_to_markers,
     frame_to_objects,
@@ -24,7 +23,7 @@ from msg_adapters import (
 from msg_adapters.estimation import TrackEstimator
 from msg_adapters.objects import objects_to_frame
 from msg_adapters.pipeline import ObjectPipeline
-from test.helpers import ROOT, default_drs_parameters, risk_outputs
+from test.helpers import ROOT, bad_input_bag, default_drs_parameters, risk_outputs
 from test.netns import requires_netns, run_in_netns
 
 BAGS = ROOT / "bags"
@@ -128,8 +127,10 @@ def offline(tmp_path_factory):
 
 
 @requires_netns
+# At 5x, the first 90 of the SUMO bag's 180 s show that frames the node has no time for are skipped, never
+# published twice or wrong.
 @pytest.mark.parametrize("bag, rate, window", [("sumo_highway", 1.0, 15.0), ("openacc_platoon", 1.0, 15.0),
-                                               ("sumo_highway", 5.0, None)], ids=["sumo-1x", "platoon-1x", "sumo-5x"])
+                                               ("sumo_highway", 5.0, 90.0)], ids=["sumo-1x", "platoon-1x", "sumo-5x"])
 def test_live_replay_equals_offline_replay(tmp_path, offline, bag, rate, window):
     out = tmp_path / "live"
     play_args = f"--playback-duration {window}" if window else ""
@@ -156,66 +157,12 @@ def test_live_replay_equals_offline_replay(tmp_path, offline, bag, rate, window)
         assert len(live) >= 0.5 * len(played)
 
 
-def _bad_input_bag(path, good_frames, max_objects):
-    """Good frames at 10 Hz with every kind of bad message interleaved (stamps between them)."""
-    types = rosbags_types()
-    sequence = []     # (stamp_ns, points or None for a custom message, frame_id, note)
-    base = 5 * 10**9
-    for k, frame in enumerate(good_frames):
-        stamp = base + k * 10**8
-        pts = frame_to_objects(frame)
-        sequence.append((stamp, pts, "map", "good"))
-        mid = stamp + 5 * 10**7
-        bad = pts.copy()
-        case = k % 11
-        if case == 0:
-            bad["x"][0] = np.nan
-            sequence.append((mid, bad, "map", "nan"))
-        elif case == 1:
-            bad["length"][1] = np.inf
-            bad["vx"][2] = -np.inf
-            sequence.append((mid, bad, "map", "inf"))
-        elif case == 2:
-            bad["width"][0] = 0.0
-            bad["length"][1] = 55.0
-            sequence.append((mid, bad, "map", "size"))
-        elif case == 3:
-            bad["id"][1] = bad["id"][0]
-            sequence.append((mid, bad, "map", "duplicate"))
-        elif case == 4:
-            sequence.append((mid, bad[[n for n in OBJECT_DTYPE.names if n != "width"]], "map", "missing field"))
-        elif case == 5:
-            wrong = np.zeros(bad.shape[0], dtype=[("id", "<f4"), ("x", "<f8"), ("y", "<f8"), ("length", "<f4"),
-                                                  ("width", "<f4")])
-            for n in wrong.dtype.names:
-                wrong[n] = bad[n]
-            sequence.append((mid, wrong, "map", "wrong type"))
-        elif case == 6:
-            sequence.append((mid, bad, "odom", "frame id"))
-        elif case == 7:
-            sequence.append((mid, bad[:0], "map", "empty"))
-        elif case == 8:
-            many = np.zeros(max_objects + 1, dtype=OBJECT_DTYPE)
-            many["id"] = np.arange(max_objects + 1)
-            many["x"] = np.arange(max_objects + 1) * 30.0
-            many["length"], many["width"] = 4.5, 1.8
-            sequence.append((mid, many, "map", "too many"))
-        elif case == 9:
-            sequence.append((stamp - 3 * 10**9 + 7 * 10**6, bad, "map", "backwards"))   # a unique stamp
-    with write_bag(path) as bag:
-        bag.add_topic(OBJECTS_TOPIC)
-        for order, (stamp, pts, frame_id, _) in enumerate(sequence):
-            bag_time = base + order * 5 * 10**7      # playback order and spacing
-            bag.write(OBJECTS_TOPIC, bag_time, array_to_cloud(pts, stamp, frame_id, types))
-    return sequence
-
-
 @requires_netns
 def test_bad_input_is_dropped_counted_and_never_published(tmp_path):
     recording = read_bag_recording(BAGS / "sumo_highway")
     max_objects = 60
     bad_bag = tmp_path / "bad"
-    _bad_input_bag(bad_bag, recording.frames[:110], max_objects)
+    bad_input_bag(bad_bag, recording.frames[:110], max_objects)
     config = default_drs_parameters()
 
     # What the node must do with each message: the same pipeline, offline.

@@ -14,7 +14,8 @@ from drs_ros.bag.errors import BagError
 from drs_ros.bag.layout import RECORDING_MARKER, ROAD_FILE, TIME_OFFSET_KEY, TOPIC_TYPES
 from drs_ros.data.atomic import atomic_path, process_alive
 from drs_ros.model import Road, RoadError, load_road, save_road
-from msg_adapters.types import rosbags_typestore
+from msg_adapters.cdr import decode_pointcloud2
+from msg_adapters.types import POINTCLOUD2, rosbags_typestore
 
 # The typestore bags are read and written with (msg_adapters' one, cached).
 typestore = rosbags_typestore
@@ -245,8 +246,14 @@ class BagReader:
         for conn, timestamp, raw in self._reader.messages(connections=conns, start=start, stop=stop):
             yield conn.topic, conn.msgtype, int(timestamp), bytes(raw)
 
-    def messages(self, topics: Sequence[str] | None = None) -> Iterator[tuple[str, int, Any]]:
+    def messages(self, topics: Sequence[str] | None = None, clouds_direct: bool = False
+                 ) -> Iterator[tuple[str, int, Any]]:
         """``(topic, bag_timestamp_ns, rosbags message)`` in bag order.
+
+        Args:
+            topics: Only these topics (default all).
+            clouds_direct: PointCloud2 messages as :class:`msg_adapters.cdr.PointCloud2` (read-only, the data
+                a view of the bytes), decoded a few times faster than by rosbags: for readers of the points.
 
         Raises:
             BagError: If a message does not deserialize.
@@ -254,7 +261,8 @@ class BagReader:
         ts = typestore()
         for topic, msgtype, timestamp, raw in self.raw_messages(topics):
             try:
-                msg = ts.deserialize_cdr(raw, msgtype)
+                msg = (decode_pointcloud2(raw) if clouds_direct and msgtype == POINTCLOUD2
+                       else ts.deserialize_cdr(raw, msgtype))
             except Exception as exc:  # noqa: BLE001  (rosbags raises several types on bad CDR)
                 raise BagError(f"{self.path}: a {topic} message at {timestamp} ns does not deserialize "
                                f"({type(exc).__name__}: {exc})") from None

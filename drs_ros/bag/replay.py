@@ -8,9 +8,10 @@ in ``risk_node``, so a live run and a replay of the same bag give the same outpu
 from __future__ import annotations
 
 import time
-from collections.abc import Callable, Iterable
+from collections.abc import Callable, Iterable, Iterator
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 import yaml
@@ -26,10 +27,19 @@ from drs_ros.bag.layout import (
     RISK_TOPIC,
 )
 from drs_ros.data import Recording, risk_table, write_table
-from drs_ros.model import ParameterFile, RiskFrame, Road, assess
+from drs_ros.model import ParameterFile, RiskFrame, Road, assess_frames
 from drs_ros.model.drs import LEVEL_NAMES
-from msg_adapters import objects_to_frame, risk_to_cloud, risk_to_markers, rosbags_types
-from msg_adapters.pipeline import INPUT_MSGTYPES, ObjectPipeline, input_format_of, message_frame_id, settled
+from msg_adapters import objects_to_frame, risk_to_array, risk_to_markers, rosbags_types
+from msg_adapters.cdr import encode_pointcloud2
+from msg_adapters.pipeline import (
+    INPUT_MSGTYPES,
+    InputFrame,
+    ObjectPipeline,
+    input_format_of,
+    message_frame_id,
+    object_count,
+    settled,
+)
 from msg_adapters.pointcloud import cloud_to_array
 
 TABLE_NAME = "risk.parquet"
@@ -47,7 +57,7 @@ def read_bag_recording(path: str | Path, topic: str = OBJECTS_TOPIC) -> Recordin
     with read_bag(path) as bag:
         bag.require(topic, POINTCLOUD2)
         road = bag.road()
-        for _, _, msg in bag.messages([topic]):
+        for _, _, msg in bag.messages([topic], clouds_direct=True):
             decoded = objects_to_frame(cloud_to_array(msg), max_objects=2**31)
             times.append(msg.header.stamp.sec + msg.header.stamp.nanosec * 1e-9)
             frames.append(decoded.frame)
@@ -100,9 +110,17 @@ def _objects_format(bag: BagReader) -> str:
                        f"(known: {', '.join(INPUT_MSGTYPES.values())})") from None
 
 
+# Frames assessed together by default (drs_ros.model.assess_frames), and the objects at which a batch closes
+# early: enough to make the per-call overhead small beside the arithmetic for frames of tens of vehicles, few
+# enough that the pair arrays stay a few MB (64 frames of 1,000 objects at once ran 3x slower than one by one).
+BATCH_FRAMES = 64
+BATCH_OBJECTS = 2000
+
+
 def replay_bag(bag_path: str | Path, out: str | Path, config: ParameterFile, road: Road | None = None,
                markers: bool = False, input_format: str | None = None, frame_id: str = "map",
-               progress: Callable[[Iterable, int], Iterable] | None = None) -> ReplaySummary:
+               progress: Callable[[Iterable, int], Iterable] | None = None,
+               batch_frames: int = BATCH_FRAMES) -> ReplaySummary:
     """Assess every input frame of a bag and write an output bag plus a table and a summary.
 
     The output bag has ``/drs/risk`` (PointCloud2, same header as each input
@@ -120,16 +138,16 @@ def replay_bag(bag_path: str | Path, out: str | Path, config: ParameterFile, roa
             ``/drs/objects_markers``; default: the format of ``/drs/objects``'s message type.
         frame_id: Accepted input frame id.
         progress: Wraps the message iterator and its length (a progress bar).
+        batch_frames: At most this many frames are assessed in one vectorised call (fewer once they hold
+            ``BATCH_OBJECTS`` objects; 1: one at a time, as risk_node does); every output is bit-identical
+            whatever the value.
 
     Raises:
-        BagError: Missing bag or topic, wrong topic type, ``out`` exists.
+        BagError: Missing bag or topic, wrong topic type, ``out`` exists, ``batch_frames`` < 1.
     """
-    types = rosbags_types()
+    if batch_frames < 1:
+        raise BagError(f"batch_frames must be >= 1, got {batch_frames}")
     summary = ReplaySummary(str(bag_path))
-    times: list[float] = []
-    risks: list[RiskFrame] = []
-    speeds: list[np.ndarray] = []
-    ids: set[int] = set()
     with read_bag(bag_path) as bag:
         input_format = input_format or _objects_format(bag)
         topic = OBJECTS_MARKERS_TOPIC if input_format == "markers" else OBJECTS_TOPIC
@@ -144,44 +162,89 @@ def replay_bag(bag_path: str | Path, out: str | Path, config: ParameterFile, roa
             writer.add_topic(RISK_TOPIC)
             if markers:
                 writer.add_topic(RISK_MARKERS_TOPIC)
-            messages: Iterable = bag.messages([topic])
+            output = _Output(writer, config, road, markers, frame_id, summary)
+            messages: Iterable = bag.messages([topic], clouds_direct=True)
             if progress is not None:
                 messages = progress(messages, info.count)
             start = time.perf_counter()
-            for _, bag_stamp, msg in messages:
-                item = pipeline.process(msg)
-                if item is None:
-                    summary.frames_skipped += 1
-                    continue
-                risk = assess(item.frame, config, road)
-                keep = settled(item, risk)
-                frame = item.frame
-                if not keep.all():
-                    summary.withheld += int((~keep).sum())
-                    risk, frame = risk.take(keep), frame.take(keep)
-                header_frame = message_frame_id(msg) or frame_id
-                writer.write(RISK_TOPIC, bag_stamp, risk_to_cloud(risk, item.stamp_ns, header_frame, types))
-                if markers:
-                    writer.write(RISK_MARKERS_TOPIC, bag_stamp,
-                                 risk_to_markers(risk, frame, item.stamp_ns, header_frame, types))
-                times.append(item.stamp_ns / NS_PER_S)
-                risks.append(risk)
-                speeds.append(frame.v)
-                ids.update(int(i) for i in frame.id)
+            for chunk in _batched(messages, batch_frames, lambda m: object_count(m[2])):
+                items = pipeline.process_many([msg for _, _, msg in chunk])
+                summary.frames_skipped += sum(item is None for item in items)
+                output.assess([(bag_stamp, msg, item) for (_, bag_stamp, msg), item in zip(chunk, items, strict=True)
+                               if item is not None])
             summary.wall_s = time.perf_counter() - start
-            if not risks:
+            if not output.risks:
                 raise BagError(f"{bag_path}: no valid frame on {topic}")
             summary.time_offset_s = bag.time_offset_s
-            table = risk_table(times, risks, speeds, summary.time_offset_s)
-            write_table(table, writer.path / TABLE_NAME)
-            write_table(table, writer.path / CSV_NAME)
-            summary.frames = len(risks)
-            summary.rows = int(table["id"].shape[0])
-            summary.vehicles = len(ids)
-            counts = np.bincount(table["level"].astype(np.int64), minlength=4)
-            summary.level_counts = {name: int(c) for name, c in zip(LEVEL_NAMES, counts)}
-            summary.min_ttc_s = float(np.min(table["ttc"])) if summary.rows else float("inf")
-            summary.rejected = dict(pipeline.rejected)
             summary.duration_s = (bag.end_ns - bag.start_ns) / NS_PER_S
-            (writer.path / SUMMARY_NAME).write_text(yaml.safe_dump(summary.to_mapping(), sort_keys=False))
+            summary.rejected = dict(pipeline.rejected)
+            output.finish()
     return summary
+
+
+def _batched(items: Iterable[Any], size: int, weight: Callable[[Any], int]) -> Iterator[list[Any]]:
+    """Successive lists of at most ``size`` items, closed early once their weights reach ``BATCH_OBJECTS``."""
+    batch: list[Any] = []
+    total = 0
+    for item in items:
+        batch.append(item)
+        total += weight(item)
+        if len(batch) == size or total >= BATCH_OBJECTS:
+            yield batch
+            batch, total = [], 0
+    if batch:
+        yield batch
+
+
+class _Output:
+    """Assesses batches of input frames and writes each frame's risk, as it comes, then the tables."""
+
+    def __init__(self, writer: Any, config: ParameterFile, road: Road | None, markers: bool, frame_id: str,
+                 summary: ReplaySummary) -> None:
+        self.writer, self.config, self.road, self.markers = writer, config, road, markers
+        self.frame_id, self.summary = frame_id, summary
+        self.types = rosbags_types()
+        self.times: list[float] = []
+        self.risks: list[RiskFrame] = []
+        self.speeds: list[np.ndarray] = []
+        self.ids: list[np.ndarray] = []
+
+    def assess(self, pending: list[tuple[int, Any, InputFrame]]) -> None:
+        """Assess input frames together and write each one's outputs, in order."""
+        if not pending:
+            return
+        risks = assess_frames([item.frame for _, _, item in pending], self.config, self.road)
+        for (bag_stamp, msg, item), risk in zip(pending, risks, strict=True):
+            self._write(bag_stamp, msg, item, risk)
+
+    def _write(self, bag_stamp: int, msg: Any, item: InputFrame, risk: RiskFrame) -> None:
+        keep = settled(item, risk)
+        frame = item.frame
+        if not keep.all():
+            self.summary.withheld += int((~keep).sum())
+            risk, frame = risk.take(keep), frame.take(keep)
+        header_frame = message_frame_id(msg) or self.frame_id
+        # The CDR bytes of risk_to_cloud's message, written directly (msg_adapters.cdr).
+        self.writer.write_raw(RISK_TOPIC, bag_stamp, encode_pointcloud2(risk_to_array(risk), item.stamp_ns,
+                                                                         header_frame))
+        if self.markers:
+            self.writer.write(RISK_MARKERS_TOPIC, bag_stamp,
+                              risk_to_markers(risk, frame, item.stamp_ns, header_frame, self.types))
+        self.times.append(item.stamp_ns / NS_PER_S)
+        self.risks.append(risk)
+        self.speeds.append(frame.v)
+        self.ids.append(frame.id)
+
+    def finish(self) -> None:
+        """The tables and the summary, beside the output bag."""
+        summary, path = self.summary, self.writer.path
+        table = risk_table(self.times, self.risks, self.speeds, summary.time_offset_s)
+        write_table(table, path / TABLE_NAME)
+        write_table(table, path / CSV_NAME)
+        summary.frames = len(self.risks)
+        summary.rows = int(table["id"].shape[0])
+        summary.vehicles = int(np.unique(np.concatenate(self.ids)).shape[0])
+        counts = np.bincount(table["level"].astype(np.int64), minlength=4)
+        summary.level_counts = {name: int(c) for name, c in zip(LEVEL_NAMES, counts)}
+        summary.min_ttc_s = float(np.min(table["ttc"])) if summary.rows else float("inf")
+        (path / SUMMARY_NAME).write_text(yaml.safe_dump(summary.to_mapping(), sort_keys=False))

@@ -24,11 +24,14 @@ from typing import Any
 import yaml
 
 from drs_ros.data.atomic import atomic_path
+from drs_ros.heap import keep_heap
 
 ITEMS_DIR = "items"
 CONNECT_TIMEOUT_S = 10
 KEY_CHARS = "A-Za-z0-9_.+-"          # what an item key, a file name, may hold
 KEY_PATTERN = re.compile(f"^[{KEY_CHARS}]+$")
+# Set on a KeyboardInterrupt that stopped a batch: what was kept (the commands print it).
+KEPT_ATTRIBUTE = "drs_kept"
 
 
 def item_key(name: str) -> str:
@@ -94,6 +97,7 @@ def _item_path(out: Path, key: str) -> Path:
 
 def _compute_and_store(item: Item, path: str) -> dict[str, Any]:
     """On the worker: compute one item and write its result file atomically."""
+    keep_heap()
     result = dict(item.function(*item.args))
     with atomic_path(Path(path), overwrite=True) as tmp:
         tmp.write_text(yaml.safe_dump(result, sort_keys=True))
@@ -166,8 +170,13 @@ def run_items(items: Sequence[Item], out: Path, workers: int | None = None, sche
             done: Any = as_completed(futures)
             if progress is not None:
                 done = progress(done, total=len(futures), desc=desc, unit="item")
-            for future in done:
-                report.results[futures[future]] = future.result()
-                report.computed += 1
+            try:
+                for future in done:
+                    report.results[futures[future]] = future.result()
+                    report.computed += 1
+            except KeyboardInterrupt as exc:      # Ctrl-C or SIGTERM: what is kept, and how to go on
+                setattr(exc, KEPT_ATTRIBUTE, f"the finished items are kept in {out / ITEMS_DIR}: run the same "
+                        "command again to resume")
+                raise
     report.results = {k: report.results[k] for k in sorted(report.results)}
     return report

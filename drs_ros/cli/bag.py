@@ -21,6 +21,7 @@ from pathlib import Path
 
 from drs_ros.bag.errors import BagError
 from drs_ros.bag.layout import ESTIMATED_NOTE
+from drs_ros.bag.replay import BATCH_FRAMES, BATCH_OBJECTS
 from drs_ros.cli.common import parser, progress, run
 from drs_ros.cli.inputs import FORMAT_HELP, add_input_options, load_input
 from msg_adapters.pipeline import INPUT_FORMATS
@@ -78,7 +79,7 @@ def _replay(args) -> int:
     config = load_parameters(args.params or shipped(DEFAULT_DRS_PARAMETERS))
     road = load_road(args.road) if args.road else None
     summary = replay_bag(args.bag, args.out, config, road=road, markers=args.markers,
-                         input_format=args.input_format, frame_id=args.frame_id,
+                         input_format=args.input_format, frame_id=args.frame_id, batch_frames=args.batch_frames,
                          progress=lambda it, total: progress(it, total=total, desc="replaying", unit="frame"))
     m = summary.to_mapping()
     print(f"{PROG}: {m['frames']} frames ({m['frames_skipped']} skipped), {m['vehicles']} vehicles, "
@@ -182,6 +183,9 @@ def main(argv: Sequence[str] | None = None) -> int:
                    help="how to read the objects: markers reads /drs/objects_markers, the others /drs/objects "
                         "(default: the format of /drs/objects's message type)")
     p.add_argument("--frame-id", default="map", help="accepted input frame id (default map)")
+    p.add_argument("--batch-frames", type=int, default=BATCH_FRAMES, metavar="N",
+                   help=f"frames assessed in one vectorised call (default {BATCH_FRAMES}, fewer once they hold "
+                        f"{BATCH_OBJECTS} objects; 1: one at a time, as risk_node does; the outputs are the same)")
     p.add_argument("--workers", type=int, default=None, help="several bags: local Dask worker processes "
                    "(default: one per CPU)")
     p.add_argument("--scheduler", default=None, metavar="tcp://HOST:PORT", help="several bags: run on this Dask "

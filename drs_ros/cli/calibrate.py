@@ -164,6 +164,8 @@ def evaluation_labels(paths: Sequence[Path], pfiles: Sequence) -> list[str]:
 def _evaluate(args) -> int:
     from drs_ros.calibrate.figures import rmse_boxplot
 
+    if args.per_set:
+        return _evaluate_sets(args)
     pairs, issues = _load(args)
     pfiles = [load_parameters(p) for p in args.params]
     labels = evaluation_labels(args.params, pfiles)
@@ -186,6 +188,24 @@ def _evaluate(args) -> int:
         print(f"  {summary['model'][k]:<{width}} {summary['split'][k]:<5} {summary['n'][k]:>5} "
               f"{summary['mean'][k]:7.3f} {summary['median'][k]:7.3f} {summary['iqr'][k]:7.3f} "
               f"{summary['upper_adjacent'][k]:10.3f} {summary['collisions'][k]:>11}")
+    return 0
+
+
+def _evaluate_sets(args) -> int:
+    from drs_ros.calibrate.pair_sets import SETS_FILE, SetSettings, evaluate_sets
+
+    pfiles = [load_parameters(p) for p in args.params]
+    settings = SetSettings(tuple(str(Path(p).resolve()) for p in args.params),
+                           tuple(evaluation_labels(args.params, pfiles)), args.min_steps, args.drop_invalid)
+    report = evaluate_sets(args.pairs, settings, args.out, workers=args.workers, scheduler=args.scheduler,
+                           progress=progress)
+    results = list(report.results.values())
+    ok = [r for r in results if r["status"] == "ok"]
+    print(f"{PROG}: {len(ok)} of {len(results)} pair sets evaluated x {len(pfiles)} models "
+          f"({report.describe('evaluated')}), {sum(r['pairs'] for r in ok)} pairs -> {args.out}")
+    for r in results:
+        if r["status"] != "ok":
+            print(f"  {r['set']}: {r['status']}: {r['reason']} (see {args.out / SETS_FILE})")
     return 0
 
 
@@ -414,6 +434,14 @@ def _pair_validation_options(p) -> None:
     p.add_argument("--min-steps", type=int, default=MIN_STEPS, help=f"shortest usable pair (default {MIN_STEPS})")
 
 
+def _dask_options(p, modes: str) -> None:
+    p.add_argument("--workers", type=int, default=None,
+                   help=f"{modes}: local Dask worker processes (default: one per CPU)")
+    p.add_argument("--scheduler", default=None, metavar="tcp://HOST:PORT",
+                   help=f"{modes}: run on this Dask scheduler instead of a local cluster (workers need drs_ros; the "
+                        "pair files and --out at the same paths)")
+
+
 def _pairs_options(p) -> None:
     p.add_argument("--pairs", nargs="+", required=True, type=Path, help=PAIRS_HELP)
     _pair_validation_options(p)
@@ -452,19 +480,20 @@ def main(argv: Sequence[str] | None = None) -> int:
     p.add_argument("--seeds", type=int, nargs="+", default=None, metavar="SEED",
                    help="fit once per optimiser seed (the same split and budget), on Dask; --out is a folder: "
                         "<model>_seed<S>.yaml per seed and fits.csv, for 'select'; rerun to resume")
-    p.add_argument("--workers", type=int, default=None,
-                   help="--per-pair / --seeds: local Dask worker processes (default: one per CPU)")
-    p.add_argument("--scheduler", default=None, metavar="tcp://HOST:PORT",
-                   help="--per-pair / --seeds: run on this Dask scheduler instead of a local cluster (workers need "
-                        "drs_ros; the pair files and --out at the same paths)")
+    _dask_options(p, "--per-pair / --seeds")
     p.set_defaults(func=_fit)
 
     p = sub.add_parser("evaluate", help="RMSE tables and boxplot", description="Per-pair RMSE of position, "
                        "spacing and speed for each parameter file on its held-out (test) and training pairs. "
-                       "Writes DIR/per_pair.csv, DIR/summary.csv, DIR/excluded.csv and DIR/rmse_boxplot.png.")
+                       "Writes DIR/per_pair.csv, DIR/summary.csv, DIR/excluded.csv and DIR/rmse_boxplot.png. "
+                       "With --per-set, each --pairs source is its own pair set, evaluated on Dask: the tables "
+                       "gain a set column, DIR/sets.csv lists the sets, DIR/figures/ holds a boxplot per set, "
+                       "and rerunning the same command finishes a batch that was killed.")
     _pairs_options(p)
     p.add_argument("--params", nargs="+", required=True, type=Path, help="parameter YAMLs (one per model)")
-    p.add_argument("--out", required=True, type=Path, help="output folder (must not exist)")
+    p.add_argument("--out", required=True, type=Path, help="output folder (must not exist; --per-set: resumable)")
+    p.add_argument("--per-set", action="store_true", help="evaluate each --pairs source as its own set, on Dask")
+    _dask_options(p, "--per-set")
     p.set_defaults(func=_evaluate)
 
     p = sub.add_parser("select", help="choose the reported fit per model", description="Group fitted "

@@ -10,9 +10,10 @@ from collections.abc import Callable, Iterable, Sequence
 from typing import Any
 
 from drs_ros.bag.errors import BagError
-from drs_ros.batch import BatchError
+from drs_ros.batch import KEPT_ATTRIBUTE, BatchError
 from drs_ros.calibrate.errors import CalibrationError
 from drs_ros.data.errors import DataError
+from drs_ros.heap import keep_heap
 from drs_ros.model.errors import ModelError
 from drs_ros.ros_util import MessageTypeError, RosArgumentError
 from msg_adapters.errors import AdapterError
@@ -31,11 +32,13 @@ def _raise_terminated(signum: int, frame: Any) -> None:
 
 
 def run(prog: str, main: Callable[[Sequence[str] | None], int], argv: Sequence[str] | None = None) -> int:
-    """Run ``main``, turning expected failures into ``prog: error: ...`` on stderr.
+    """Run ``main``, turning expected failures into ``prog: error: ...`` on stderr (with the heap settings of
+    :mod:`drs_ros.heap`).
 
     Returns:
         The exit status: ``main``'s, 1 for an input error, 130 on Ctrl-C, 143 on SIGTERM.
     """
+    keep_heap()
     in_main_thread = threading.current_thread() is threading.main_thread()
     previous = signal.signal(signal.SIGTERM, _raise_terminated) if in_main_thread else None
     try:
@@ -49,8 +52,9 @@ def run(prog: str, main: Callable[[Sequence[str] | None], int], argv: Sequence[s
         print(f"{prog}: error: {where}{exc.strerror or exc}", file=sys.stderr)
         return EXIT_INPUT_ERROR
     except KeyboardInterrupt as exc:
-        print(f"{prog}: {'terminated' if isinstance(exc, Terminated) else 'interrupted'}; no partial output "
-              "was kept", file=sys.stderr)
+        # A batch notes what it kept (drs_ros.batch); anything else removes its partial output on the way out.
+        kept = getattr(exc, KEPT_ATTRIBUTE, "no partial output was kept")
+        print(f"{prog}: {'terminated' if isinstance(exc, Terminated) else 'interrupted'}; {kept}", file=sys.stderr)
         return EXIT_TERMINATED if isinstance(exc, Terminated) else EXIT_INTERRUPTED
     finally:
         if previous is not None:
