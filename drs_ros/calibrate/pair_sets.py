@@ -23,7 +23,7 @@ import numpy as np
 from drs_ros.batch import BatchReport, Item, claim_folder, item_key, run_items
 from drs_ros.calibrate.errors import CalibrationError
 from drs_ros.calibrate.evaluate import PER_PAIR_COLUMNS, SUMMARY_COLUMNS, evaluate, per_pair_table, summary_table
-from drs_ros.calibrate.validate import validate_pairs
+from drs_ros.calibrate.validate import require_usable, validate_pairs
 from drs_ros.data import replace_table
 
 SETS_FILE = "sets.csv"
@@ -48,10 +48,10 @@ def evaluate_set(source: str, key: str, settings: SetSettings, out: str) -> dict
 
     good, issues = validate_pairs(load_pairs([Path(source)]), settings.min_steps)
     record: dict[str, Any] = {"set": source, "pairs": len(good), "findings": len(issues)}
-    if issues and not settings.drop_invalid:
-        return {**record, "status": "invalid", "reason": "; ".join(i.describe() for i in issues[:3])}
-    if not good:
-        return {**record, "status": "invalid", "reason": "no usable pair left after validation"}
+    try:
+        require_usable(good, issues, settings.drop_invalid)
+    except CalibrationError as exc:
+        return {**record, "status": "invalid", "reason": str(exc)}
     evaluations = [evaluate(load_parameters(p), good, label) for p, label in zip(settings.params, settings.labels,
                                                                                    strict=True)]
     figures = Path(out) / FIGURES_DIR

@@ -9,6 +9,7 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
+from drs_ros.calibrate.errors import CalibrationError
 from drs_ros.model import Pair
 
 MIN_STEPS = 50            # 5 s at 10 Hz: shorter pieces carry too little car following
@@ -115,6 +116,21 @@ def validate_pairs(pairs: Sequence[Pair], min_steps: int = MIN_STEPS) -> tuple[l
             continue
         good.append(pair)
     return good, issues
+
+
+def require_usable(good: Sequence[Pair], issues: Sequence[PairIssue], drop_invalid: bool) -> None:
+    """Whether a command may go on with :func:`validate_pairs`' result.
+
+    Raises:
+        CalibrationError: If a pair is invalid and ``drop_invalid`` is not set (naming the first three), or
+            no usable pair is left.
+    """
+    if issues and not drop_invalid:
+        listed = "; ".join(i.describe() for i in issues[:3])
+        more = f" (and {len(issues) - 3} more)" if len(issues) > 3 else ""
+        raise CalibrationError(f"invalid pairs: {listed}{more}; use --drop-invalid to exclude or split them")
+    if not good:
+        raise CalibrationError("no usable pair left after validation")
 
 
 def issue_counts(issues: Sequence[PairIssue]) -> dict[str, int]:

@@ -53,7 +53,7 @@ from drs_ros.calibrate import (
 )
 from drs_ros.calibrate.fit import SPLIT_SEED, TRAIN_FRACTION, save_fit
 from drs_ros.calibrate.select import AGREE_TOLERANCE, select_fits
-from drs_ros.calibrate.validate import MIN_STEPS
+from drs_ros.calibrate.validate import MIN_STEPS, require_usable
 from drs_ros.cli.common import parser, progress, run
 from drs_ros.data import Recording, atomic_path, write_table
 from drs_ros.data.readers import load_pairs
@@ -65,14 +65,8 @@ LEVEL_TARGETS = {"precision": (0.2, 0.4, 0.6), "false_alarms": (12.0, 4.0, 1.0)}
 
 
 def _load(args) -> tuple[list, list]:
-    pairs = load_pairs(args.pairs)
-    good, issues = validate_pairs(pairs, args.min_steps)
-    if issues and not args.drop_invalid:
-        listed = "; ".join(i.describe() for i in issues[:3])
-        more = f" (and {len(issues) - 3} more)" if len(issues) > 3 else ""
-        raise CalibrationError(f"invalid pairs: {listed}{more}; use --drop-invalid to exclude or split them")
-    if not good:
-        raise CalibrationError("no usable pair left after validation")
+    good, issues = validate_pairs(load_pairs(args.pairs), args.min_steps)
+    require_usable(good, issues, args.drop_invalid)
     return good, issues
 
 
