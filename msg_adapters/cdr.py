@@ -1,9 +1,11 @@
-"""``sensor_msgs/msg/PointCloud2`` straight from and to its CDR bytes, for the offline paths (replay, convert).
+"""``sensor_msgs/msg/PointCloud2`` straight from and to its CDR bytes, for the offline paths (replay, reading a
+bag's recording).
 
-rosbags' generic (de)serializer builds every field of the message one by one (45 and 24 us for a 30-object
-cloud); these read and write the fixed layout of this one message directly, with the point data as one
-block, and give the same bytes (tested against rosbags, and so against the wire format, on the committed
-bags and on generated clouds). Little-endian CDR only (encapsulation ``CDR_LE``), as ROS 2 writes it.
+rosbags' generic (de)serializer builds every field of the message one by one; these read and write the fixed
+layout of this one message directly, with the point data as one block (a few times faster, measured in
+docs/performance.md), and give the same bytes (tested against rosbags, and so against the wire format, on
+the committed bags and on generated clouds). Little-endian CDR only (encapsulation ``CDR_LE``), as ROS 2
+writes it.
 
 Layout after the 4-byte encapsulation header (alignment counts from its end): header (stamp sec int32,
 nanosec uint32, frame_id string), height, width (uint32), fields (uint32 count, then per field: name string,
@@ -68,7 +70,7 @@ class _Reader:
         self.pos = 4
 
     def align(self, n: int) -> None:
-        self.pos += -(self.pos - 4) % n
+        self.pos += _padding(self.pos, n)
 
     def u32(self) -> int:
         self.align(4)
@@ -141,38 +143,39 @@ def _fields(r: _Reader) -> tuple[tuple[PointField, ...], bool, int]:
     return parsed
 
 
-def _string(text: str, pos: int) -> tuple[bytes, int]:
-    """A CDR string at ``pos`` (already 4-aligned) and the position after it."""
-    data = text.encode() + b"\x00"
-    return _U32.pack(len(data)) + data, pos + 4 + len(data)
-
-
-def _pad(pos: int, n: int) -> bytes:
-    return b"\x00" * (-(pos - 4) % n)
+def _padding(pos: int, n: int) -> int:
+    """Bytes that align ``pos`` to ``n``; CDR counts alignment from the end of the encapsulation header."""
+    return -(pos - 4) % n
 
 
 @functools.lru_cache(maxsize=64)
 def _layout(frame_id: str, fields: tuple[tuple[str, int, int], ...], point_step: int) -> tuple[bytes, bytes]:
     """What lies between the stamp and ``width`` (frame id, height 1), and between ``width`` and ``row_step``
     (fields, is_bigendian, point_step), with their padding: fixed for one frame id and point layout."""
-    part, pos = _string(frame_id, 12)
-    first = part + _pad(pos, 4) + _U32.pack(1)
-    pos += len(_pad(pos, 4)) + 4 + 4                     # height, then width
-    second = [_U32.pack(len(fields))]
-    pos += 4
+    out = bytearray()
+
+    def put(data: bytes, align: int = 1) -> None:
+        out.extend(b"\x00" * _padding(12 + len(out), align))     # the stamp ends at byte 12
+        out.extend(data)
+
+    def put_string(text: str) -> None:
+        data = text.encode() + b"\x00"
+        put(_U32.pack(len(data)), 4)
+        put(data)
+
+    put_string(frame_id)
+    put(_U32.pack(1), 4)                                  # height
+    first = len(out)
+    put(_U32.pack(0), 4)                                  # width: a placeholder, written per message
+    put(_U32.pack(len(fields)), 4)
     for name, offset, datatype in fields:
-        part, pos = _string(name, pos)
-        pad = _pad(pos, 4)
-        second += [part, pad, _U32.pack(offset), bytes([datatype])]
-        pos += len(pad) + 5
-        pad = _pad(pos, 4)
-        second += [pad, _U32.pack(1)]
-        pos += len(pad) + 4
-    second.append(b"\x00")                               # is_bigendian
-    pos += 1
-    pad = _pad(pos, 4)
-    second += [pad, _U32.pack(point_step)]
-    return first, b"".join(second)
+        put_string(name)
+        put(_U32.pack(offset), 4)
+        put(bytes([datatype]))
+        put(_U32.pack(1), 4)                              # count
+    put(b"\x00")                                          # is_bigendian
+    put(_U32.pack(point_step), 4)
+    return bytes(out[:first]), bytes(out[first + 4:])
 
 
 def encode_pointcloud2(points: np.ndarray, stamp_ns: int, frame_id: str) -> bytes:
