@@ -2,11 +2,12 @@
 
 Prints one JSON object:
     {"tick_ms": {"10": .., "100": .., "200": .., "1000": .., "5000": ..},
-     "tick_ms_default_heap": {...}, "sim_steps_per_s": ..}
+     "tick_ms_best": {...}, "tick_ms_default_heap": {...}, "sim_steps_per_s": ..}
 
 Scene: a two-way expressway, 3 lanes per direction, 30 m mean headway per lane,
 cars and trucks, small heading noise, lanes known, with edge/dashed road lines.
-tick_ms is the median over repeated runs (one core, numpy only), with the heap
+tick_ms is the median over repeated runs (one core, numpy only; tick_ms_best the
+fastest of them, the least disturbed by other tenants' load), with the heap
 settings the commands and risk_node use (drs_ros.heap); tick_ms_default_heap is
 the same in a child process with glibc's defaults. Simulation: 40 parameter
 sets x 150 pairs x 600 steps of DRS car following.
@@ -68,7 +69,8 @@ def expressway_scene(n: int, rng: np.random.Generator) -> tuple[VehicleFrame, Ro
     return frame, Road(tuple(lines))
 
 
-def tick_ms(n: int, repeats: int, rng: np.random.Generator) -> float:
+def tick_times(n: int, repeats: int, rng: np.random.Generator) -> list[float]:
+    """Seconds of each of ``repeats`` ticks of an ``n``-vehicle scene (after one warm-up tick)."""
     pfile = load_parameters(ROOT / "config" / "drs_paper.yaml")
     frame, road = expressway_scene(n, rng)
     assess(frame, pfile, road)
@@ -77,7 +79,7 @@ def tick_ms(n: int, repeats: int, rng: np.random.Generator) -> float:
         t0 = time.perf_counter()
         assess(frame, pfile, road)
         times.append(time.perf_counter() - t0)
-    return 1000.0 * statistics.median(times)
+    return times
 
 
 def sim_steps_per_s(n_sets: int, n_pairs: int, n_steps: int, rng: np.random.Generator) -> float:
@@ -98,8 +100,11 @@ def sim_steps_per_s(n_sets: int, n_pairs: int, n_steps: int, rng: np.random.Gene
     return n_sets * n_pairs * n_steps / (time.perf_counter() - t0)
 
 
-def tick_table(repeats: int, rng: np.random.Generator) -> dict[str, float]:
-    return {str(n): round(tick_ms(n, repeats if n < 5000 else max(3, repeats // 5), rng), 3) for n in SIZES}
+def tick_table(repeats: int, rng: np.random.Generator) -> dict[str, dict[str, float]]:
+    """Per scene size, the median tick (ms) and the fastest one (the least disturbed by other load)."""
+    times = {str(n): tick_times(n, repeats if n < 5000 else max(3, repeats // 5), rng) for n in SIZES}
+    return {"median": {n: round(1000.0 * statistics.median(t), 3) for n, t in times.items()},
+            "best": {n: round(1000.0 * min(t), 3) for n, t in times.items()}}
 
 
 def main() -> None:
@@ -116,8 +121,9 @@ def main() -> None:
                            capture_output=True, text=True, env={**os.environ, ENV_SWITCH: "0"})
     result: dict[str, object] = {"heap_kept": keep_heap()}
     rng = np.random.default_rng(0)
-    result["tick_ms"] = tick_table(repeats, rng)
-    result["tick_ms_default_heap"] = json.loads(child.stdout)
+    ticks = tick_table(repeats, rng)
+    result["tick_ms"], result["tick_ms_best"] = ticks["median"], ticks["best"]
+    result["tick_ms_default_heap"] = json.loads(child.stdout)["median"]
     shape = (4, 15, 60) if args.smoke else (40, 150, 600)
     result["sim_steps_per_s"] = round(sim_steps_per_s(*shape, rng))
     result["cpu"] = os.cpu_count()

@@ -32,7 +32,11 @@ CASES = [  # centroid distance g, v_F, v_L, a_L
 ]
 
 
-@pytest.mark.parametrize("params", [PAPER, MILD], ids=["paper", "mild"])
+# The paper's conditions also allow a negative field strength (lambda beta2 > 0, lambda alpha > 0).
+NEGATIVE = dict(MILD, **{"lambda": -2.0, "beta2": -1.2, "alpha": -0.3})
+
+
+@pytest.mark.parametrize("params", [PAPER, MILD, NEGATIVE], ids=["paper", "mild", "negative"])
 @pytest.mark.parametrize("distance", ["centroid", "clearance"])
 @pytest.mark.parametrize("case", CASES)
 @pytest.mark.parametrize("yaw", [0.0, 2.1])
@@ -113,6 +117,19 @@ def test_crossing_vehicle_is_never_a_leader():
     scene = line_pair(20.0, 15.0, 10.0, 0.0)
     scene[1]["yaw"] = math.radians(25.0)
     assert assess(frame(scene), drs_file(MILD)).leader_id[0] == 2
+
+
+@pytest.mark.parametrize("order", [(0, 1, 2), (0, 2, 1), (2, 0, 1), (1, 2, 0)])
+def test_equally_near_vehicles_ahead_tie_to_the_first_in_the_frame(order):
+    # Lanes unknown: two vehicles side by side 20 m ahead, both within the lateral tolerance, tie on
+    # the longitudinal distance; Eq. 12's interaction vehicle is then the one earlier in the frame.
+    follower, left, right = line_pair(20.0, 15.0, 10.0, 0.0)[0], dict(id=5, x=20.0, y=0.5), dict(id=9, x=20.0, y=-0.5)
+    base = {"yaw": 0.0, "v": 12.0, "a": 0.0, "length": 4.5, "width": 1.8, "lane": -1}
+    vehicles = [dict(follower, lane=-1), {**base, **left}, {**base, **right}]
+    scene = [vehicles[k] for k in order]
+    risk = assess(frame(scene), drs_file(MILD))
+    first_ahead = next(v["id"] for v in scene if v["id"] != 1)
+    assert risk.leader_id[order.index(0)] == first_ahead
 
 
 def test_neighbour_search_beyond_one_cell_matches_reference():

@@ -76,7 +76,7 @@ def virtual_offset(x_stretched: ArrayLike, y_local: ArrayLike) -> np.ndarray:
     overflows (a stretch above about 1e150, possible with ``exponent_clip`` above 345).
     """
     norm = np.sqrt(x_stretched * x_stretched + y_local * y_local)
-    return norm if np.isfinite(norm).all() else np.hypot(x_stretched, y_local)
+    return norm if np.isfinite(np.max(norm, initial=0.0)) else np.hypot(x_stretched, y_local)
 
 
 def virtual_distance(x_local: ArrayLike, y_local: ArrayLike, stretch: ArrayLike,
@@ -302,7 +302,7 @@ def _pairs(frame: VehicleFrame, hx: np.ndarray, hy: np.ndarray, g: Guards, group
     found = candidate_pairs(frame.x, frame.y, g.interaction_range, hx, hy,
                             math.cos(math.radians(g.max_heading_difference)) - COS_TOLERANCE,
                             g.max_field_sources, group)
-    if np.any(found.d2 <= COINCIDENT * COINCIDENT):
+    if np.min(found.d2, initial=np.inf) <= COINCIDENT * COINCIDENT:
         found = found.take(np.flatnonzero(found.d2 > COINCIDENT * COINCIDENT))
     i, j, dx, dy = found.i, found.j, found.dx, found.dy
     hxi, hyi, hxj, hyj = cast("tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]",
@@ -337,11 +337,16 @@ def _vehicle_fields(frame: VehicleFrame, pairs: _Pairs, config: ParameterFile, s
     log_k = np.log(np.maximum(g.k_min, norm))                                   # Eq. 4: log k'
     e_log = vehicle_field_log(base.take(j), slope.take(j), cos_ji, log_k, p.beta2)    # Eq. 5
     e_pair = np.exp(np.minimum(e_log, min(clip, math.log(g.field_max))))
-    a_pair = np.sign(p.lambda_) * _exp(vehicle_acceleration_log(e_log, frame.v.take(i), cos_ij, p.alpha),
-                                       clip)                                    # Eq. 8
+    a_pair = _exp(vehicle_acceleration_log(e_log, frame.v.take(i), cos_ij, p.alpha), clip)    # Eq. 8
+    if p.lambda_ < 0:      # sign(lambda) a_ji (lambda is not 0: Eq. k2)
+        a_pair = -a_pair
     # a_ji points along k': the unit vector R(yaw_j) (x' s, y') / |(x' s, y')| (unit even
-    # where k' is floored, so that Eq. k1 holds there too).
-    along = np.where(norm > 0, a_pair / np.where(norm > 0, norm, 1.0), 0.0)
+    # where k' is floored, so that Eq. k1 holds there too). k' = 0 needs coincident virtual
+    # positions, which the skipped coincident pairs rule out but for underflow.
+    if np.min(norm, initial=np.inf) > 0:
+        along = a_pair / norm
+    else:
+        along = np.where(norm > 0, a_pair / np.where(norm > 0, norm, 1.0), 0.0)
     return (_sum_over_sources(i, e_pair, n), _sum_over_sources(i, along * (hxj * xs - hyj * y_loc), n),
             _sum_over_sources(i, along * (hyj * xs + hxj * y_loc), n))
 
@@ -366,8 +371,13 @@ def _leaders(frame: VehicleFrame, pairs: _Pairs, g: Guards) -> tuple[np.ndarray,
     ahead = np.flatnonzero((pairs.lon_ij > 0) & same_way)
     i, j = pairs.i.take(ahead), pairs.j.take(ahead)
     lane_i, lane_j = frame.lane.take(i), frame.lane.take(j)
-    lat_ij = np.abs(pairs.dy.take(ahead) * pairs.hxi.take(ahead) - pairs.dx.take(ahead) * pairs.hyi.take(ahead))
-    same_lane = np.where((lane_i >= 0) & (lane_j >= 0), lane_i == lane_j, lat_ij < g.leader_lateral_tolerance)
+    same_lane = lane_i == lane_j
+    known = (lane_i >= 0) & (lane_j >= 0)
+    if not known.all():     # the lateral offset only where a lane is unknown
+        unknown = np.flatnonzero(~known)
+        at = ahead.take(unknown)
+        lat_ij = np.abs(pairs.dy.take(at) * pairs.hxi.take(at) - pairs.dx.take(at) * pairs.hyi.take(at))
+        same_lane[unknown] = lat_ij < g.leader_lateral_tolerance
     leader = np.full(n, -1, dtype=np.intp)
     lead_lon = np.full(n, np.nan)
     sel = ahead.take(np.flatnonzero(same_lane))
@@ -377,10 +387,11 @@ def _leaders(frame: VehicleFrame, pairs: _Pairs, g: Guards) -> tuple[np.ndarray,
         np.minimum.at(nearest, ci, clon)
         # Ties (equal longitudinal distance) go to the smallest index j, deterministically.
         win = np.flatnonzero(clon == nearest[ci])
-        win = win[np.lexsort((cjj[win], ci[win]))]
-        first = np.r_[True, ci[win][1:] != ci[win][:-1]]
-        leader[ci[win][first]] = cjj[win][first]
-        lead_lon[ci[win][first]] = clon[win][first]
+        if np.bincount(ci.take(win), minlength=n).max() > 1:     # a tie somewhere: sort by (i, j)
+            win = win[np.lexsort((cjj[win], ci[win]))]
+            win = win[np.r_[True, ci[win][1:] != ci[win][:-1]]]
+        leader[ci[win]] = cjj[win]
+        lead_lon[ci[win]] = clon[win]
     return leader, lead_lon
 
 
@@ -514,25 +525,28 @@ def _assess(frame: VehicleFrame, config: ParameterFile, road: Road | None, group
 def _restriction_fields(frame: VehicleFrame, hx: np.ndarray, hy: np.ndarray, p: DRSParameters,
                         restrictions: Restrictions, g: Guards, road: Road
                         ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """Sum over road lines of |E_wi| (Eq. 9) and of a_wi (Eq. 11) for every vehicle."""
-    qx, qy, d = nearest_points(road, frame.x, frame.y)           # (N, lines)
-    strength = np.array([restrictions.strength(ln.kind) for ln in road.lines])
-    dashed = np.array([ln.kind == "dashed" for ln in road.lines])
+    """Sum over road lines of |E_wi| (Eq. 9) and of a_wi (Eq. 11) for every vehicle.
+
+    Arrays are (lines, N): a row per line, so that numpy's inner loops run over the vehicles.
+    """
+    qx, qy, d = nearest_points(road, frame.x, frame.y)
+    strength = np.array([restrictions.strength(ln.kind) for ln in road.lines])[:, None]
+    dashed = np.array([ln.kind == "dashed" for ln in road.lines])[:, None]
     positive = d > COINCIDENT
     safe_d = np.where(positive, d, 1.0)
-    ux = np.where(positive, (frame.x[:, None] - qx) / safe_d, 0.0)   # u = (p_i - q)/|p_i - q|
-    uy = np.where(positive, (frame.y[:, None] - qy) / safe_d, 0.0)
-    cos_u = ux * hx[:, None] + uy * hy[:, None]                       # u in i's body frame
-    sin_u = -ux * hy[:, None] + uy * hx[:, None]
-    k_dim = np.where(positive, half_extent(frame.length[:, None], frame.width[:, None], cos_u, sin_u), 0.0)
+    ux = np.where(positive, (frame.x - qx) / safe_d, 0.0)   # u = (p_i - q)/|p_i - q|
+    uy = np.where(positive, (frame.y - qy) / safe_d, 0.0)
+    cos_u = ux * hx + uy * hy                                 # u in i's body frame
+    sin_u = -ux * hy + uy * hx
+    k_dim = np.where(positive, half_extent(frame.length, frame.width, cos_u, sin_u), 0.0)
     clearance = np.maximum(g.c_min, d - k_dim)
-    cos_wi = -cos_u                                                  # cos between h_i and (q - p_i)
+    cos_wi = -cos_u                                           # cos between h_i and (q - p_i)
     # Lane-change rule: a dashed line does not restrict a vehicle moving toward it.
-    lane_changing = dashed[None, :] & (frame.v[:, None] * cos_wi > g.lane_change_lateral_speed)
-    t_w = np.where(lane_changing, 0.0, strength[None, :])
+    lane_changing = dashed & (frame.v * cos_wi > g.lane_change_lateral_speed)
+    t_w = np.where(lane_changing, 0.0, strength)
     within = d <= g.restriction_range
     e_w = np.where(within, np.minimum(t_w / clearance**2, g.field_max), 0.0)   # Eq. 9
-    a_w = e_w * _exp(-p.alpha * frame.v[:, None] * cos_wi, g.exponent_clip)   # Eq. 11
-    return (e_w.sum(axis=1),
-            np.clip((a_w * ux).sum(axis=1), -FINITE_MAX, FINITE_MAX),
-            np.clip((a_w * uy).sum(axis=1), -FINITE_MAX, FINITE_MAX))
+    a_w = e_w * _exp(-p.alpha * frame.v * cos_wi, g.exponent_clip)          # Eq. 11
+    return (e_w.sum(axis=0),
+            np.clip((a_w * ux).sum(axis=0), -FINITE_MAX, FINITE_MAX),
+            np.clip((a_w * uy).sum(axis=0), -FINITE_MAX, FINITE_MAX))

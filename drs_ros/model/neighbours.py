@@ -180,10 +180,14 @@ class _Grid:
         position = np.empty(n, np.int64)
         position[order] = np.arange(n)
         self.order = order
-        self.start_a = position + 1
-        self.count_a = np.searchsorted(sorted_key, key + 1, side="right") - self.start_a
-        self.start_b = np.searchsorted(sorted_key, key + stride - 1, side="left")
-        self.count_b = np.searchsorted(sorted_key, key + stride + 1, side="right") - self.start_b
+        # The runs' bounds are searched for in sorted order (each search then starts where the last
+        # ended) and handed back to the vehicles' order.
+        start_a = np.arange(1, n + 1)
+        count_a = np.searchsorted(sorted_key, sorted_key + 1, side="right") - start_a
+        start_b = np.searchsorted(sorted_key, sorted_key + stride - 1, side="left")
+        count_b = np.searchsorted(sorted_key, sorted_key + stride + 1, side="right") - start_b
+        self.start_a, self.count_a, self.start_b, self.count_b = (
+            run.take(position) for run in (start_a, count_a, start_b, count_b))
 
     def dense_groups(self, max_neighbours: int | None) -> list[tuple[int, int]]:
         """``(first, stop)`` index ranges of the groups too dense for the grid (see :data:`CANDIDATE_BUDGET`)."""
@@ -204,10 +208,10 @@ class _Grid:
             count_b[first:stop] = 0
         starts = np.column_stack([self.start_a, self.start_b]).ravel()
         counts = np.column_stack([count_a, count_b]).ravel()
-        # Position inside each run: 0, 1, ..., count-1.
-        offsets = np.arange(int(counts.sum())) - np.repeat(np.cumsum(counts) - counts, counts)
+        # Run k covers sorted positions starts[k] + 0, 1, ..., counts[k] - 1, and the runs are laid end to end.
+        positions = np.repeat(starts - (np.cumsum(counts) - counts), counts) + np.arange(int(counts.sum()))
         a = np.repeat(np.arange(self.n), count_a + count_b)
-        return a, self.order.take(np.repeat(starts, counts) + offsets)
+        return a, self.order.take(positions)
 
 
 def _keep_nearest(i: np.ndarray, d2: np.ndarray, capped: np.ndarray, k: int) -> np.ndarray:

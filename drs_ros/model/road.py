@@ -104,28 +104,30 @@ def nearest_points(road: Road, px: np.ndarray, py: np.ndarray) -> tuple[np.ndarr
         px, py: (N,) positions.
 
     Returns:
-        ``(qx, qy, dist)``, each (N, n_lines): the nearest point on each line and
+        ``(qx, qy, dist)``, each (n_lines, N): the nearest point on each line and
         its distance.
     """
     n, n_lines = px.shape[0], len(road.lines)
     if n == 0 or n_lines == 0:
-        return np.zeros((n, n_lines)), np.zeros((n, n_lines)), np.full((n, n_lines), np.inf)
+        return np.zeros((n_lines, n)), np.zeros((n_lines, n)), np.full((n_lines, n), np.inf)
     seg = road.segments
-    # (N, L, M): projection parameter of each position on each segment, clamped to the segment.
-    rx = px[:, None, None] - seg.start[None, :, :, 0]
-    ry = py[:, None, None] - seg.start[None, :, :, 1]
-    t = np.clip((rx * seg.delta[:, :, 0] + ry * seg.delta[:, :, 1]) * seg.inv_len2, 0.0, 1.0)
-    ex = rx - t * seg.delta[:, :, 0]          # position minus nearest point
-    ey = ry - t * seg.delta[:, :, 1]
+    # (L, M, N): projection parameter of each position on each segment, clamped to the segment
+    # (positions last, so that numpy's inner loops run over them).
+    sx, sy = seg.start[:, :, 0, None], seg.start[:, :, 1, None]
+    dx, dy = seg.delta[:, :, 0, None], seg.delta[:, :, 1, None]
+    rx, ry = px - sx, py - sy
+    t = np.clip((rx * dx + ry * dy) * seg.inv_len2[:, :, None], 0.0, 1.0)
+    ex = rx - t * dx          # position minus nearest point
+    ey = ry - t * dy
     d2 = ex * ex + ey * ey
-    if d2.shape[2] == 1:
-        best_ex, best_ey, best_d2 = ex[:, :, 0], ey[:, :, 0], d2[:, :, 0]
+    if d2.shape[1] == 1:
+        best_ex, best_ey, best_d2 = ex[:, 0], ey[:, 0], d2[:, 0]
     else:
-        best = np.argmin(d2, axis=2)[:, :, None]
-        best_ex = np.take_along_axis(ex, best, 2)[:, :, 0]
-        best_ey = np.take_along_axis(ey, best, 2)[:, :, 0]
-        best_d2 = np.take_along_axis(d2, best, 2)[:, :, 0]
-    return px[:, None] - best_ex, py[:, None] - best_ey, np.sqrt(best_d2)
+        best = np.argmin(d2, axis=1)[:, None, :]
+        best_ex = np.take_along_axis(ex, best, 1)[:, 0]
+        best_ey = np.take_along_axis(ey, best, 1)[:, 0]
+        best_d2 = np.take_along_axis(d2, best, 1)[:, 0]
+    return px - best_ex, py - best_ey, np.sqrt(best_d2)
 
 
 def parse_road(data: Any, source: str = "<road>") -> Road:
