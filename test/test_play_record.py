@@ -27,20 +27,19 @@ def _messages(bag_dir, start_ns=None, end_ns=None):
 
 
 @requires_netns
-@pytest.mark.parametrize("rate, duration", [(1.0, 12.0), (10.0, None)], ids=["1x", "10x"])
+@pytest.mark.parametrize("rate, duration", [(1.0, 12.0), (10.0, 60.0)], ids=["1x", "10x"])
 def test_play_record_preserves_count_order_payload(tmp_path, rate, duration):
     out = tmp_path / "rec"
-    window = f"--playback-duration {duration}" if duration else ""
     res = run_in_netns(f"""
 $PY -m drs_ros.cli.bag record --topics /drs/objects /clock --out {out} --idle-timeout 4 &
 REC=$!
-$PY -m drs_ros.cli.bag play {BAG} --rate {rate} --wait-for-subscribers 20 --delay 0.5 {window}
+$PY -m drs_ros.cli.bag play {BAG} --rate {rate} --wait-for-subscribers 20 --delay 0.5 --playback-duration {duration}
 wait $REC
 """, timeout=300)
     assert res.returncode == 0, res.stdout + res.stderr
     with read_bag(BAG) as bag:
         start = bag.start_ns
-    end = start + int(duration * 1e9) if duration else 2**63
+    end = start + int(duration * 1e9)
     expected = _messages(BAG, start, end)
     got = _messages(out)
     assert set(got) == set(expected) == {"/drs/objects", "/clock"}

@@ -9,7 +9,16 @@ import pandas as pd
 import pytest
 import yaml
 
-from drs_ros.calibrate import CalibrationError, Objective, fit, has_converged, pso, refine, select_fits
+from drs_ros.calibrate import (
+    CalibrationError,
+    Objective,
+    fit,
+    has_converged,
+    load_bounds,
+    pso,
+    refine,
+    select_fits,
+)
 from drs_ros.data.readers import load_pairs
 from drs_ros.model import DRSFollowing, load_parameters
 from test.test_calibrate import HI, IDENTIFIABILITY, LO, PAIRS_DIR, _synthetic, rosenbrock, run
@@ -73,11 +82,20 @@ def test_swarm_then_refinement_recovers_drs_parameters_closely():
 
 
 def test_fit_records_both_phases(tmp_path):
+    # IDM with only a_max and T free (the others fixed at typical values): the swarm
+    # and the refinement both run and the refinement meets the rule in about 55 iterations (a fit of
+    # all six parameters needs 120, each costing the safety scenarios).
     pairs = _first_steps(load_pairs([PAIRS_DIR]), 300)
-    res = fit("idm", pairs, particles=12, iterations=20, refine_iterations=200, seed=0, train_fraction=1.0)
+    full = load_bounds("idm")
+    fixed = {"v0": 30.0, "b": 2.0, "s0": 2.0, "delta": 4.0}
+    lower = np.array([fixed.get(n, lo) for n, lo in zip(full.names, full.lower)])
+    upper = np.array([fixed.get(n, hi) for n, hi in zip(full.names, full.upper)])
+    res = fit("idm", pairs, particles=8, iterations=5, refine_iterations=200, seed=0, train_fraction=1.0,
+              bounds=replace(full, lower=lower, upper=upper))
     rec = res.parameters.fit
-    assert rec["global_iterations_run"] == 20 and res.phases[:20] == ["pso"] * 20
-    assert set(res.phases[20:]) == {"refine"} and len(res.phases) == len(rec["trace"]) == rec["iterations_run"]
+    assert rec["global_iterations_run"] == 5 and res.phases[:5] == ["pso"] * 5
+    assert set(res.phases[5:]) == {"refine"} and len(res.phases) == len(rec["trace"]) == rec["iterations_run"]
+    assert all(res.parameters.parameters.to_mapping()[n] == v for n, v in fixed.items())
     assert rec["objective_m"] < rec["global_objective_m"] and rec["converged"]
     assert rec["objective_m"] == pytest.approx(rec["train_rmse_mean_m"], abs=1e-12)
     out = tmp_path / "idm.yaml"
