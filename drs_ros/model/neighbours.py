@@ -180,14 +180,13 @@ class _Grid:
         position = np.empty(n, np.int64)
         position[order] = np.arange(n)
         self.order = order
-        # The runs' bounds are searched for in sorted order (each search then starts where the last
+        self.start_a = position + 1
+        # The other bounds are searched for in sorted order (each search then starts where the last
         # ended) and handed back to the vehicles' order.
-        start_a = np.arange(1, n + 1)
-        count_a = np.searchsorted(sorted_key, sorted_key + 1, side="right") - start_a
+        count_a = np.searchsorted(sorted_key, sorted_key + 1, side="right") - np.arange(1, n + 1)
         start_b = np.searchsorted(sorted_key, sorted_key + stride - 1, side="left")
         count_b = np.searchsorted(sorted_key, sorted_key + stride + 1, side="right") - start_b
-        self.start_a, self.count_a, self.start_b, self.count_b = (
-            run.take(position) for run in (start_a, count_a, start_b, count_b))
+        self.count_a, self.start_b, self.count_b = (run.take(position) for run in (count_a, start_b, count_b))
 
     def dense_groups(self, max_neighbours: int | None) -> list[tuple[int, int]]:
         """``(first, stop)`` index ranges of the groups too dense for the grid (see :data:`CANDIDATE_BUDGET`)."""
