@@ -403,7 +403,8 @@ LEVEL_STEP = 0.05           # m/s^2: the resolution of chosen level thresholds
 
 
 def choose_levels(samples: Samples, targets: Mapping[str, float], rule: str = "precision", event: str = "danger",
-                  horizon: float = 2.0, lowest: float = Guards.accel_min, step: float = LEVEL_STEP) -> dict[str, float]:
+                  horizon: float = 2.0, lowest: float = Guards.accel_min, step: float = LEVEL_STEP,
+                  unmet: str = "error") -> dict[str, float]:
     """Level thresholds from data: for each level, the threshold closest to 0 (in ``step``s, each
     level at least ``step`` below the previous one) whose alarms (advice <= threshold), for
     ``event`` within ``horizon``, have
@@ -412,8 +413,12 @@ def choose_levels(samples: Samples, targets: Mapping[str, float], rule: str = "p
       that an event follows), or
     - ``rule="false_alarms"``: at most ``targets[level]`` false alarms per vehicle-hour.
 
+    Where no threshold down to ``lowest`` meets a level's target, ``unmet="error"`` stops; ``unmet="best"``
+    takes the threshold closest to the target (the highest precision, or the fewest false alarms; the one
+    closest to 0 among equals) below the previous level.
+
     Raises:
-        CalibrationError: On an unknown rule, or a target not met even at ``lowest``.
+        CalibrationError: On an unknown rule, or a target not met even at ``lowest`` (``unmet="error"``).
     """
     if rule not in LEVEL_RULES:
         raise CalibrationError(f"unknown level rule {rule!r} (expected: {', '.join(LEVEL_RULES)})")
@@ -424,6 +429,7 @@ def choose_levels(samples: Samples, targets: Mapping[str, float], rule: str = "p
     for level in LEVELS:
         target = targets[level]
         pick = None
+        best: tuple[float, float] | None = None         # (how close to the target, threshold)
         for thr in candidates:
             if thr > ceiling - step + 1e-9:
                 continue
@@ -433,6 +439,11 @@ def choose_levels(samples: Samples, targets: Mapping[str, float], rule: str = "p
             if met:
                 pick = float(thr)
                 break
+            closeness = stats.precision if rule == "precision" else -stats.false_alarms_per_vehicle_hour
+            if closeness == closeness and (best is None or closeness > best[0]):
+                best = (closeness, float(thr))
+        if pick is None and unmet == "best" and best is not None:
+            pick = best[1]
         if pick is None:
             what = "a precision of" if rule == "precision" else "false alarms per vehicle-hour within"
             raise CalibrationError(f"level {level}: no threshold down to {lowest:g} m/s^2 reaches {what} {target:g} "

@@ -15,10 +15,14 @@
             precision/recall, false alarms per vehicle-hour, lead times, ROC figures
   levels    choose the level thresholds of a DRS parameter file from data: by
             the precision of its alarms (default) or a false-alarm budget
-  scene     scene calibration (beyond the paper): DRS, restriction strengths
-            included, fitted to the observed longitudinal and lateral
-            accelerations of every vehicle of a multi-lane recording, validated
-            on held-out time windows
+  scene     scene calibration (beyond the paper): DRS, restriction strengths and
+            the interactive field's variant included, fitted to the observed
+            longitudinal and lateral accelerations of every vehicle of multi-lane
+            recordings (jointly with car-following pairs), validated on
+            held-out time windows
+  multilane multi-lane and crossing checks of DRS parameter files on recordings:
+            level shares, how much of the warning the field raises, crossing
+            and merging conflicts warned of, queued and parallel-lane vehicles
 
 --pairs takes pair CSV files (the project's pair format), folders of them,
 FHWA pair folders/files, or the NGSIM pair Parquet table. Pairs are validated
@@ -39,6 +43,7 @@ import numpy as np
 
 from drs_ros.calibrate import (
     CalibrationError,
+    multilane,
     evaluate,
     fit,
     issue_counts,
@@ -58,6 +63,7 @@ from drs_ros.cli.common import parser, progress, run
 from drs_ros.data import Recording, atomic_path, write_table
 from drs_ros.data.readers import load_pairs
 from drs_ros.model import load_parameters, result_labels, save_parameters
+from drs_ros.model.interaction import REGISTRY as INTERACTIONS
 
 PROG = "drs_calibrate"
 # Default targets of `levels`, per rule (caution, warning, critical).
@@ -262,10 +268,7 @@ def _warning_samples(args, drs, idm):
         return warning_validation.samples_from_pairs(pairs, drs, idm, source=source), len(pairs)
     recording = _recording(args)
     if args.split != "all":
-        train, test = scene.split_windows(recording.times, args.window, args.test_fraction, args.split_seed)
-        keep = np.flatnonzero(test if args.split == "test" else train)
-        recording = Recording(recording.times[keep], tuple(recording.frames[k] for k in keep), recording.road,
-                              f"{recording.source} ({args.split} windows)")
+        recording = _windows(recording, args, args.split)
     return warning_validation.samples_from_recording(recording, drs, idm), len(recording)
 
 
@@ -313,14 +316,17 @@ def _levels(args) -> int:
     pairs = _held_out(pairs, [drs], args.split)
     samples = wv.samples_from_pairs(pairs, drs, source=", ".join(str(p) for p in args.pairs))
     chosen = wv.choose_levels(samples, targets, rule=args.rule, event=args.event, horizon=args.horizon,
-                              lowest=drs.guards.accel_min)
+                              lowest=drs.guards.accel_min, unmet=args.unmet)
     thresholds = (chosen["caution"], chosen["warning"], chosen["critical"])
     lab = wv.labels(samples, args.event, args.horizon)
     achieved = {}
     for level in wv.LEVELS:
         stats = wv.alarm_stats(samples, samples.scores["drs"], -chosen[level], lab)
+        value = stats.precision if args.rule == "precision" else stats.false_alarms_per_vehicle_hour
         achieved[level] = {"precision": round(stats.precision, 4),
-                           "false_alarms_per_vehicle_hour": round(stats.false_alarms_per_vehicle_hour, 2)}
+                           "false_alarms_per_vehicle_hour": round(stats.false_alarms_per_vehicle_hour, 2),
+                           "met": bool(value >= targets[level] if args.rule == "precision"
+                                       else value <= targets[level])}
     what = "precision of at least" if args.rule == "precision" else "false alarms per vehicle-hour at most"
     record = {"rule": f"per level, the threshold closest to 0 ({wv.LEVEL_STEP:g} m/s^2 steps, each level below the "
                       "previous) whose "
@@ -338,37 +344,74 @@ def _levels(args) -> int:
     for level in wv.LEVELS:
         print(f"    {level:<8} <= {chosen[level]:6.2f} m/s^2: precision {achieved[level]['precision']:.3f}, "
               f"{achieved[level]['false_alarms_per_vehicle_hour']:.1f} false alarms per vehicle-hour "
-              f"(target {targets[level]:g})")
+              f"(target {targets[level]:g}{'' if achieved[level]['met'] else ', not met'})")
     return 0
 
 
-def _recording(args):
-    """The recording of ``--bag`` or ``--recording FORMAT INPUT...``."""
-    if args.bag:
-        from drs_ros.bag.replay import read_bag_recording
-
-        return read_bag_recording(args.bag)
+def _recordings(args) -> list:
+    """The recordings of ``--bag``, ``--recording FORMAT INPUT...`` (with ``--road``) or ``--scene``."""
+    from drs_ros.bag.replay import read_bag_recording
+    from drs_ros.cli.inputs import with_road
     from drs_ros.data.readers import load_recording
+    from drs_ros.data.scene import read_scene_folder
 
-    fmt, *inputs = args.recording
-    return load_recording(fmt, inputs)
+    if args.road is not None and not args.recording:
+        raise CalibrationError("--road applies to --recording only (a bag and a scene folder carry their road)")
+
+    def listed(value) -> list:
+        return value if isinstance(value, list) else [value] if value is not None else []
+
+    out = [read_bag_recording(bag) for bag in listed(args.bag)]
+    out += [read_scene_folder(folder) for folder in listed(args.scene)]
+    if args.recording:
+        fmt, *inputs = args.recording
+        out.append(with_road(load_recording(fmt, inputs), args.road))
+    if not out:
+        raise CalibrationError("give the recordings: --bag, --scene or --recording")
+    return out
+
+
+def _recording(args):
+    """The one recording of ``--bag``, ``--recording`` or ``--scene``."""
+    return _recordings(args)[0]
+
+
+def _scene_batch(args, scenes: list, pairs: list) -> int:
+    from drs_ros.calibrate.scene_batch import TABLE_FILE, SceneBatchSettings, fit_scene_batch
+
+    sources = [str(p) for group in (args.bag, args.scene) for p in (group or [])] + list(args.recording or [])
+    settings = SceneBatchSettings(args.model == "drs-clearance-safe", args.window, args.test_fraction,
+                                  args.split_seed, args.frame_step, args.particles, args.iterations,
+                                  tuple(args.references), tuple(sources), tuple(str(p) for p in args.pairs or []))
+    report = fit_scene_batch(scenes, pairs, settings, args.interaction, args.seeds, args.out, workers=args.workers,
+                             scheduler=args.scheduler, progress=progress)
+    ok = [r for r in report.results.values() if r["status"] == "ok"]
+    print(f"{PROG}: {len(report.results)} scene fits ({len(args.interaction)} variants x {len(args.seeds)} seeds): "
+          f"{len(ok)} collision-free ({report.describe('fitted')}) -> {args.out / TABLE_FILE}")
+    return 0
 
 
 def _scene(args) -> int:
-    if args.out.exists() and not args.force:
+    if args.seeds is None and len(args.interaction) > 1:
+        raise CalibrationError("several --interaction variants need --seeds (a batch of fits into the folder --out)")
+    if args.seeds is None and args.out.exists() and not args.force:
         raise FileExistsError(f"{args.out} exists; refusing to overwrite (use --force)")
-    samples = scene.scene_samples(_recording(args))
+    scenes = [scene.scene_samples(r) for r in _recordings(args)]
     pairs = _load(args)[0] if args.pairs else []
+    if args.seeds is not None:
+        return _scene_batch(args, scenes, pairs)
+    args.interaction = args.interaction[0]
     bar = progress(range(args.iterations), total=args.iterations, desc="fit scene", unit="it")
     with bar:
         def on_iteration(it: int, best: float) -> None:
             bar.update(1)
-            bar.set_postfix(best=f"{best:.4f} m/s2")
+            bar.set_postfix(best=f"{best:.4f}")
 
-        result = scene.fit_scene(samples, window_s=args.window, test_fraction=args.test_fraction,
+        result = scene.fit_scene(scenes, window_s=args.window, test_fraction=args.test_fraction,
                                  split_seed=args.split_seed, frame_step_s=args.frame_step, particles=args.particles,
                                  iterations=args.iterations, seed=args.seed, pairs=pairs,
-                                 references=tuple(args.references), callback=on_iteration)
+                                 references=tuple(args.references), variant=args.interaction,
+                                 safe=args.model == "drs-clearance-safe", callback=on_iteration)
     with atomic_path(args.out, overwrite=args.force) as tmp:
         save_parameters(result.parameters, tmp)
     if pairs:
@@ -377,12 +420,53 @@ def _scene(args) -> int:
     print(f"{PROG}: scene fit: acceleration RMSE {result.train.rmse:.3f} m/s^2 on {result.train.samples} training "
           f"vehicle-frames, {result.test.rmse:.3f} m/s^2 on {result.test.samples} held-out ones (correlation "
           f"longitudinal {result.test.corr_lon:.3f}, lateral {result.test.corr_lat:.3f}) -> {args.out}")
-    _, held_out = scene.window_frames(samples, args.window, args.test_fraction, args.split_seed, args.frame_step)
+    held_out = [s.take(scene.window_frames(s, args.window, args.test_fraction, args.split_seed, args.frame_step)[1])
+                for s in scenes]
     for path in args.compare:
-        err = scene.scene_errors(load_parameters(path), samples.take(held_out))
+        pfile = load_parameters(path)
+        err = scene.pooled_errors(pfile, held_out)
         print(f"    {path.name}: held-out RMSE {err.rmse:.3f} m/s^2 (longitudinal {err.rmse_lon:.3f}, lateral "
               f"{err.rmse_lat:.3f}), correlation longitudinal {err.corr_lon:.3f}, lateral {err.corr_lat:.3f}")
     return 0
+
+
+def _multilane(args) -> int:
+    from drs_ros.calibrate.multilane import multilane_report
+
+    if args.out is not None and args.out.exists() and not args.force:
+        raise FileExistsError(f"{args.out} exists; refusing to overwrite (use --force)")
+    recordings = _recordings(args)
+    if args.split != "all":
+        recordings = [_windows(r, args, args.split) for r in recordings]
+    rows = []
+    for path in args.params:
+        pfile = _parameter_file(path, "drs", "--params")
+        for recording in recordings:
+            rows.append(multilane_report(recording, pfile, path.name).row())
+    print("| parameters | recording | vehicle-frames | caution+ | warning+ | critical | warning+ from the field | "
+          "conflicts (PET <= 2 s) | warned | queued | within +-1 m/s^2 | parallel-lane frames | critical |")
+    print("|---|---|---|---|---|---|---|---|---|---|---|---|---|")
+    for r in rows:
+        print(f"| {r['parameters']} | {r['source']} | {r['vehicle_frames']} | {r['caution_share']:.1%} | "
+              f"{r['warning_share']:.1%} | {r['critical_share']:.1%} | {_share(r['field_warning_share'])} | "
+              f"{r['conflicts']} | {_share(r['conflicts_warned'])} | {r['queued']} | {_share(r['queued_within'])} | "
+              f"{r['parallel']} | {r['parallel_critical']} |")
+    if args.out is not None:
+        write_table({k: np.array([r[k] for r in rows], dtype=object if isinstance(rows[0][k], str) else None)
+                     for k in rows[0]}, args.out)
+    return 0
+
+
+def _share(value: float) -> str:
+    return "-" if value != value else f"{value:.0%}"
+
+
+def _windows(recording, args, split: str):
+    """The held-out (``test``) or training windows of a recording (the split of ``scene``)."""
+    train, test = scene.split_windows(recording.times, args.window, args.test_fraction, args.split_seed)
+    keep = np.flatnonzero(test if split == "test" else train)
+    return Recording(recording.times[keep], tuple(recording.frames[k] for k in keep), recording.road,
+                     f"{recording.source} ({split} windows)")
 
 
 def _properties(args) -> int:
@@ -414,10 +498,21 @@ def _window_options(p) -> None:
     p.add_argument("--split-seed", type=int, default=0, help="seeds the window split (default 0)")
 
 
-def _recording_options(group) -> None:
-    group.add_argument("--bag", type=Path, help="a bag with /drs/objects (as recorded, no estimation)")
+def _recording_options(p, group=None, several: bool = False) -> None:
+    """--bag, --recording or --scene (in ``group``, default a new required one of ``p``; ``several``: any number of
+    each, together), and --road."""
+    if group is None:
+        group = p.add_argument_group("recordings") if several else p.add_mutually_exclusive_group(required=True)
+    each = "each" if several else "a"
+    nargs = "+" if several else None
+    group.add_argument("--bag", type=Path, nargs=nargs, help=f"{each} bag with /drs/objects (as recorded, no "
+                                                            "estimation)")
     group.add_argument("--recording", nargs="+", metavar=("FORMAT", "INPUT"),
                        help="a dataset: FORMAT (highd, ngsim, csv, openacc, scene) and its input file(s)")
+    group.add_argument("--scene", type=Path, nargs=nargs, metavar="DIR",
+                       help=f"{each} scene folder (tracks.csv.gz or tracks.csv, and road.yaml), as in scenarios/")
+    p.add_argument("--road", type=Path, default=None, metavar="YAML",
+                   help="--recording: its road file (restriction lines), replacing what the format has")
 
 
 PAIRS_HELP = "pair CSVs, folders, FHWA folders, or the NGSIM pair Parquet"
@@ -524,7 +619,7 @@ def main(argv: Sequence[str] | None = None) -> int:
                        + "\nWrites DIR/auc.csv, DIR/alarms.csv, DIR/summary.yaml and DIR/roc_<event>.png.")
     source = p.add_mutually_exclusive_group(required=True)
     source.add_argument("--pairs", nargs="+", type=Path, help=PAIRS_HELP)
-    _recording_options(source)
+    _recording_options(p, source)
     _pair_validation_options(p)
     p.add_argument("--params", required=True, type=Path, help="DRS parameter YAML (its level thresholds are used)")
     p.add_argument("--idm", type=Path, default=None, help="IDM parameter YAML for the IDM predictor")
@@ -535,6 +630,20 @@ def main(argv: Sequence[str] | None = None) -> int:
     _window_options(p)
     p.add_argument("--out", required=True, type=Path, help="output folder (must not exist)")
     p.set_defaults(func=_warnings)
+
+    p = sub.add_parser("multilane", help="multi-lane and crossing checks of DRS parameter files",
+                       formatter_class=argparse.RawDescriptionHelpFormatter,
+                       description=(multilane.__doc__ or "") + "\nPrints a Markdown table; --out also writes it as "
+                       "CSV.")
+    _recording_options(p, several=True)
+    p.add_argument("--params", nargs="+", required=True, type=Path, help="DRS parameter YAMLs")
+    p.add_argument("--split", choices=("test", "train", "all"), default="all",
+                   help="'all' (default): every frame; 'test'/'train': the held-out or training windows of each "
+                        "recording (the split of 'scene': --window, --test-fraction, --split-seed)")
+    _window_options(p)
+    p.add_argument("--out", type=Path, default=None, help="CSV table to write")
+    p.add_argument("--force", action="store_true", help="overwrite --out")
+    p.set_defaults(func=_multilane)
 
     p = sub.add_parser("levels", help="choose level thresholds from data",
                        description="Chooses caution/warning/critical thresholds of the DRS advice on car-following "
@@ -553,6 +662,9 @@ def main(argv: Sequence[str] | None = None) -> int:
     p.add_argument("--event", default="danger", choices=warning_validation.EVENTS,
                    help="what a true alarm precedes (default danger)")
     p.add_argument("--horizon", type=float, default=2.0, help="seconds an alarm may precede its event (default 2)")
+    p.add_argument("--unmet", choices=("error", "best"), default="error",
+                   help="where no threshold meets a level's target: stop with an error (default), or take the "
+                        "threshold closest to it (recorded as not met)")
     p.add_argument("--split", choices=("test", "train", "all"), default="train",
                    help="which pairs of the file's fit record to choose on (default train: the held-out ones stay "
                         "for validation)")
@@ -560,11 +672,20 @@ def main(argv: Sequence[str] | None = None) -> int:
     p.add_argument("--force", action="store_true", help="overwrite --out")
     p.set_defaults(func=_levels)
 
-    p = sub.add_parser("scene", help="scene calibration on a multi-lane recording",
+    p = sub.add_parser("scene", help="scene calibration on multi-lane recordings",
                        formatter_class=argparse.RawDescriptionHelpFormatter,
                        description=scene.__doc__ or "")
-    _recording_options(p.add_mutually_exclusive_group(required=True))
+    _recording_options(p, several=True)
     _window_options(p)
+    p.add_argument("--model", choices=("drs-clearance-safe", "drs-clearance"), default="drs-clearance-safe",
+                   help="the DRS variant: with the stopping-point term (default) or the field alone")
+    p.add_argument("--interaction", choices=tuple(INTERACTIONS), nargs="+", default=["paper"], metavar="VARIANT",
+                   help=f"variant(s) of the interactive field to fit ({', '.join(INTERACTIONS)}; "
+                        "drs_ros/model/interaction/; default paper; several with --seeds)")
+    p.add_argument("--seeds", type=int, nargs="+", default=None, metavar="SEED",
+                   help="one fit per variant and optimiser seed, in parallel on Dask: --out is then a folder "
+                        "(<label>_seed<S>.yaml per fit and fits.csv), resumable after a kill")
+    _dask_options(p, "--seeds")
     p.add_argument("--frame-step", type=float, default=1.0, help="seconds between the frames used (default 1)")
     p.add_argument("--particles", type=int, default=20, help="swarm size (default 20)")
     p.add_argument("--iterations", type=int, default=60, help="PSO iterations (default 60)")
@@ -576,8 +697,8 @@ def main(argv: Sequence[str] | None = None) -> int:
                    help="joint fit: the errors are summed relative to these (m, m/s^2; e.g. each alone-fit optimum)")
     p.add_argument("--compare", nargs="*", type=Path, default=[], help="parameter files to evaluate on the same "
                    "held-out windows")
-    p.add_argument("--out", required=True, type=Path, help="parameter YAML to write")
-    p.add_argument("--force", action="store_true", help="overwrite --out")
+    p.add_argument("--out", required=True, type=Path, help="parameter YAML to write (--seeds: a folder)")
+    p.add_argument("--force", action="store_true", help="overwrite --out (not with --seeds: a batch resumes)")
     p.set_defaults(func=_scene)
 
     args = ap.parse_args(argv)

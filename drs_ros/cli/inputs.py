@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+from pathlib import Path
 from typing import Any
 
 from drs_ros.data.errors import DataError
@@ -27,7 +28,7 @@ FORMAT_HELP = """input formats:
 
 
 def add_input_options(ap: argparse.ArgumentParser) -> None:
-    """--format, INPUT..., --rate-hz, --mapping, --column, --units, --location, --time-unit, --dt."""
+    """--format, INPUT..., --rate-hz, --mapping, --column, --units, --location, --time-unit, --dt, --road."""
     ap.add_argument("--format", required=True, choices=FORMATS, help="input layout (see below)")
     ap.add_argument("inputs", nargs="+", metavar="INPUT", help="input file(s)")
     ap.add_argument("--rate-hz", type=float, default=10.0,
@@ -40,6 +41,9 @@ def add_input_options(ap: argparse.ArgumentParser) -> None:
     ap.add_argument("--time-unit", default=None, choices=("s", "ms", "us", "frame"),
                     help="unit of the time column (csv; frame: a frame index, with --dt)")
     ap.add_argument("--dt", type=float, default=None, metavar="S", help="seconds per frame (csv, --time-unit frame)")
+    ap.add_argument("--road", type=Path, default=None, metavar="YAML",
+                    help="road file of the recording (restriction lines), replacing what the format has (highd: "
+                         "its lane markings; the other formats have none)")
 
 
 def load_input(args: argparse.Namespace) -> Any:
@@ -50,8 +54,22 @@ def load_input(args: argparse.Namespace) -> Any:
     """
     from drs_ros.data.readers import load_recording
 
-    return load_recording(args.format, args.inputs, args.rate_hz, args.mapping, column_overrides(args.column),
-                          args.units, args.location, args.time_unit, args.dt)
+    recording = load_recording(args.format, args.inputs, args.rate_hz, args.mapping, column_overrides(args.column),
+                               args.units, args.location, args.time_unit, args.dt)
+    return with_road(recording, args.road)
+
+
+def with_road(recording: Any, road: Path | None) -> Any:
+    """The recording with the road of a road file (unchanged without one).
+
+    Raises:
+        RoadError: On a missing or invalid road file.
+    """
+    from dataclasses import replace
+
+    from drs_ros.model import load_road
+
+    return recording if road is None else replace(recording, road=load_road(road))
 
 
 def column_overrides(items: list[str]) -> dict[str, str]:

@@ -59,6 +59,32 @@ def read_scene(path: str | Path) -> Recording:
     return recording_from_tracks(tracks, source=str(path))
 
 
+# A scene folder (as scenarios/<name>/ holds): the tracks as a scene CSV, optionally compressed, and its road.
+SCENE_FOLDER_TRACKS = ("tracks.csv.gz", "tracks.csv")
+SCENE_FOLDER_ROAD = "road.yaml"
+
+
+def read_scene_folder(folder: str | Path) -> Recording:
+    """A scene folder: its tracks (``tracks.csv.gz`` or ``tracks.csv``, the scene CSV) with its road
+    (``road.yaml``, if there is one).
+
+    Raises:
+        DataError: If the folder holds no tracks, or they do not read.
+        RoadError: On an invalid road file.
+    """
+    from dataclasses import replace
+
+    from drs_ros.model import load_road
+
+    folder = Path(folder)
+    tracks = next((folder / name for name in SCENE_FOLDER_TRACKS if (folder / name).is_file()), None)
+    if tracks is None:
+        raise DataError(f"{folder}: not a scene folder (no {' or '.join(SCENE_FOLDER_TRACKS)})")
+    recording = read_scene(tracks)
+    road = folder / SCENE_FOLDER_ROAD
+    return replace(recording, road=load_road(road)) if road.is_file() else recording
+
+
 def risk_table(times: Sequence[float] | np.ndarray, risks: Sequence[RiskFrame], speeds: Sequence[np.ndarray],
                time_offset: float | None = 0.0) -> dict[str, np.ndarray]:
     """Column arrays of the per-vehicle-per-frame output table (``RISK_COLUMNS``).
@@ -81,7 +107,8 @@ def risk_table(times: Sequence[float] | np.ndarray, risks: Sequence[RiskFrame], 
 
 
 def write_table(columns: dict[str, np.ndarray], path: str | Path | TextIO) -> None:
-    """Write column arrays as CSV (or Parquet for a ``.parquet`` path; CSV to a text stream)."""
+    """Write column arrays as CSV (gzip-compressed for a ``.gz`` path, with no time stamp in the gzip header, so
+    that the same table gives the same bytes), Parquet for a ``.parquet`` path, or CSV to a text stream."""
     import pandas as pd
 
     df = pd.DataFrame(columns)
@@ -91,6 +118,8 @@ def write_table(columns: dict[str, np.ndarray], path: str | Path | TextIO) -> No
     path = Path(path)
     if path.suffix == ".parquet":
         df.to_parquet(path, index=False)
+    elif path.suffix == ".gz":
+        df.to_csv(path, index=False, compression={"method": "gzip", "mtime": 0})
     else:
         df.to_csv(path, index=False)
 

@@ -2,8 +2,12 @@
 
 from __future__ import annotations
 
+import gzip
+import io
+import zlib
 from collections.abc import Sequence
 from pathlib import Path
+from typing import IO
 
 import numpy as np
 
@@ -17,6 +21,12 @@ _BLOCK = 1 << 23
 NEWLINE = b"\n"
 
 
+def open_table(path: str | Path) -> IO[bytes]:
+    """A table file opened for reading bytes; a ``.gz`` file is decompressed as it is read."""
+    path = Path(path)
+    return gzip.open(path, "rb") if path.suffix == ".gz" else path.open("rb")
+
+
 def check_text_file(path: str | Path, max_line_bytes: int = MAX_LINE_BYTES, max_columns: int = MAX_COLUMNS) -> None:
     """Stream a CSV file once in 8 MiB blocks, refusing one that is not UTF-8 text, has a line over
     ``max_line_bytes`` or a header of more than ``max_columns`` fields. Memory: one block.
@@ -25,8 +35,15 @@ def check_text_file(path: str | Path, max_line_bytes: int = MAX_LINE_BYTES, max_
         DataError: naming the line (and column) of the first problem.
     """
     path = Path(path)
+    try:
+        _check_blocks(path, max_line_bytes, max_columns)
+    except (gzip.BadGzipFile, EOFError, zlib.error) as exc:      # a damaged or truncated .gz
+        raise DataError(f"{path}: not a readable gzip file ({exc})") from None
+
+
+def _check_blocks(path: Path, max_line_bytes: int, max_columns: int) -> None:
     line, carry = 1, b""
-    with path.open("rb") as fh:
+    with open_table(path) as fh:
         while block := fh.read(_BLOCK):
             data = carry + block
             cut = data.rfind(NEWLINE) + 1           # whole lines now, the rest with the next block
@@ -48,7 +65,7 @@ def header_fields(path: str | Path) -> list[str]:
     Raises:
         DataError: If the first line is longer than ``MAX_LINE_BYTES``.
     """
-    with Path(path).open("rb") as fh:
+    with open_table(path) as fh:
         first = fh.readline(MAX_LINE_BYTES + 1)
     if len(first) > MAX_LINE_BYTES:
         _too_long(Path(path), 1, MAX_LINE_BYTES)
@@ -98,7 +115,7 @@ def _field_count(path: Path, line: int, whitespace: bool) -> int:
     """Number of fields on (1-based) line ``line`` (error path only)."""
     import csv
 
-    with path.open(newline="", encoding="utf-8", errors="replace") as fh:
+    with io.TextIOWrapper(open_table(path), newline="", encoding="utf-8", errors="replace") as fh:
         rows = (row.split() for row in fh) if whitespace else csv.reader(fh)
         for k, row in enumerate(rows, start=1):
             if k == line:
@@ -108,7 +125,7 @@ def _field_count(path: Path, line: int, whitespace: bool) -> int:
 
 def whitespace_separated(path: str | Path) -> bool:
     """Whether the first line separates its fields by blanks rather than commas (the original text releases)."""
-    with Path(path).open("rb") as fh:
+    with open_table(path) as fh:
         first = fh.readline(MAX_LINE_BYTES + 1)
     return b"," not in first and len(first.split()) > 1
 

@@ -22,6 +22,7 @@ Eq. 12-17 -> (19)-(24); Eq. vd1-vd3 -> (25)-(27); Eq. 18 -> (28).
 from __future__ import annotations
 
 import dataclasses
+import functools
 import itertools
 import math
 from collections.abc import Sequence
@@ -32,6 +33,7 @@ import numpy as np
 
 from drs_ros.model.errors import ParameterError
 from drs_ros.model.frame import FRAME_DTYPES, VehicleFrame
+from drs_ros.model.interaction.base import PairGeometry, VirtualLeaders
 from drs_ros.model.neighbours import candidate_pairs
 from drs_ros.model.parameters import Guards, ParameterFile, Restrictions, StoppingPoint
 from drs_ros.model.road import Road, nearest_points
@@ -120,6 +122,28 @@ def vehicle_acceleration_log(field_log: ArrayLike, v_i: ArrayLike, cos_ij: Array
     + beta a_j cos phi_ji) / k'^beta2: the exponents are combined before exp.
     """
     return np.asarray(field_log + p_alpha * v_i * cos_ij)
+
+
+def leader_field(separation: ArrayLike, v_follower: ArrayLike, v_leader: ArrayLike, a_leader: ArrayLike,
+                 size_log_leader: ArrayLike, p_w1: ArrayLike, p_w2: ArrayLike, p_alpha: ArrayLike, p_beta: ArrayLike,
+                 p_lambda: ArrayLike, p_beta2: ArrayLike, k_min: float, clip: float) -> tuple[np.ndarray, np.ndarray]:
+    """The field of a leader straight ahead on the follower's path, and the follower's acceleration along its own
+    heading (Eq. 4, 5, 8 with cos phi_LF = -1 and cos phi_FL = +1, the follower at x' = -separation in the
+    leader's frame):
+
+        a = -sign(lambda) |lambda| L_L^s_l W_L^s_w exp(alpha (v_F - v_L) - beta a_L) / k'^beta2,
+        k' = max(k_min, separation s_L)                                          (DESIGN.md section 3's check)
+
+    Returns:
+        ``(log |E_LF|, a)``; ``a`` is 0 where the separation or the stretch is 0 (no direction).
+    """
+    stretch = _exp(doppler_stretch_log(v_leader, p_w1, p_w2), clip)
+    k_virtual = virtual_distance(separation, 0.0, stretch, k_min)
+    base, slope = source_terms(size_log_leader, v_leader, a_leader, p_alpha, p_beta, p_lambda)
+    field_log = vehicle_field_log(base, slope, -1.0, np.log(k_virtual), p_beta2)
+    a_mod = np.sign(p_lambda) * _exp(vehicle_acceleration_log(field_log, v_follower, 1.0, p_alpha), clip)
+    # The field points from L back to F: u_LF . h_F = -1 (0 for coincident centroids).
+    return field_log, -a_mod * (np.asarray(separation) * stretch > 0)
 
 
 def desired_speed(v0: ArrayLike, gamma: ArrayLike, v_leader: ArrayLike, v_cap: float) -> np.ndarray:
@@ -310,45 +334,110 @@ def _pairs(frame: VehicleFrame, hx: np.ndarray, hy: np.ndarray, g: Guards, group
     return _Pairs(i, j, dx, dy, np.sqrt(found.d2), hxi, hyi, hxj, hyj, -(dx * hxi + dy * hyi), found.capped)
 
 
-def _vehicle_fields(frame: VehicleFrame, pairs: _Pairs, config: ParameterFile, size_l: np.ndarray
-                    ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """Sum over sources j of |E_ji| (Eq. 5) and of the map-frame a_ji (Eq. 8) for every vehicle i."""
-    p = cast("DRSParameters", config.parameters)
-    g = config.guards
-    clip = g.exponent_clip
-    n = len(frame)
+@dataclass(frozen=True)
+class _SourceGeometry:
+    """Where each subject is seen from each of its sources (Eq. 4), before the Doppler stretch."""
+
+    x_loc: np.ndarray       # x' (after the clearance variant's shrink)
+    y_loc: np.ndarray       # y'
+    cos_ji: np.ndarray      # cos(phi_ji): angle of i from j's heading
+    cos_ij: np.ndarray      # cos(phi_ij): angle of j from i's heading
+
+
+def _source_geometry(frame: VehicleFrame, pairs: _Pairs, distance: str, g: Guards) -> _SourceGeometry:
     i, j, dx, dy, dist = pairs.i, pairs.j, pairs.dx, pairs.dy, pairs.dist
     hxi, hyi, hxj, hyj = pairs.hxi, pairs.hyi, pairs.hxj, pairs.hyj
     x_loc = hxj * dx + hyj * dy         # Eq. 4: i in j's frame
     y_loc = hxj * dy - hyj * dx
     cos_ji = x_loc / dist               # cos(phi_ji)
     cos_ij = pairs.lon_ij / dist        # cos(phi_ij)
-    if config.distance == "clearance":
+    if distance == "clearance":
         # Ours (DESIGN.md section 3): shrink the centroid vector to the body clearance.
         e_i = half_extent(frame.length[i], frame.width[i], cos_ij, (dx * hyi - dy * hxi) / dist)
         e_j = half_extent(frame.length[j], frame.width[j], cos_ji, y_loc / dist)
         scale = np.maximum(g.k_min, dist - e_i - e_j) / dist
         x_loc, y_loc = x_loc * scale, y_loc * scale
+    return _SourceGeometry(x_loc, y_loc, cos_ji, cos_ij)
+
+
+def _vehicle_fields(geo: AssessmentGeometry, config: ParameterFile, size_l: np.ndarray,
+                    virtual: VirtualLeaders | None) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Sum over sources j of |E_ji| (Eq. 5) and of the map-frame a_ji (Eq. 8) for every vehicle i, with the
+    file's interaction variant (``drs_ros/model/interaction/``: a lateral scale of the virtual distance and a
+    weight per pair; the paper's has neither)."""
+    p = cast("DRSParameters", config.parameters)
+    g = config.guards
+    clip = g.exponent_clip
+    frame, pairs, src = geo.frame, geo.pairs, geo.sources
+    n = len(frame)
+    i, j = pairs.i, pairs.j
+    hxj, hyj = pairs.hxj, pairs.hyj
+    x_loc, y_loc = src.x_loc, src.y_loc
+    variant = config.interaction
+    if variant is not None and variant.lateral_scale != 1.0:
+        y_loc = y_loc * variant.lateral_scale          # kappa y' (the anisotropic variant, ours)
     # Per-source terms, gathered per pair: the Doppler stretch of Eq. 4 and Eq. 2/5's exponents.
     stretch = _exp(doppler_stretch_log(frame.v, p.w1, p.w2), clip).take(j)
     base, slope = source_terms(size_l, frame.v, frame.a, p.alpha, p.beta, p.lambda_)
     xs = x_loc * stretch
     norm = virtual_offset(xs, y_loc)
     log_k = np.log(np.maximum(g.k_min, norm))                                   # Eq. 4: log k'
-    e_log = vehicle_field_log(base.take(j), slope.take(j), cos_ji, log_k, p.beta2)    # Eq. 5
+    e_log = vehicle_field_log(base.take(j), slope.take(j), src.cos_ji, log_k, p.beta2)    # Eq. 5
     e_pair = np.exp(np.minimum(e_log, min(clip, math.log(g.field_max))))
-    a_pair = _exp(vehicle_acceleration_log(e_log, frame.v.take(i), cos_ij, p.alpha), clip)    # Eq. 8
+    a_pair = _exp(vehicle_acceleration_log(e_log, frame.v.take(i), src.cos_ij, p.alpha), clip)    # Eq. 8
     if p.lambda_ < 0:      # sign(lambda) a_ji (lambda is not 0: Eq. k2)
         a_pair = -a_pair
-    # a_ji points along k': the unit vector R(yaw_j) (x' s, y') / |(x' s, y')| (unit even
+    weights = variant.weights(geo.subject_frame) if variant is not None else None
+    if weights is not None:         # w_ji of the variant (ours): |E_ji| and a_ji weighted
+        e_pair, a_pair = e_pair * weights, a_pair * weights
+    if virtual is not None and virtual.pair.size:
+        # The variant's virtual leaders (ours) replace Eq. 5 and 8 of their pairs by the car-following field.
+        e_pair, a_pair = e_pair.copy(), a_pair.copy()
+        e_pair[virtual.pair] = 0.0
+        a_pair[virtual.pair] = 0.0
+    # a_ji points along k': the unit vector R(yaw_j) (x' s, kappa y') / |(x' s, kappa y')| (unit even
     # where k' is floored, so that Eq. k1 holds there too). k' = 0 needs coincident virtual
     # positions, which the skipped coincident pairs rule out but for underflow.
     if np.min(norm, initial=np.inf) > 0:
         along = a_pair / norm
     else:
         along = np.where(norm > 0, a_pair / np.where(norm > 0, norm, 1.0), 0.0)
-    return (_sum_over_sources(i, e_pair, n), _sum_over_sources(i, along * (hxj * xs - hyj * y_loc), n),
-            _sum_over_sources(i, along * (hyj * xs + hxj * y_loc), n))
+    field = _sum_over_sources(i, e_pair, n)
+    ax = _sum_over_sources(i, along * (hxj * xs - hyj * y_loc), n)
+    ay = _sum_over_sources(i, along * (hyj * xs + hxj * y_loc), n)
+    if virtual is not None and virtual.pair.size:
+        e_v, a_v = _virtual_leader_fields(geo, config, size_l, virtual)
+        subject = i.take(virtual.pair)
+        field += _sum_over_sources(subject, e_v, n)
+        a_sum = _sum_over_sources(subject, a_v, n)
+        ax, ay = ax + a_sum * geo.hx, ay + a_sum * geo.hy
+    return field, ax, ay
+
+
+def _with_virtual_leader(v_interaction: np.ndarray, subject: np.ndarray, virtual: VirtualLeaders) -> np.ndarray:
+    """Eq. 12's interaction speed with each subject's virtual leader of the largest weight w (the nearest of
+    those) blended in: w v_virtual + (1 - w) v_interaction."""
+    order = np.lexsort((virtual.gap, -virtual.weight, subject))
+    first = order[np.r_[True, subject[order][1:] != subject[order][:-1]]]
+    out = v_interaction.copy()
+    w = virtual.weight[first]
+    out[subject[first]] = w * virtual.v[first] + (1.0 - w) * v_interaction[subject[first]]
+    return out
+
+
+def _virtual_leader_fields(geo: AssessmentGeometry, config: ParameterFile, size_l: np.ndarray,
+                           virtual: VirtualLeaders) -> tuple[np.ndarray, np.ndarray]:
+    """|E| and the acceleration along the subject's heading of each virtual leader (the car-following field,
+    weighted)."""
+    p = cast("DRSParameters", config.parameters)
+    g = config.guards
+    i, j = geo.pairs.i.take(virtual.pair), geo.pairs.j.take(virtual.pair)
+    separation = (np.maximum(g.k_min, virtual.gap) if config.distance == "clearance"
+                  else np.maximum(0.0, virtual.centre))
+    field_log, a_along = leader_field(separation, geo.frame.v.take(i), virtual.v, virtual.a, size_l.take(j), p.w1,
+                                      p.w2, p.alpha, p.beta, p.lambda_, p.beta2, g.k_min, g.exponent_clip)
+    return (virtual.weight * np.exp(np.minimum(field_log, min(g.exponent_clip, math.log(g.field_max)))),
+            virtual.weight * a_along)
 
 
 def _sum_over_sources(i: np.ndarray, value: np.ndarray, n: int) -> np.ndarray:
@@ -432,6 +521,100 @@ def leaders(frame: VehicleFrame, guards: Guards | None = None) -> np.ndarray:
     return _leaders(frame, _pairs(frame, hx, hy, g), g)[0]
 
 
+@dataclass(frozen=True)
+class _RoadGeometry:
+    """Each vehicle's nearest point on every road line, as (lines, N) arrays (Eq. 9's geometry)."""
+
+    ux: np.ndarray              # u = (p_i - q) / |p_i - q|
+    uy: np.ndarray
+    clearance2: np.ndarray      # (max(c_min, |p_i - q| - k_dim))^2
+    cos_wi: np.ndarray          # cos between h_i and (q - p_i)
+    within: np.ndarray          # the line is within restriction_range
+    lane_changing: np.ndarray   # a dashed line the vehicle moves toward (T = 0)
+    kinds: tuple[str, ...]      # each line's kind
+
+
+def _road_geometry(frame: VehicleFrame, hx: np.ndarray, hy: np.ndarray, g: Guards, road: Road) -> _RoadGeometry:
+    qx, qy, d = nearest_points(road, frame.x, frame.y)
+    dashed = np.array([ln.kind == "dashed" for ln in road.lines])[:, None]
+    positive = d > COINCIDENT
+    safe_d = np.where(positive, d, 1.0)
+    ux = np.where(positive, (frame.x - qx) / safe_d, 0.0)   # u = (p_i - q)/|p_i - q|
+    uy = np.where(positive, (frame.y - qy) / safe_d, 0.0)
+    cos_u = ux * hx + uy * hy                                 # u in i's body frame
+    sin_u = -ux * hy + uy * hx
+    k_dim = np.where(positive, half_extent(frame.length, frame.width, cos_u, sin_u), 0.0)
+    clearance = np.maximum(g.c_min, d - k_dim)
+    cos_wi = -cos_u                                           # cos between h_i and (q - p_i)
+    # Lane-change rule: a dashed line does not restrict a vehicle moving toward it.
+    lane_changing = dashed & (frame.v * cos_wi > g.lane_change_lateral_speed)
+    return _RoadGeometry(ux, uy, clearance**2, cos_wi, d <= g.restriction_range, lane_changing,
+                         tuple(ln.kind for ln in road.lines))
+
+
+@dataclass(frozen=True)
+class AssessmentGeometry:
+    """Everything an assessment of a frame (or of several at once) computes before any DRS parameter: the
+    field pairs and where each subject sees its sources (Eq. 4), the leaders and the surrogate measures
+    behind them (Eq. 12's interaction vehicle, gap, TTC, THW, DRAC) and the road lines' geometry (Eq. 9).
+
+    :func:`assess_prepared` evaluates it under any parameter set with the same guards and distance variant:
+    a calibration prepares its frames once and evaluates every candidate set on them.
+    """
+
+    frame: VehicleFrame
+    hx: np.ndarray
+    hy: np.ndarray
+    guards: Guards
+    distance: str
+    pairs: _Pairs
+    sources: _SourceGeometry
+    follow: _Following
+    road: _RoadGeometry | None
+
+    def __len__(self) -> int:
+        return len(self.frame)
+
+    @functools.cached_property
+    def subject_frame(self) -> PairGeometry:
+        """The pairs in each subject's frame, for an interaction variant's weights."""
+        g, pairs, frame = self.guards, self.pairs, self.frame
+        return PairGeometry(pairs.i, pairs.j, pairs.dx, pairs.dy, pairs.hxi, pairs.hyi, pairs.hxj, pairs.hyj,
+                            frame.v, frame.length, frame.width, frame.lane, frame.a, g.leader_lateral_tolerance,
+                            math.cos(math.radians(g.leader_heading_tolerance)) - COS_TOLERANCE)
+
+
+def _prepare(frame: VehicleFrame, g: Guards, distance: str, road: Road | None, group: np.ndarray | None
+             ) -> AssessmentGeometry:
+    """The geometry of a non-empty frame; with ``group``, of several frames at once (pairs only within one)."""
+    hx, hy = np.cos(frame.yaw), np.sin(frame.yaw)
+    pairs = _pairs(frame, hx, hy, g, group)
+    follow = _following(frame, hx, hy, *_leaders(frame, pairs, g))
+    road_geo = _road_geometry(frame, hx, hy, g, road) if road is not None and road.lines else None
+    return AssessmentGeometry(frame, hx, hy, g, distance, pairs, _source_geometry(frame, pairs, distance, g), follow,
+                              road_geo)
+
+
+def merge_frames(frames: Sequence[VehicleFrame]) -> tuple[VehicleFrame, np.ndarray]:
+    """Several frames as one (their vehicles in order) and each vehicle's frame index."""
+    sizes = np.array([len(f) for f in frames], dtype=np.int64)
+    merged = VehicleFrame(**{name: np.concatenate([getattr(fr, name) for fr in frames]) for name in FRAME_DTYPES})
+    return merged, np.repeat(np.arange(len(frames)), sizes)
+
+
+def prepare_frames(frames: Sequence[VehicleFrame], guards: Guards, distance: str = "centroid",
+                   road: Road | None = None) -> AssessmentGeometry:
+    """The :class:`AssessmentGeometry` of several frames at once (vehicles interact only within their frame).
+
+    Raises:
+        ParameterError: If the frames hold no vehicle.
+    """
+    merged, group = merge_frames(frames)
+    if not len(merged):
+        raise ParameterError("no vehicle to assess")
+    return _prepare(merged, guards, distance, road, group)
+
+
 def assess(frame: VehicleFrame, config: ParameterFile, road: Road | None = None) -> RiskFrame:
     """DRS assessment of every vehicle of one frame: Eq. 1's three surrogates, summed.
 
@@ -448,7 +631,9 @@ def assess(frame: VehicleFrame, config: ParameterFile, road: Road | None = None)
         ParameterError: If ``config`` is not a DRS parameter file.
     """
     _require_drs(config)
-    return _assess(frame, config, road, None) if len(frame) else _empty_risk()
+    if not len(frame):
+        return _empty_risk()
+    return _evaluate(_prepare(frame, config.guards, config.distance, road, None), config)
 
 
 def assess_frames(frames: Sequence[VehicleFrame], config: ParameterFile, road: Road | None = None
@@ -466,10 +651,23 @@ def assess_frames(frames: Sequence[VehicleFrame], config: ParameterFile, road: R
     sizes = np.array([len(f) for f in frames], dtype=np.int64)
     if not sizes.any():
         return [_empty_risk() for _ in frames]
-    merged = VehicleFrame(**{name: np.concatenate([getattr(fr, name) for fr in frames]) for name in FRAME_DTYPES})
-    risk = _assess(merged, config, road, np.repeat(np.arange(len(frames)), sizes))
+    risk = _evaluate(prepare_frames(frames, config.guards, config.distance, road), config)
     bounds = np.concatenate([[0], np.cumsum(sizes)])
     return [risk.take(slice(int(a), int(b))) if b > a else _empty_risk() for a, b in itertools.pairwise(bounds)]
+
+
+def assess_prepared(geometry: AssessmentGeometry, config: ParameterFile) -> RiskFrame:
+    """The assessment of prepared frames under ``config``: equal to :func:`assess_frames` of the same frames,
+    row for row in their order.
+
+    Raises:
+        ParameterError: If ``config`` is not a DRS file, or its guards or distance variant are not the ones
+            the geometry was prepared with.
+    """
+    _require_drs(config)
+    if config.guards != geometry.guards or config.distance != geometry.distance:
+        raise ParameterError("the parameter file's guards or distance variant differ from the prepared geometry's")
+    return _evaluate(geometry, config)
 
 
 def _require_drs(config: ParameterFile) -> None:
@@ -477,29 +675,30 @@ def _require_drs(config: ParameterFile) -> None:
         raise ParameterError(f"assessment needs a DRS parameter file, got model '{config.model}'", "model")
 
 
-def _assess(frame: VehicleFrame, config: ParameterFile, road: Road | None, group: np.ndarray | None
-            ) -> RiskFrame:
-    """:func:`assess` of a non-empty frame; with ``group``, of several frames at once (pairs only within one)."""
+def _evaluate(geo: AssessmentGeometry, config: ParameterFile) -> RiskFrame:
+    """The assessment of prepared frames: the parts of Eq. 1 that depend on the parameters."""
     p = cast("DRSParameters", config.parameters)
     g: Guards = config.guards
+    frame, hx, hy, follow = geo.frame, geo.hx, geo.hy, geo.follow
     n = len(frame)
-    hx, hy = np.cos(frame.yaw), np.sin(frame.yaw)
     size_l = size_log(frame.length, frame.width, p.s_l, p.s_w)
-    pairs = _pairs(frame, hx, hy, g, group)
 
-    # Interactive vehicle risk surrogate (Eq. 2-8).
-    field_vehicle, avx, avy = _vehicle_fields(frame, pairs, config, size_l)
-    # The leader (Eq. 12's interaction vehicle) and the surrogate measures behind it.
-    follow = _following(frame, hx, hy, *_leaders(frame, pairs, g))
+    # Interactive vehicle risk surrogate (Eq. 2-8), with the variant's virtual leaders (ours) where it has some.
+    variant = config.interaction
+    virtual = variant.virtual_leaders(geo.subject_frame) if variant is not None else None
+    field_vehicle, avx, avy = _vehicle_fields(geo, config, size_l, virtual)
     has_leader = follow.leader >= 0
     # Speed risk surrogate (Eq. 12-17).
-    v_d = desired_speed(p.v0, p.gamma, np.where(has_leader, frame.v[follow.leader], p.v0), g.v_cap)
+    v_interaction = np.where(has_leader, frame.v[follow.leader], p.v0)
+    if virtual is not None and virtual.pair.size:
+        v_interaction = _with_virtual_leader(v_interaction, geo.pairs.i.take(virtual.pair), virtual)
+    v_d = desired_speed(p.v0, p.gamma, v_interaction, g.v_cap)
     a_speed = speed_acceleration(frame.v, v_d, p.a_max, p.sigma, g.exponent_clip)
     field_speed = speed_field(size_l, frame.v, v_d, p.a_max, p.sigma, g.exponent_clip, g.field_max)
     # Restrictions risk surrogate (Eq. 9-11).
     field_restriction, awx, awy = np.zeros(n), np.zeros(n), np.zeros(n)
-    if road is not None and road.lines:
-        field_restriction, awx, awy = _restriction_fields(frame, hx, hy, p, config.restrictions, g, road)
+    if geo.road is not None:
+        field_restriction, awx, awy = _restriction_fields(frame, geo.road, p, config.restrictions, g)
 
     # Eq. 1: the total field is the sum of the moduli; the advice is the sum of the accelerations.
     ax_total = np.clip(avx + awx + a_speed * hx, -FINITE_MAX, FINITE_MAX)
@@ -518,35 +717,20 @@ def _assess(frame: VehicleFrame, config: ParameterFile, road: Road | None, group
         accel_vehicle=np.clip(avx * hx + avy * hy, -FINITE_MAX, FINITE_MAX),
         accel_restriction=awx * hx + awy * hy, accel_speed=a_speed,
         leader_id=leader_id, gap=follow.gap, ttc=follow.ttc, thw=follow.thw, drac=follow.drac,
-        level=risk_level(accel, g.level_thresholds), capped=pairs.capped,
+        level=risk_level(accel, g.level_thresholds), capped=geo.pairs.capped,
     )
 
 
-def _restriction_fields(frame: VehicleFrame, hx: np.ndarray, hy: np.ndarray, p: DRSParameters,
-                        restrictions: Restrictions, g: Guards, road: Road
-                        ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+def _restriction_fields(frame: VehicleFrame, road: _RoadGeometry, p: DRSParameters, restrictions: Restrictions,
+                        g: Guards) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Sum over road lines of |E_wi| (Eq. 9) and of a_wi (Eq. 11) for every vehicle.
 
     Arrays are (lines, N): a row per line, so that numpy's inner loops run over the vehicles.
     """
-    qx, qy, d = nearest_points(road, frame.x, frame.y)
-    strength = np.array([restrictions.strength(ln.kind) for ln in road.lines])[:, None]
-    dashed = np.array([ln.kind == "dashed" for ln in road.lines])[:, None]
-    positive = d > COINCIDENT
-    safe_d = np.where(positive, d, 1.0)
-    ux = np.where(positive, (frame.x - qx) / safe_d, 0.0)   # u = (p_i - q)/|p_i - q|
-    uy = np.where(positive, (frame.y - qy) / safe_d, 0.0)
-    cos_u = ux * hx + uy * hy                                 # u in i's body frame
-    sin_u = -ux * hy + uy * hx
-    k_dim = np.where(positive, half_extent(frame.length, frame.width, cos_u, sin_u), 0.0)
-    clearance = np.maximum(g.c_min, d - k_dim)
-    cos_wi = -cos_u                                           # cos between h_i and (q - p_i)
-    # Lane-change rule: a dashed line does not restrict a vehicle moving toward it.
-    lane_changing = dashed & (frame.v * cos_wi > g.lane_change_lateral_speed)
-    t_w = np.where(lane_changing, 0.0, strength)
-    within = d <= g.restriction_range
-    e_w = np.where(within, np.minimum(t_w / clearance**2, g.field_max), 0.0)   # Eq. 9
-    a_w = e_w * _exp(-p.alpha * frame.v * cos_wi, g.exponent_clip)          # Eq. 11
+    strength = np.array([restrictions.strength(kind) for kind in road.kinds])[:, None]
+    t_w = np.where(road.lane_changing, 0.0, strength)
+    e_w = np.where(road.within, np.minimum(t_w / road.clearance2, g.field_max), 0.0)   # Eq. 9
+    a_w = e_w * _exp(-p.alpha * frame.v * road.cos_wi, g.exponent_clip)          # Eq. 11
     return (e_w.sum(axis=0),
-            np.clip((a_w * ux).sum(axis=0), -FINITE_MAX, FINITE_MAX),
-            np.clip((a_w * uy).sum(axis=0), -FINITE_MAX, FINITE_MAX))
+            np.clip((a_w * road.ux).sum(axis=0), -FINITE_MAX, FINITE_MAX),
+            np.clip((a_w * road.uy).sum(axis=0), -FINITE_MAX, FINITE_MAX))

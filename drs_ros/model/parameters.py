@@ -5,6 +5,7 @@ A parameter file is::
     model: drs | idm | drpfm | ...      # a model of the registry (drs_ros.model.carfollowing)
     distance: centroid | clearance      # DRS only (DESIGN.md section 3)
     safety: {term: stopping_point, ...} # DRS only, optional (the safe variant)
+    interaction: {variant: NAME, ...}   # DRS only, optional: the interactive field's variant (default paper)
     parameters: {...}                   # keyed by the paper's Table 1 symbols (the model's parameter set)
     restrictions: {edge: .., solid: .., dashed: ..}   # DRS only, optional
     guards: {...}                       # optional numeric guards and physical limits
@@ -32,6 +33,7 @@ from drs_ros.model.yamlio import load_yaml
 
 if TYPE_CHECKING:
     from drs_ros.model.carfollowing.base import ParameterSet
+    from drs_ros.model.interaction.base import InteractionVariant
 
 
 def number(value: Any, key: str) -> float:
@@ -268,6 +270,7 @@ class ParameterFile:
         parameters: The model's parameter set (its dataclass, e.g. ``DRSParameters``).
         distance: DRS distance variant, ``centroid`` (the paper) or ``clearance``.
         safety: DRS only: the stopping-point term of the ``safe`` variant, or ``None`` (the paper).
+        interaction: DRS only: the variant of the interactive-vehicle field (``None``: the paper's).
         restrictions: Road-line field strengths (DRS).
         guards: Numeric guards.
         description: Free text.
@@ -282,13 +285,16 @@ class ParameterFile:
     description: str = ""
     fit: Mapping[str, Any] = field(default_factory=dict)
     safety: StoppingPoint | None = None
+    interaction: InteractionVariant | None = None
 
     @property
     def label(self) -> str:
-        """Model name as used in result tables: ``drs-centroid``, ``drs-clearance[-safe]``, ``idm``, ``drpfm``."""
+        """Model name as used in result tables: ``drs-centroid``, ``drs-clearance[-safe]``, ``idm``, ``drpfm``;
+        a DRS file with an interaction variant of ours adds it (``drs-clearance-safe+path_overlap``)."""
         from drs_ros.model.carfollowing import model_class
 
-        return model_class(self.model).file_label({"distance": self.distance, "safety": self.safety})
+        return model_class(self.model).file_label({"distance": self.distance, "safety": self.safety,
+                                                    "interaction": self.interaction})
 
     def to_mapping(self) -> dict[str, Any]:
         """The file's content as plain YAML-ready data."""
@@ -302,6 +308,8 @@ class ParameterFile:
             out["distance"] = self.distance
         if "safety" in keys and self.safety is not None:
             out["safety"] = {"term": self.safety.TERM, **asdict(self.safety)}
+        if "interaction" in keys and self.interaction is not None and self.interaction.name != "paper":
+            out["interaction"] = self.interaction.to_mapping()
         out["parameters"] = self.parameters.to_mapping()
         if "restrictions" in keys:
             out["restrictions"] = asdict(self.restrictions)

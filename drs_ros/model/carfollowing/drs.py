@@ -26,6 +26,7 @@ from drs_ros.model.carfollowing.base import (
     parameter,
 )
 from drs_ros.model.errors import ParameterError
+from drs_ros.model.interaction import interaction_from_mapping
 from drs_ros.model.parameters import (
     Guards,
     ParameterFile,
@@ -90,7 +91,7 @@ class DRSFollowing(CarFollowingModel):
     Parameters = DRSParameters
     rank = 0              # the paper's model first in tables
     plot_order = 100      # and drawn over the baselines
-    file_keys = ("distance", "safety", "restrictions")
+    file_keys = ("distance", "safety", "restrictions", "interaction")
     budget = Budget(particles=40, iterations=600, refine=1000)   # 12 parameters: more than IDM's
     # Every variant shares the bounds. Signs follow the paper's conditions: lambda*beta2 > 0 (Eq. k2),
     # lambda*alpha > 0 (Eq. dv3), sigma > 0 (Eq. vd3, the sigma > 0 branch), w2 >= 0 (Eq. 4). The rest
@@ -145,11 +146,14 @@ class DRSFollowing(CarFollowingModel):
 
     @classmethod
     def file_label(cls, options: Mapping[str, Any]) -> str:
-        return drs_label(options["distance"], options.get("safety") is not None)
+        variant = options.get("interaction")
+        suffix = f"+{variant.name}" if variant is not None and variant.name != "paper" else ""
+        return drs_label(options["distance"], options.get("safety") is not None) + suffix
 
     @classmethod
     def parse_options(cls, data: Mapping[str, Any]) -> dict[str, Any]:
-        """``distance``, ``safety`` and ``restrictions`` of a DRS parameter file (``ParameterFile`` keywords).
+        """``distance``, ``safety``, ``restrictions`` and ``interaction`` of a DRS parameter file (``ParameterFile``
+        keywords).
 
         Raises:
             ParameterError: naming the key.
@@ -158,7 +162,8 @@ class DRSFollowing(CarFollowingModel):
         if distance not in DISTANCE_VARIANTS:
             raise ParameterError(f"'distance' must be centroid or clearance, got {distance!r}", "distance")
         return {"distance": distance, "safety": safety_from_mapping(data.get("safety")),
-                "restrictions": strengths_from_mapping(data.get("restrictions") or {})}
+                "restrictions": strengths_from_mapping(data.get("restrictions") or {}),
+                "interaction": interaction_from_mapping(data.get("interaction"))}
 
     @property
     def result_label(self) -> str:
@@ -182,16 +187,9 @@ class DRSFollowing(CarFollowingModel):
             separation = np.maximum(g.k_min, bumper_gap(follower, leader))
         else:
             separation = np.maximum(0.0, leader.x - follower.x)
-        stretch = np.exp(np.clip(drs.doppler_stretch_log(leader.v, p["w1"], p["w2"]),
-                                 -g.exponent_clip, g.exponent_clip))
-        k_virtual = drs.virtual_distance(separation, 0.0, stretch, g.k_min)
         size_l = drs.size_log(leader.length, leader.width, p["s_l"], p["s_w"])
-        base, slope = drs.source_terms(size_l, leader.v, leader.a, p["alpha"], p["beta"], p["lambda"])
-        field_log = drs.vehicle_field_log(base, slope, -1.0, np.log(k_virtual), p["beta2"])
-        a_mod = np.sign(p["lambda"]) * np.exp(np.clip(
-            drs.vehicle_acceleration_log(field_log, follower.v, 1.0, p["alpha"]), -g.exponent_clip, g.exponent_clip))
-        # The field points from L back to F: u_LF . h_F = -1 (0 for coincident centroids).
-        a_vehicle = -a_mod * (separation * stretch > 0)
+        _, a_vehicle = drs.leader_field(separation, follower.v, leader.v, leader.a, size_l, p["w1"], p["w2"],
+                                        p["alpha"], p["beta"], p["lambda"], p["beta2"], g.k_min, g.exponent_clip)
         v_d = drs.desired_speed(p["v0"], p["gamma"], leader.v, g.v_cap)
         accel = a_vehicle + drs.speed_acceleration(follower.v, v_d, p["a_max"], p["sigma"], g.exponent_clip)
         if self.safety is not None:

@@ -1,0 +1,169 @@
+"""Multi-lane and crossing checks of a DRS parameter file on a recording (issue 22's targets).
+
+For every vehicle-frame of the recording (or of its held-out windows) the file's advice and level, and:
+
+- ``level shares``: the share of vehicle-frames at caution or above, warning or above, critical;
+- ``field warnings``: for a file with the stopping-point term (ours), the share of its warning-or-above
+  vehicle-frames that stay warning or above with the term removed: how much of the warning the field does;
+- ``conflicts``: the crossing or merging encounters of the recording with a post-encroachment time of at
+  most ``PET_CONFLICT_S`` (:mod:`drs_ros.model.encroachment`: headings more than 30 degrees apart at the
+  conflict point, or from different lanes or approaches 3 s before it), and the share of them in which the
+  second vehicle to reach the conflict point (the one that must give way) was advised at least caution at
+  some time in the ``WARNING_WINDOW_S`` before it got there;
+- ``queued``: vehicle-frames slower than ``QUEUE_SPEED`` behind a leader that stands (slower than
+  ``STOPPED_SPEED``) at a bumper gap at or above the vehicle's standstill gap (SUMO's ``minGap`` of the
+  vehicle where the recording's ``vehicles.csv`` gives it, else ``STANDSTILL_GAP``): the share advised
+  within [-1, +1] m/s^2 and the advice's range;
+- ``parallel``: vehicle-frames with a vehicle travelling the same way in an adjacent lane within
+  ``PARALLEL_RANGE`` along the road and no leader closing in its own lane (TTC at least
+  ``PARALLEL_TTC_S``, or none): how many are critical (the target is none).
+
+Ground truth is the recording's own: its lanes, speeds, sizes and trajectories; nothing here is fitted.
+"""
+
+from __future__ import annotations
+
+import csv
+import dataclasses
+from collections.abc import Mapping
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from drs_ros.calibrate.errors import CalibrationError
+from drs_ros.data.tracks import Recording
+from drs_ros.model import ParameterFile, assess_frames
+from drs_ros.model.drs import LEVEL_CAUTION, LEVEL_CRITICAL, LEVEL_WARNING
+from drs_ros.model.encroachment import post_encroachment_times
+
+PET_CONFLICT_S = 2.0        # SUMO's SSM default PET threshold
+WARNING_WINDOW_S = 3.0
+QUEUE_SPEED = 1.0           # m/s
+STOPPED_SPEED = 0.5         # m/s: a leader this slow stands in a queue
+STANDSTILL_GAP = 2.5        # m: SUMO's default minGap
+QUEUE_ADVICE = (-1.0, 1.0)  # m/s^2
+PARALLEL_RANGE = 30.0       # m along the road
+PARALLEL_TTC_S = 4.0
+SAME_WAY_COS = float(np.cos(np.radians(30.0)))
+
+
+@dataclass(frozen=True)
+class MultilaneReport:
+    """The checks of one parameter file on one recording (module docstring); NaN where a check has no case."""
+
+    source: str
+    parameters: str
+    vehicle_frames: int
+    caution_share: float
+    warning_share: float
+    critical_share: float
+    field_warning_share: float      # of the warning-or-above vehicle-frames, those still there without the term
+    conflicts: int
+    conflicts_warned: float          # share of the conflicts with the second vehicle at caution or above
+    queued: int
+    queued_within: float             # share advised within QUEUE_ADVICE
+    queued_advice_min: float
+    queued_advice_max: float
+    parallel: int
+    parallel_critical: int
+
+    def row(self) -> dict[str, object]:
+        return dataclasses.asdict(self)
+
+
+def standstill_gaps(recording_source: str | Path) -> dict[int, float]:
+    """``{id: minGap}`` from the ``vehicles.csv`` beside a scene's tracks (scenarios/), or empty."""
+    path = Path(recording_source)
+    table = (path if path.is_dir() else path.parent) / "vehicles.csv"
+    if not table.is_file():
+        return {}
+    with table.open(newline="") as fh:
+        return {int(r["id"]): float(r["minGap"]) for r in csv.DictReader(fh) if r.get("minGap")}
+
+
+def _columns(recording: Recording, pfile: ParameterFile) -> dict[str, np.ndarray]:
+    frames = list(recording.frames)
+    risks = assess_frames(frames, pfile, recording.road)
+    out = {"t": np.concatenate([np.full(len(f), t) for t, f in zip(recording.times, frames)]),
+           **{k: np.concatenate([getattr(f, k) for f in frames]) for k in ("id", "x", "y", "yaw", "v", "lane")},
+           **{k: np.concatenate([getattr(r, k) for r in risks]) for k in ("accel", "level", "gap", "ttc", "leader_id")}}
+    frame_of = np.concatenate([np.full(len(f), k) for k, f in enumerate(frames)])
+    # The leader's speed, by (frame, id).
+    key = frame_of.astype(np.int64) * (1 << 32) + out["id"].astype(np.int64)
+    order = np.argsort(key)
+    lead_key = frame_of.astype(np.int64) * (1 << 32) + np.where(out["leader_id"] >= 0, out["leader_id"], 0)
+    pos = np.clip(np.searchsorted(key[order], lead_key), 0, key.size - 1)
+    found = (out["leader_id"] >= 0) & (key[order][pos] == lead_key)
+    out["v_leader"] = np.where(found, out["v"][order][pos], np.nan)
+    out["frame"] = frame_of
+    return out
+
+
+def _parallel(cols: Mapping[str, np.ndarray]) -> np.ndarray:
+    """Vehicle-frames with a vehicle in an adjacent lane, travelling the same way, within PARALLEL_RANGE."""
+    out = np.zeros(cols["id"].shape[0], bool)
+    frame, lane, x, y, yaw = cols["frame"], cols["lane"], cols["x"], cols["y"], cols["yaw"]
+    starts = np.flatnonzero(np.r_[True, frame[1:] != frame[:-1]])
+    for a, b in zip(starts, np.r_[starts[1:], frame.size]):
+        ln = lane[a:b].astype(np.int64)
+        if ln.size < 2 or (ln < 0).all():
+            continue
+        hx, hy = np.cos(yaw[a:b]), np.sin(yaw[a:b])
+        dx, dy = x[a:b][None, :] - x[a:b][:, None], y[a:b][None, :] - y[a:b][:, None]
+        along = np.abs(dx * hx[:, None] + dy * hy[:, None])
+        same_way = hx[:, None] * hx[None, :] + hy[:, None] * hy[None, :] >= SAME_WAY_COS
+        adjacent = (np.abs(ln[:, None] - ln[None, :]) == 1) & (ln[:, None] >= 0) & (ln[None, :] >= 0)
+        out[a:b] = (adjacent & same_way & (along <= PARALLEL_RANGE)).any(axis=1)
+    return out
+
+
+def _conflicts_warned(recording: Recording, cols: Mapping[str, np.ndarray]) -> tuple[int, float]:
+    enc = post_encroachment_times(recording.to_tracks())
+    chosen = enc.take(np.flatnonzero((enc.pet <= PET_CONFLICT_S) & ((enc.angle >= 30.0) | enc.merging)))
+    if not len(chosen):
+        return 0, float("nan")
+    warned = 0
+    t, ids, level = cols["t"], cols["id"], cols["level"]
+    for vid, t_in in zip(chosen.second, chosen.t_in):
+        window = (ids == vid) & (t > t_in - WARNING_WINDOW_S - 1e-9) & (t <= t_in + 1e-9)
+        warned += bool((level[window] >= LEVEL_CAUTION).any())
+    return len(chosen), warned / len(chosen)
+
+
+def multilane_report(recording: Recording, pfile: ParameterFile, name: str = "",
+                     gaps: Mapping[int, float] | None = None) -> MultilaneReport:
+    """The checks of ``pfile`` on ``recording`` (module docstring).
+
+    Args:
+        recording: The recording (its road included).
+        pfile: A DRS parameter file.
+        name: The parameter file's name, for the table.
+        gaps: Standstill gap per vehicle id (m); default: ``standstill_gaps`` of the recording's source.
+
+    Raises:
+        CalibrationError: If the recording has no vehicle-frame.
+    """
+    if not recording.n_rows:
+        raise CalibrationError(f"{recording.source or 'recording'}: no vehicle-frame")
+    cols = _columns(recording, pfile)
+    level = cols["level"]
+    n = level.size
+    warn = level >= LEVEL_WARNING
+    field_share = float("nan")
+    if pfile.safety is not None and warn.any():
+        without = _columns(recording, dataclasses.replace(pfile, safety=None))["level"]
+        field_share = float(np.mean(without[warn] >= LEVEL_WARNING))
+    gaps = standstill_gaps(recording.source) if gaps is None else gaps
+    standstill = np.array([gaps.get(int(i), STANDSTILL_GAP) for i in cols["id"]]) if gaps else STANDSTILL_GAP
+    queued = ((cols["v"] < QUEUE_SPEED) & (cols["v_leader"] < STOPPED_SPEED) & np.isfinite(cols["gap"])
+              & (cols["gap"] >= standstill))
+    q_adv = cols["accel"][queued]
+    parallel = _parallel(cols) & (cols["ttc"] >= PARALLEL_TTC_S)
+    n_conf, warned = _conflicts_warned(recording, cols)
+    return MultilaneReport(
+        recording.source, name, n, float(np.mean(level >= LEVEL_CAUTION)), float(np.mean(warn)),
+        float(np.mean(level >= LEVEL_CRITICAL)), field_share, n_conf, warned, int(queued.sum()),
+        float(np.mean((q_adv >= QUEUE_ADVICE[0]) & (q_adv <= QUEUE_ADVICE[1]))) if q_adv.size else float("nan"),
+        float(q_adv.min()) if q_adv.size else float("nan"), float(q_adv.max()) if q_adv.size else float("nan"),
+        int(parallel.sum()), int((parallel & (level >= LEVEL_CRITICAL)).sum()))
