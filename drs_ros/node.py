@@ -7,8 +7,9 @@ project's PointCloud2; ``markers``, a MarkerArray of cubes; ``autoware_tracked``
 at most about ``rate_hz`` times a second it assesses the newest received frame once
 and publishes per-vehicle risk on ``risk`` (PointCloud2, same header stamp and frame
 as the input), optionally boxes on ``markers``, with Autoware input optionally the
-assessed objects on ``risk_objects`` (the input's own message type), and
-``/diagnostics`` at 1 Hz. Topic names are relative to the node's namespace,
+assessed objects on ``risk_objects`` (the input's own message type), optionally
+the vehicles' field over a grid on ``field_map`` (nav_msgs/OccupancyGrid, at most
+``field_map_rate_hz``), and ``/diagnostics`` at 1 Hz. Topic names are relative to the node's namespace,
 ``/drs`` unless remapped: ``--ros-args -r objects:=/perception/object_recognition/tracking/objects``
 or ``-r __ns:=/site_3``.
 
@@ -55,9 +56,11 @@ from visualization_msgs.msg import MarkerArray
 
 from drs_ros.heap import keep_heap
 from drs_ros.model import ParameterFile, Road, assess, load_parameters, load_road
+from drs_ros.model.field_map import field_grid
 from drs_ros.paths import DEFAULT_DRS_PARAMETERS, shipped
 from drs_ros.ros_util import RosArgumentError, rcl_message, ros_session
 from msg_adapters import rclpy_types, risk_to_cloud, risk_to_markers
+from msg_adapters.grid import OCCUPANCY_GRID, field_to_occupancy_grid
 from msg_adapters.pacing import RateSlots
 from msg_adapters.pipeline import INPUT_MSGTYPES, InputFrame, ObjectPipeline, check_input_format, settled
 from msg_adapters.types import NS_PER_S, rclpy_class
@@ -66,6 +69,7 @@ NODE_NAME = "risk_node"
 NAMESPACE = "/drs"        # the default; -r __ns:=... moves every topic below
 # Relative topic names (remap them: -r objects:=/perception/object_recognition/tracking/objects).
 OBJECTS_TOPIC, RISK_TOPIC, MARKERS_TOPIC, MIRROR_TOPIC = "objects", "risk", "markers", "risk_objects"
+FIELD_MAP_TOPIC = "field_map"
 DIAGNOSTICS_TOPIC = "/diagnostics"
 MIRRORED_FORMATS = ("autoware_tracked", "autoware_detected")
 # Parameters of earlier releases that remapping replaced: name -> the topic to remap.
@@ -120,6 +124,13 @@ PARAMETERS: dict[str, tuple[Any, ParameterDescriptor]] = {
     "mirror_min_level": (0, _int("lowest level (0 none .. 3 critical) whose objects risk_objects carries", 0, 3)),
     "min_existence_probability": (0.0, _float("Autoware input: objects less likely to exist are dropped (counted)",
                                               0.0, 1.0)),
+    "publish_field_map": (False, _text("also publish the vehicles' field over a grid on field_map "
+                                       "(nav_msgs/OccupancyGrid: 0-100 on a log scale of the field strength)")),
+    "field_map_rate_hz": (1.0, _float("at most this many field maps per second of message time", 0.01, 1.0)),
+    "field_map_resolution": (2.0, _float("field map cell side (m)", 0.1, 50.0)),
+    "field_map_size": (200.0, _float("field map side (m), a square centred on the assessed vehicles", 10.0, 5000.0)),
+    "field_map_low": (0.01, _float("field strength shown as 0 (and below)", 1e-12, 1e12)),
+    "field_map_high": (100.0, _float("field strength shown as 100 (and above)", 1e-12, 1e12)),
     "level_caution": (FROM_PARAMETER_FILE, _float("advised acceleration (m/s^2) at or below which level is 1; "
                                                   "unset: the parameter file's guards.level_thresholds", -50.0, 0.0)),
     "level_warning": (FROM_PARAMETER_FILE, _float("advised acceleration (m/s^2) at or below which level is 2; "
@@ -144,6 +155,7 @@ class Settings:
     publish_mirror: bool
     mirror_min_level: int
     min_existence_probability: float
+    field_map: FieldMapSettings | None
 
     @classmethod
     def from_parameters(cls, p: dict[str, Any]) -> Settings:
@@ -151,6 +163,7 @@ class Settings:
         check_input_format(p["input_format"])
         if not str(p["frame_id"]):
             raise ValueError("frame_id must not be empty")
+        field_map = FieldMapSettings.from_parameters(p) if p["publish_field_map"] else None
         if p["publish_mirror"] and p["input_format"] not in MIRRORED_FORMATS:
             raise ValueError(f"publish_mirror needs Autoware input ({' or '.join(MIRRORED_FORMATS)}), "
                              f"input_format is {p['input_format']}")
@@ -159,7 +172,35 @@ class Settings:
                    stale_timeout=float(p["stale_timeout"]), track_timeout=float(p["track_timeout"]),
                    max_objects=int(p["max_objects"]), publish_markers=bool(p["publish_markers"]),
                    publish_mirror=bool(p["publish_mirror"]), mirror_min_level=int(p["mirror_min_level"]),
-                   min_existence_probability=float(p["min_existence_probability"]))
+                   min_existence_probability=float(p["min_existence_probability"]), field_map=field_map)
+
+
+@dataclass(frozen=True)
+class FieldMapSettings:
+    """The field map's grid and scale (``publish_field_map``)."""
+
+    period_ns: int
+    resolution: float
+    cells: int          # per side
+    low: float
+    high: float
+
+    @classmethod
+    def from_parameters(cls, p: dict[str, Any]) -> FieldMapSettings:
+        """Raises: ValueError on a scale that is not low < high."""
+        if not float(p["field_map_low"]) < float(p["field_map_high"]):
+            raise ValueError(f"field_map_low ({p['field_map_low']:g}) must be below field_map_high "
+                             f"({p['field_map_high']:g})")
+        resolution = float(p["field_map_resolution"])
+        return cls(int(NS_PER_S / float(p["field_map_rate_hz"])), resolution,
+                   max(1, int(round(float(p["field_map_size"]) / resolution))), float(p["field_map_low"]),
+                   float(p["field_map_high"]))
+
+    def origin(self, frame: Any) -> tuple[float, float]:
+        """The grid's corner: the map centred on the middle of the vehicles' extent."""
+        half = 0.5 * self.cells * self.resolution
+        return (0.5 * (float(frame.x.min()) + float(frame.x.max())) - half,
+                0.5 * (float(frame.y.min()) + float(frame.y.max())) - half)
 
 
 def _model_config(p: dict[str, Any]) -> ParameterFile:
@@ -208,6 +249,8 @@ class _RiskAssessment:
         self.risk_pub: Any = None
         self.markers_pub: Any = None
         self.mirror_pub: Any = None
+        self.field_map_pub: Any = None
+        self._last_field_map_ns: int | None = None
         self.diag_pub: Any = None
         self._pending: InputFrame | None = None      # newest frame not yet assessed
         self._pending_message: Any = None            # ... and its message (for risk_objects)
@@ -256,11 +299,11 @@ class _RiskAssessment:
         for timer in (self._tick_timer, self._diag_timer):
             if timer is not None:
                 self.destroy_timer(timer)
-        for pub in (self.risk_pub, self.markers_pub, self.mirror_pub, self.diag_pub):
+        for pub in (self.risk_pub, self.markers_pub, self.mirror_pub, self.field_map_pub, self.diag_pub):
             if pub is not None:
                 self._destroy_publisher(pub)
         self._subscription = self._tick_timer = self._diag_timer = None
-        self.risk_pub = self.markers_pub = self.mirror_pub = self.diag_pub = None
+        self.risk_pub = self.markers_pub = self.mirror_pub = self.field_map_pub = self.diag_pub = None
         self._pending = self._pending_message = None
 
     def _destroy_publisher(self, pub: Any) -> None:
@@ -299,6 +342,8 @@ class _RiskAssessment:
             self.markers_pub = self._create_publisher(MarkerArray, MARKERS_TOPIC, self._out_qos)
         if settings.publish_mirror and self.mirror_pub is None:
             self.mirror_pub = self._create_publisher(self._subscription.msg_type, MIRROR_TOPIC, self._out_qos)
+        if settings.field_map is not None and self.field_map_pub is None:
+            self.field_map_pub = self._create_publisher(rclpy_class(OCCUPANCY_GRID), FIELD_MAP_TOPIC, self._out_qos)
 
     def _start_ticks(self, rate_hz: float) -> None:
         self._tick_timer = self.create_timer(1.0 / rate_hz, self._on_tick)
@@ -423,10 +468,25 @@ class _RiskAssessment:
                 rows = item.source_index[keep][published.level >= s.mirror_min_level]
                 self.mirror_pub.publish(type(message)(header=message.header,
                                                       objects=[message.objects[i] for i in rows]))
+            if s.field_map is not None and self.field_map_pub is not None:
+                self._publish_field_map(item, s, s.field_map)
         except Exception as exc:  # noqa: BLE001  (a failure on one frame must not stop the node)
             self.counters["internal_errors"] += 1
             self.get_logger().error(f"assessment failed: {type(exc).__name__}: {exc}",
                                     throttle_duration_sec=LOG_THROTTLE_S)
+
+    def _publish_field_map(self, item: InputFrame, s: Settings, fm: FieldMapSettings) -> None:
+        """The vehicles' field over the grid (drs_ros.model.field_map), at most once per ``period_ns`` of message
+        time, after the frame's risk is published (its cost is not in the assessment time of /diagnostics)."""
+        last = self._last_field_map_ns
+        if last is not None and 0 <= item.stamp_ns - last < fm.period_ns:     # time going back (a bag loop)
+            return                                                                 # starts the maps again
+        self._last_field_map_ns = item.stamp_ns
+        origin = fm.origin(item.frame)
+        grid = field_grid(item.frame, s.config, origin, fm.resolution, fm.cells, fm.cells)
+        self.field_map_pub.publish(field_to_occupancy_grid(grid, origin, fm.resolution, item.stamp_ns, s.frame_id,
+                                                           self.types, fm.low, fm.high))
+        self.counters["field_maps_published"] += 1
 
     # --- diagnostics ------------------------------------------------------------------------
 
@@ -443,7 +503,8 @@ class _RiskAssessment:
             "assess_ms_p50": f"{np.percentile(ms, 50):.3f}", "assess_ms_p99": f"{np.percentile(ms, 99):.3f}",
             **{key: str(c[key]) for key in ("frames_assessed", "frames_superseded", "frames_over_budget",
                                             "stale_frames_dropped", "vehicles_withheld_estimating",
-                                            "frames_with_capped_sources", "internal_errors")},
+                                            "frames_with_capped_sources", "internal_errors",
+                                            "field_maps_published")},
             "vehicles_withheld_last_frame": str(self._last_withheld),
             "vehicles_capped_last_frame": str(self._last_capped),
             "max_field_sources": str(self.settings.config.guards.max_field_sources),
@@ -536,6 +597,7 @@ def usage(prog: str = NODE_NAME) -> str:
         (RISK_TOPIC, "per-vehicle risk (sensor_msgs/PointCloud2, reliable)"),
         (MARKERS_TOPIC, "risk boxes (visualization_msgs/MarkerArray) with publish_markers"),
         (MIRROR_TOPIC, "the assessed Autoware objects (the input's type) with publish_mirror"),
+        (FIELD_MAP_TOPIC, "the vehicles' field over a grid (nav_msgs/OccupancyGrid) with publish_field_map"),
         (DIAGNOSTICS_TOPIC, "diagnostic_msgs/DiagnosticArray at 1 Hz")))
     managed = ("\nA managed (lifecycle) node: configure, then activate, to start.\n" if prog == LIFECYCLE_PROG
                else "")

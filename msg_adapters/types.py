@@ -7,6 +7,7 @@ A :class:`MessageTypes` hides that; rclpy is imported only by :func:`rclpy_types
 
 from __future__ import annotations
 
+import array
 import functools
 import importlib
 import math
@@ -40,6 +41,7 @@ class MessageTypes:
     to_bytes: Callable[[np.ndarray], Any]
     floats: Callable[[Any], Any]                   # what a float64[] field wants
     load: Callable[[str], type] | None = None      # finds a class not in ``classes`` (kept there after)
+    int8s: Callable[[np.ndarray], Any] = np.asarray   # what an int8[] field wants
 
     def cls(self, msgtype: str) -> type:
         """The class of ``pkg/msg/Name``.
@@ -134,7 +136,8 @@ def rosbags_types(typestore: Any = None) -> MessageTypes:
 
     return MessageTypes("rosbags", {m: store.types[m] for m in MSGTYPES},
                         lambda arr: np.ascontiguousarray(arr, dtype=np.uint8),
-                        lambda values: np.asarray(values, dtype=np.float64), load)
+                        lambda values: np.asarray(values, dtype=np.float64), load,
+                        lambda arr: np.ascontiguousarray(arr, dtype=np.int8))
 
 
 def rclpy_class(msgtype: str) -> type:
@@ -170,4 +173,5 @@ def rclpy_types() -> MessageTypes:
                Vector3, Marker, MarkerArray, DiagnosticArray, DiagnosticStatus, KeyValue, CompressedImage,
                MeshFile)
     return MessageTypes("rclpy", dict(zip(MSGTYPES, classes, strict=True)), lambda arr: arr.tobytes(),
-                        lambda values: [float(v) for v in values], rclpy_class)
+                        lambda values: [float(v) for v in values], rclpy_class,
+                        lambda arr: array.array("b", np.ascontiguousarray(arr, dtype=np.int8).tobytes()))

@@ -383,6 +383,11 @@ def simulate(scene: Scene, folder: Path) -> None:
         step += 1
         now = round(step * STEP_S, 6)
         driver.step(now)
+        if scene.lane_offsets is not None:       # every vehicle's last lane on an edge (junctions have none)
+            for vid in veh.getIDList():
+                road = veh.getRoadID(vid)
+                if road in scene.lane_offsets:
+                    last_lane[vid] = scene.lane_offsets[road] + veh.getLaneIndex(vid)
         if now < scene.warmup_s - 1e-9:
             continue
         for vid in veh.getIDList():
@@ -392,14 +397,7 @@ def simulate(scene: Scene, folder: Path) -> None:
             cx, cy = fx - 0.5 * length * np.sin(angle), fy - 0.5 * length * np.cos(angle)
             if not (x0 <= cx <= x1 and y0 <= cy <= y1):
                 continue
-            road = veh.getRoadID(vid)
-            if scene.lane_offsets is None:
-                lane = -1
-            elif road in scene.lane_offsets:
-                lane = scene.lane_offsets[road] + veh.getLaneIndex(vid)
-                last_lane[vid] = lane
-            else:                                          # inside a junction: the lane it came from
-                lane = last_lane.get(vid, -1)
+            lane = -1 if scene.lane_offsets is None else last_lane.get(vid, -1)    # in a junction: the lane it left
             number = sumo_ids.setdefault(vid, len(sumo_ids) + 1)
             cls = CLASS_TRUCK if veh.getVehicleClass(vid) == "truck" else CLASS_CAR
             rows.append((now - scene.warmup_s, number, cx, cy, np.pi / 2 - angle, veh.getSpeed(vid),

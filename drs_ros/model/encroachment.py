@@ -125,7 +125,7 @@ def post_encroachment_times(tracks: Mapping[str, np.ndarray], cell: float = 1.0,
     # The smallest PET of each ordered pair.
     pair_order = np.lexsort((pet, cid[b], cid[a]))
     a, b, pet = a[pair_order], b[pair_order], pet[pair_order]
-    first = np.r_[True, (cid[a][1:] != cid[a][:-1]) | (cid[b][1:] != cid[b][:-1])]
+    first = np.r_[True, (cid[a][1:] != cid[a][:-1]) | (cid[b][1:] != cid[b][:-1])][:a.size]
     a, b, pet = a[first], b[first], pet[first]
     heading = _state_at(tracks, "yaw")
     h1, h2 = heading(cid[a], t_out[a]), heading(cid[b], t_in[b])
@@ -146,7 +146,8 @@ def _state_at(tracks: Mapping[str, np.ndarray], column: str):
     def at(vid: np.ndarray, when: np.ndarray) -> np.ndarray:
         k = np.array([track_of[int(v)] for v in vid], dtype=np.int64)
         lo, hi = firsts[k], lasts[k]
-        pos = np.clip(np.array([np.searchsorted(t[a:z + 1], w) for a, z, w in zip(lo, hi, when)]) + lo, lo, hi)
+        found = np.array([np.searchsorted(t[a:z + 1], w) for a, z, w in zip(lo, hi, when)], dtype=np.int64)
+        pos = np.clip(found + lo, lo, hi)
         prev = np.maximum(pos - 1, lo)
         pick = np.where(np.abs(t[prev] - when) < np.abs(t[pos] - when), prev, pos)
         return values[pick]
