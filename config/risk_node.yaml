@@ -17,6 +17,14 @@
     publish_mirror: false        # Autoware input: the assessed objects again on risk_objects
     mirror_min_level: 0
     min_existence_probability: 0.0
+    # The vehicles' field over a grid on field_map (nav_msgs/OccupancyGrid) for RViz or Foxglove: 0-100 on a
+    # log scale from field_map_low to field_map_high, a square of field_map_size m centred on the vehicles.
+    publish_field_map: false
+    field_map_rate_hz: 1.0
+    field_map_resolution: 2.0
+    field_map_size: 200.0
+    field_map_low: 0.01
+    field_map_high: 100.0
     # interaction_range, level_caution, level_warning, level_critical: unset, so that the parameter
     # file's own guards apply (its level thresholds were chosen from data, docs/risk_validation.md);
     # set one here or with -p to override it.

@@ -16,6 +16,8 @@ ROOT = Path(sys.argv[1]) if len(sys.argv) > 1 else Path(__file__).resolve().pare
 AUC_SETS = ("ngsim_test", "fhwa", "openacc", "sumo_test", "highway_w99", "merge_w99", "intersection")
 CRITICAL_CAP = 0.05
 TIE = 0.005
+# Evaluated beside the candidates for comparison (not candidates): the default before issue 22.
+REFERENCES = ("previous_default",)
 
 
 def candidates() -> pd.DataFrame:
@@ -53,19 +55,19 @@ def auc(name: str, data: str, predictor: str) -> float:
 
 
 def multilane(name: str) -> pd.DataFrame:
-    parts = [pd.read_csv(p) for p in (ROOT / "multilane" / f"{name}_test.csv", ROOT / "multilane" / f"{name}_heldout.csv")
-             if p.is_file()]
+    paths = (ROOT / "multilane" / f"{name}_test.csv", ROOT / "multilane" / f"{name}_heldout.csv")
+    parts = [pd.read_csv(p) for p in paths if p.is_file()]
     return pd.concat(parts, ignore_index=True) if parts else pd.DataFrame()
 
 
 def properties() -> dict[str, bool]:
     """File stem -> passes every safety property (no failed case)."""
     out = {}
-    path = ROOT / "properties.md"
-    for line in path.read_text().splitlines()[2:] if path.is_file() else []:
-        cells = [c.strip() for c in line.strip("|").split("|")]
-        failed = [int(c.split("/")[0]) for c in cells[2:4]]
-        out[cells[0].removesuffix(".yaml")] = not any(failed)
+    for path in sorted((ROOT / "properties").glob("*.md")):
+        for line in path.read_text().splitlines()[2:]:
+            cells = [c.strip() for c in line.strip("|").split("|")]
+            failed = [int(c.split("/")[0]) for c in cells[2:4]]
+            out[cells[0].removesuffix(".yaml")] = not any(failed)
     return out
 
 
@@ -106,7 +108,9 @@ def main() -> None:
           "below TTC on |")
     print("|---|" + "---|" * (len(AUC_SETS) + 5))
     rows = []
-    for _, r in reps.iterrows():
+    references = pd.DataFrame([{"name": n, "on_bounds": float("nan")} for n in REFERENCES
+                               if (ROOT / "warnings" / n).is_dir()])
+    for _, r in pd.concat([reps, references], ignore_index=True).iterrows():
         drs = [auc(r["name"], s, "drs") for s in AUC_SETS]
         ttc = [auc(r["name"], s, "ttc") for s in AUC_SETS]
         drac = [auc(r["name"], s, "drac") for s in AUC_SETS]
@@ -115,21 +119,26 @@ def main() -> None:
         below = [s for s, d, t in zip(AUC_SETS, drs, ttc) if d < t]
         print(f"| {r['name']} | " + " | ".join(f"{v:.3f}" for v in drs) + f" | {mean:.3f} | {m_ttc:.3f} | "
               f"{m_drac:.3f} | {max(m_ttc, m_drac) + 0.03:.3f} | {', '.join(below) or '-'} |")
+        if r["name"] in REFERENCES:
+            continue
         ml = multilane(r["name"])
         worst = float(ml.critical_share.max()) if len(ml) else float("nan")
         rows.append({"name": r["name"], "mean_auc": mean, "worst_critical": worst, "on_bounds": r.on_bounds,
                      "properties": props.get(r["name"], False), "rmse": rmse.get(r["name"], float("nan")),
                      "target_auc": mean >= max(m_ttc, m_drac) + 0.03 and not below})
     print("\n### Multi-lane checks on the held-out multi-lane sets (drs_calibrate multilane)\n")
-    print("| candidate | recording | critical | warning+ from the field | conflicts (PET <= 2 s) warned | queued within "
-          "+-1 m/s^2 | parallel-lane frames critical |")
+    print("| candidate | recording | critical | warning+ from the field | conflicts (PET <= 2 s) warned | "
+          "queued within +-1 m/s^2 | parallel-lane frames critical |")
     print("|---|---|---|---|---|---|---|")
-    for _, r in reps.iterrows():
-        for _, m in multilane(r["name"]).iterrows():
-            field = "-" if m.field_warning_share != m.field_warning_share else f"{m.field_warning_share:.0%}"
+    for name in [*reps["name"], *references.get("name", [])]:
+        for _, m in multilane(name).iterrows():
+            if m.field_warning_share == m.field_warning_share:
+                field = f"{m.field_warning_share:.0%}"
+            else:   # no stopping-point term: every warning is the field's (or none was raised)
+                field = "all (no term)" if m.warning_share > 0 else "-"
             warned = "-" if m.conflicts == 0 else f"{m.conflicts_warned:.0%} of {m.conflicts}"
             queued = "-" if m.queued == 0 else f"{m.queued_within:.0%} of {m.queued}"
-            print(f"| {r['name']} | {short(m.source)} | {m.critical_share:.1%} | {field} | {warned} | {queued} | "
+            print(f"| {name} | {short(m.source)} | {m.critical_share:.1%} | {field} | {warned} | {queued} | "
                   f"{m.parallel_critical} of {m.parallel} |")
     print("\n### The rule\n")
     print("| candidate | safety properties | worst critical share | mean AUC | parameters on a bound | held-out NGSIM "

@@ -193,7 +193,7 @@ class FieldMapSettings:
                              f"({p['field_map_high']:g})")
         resolution = float(p["field_map_resolution"])
         return cls(int(NS_PER_S / float(p["field_map_rate_hz"])), resolution,
-                   max(1, int(round(float(p["field_map_size"]) / resolution))), float(p["field_map_low"]),
+                   max(1, round(float(p["field_map_size"]) / resolution)), float(p["field_map_low"]),
                    float(p["field_map_high"]))
 
     def origin(self, frame: Any) -> tuple[float, float]:

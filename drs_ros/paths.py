@@ -7,10 +7,11 @@ from collections.abc import Iterator
 from pathlib import Path
 
 SOURCE_ROOT = Path(__file__).resolve().parents[1]
-# The project-wide default DRS parameter set (risk_node, drs_bag replay, drs_assess): the safe variant
-# calibrated jointly on NGSIM car following and the SUMO multi-lane scene, chosen by the rule of
-# docs/risk_validation.md from held-out results.
-DEFAULT_DRS_PARAMETERS = "config/drs_clearance_safe_ngsim_sumo.yaml"
+# The project-wide default DRS parameter set (risk_node, drs_bag replay, drs_assess): the safe variant with
+# the conflict-point interaction (drs_ros/model/interaction/conflict_point.py), calibrated jointly on NGSIM
+# car following and five multi-lane and crossing scenes, chosen by the rule of docs/risk_validation.md
+# ("Multi-lane field variants") from held-out results.
+DEFAULT_DRS_PARAMETERS = "config/drs_clearance_safe_conflict_point_joint.yaml"
 # The parameter sets the project recommends for use, the default first (the second for car-following
 # simulation, where it has the lower trajectory error): each has the safety properties of
 # drs_ros.model.safety (test/test_safety_properties.py, docs/results.md).

@@ -38,8 +38,8 @@ import re
 import subprocess
 import sys
 import tempfile
-from collections.abc import Callable, Sequence
-from dataclasses import dataclass, field
+from collections.abc import Sequence
+from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
@@ -136,7 +136,7 @@ _scene(Scene(
 
 _scene(Scene(
     name="highway_krauss_dense", family="krauss_lc2013",
-    description="3-lane expressway, 1 km recorded; Krauss cars and trucks (driver imperfection sigma 0.5), "
+    description="3-lane expressway, 1 km recorded; Krauss cars and trucks (driver imperfection sigma 0.3-0.5), "
                 "LC2013, 4,200 veh/h (near capacity), 10 % trucks, a stop-and-go disturbance at 650 m",
     **_straight(1000.0, 3, 33.33), flows=(Flow(("main",), 4200.0, 0.10, (0.3, 0.35, 0.35)),),
     car_model="Krauss", truck_model="Krauss", lane_change_model="LC2013", warmup_s=60.0, record_s=180.0,
@@ -150,72 +150,73 @@ _scene(Scene(
     car_model="W99", truck_model="W99", lane_change_model="LC2013", warmup_s=60.0, record_s=180.0, seed=2203,
     slowdowns=_highway_slowdown("main", 100.0)))
 
+def _on_ramp(acceleration_lane: float, main: tuple[float, float], ramp: tuple[float, float]) -> dict:
+    """A 2-lane expressway (33.33 m/s) and a 1-lane ramp (22.22 m/s) joining at x = 200 m on an acceleration lane
+    of ``acceleration_lane`` m; demand (veh/h, truck share) on the main road and the ramp."""
+    return {"nodes": (("A", -300.0, 0.0, "priority"), ("R", -300.0, -60.0, "priority"), ("B", 200.0, 0.0, "priority"),
+                      ("C", 200.0 + acceleration_lane, 0.0, "priority"), ("D", 1100.0, 0.0, "priority")),
+            "edges": (("up", "A", "B", 2, 33.33, 2), ("ramp", "R", "B", 1, 22.22, 1), ("acc", "B", "C", 3, 33.33, 2),
+                      ("down", "C", "D", 2, 33.33, 2)),
+            "connections": (("up", "acc", 0, 1), ("up", "acc", 1, 2), ("ramp", "acc", 0, 0), ("acc", "down", 1, 0),
+                            ("acc", "down", 2, 1)),
+            "flows": (Flow(("up", "acc", "down"), main[0], main[1], (0.5, 0.5)),
+                      Flow(("ramp", "acc", "down"), ramp[0], ramp[1])),
+            "box": (-150.0, -70.0, 1000.0, 2.0), "lane_offsets": {"up": 1, "ramp": 0, "acc": 0, "down": 1}}
+
+
 _scene(Scene(
     name="merge", family="merge",
     description="On-ramp merge: a 2-lane expressway and a 1-lane ramp joining on a 150 m acceleration lane; IDM "
                 "cars, Krauss trucks, LC2013; 3,400 veh/h on the main road, 900 veh/h from the ramp",
-    nodes=(("A", -300.0, 0.0, "priority"), ("R", -300.0, -60.0, "priority"), ("B", 200.0, 0.0, "priority"),
-           ("C", 350.0, 0.0, "priority"), ("D", 1100.0, 0.0, "priority")),
-    edges=(("up", "A", "B", 2, 33.33, 2), ("ramp", "R", "B", 1, 22.22, 1), ("acc", "B", "C", 3, 33.33, 2),
-           ("down", "C", "D", 2, 33.33, 2)),
-    connections=(("up", "acc", 0, 1), ("up", "acc", 1, 2), ("ramp", "acc", 0, 0), ("acc", "down", 1, 0),
-                 ("acc", "down", 2, 1)),
-    flows=(Flow(("up", "acc", "down"), 3400.0, 0.10, (0.5, 0.5)), Flow(("ramp", "acc", "down"), 900.0, 0.05)),
-    car_model="IDM", truck_model="Krauss", lane_change_model="LC2013", warmup_s=60.0, record_s=180.0, seed=2204,
-    box=(-150.0, -70.0, 1000.0, 2.0), lane_offsets={"up": 1, "ramp": 0, "acc": 0, "down": 1}))
+    **_on_ramp(150.0, (3400.0, 0.10), (900.0, 0.05)),
+    car_model="IDM", truck_model="Krauss", lane_change_model="LC2013", warmup_s=60.0, record_s=180.0, seed=2204))
 
 _scene(Scene(
     name="merge_w99", family="w99_lc2013",
     description="On-ramp merge: a 2-lane expressway and a 1-lane ramp joining on a 250 m acceleration lane; Wiedemann "
                 "99 cars and trucks, LC2013; 3,000 veh/h on the main road, 800 veh/h from the ramp (held out of every "
                 "fit, with highway_w99)",
-    nodes=(("A", -300.0, 0.0, "priority"), ("R", -300.0, -60.0, "priority"), ("B", 200.0, 0.0, "priority"),
-           ("C", 450.0, 0.0, "priority"), ("D", 1100.0, 0.0, "priority")),
-    edges=(("up", "A", "B", 2, 33.33, 2), ("ramp", "R", "B", 1, 22.22, 1), ("acc", "B", "C", 3, 33.33, 2),
-           ("down", "C", "D", 2, 33.33, 2)),
-    connections=(("up", "acc", 0, 1), ("up", "acc", 1, 2), ("ramp", "acc", 0, 0), ("acc", "down", 1, 0),
-                 ("acc", "down", 2, 1)),
-    flows=(Flow(("up", "acc", "down"), 3000.0, 0.12, (0.5, 0.5)), Flow(("ramp", "acc", "down"), 800.0, 0.05)),
-    car_model="W99", truck_model="W99", lane_change_model="LC2013", warmup_s=60.0, record_s=180.0, seed=2206,
-    box=(-150.0, -70.0, 1000.0, 2.0), lane_offsets={"up": 1, "ramp": 0, "acc": 0, "down": 1}))
+    **_on_ramp(250.0, (3000.0, 0.12), (800.0, 0.05)),
+    car_model="W99", truck_model="W99", lane_change_model="LC2013", warmup_s=60.0, record_s=180.0, seed=2206))
+
+
+def _junction(major_lanes: int, major_speed: float, through: tuple[float, float], turns: tuple[float, float]
+              ) -> dict:
+    """A four-arm priority junction at the origin, 250 m arms, a major road east-west and a 1-lane 50 km/h minor
+    road north-south: per approach a through flow and two turning flows (veh/h: ``through`` and ``turns`` for
+    (major, minor))."""
+    major = (("WC", "W", "C"), ("CE", "C", "E"), ("EC", "E", "C"), ("CW", "C", "W"))
+    minor = (("NC", "N", "C"), ("CS", "C", "S"), ("SC", "S", "C"), ("CN", "C", "N"))
+    movements = (("WC", ("CE", "CN", "CS"), 0), ("EC", ("CW", "CS", "CN"), 0), ("NC", ("CS", "CE", "CW"), 1),
+                 ("SC", ("CN", "CW", "CE"), 1))
+    return {"nodes": (("C", 0.0, 0.0, "priority"), ("N", 0.0, 250.0, "priority"), ("S", 0.0, -250.0, "priority"),
+                      ("E", 250.0, 0.0, "priority"), ("W", -250.0, 0.0, "priority")),
+            "edges": (*((e, a, b, major_lanes, major_speed, 2) for e, a, b in major),
+                      *((e, a, b, 1, 13.89, 1) for e, a, b in minor)),
+            "connections": (),
+            "flows": tuple(Flow((approach, out), rate) for approach, outs, road in movements
+                           for out, rate in zip(outs, (through[road], turns[road], turns[road]))),
+            "box": (-120.0, -120.0, 120.0, 120.0), "lane_offsets": None,
+            "extra_options": ("--collision.check-junctions", "true")}
+
 
 _scene(Scene(
     name="intersection_krauss", family="intersection_krauss",
     description="Four-arm priority junction, a 2-lane-per-direction major road (east-west) and a 1-lane minor road, "
-                "60 km/h; Krauss cars (driver imperfection sigma 0.3), crossing and turning traffic; minor-road "
+                "60 km/h; Krauss cars (driver imperfection sigma 0.2-0.4), crossing and turning traffic; minor-road "
                 "drivers accept 0.5 s gaps and grow impatient",
-    nodes=(("C", 0.0, 0.0, "priority"), ("N", 0.0, 250.0, "priority"), ("S", 0.0, -250.0, "priority"),
-           ("E", 250.0, 0.0, "priority"), ("W", -250.0, 0.0, "priority")),
-    edges=(("WC", "W", "C", 2, 16.67, 2), ("CE", "C", "E", 2, 16.67, 2), ("EC", "E", "C", 2, 16.67, 2),
-           ("CW", "C", "W", 2, 16.67, 2), ("NC", "N", "C", 1, 13.89, 1), ("CS", "C", "S", 1, 13.89, 1),
-           ("SC", "S", "C", 1, 13.89, 1), ("CN", "C", "N", 1, 13.89, 1)),
-    connections=(),
-    flows=(Flow(("WC", "CE"), 700.0), Flow(("WC", "CN"), 80.0), Flow(("WC", "CS"), 80.0),
-           Flow(("EC", "CW"), 700.0), Flow(("EC", "CS"), 80.0), Flow(("EC", "CN"), 80.0),
-           Flow(("NC", "CS"), 180.0), Flow(("NC", "CE"), 60.0), Flow(("NC", "CW"), 60.0),
-           Flow(("SC", "CN"), 180.0), Flow(("SC", "CW"), 60.0), Flow(("SC", "CE"), 60.0)),
+    **_junction(2, 16.67, (700.0, 180.0), (80.0, 60.0)),
     car_model="Krauss", truck_model="Krauss", lane_change_model="LC2013", warmup_s=60.0, record_s=360.0, seed=2207,
-    box=(-120.0, -120.0, 120.0, 120.0), lane_offsets=None, junction_minor_gap_s=0.5, impatience=1.0,
-    extra_options=("--collision.check-junctions", "true")))
+    junction_minor_gap_s=0.5, impatience=1.0))
 
 _scene(Scene(
     name="intersection", family="intersection",
     description="Four-arm priority junction (east-west major road, north-south minor road), one lane per "
-                "direction, 50 km/h; IDM cars, crossing and turning traffic; minor-road drivers accept 1 s gaps "
+                "direction, 50 km/h; IDM cars, crossing and turning traffic; minor-road drivers accept 0.6 s gaps "
                 "and grow impatient (held out of every fit)",
-    nodes=(("C", 0.0, 0.0, "priority"), ("N", 0.0, 250.0, "priority"), ("S", 0.0, -250.0, "priority"),
-           ("E", 250.0, 0.0, "priority"), ("W", -250.0, 0.0, "priority")),
-    edges=(("WC", "W", "C", 1, 13.89, 2), ("CE", "C", "E", 1, 13.89, 2), ("EC", "E", "C", 1, 13.89, 2),
-           ("CW", "C", "W", 1, 13.89, 2), ("NC", "N", "C", 1, 13.89, 1), ("CS", "C", "S", 1, 13.89, 1),
-           ("SC", "S", "C", 1, 13.89, 1), ("CN", "C", "N", 1, 13.89, 1)),
-    connections=(),
-    flows=(Flow(("WC", "CE"), 380.0), Flow(("WC", "CN"), 70.0), Flow(("WC", "CS"), 70.0),
-           Flow(("EC", "CW"), 380.0), Flow(("EC", "CS"), 70.0), Flow(("EC", "CN"), 70.0),
-           Flow(("NC", "CS"), 160.0), Flow(("NC", "CE"), 60.0), Flow(("NC", "CW"), 60.0),
-           Flow(("SC", "CN"), 160.0), Flow(("SC", "CW"), 60.0), Flow(("SC", "CE"), 60.0)),
+    **_junction(1, 13.89, (380.0, 160.0), (70.0, 60.0)),
     car_model="IDM", truck_model="IDM", lane_change_model="LC2013", warmup_s=60.0, record_s=480.0, seed=2205,
-    box=(-120.0, -120.0, 120.0, 120.0), lane_offsets=None, junction_minor_gap_s=0.6, impatience=1.0,
-    extra_options=("--collision.check-junctions", "true")))
+    junction_minor_gap_s=0.6, impatience=1.0))
 
 
 # ---------------------------------------------------------------------------------------------------------
@@ -491,7 +492,7 @@ def _without_header(path: Path) -> bytes:
 def _write_vehicles(routes: Path, sumo_ids: np.ndarray, path: Path) -> None:
     import xml.etree.ElementTree as ET
 
-    types = {t.get("id")[2:]: t.attrib for t in ET.parse(routes).getroot().iter("vType")}
+    types = {str(t.get("id"))[2:]: t.attrib for t in ET.parse(routes).getroot().iter("vType")}
     keys = ("vClass", "carFollowModel", "laneChangeModel", "length", "width", "minGap", "accel", "decel", "tau",
             "speedFactor", "sigma")
     lines = ["id,sumo_id," + ",".join(keys)]
@@ -533,8 +534,8 @@ def main(argv: Sequence[str] | None = None) -> int:
     ap.add_argument("--simulate", help=argparse.SUPPRESS)
     ap.add_argument("--work", type=Path, help=argparse.SUPPRESS)
     args = ap.parse_args(argv)
-    if args.simulate:
-        simulate(SCENES[args.simulate], args.work)
+    if args.simulate is not None:
+        simulate(SCENES[str(args.simulate)], args.work)
         return 0
     unknown = [s for s in args.scenes if s not in SCENES]
     if unknown:

@@ -207,7 +207,7 @@ def reference_assess(veh: list[dict], p: dict, distance: str = "centroid", road:
             same_way = hix * hjx + hiy * hjy >= math.cos(math.radians(g["leader_heading_tolerance"])) - 1e-12
             if lon > 0 and same and same_way and lon < leader_lon:
                 leader, leader_lon = vj, lon
-        # conflict_point's leaders on the path: the car-following field of each (DESIGN.md section 3's check)
+        # conflict_point's leaders on the path: the car-following field of each (docs/design.md)
         for vj, gap_v, centre_v, v_v, a_v, w_v in virtual:
             sep = max(g["k_min"], gap_v) if distance == "clearance" else max(0.0, centre_v)
             s_v = math.exp(p["w1"] * v_v) / (1 + p["w2"] * v_v)

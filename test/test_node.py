@@ -3,6 +3,7 @@ namespace, and the offline parts of its input pipeline (estimation, markers inpu
 
 from __future__ import annotations
 
+import itertools
 import math
 import re
 from collections import Counter
@@ -194,6 +195,49 @@ def test_bad_input_is_dropped_counted_and_never_published(tmp_path):
         assert int(diag[f"rejected_{reason}"]) == count, reason
     assert int(diag["track_resets"]) == pipeline.resets >= 1
     assert diag["internal_errors"] == "0"
+
+
+@requires_netns
+def test_field_map_is_the_field_grid_of_the_assessed_frame(tmp_path):
+    """risk_node with publish_field_map on the SUMO bag: every map recorded is the offline field grid of the frame
+    with its stamp (drs_ros.model.field_map), at most one per second of message time. (A car-following set: its
+    field is strong enough to show.)"""
+    from drs_ros.model.field_map import field_grid
+    from msg_adapters.grid import occupancy_values
+
+    out = tmp_path / "map"
+    params = ROOT / "config" / "drs_clearance_ngsim.yaml"
+    res = run_in_netns(f"""
+$PY -m drs_ros.node --ros-args --params-file config/risk_node.yaml -p use_sim_time:=true -p publish_field_map:=true \
+    -p field_map_resolution:=4.0 -p field_map_size:=600.0 -p params_file:={params} > {out}.node.log 2>&1 &
+NODE=$!
+$PY -m drs_ros.cli.bag record --topics /drs/field_map --out {out} --type /drs/field_map=nav_msgs/msg/OccupancyGrid \
+    --idle-timeout 5 &
+REC=$!
+$PY -m drs_ros.cli.bag play {BAGS / 'sumo_highway'} --wait-for-subscribers 30 --playback-duration 8
+wait $REC
+kill -INT $NODE
+wait $NODE
+""", timeout=300)
+    assert res.returncode == 0, res.stdout + res.stderr
+    config = load_parameters(params)
+    frames = {round(t * 1e9): f for t, f in read_bag_recording(BAGS / "sumo_highway")}
+    maps = []
+    with read_bag(out) as bag:
+        for _, _, msg in bag.messages(["/drs/field_map"]):
+            maps.append(msg)
+    assert len(maps) >= 4, f"only {len(maps)} field maps recorded"
+    stamps = [m.header.stamp.sec * 10**9 + m.header.stamp.nanosec for m in maps]
+    assert all(b - a >= 10**9 for a, b in itertools.pairwise(stamps))
+    for stamp, msg in zip(stamps, maps):
+        frame = frames[stamp]
+        assert (msg.info.width, msg.info.height, msg.info.resolution) == (150, 150, 4.0)
+        half = 0.5 * 150 * 4.0
+        origin = (0.5 * (frame.x.min() + frame.x.max()) - half, 0.5 * (frame.y.min() + frame.y.max()) - half)
+        assert (msg.info.origin.position.x, msg.info.origin.position.y) == pytest.approx(origin)
+        expected = occupancy_values(field_grid(frame, config, origin, 4.0, 150, 150), 0.01, 100.0)
+        np.testing.assert_array_equal(np.asarray(msg.data, dtype=np.int8).reshape(150, 150), expected)
+        assert expected.max() > 50 and (expected == 0).mean() > 0.5      # strong near vehicles, none far off
 
 
 def test_estimated_speeds_from_positions_only():

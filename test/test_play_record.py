@@ -69,7 +69,7 @@ def test_killed_recording_is_recovered_up_to_the_last_flush(tmp_path):
     res = run_in_netns(f"""
 {start}
 {killers}
-$PY -m drs_ros.cli.bag play {BAG} --wait-for-subscribers 20 --delay 1.5 --playback-duration 12
+$PY -m drs_ros.cli.bag play {BAG} --wait-for-subscribers 60 --subscribers 3 --delay 1.5 --playback-duration 12
 wait
 """, timeout=300)
     assert res.returncode == 0, res.stdout + res.stderr

@@ -108,6 +108,19 @@ def test_choose_levels_by_precision():
         wv.choose_levels(samples, {"caution": 0.7, "warning": 0.9, "critical": 1.0}, rule="vibes")
 
 
+def test_an_unmet_level_takes_the_threshold_of_the_highest_precision_below_the_previous():
+    samples = _hand_track()
+    # No threshold reaches a precision of 1.01: with unmet="best" the critical level takes the first one below the
+    # warning level with the highest precision (1.0, the true alarm alone: -1.1, as the met target 1.0 gives).
+    chosen = wv.choose_levels(samples, {"caution": 0.7, "warning": 0.9, "critical": 1.01}, event="hard_braking",
+                              unmet="best")
+    assert chosen == {"caution": -0.05, "warning": -1.05, "critical": -1.1}
+    # Nothing reaches 0.99 for caution either: every level then takes its best below the previous one.
+    best = wv.choose_levels(samples, {"caution": 1.01, "warning": 1.01, "critical": 1.01}, event="hard_braking",
+                            unmet="best")
+    assert best["caution"] > best["warning"] > best["critical"]
+
+
 def test_tracks_do_not_leak_into_each_other():
     # Two tracks back to back: the braking at the start of the second is no event for the end of the first.
     one = _hand_track()

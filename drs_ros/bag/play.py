@@ -17,7 +17,7 @@ from drs_ros.ros_util import message_class, qos, ros_session
 def play(bag_path: str | Path, rate: float = 1.0, loop: bool = False, clock: bool = False,
          topics: Sequence[str] | None = None, wait_for_subscribers: float = 0.0, depth: int = 1000,
          start_delay: float = 0.0, start_offset: float = 0.0,
-         playback_duration: float | None = None) -> dict[str, int]:
+         playback_duration: float | None = None, subscribers: int = 1) -> dict[str, int]:
     """Publish the messages of a bag.
 
     Args:
@@ -27,11 +27,13 @@ def play(bag_path: str | Path, rate: float = 1.0, loop: bool = False, clock: boo
         clock: Publish ``/clock`` from the bag time before each message (recorded ``/clock``
             messages are then skipped).
         topics: Only these topics (default: all).
-        wait_for_subscribers: Seconds to wait, before starting, for every publisher to have a subscriber.
+        wait_for_subscribers: Seconds to wait, before starting, for every publisher to have ``subscribers``
+            matched subscriptions.
         depth: Publisher history depth (reliable QoS).
         start_delay: Seconds to sleep after discovery, before the first message.
         start_offset: Skip the first seconds of the bag.
         playback_duration: Play only this many seconds of bag time (from the offset).
+        subscribers: How many subscriptions each topic waits for (several recorders of one playback).
 
     Returns:
         Messages published by topic.
@@ -41,6 +43,8 @@ def play(bag_path: str | Path, rate: float = 1.0, loop: bool = False, clock: boo
     """
     if rate <= 0:
         raise BagError(f"--rate must be > 0, got {rate:g}")
+    if subscribers < 1:
+        raise BagError(f"--subscribers must be >= 1, got {subscribers}")
     from rclpy.node import Node
 
     with read_bag(bag_path) as bag:
@@ -56,7 +60,8 @@ def play(bag_path: str | Path, rate: float = 1.0, loop: bool = False, clock: boo
             pubs = {t: node.create_publisher(message_class(available[t].msgtype), t, qos(depth=depth))
                     for t in wanted}
             clock_pub = node.create_publisher(message_class(CLOCK), CLOCK_TOPIC, qos(depth=depth)) if clock else None
-            _wait(stop, wait_for_subscribers, lambda: all(p.get_subscription_count() > 0 for p in pubs.values()))
+            _wait(stop, wait_for_subscribers,
+                  lambda: all(p.get_subscription_count() >= subscribers for p in pubs.values()))
             time.sleep(start_delay)
             first = bag.start_ns + round(start_offset * NS_PER_S)
             last = None if playback_duration is None else first + round(playback_duration * NS_PER_S) + 1

@@ -95,13 +95,27 @@ def _item_path(out: Path, key: str) -> Path:
     return out / ITEMS_DIR / f"{key}.yaml"
 
 
-def _compute_and_store(item: Item, path: str) -> dict[str, Any]:
+def _compute_and_store(function: Callable[..., Mapping[str, Any]], path: str, *args: Any) -> dict[str, Any]:
     """On the worker: compute one item and write its result file atomically."""
     keep_heap()
-    result = dict(item.function(*item.args))
+    result = dict(function(*args))
     with atomic_path(Path(path), overwrite=True) as tmp:
         tmp.write_text(yaml.safe_dump(result, sort_keys=True))
     return result
+
+
+def _scatter_shared(client: Any, items: Sequence[Item]) -> dict[int, Any]:
+    """The arguments that several items share (the same object: the pairs, the recordings of a batch), sent to
+    the workers once instead of with every item: ``{id(argument): its future}``."""
+    count: dict[int, int] = {}
+    objects: dict[int, Any] = {}
+    for item in items:
+        for arg in item.args:
+            if not isinstance(arg, (str, int, float, bool, type(None))):
+                count[id(arg)] = count.get(id(arg), 0) + 1
+                objects[id(arg)] = arg
+    # scatter([obj]): the object as one piece (a list given alone would be scattered element by element).
+    return {key: client.scatter([objects[key]], broadcast=True, hash=False)[0] for key, n in count.items() if n > 1}
 
 
 @contextlib.contextmanager
@@ -165,7 +179,9 @@ def run_items(items: Sequence[Item], out: Path, workers: int | None = None, sche
 
         with dask_client(workers, scheduler) as client:
             report.workers = len(client.scheduler_info().get("workers", {}))
-            futures = {client.submit(_compute_and_store, item, str(_item_path(out, item.key)), key=f"drs-{item.key}",
+            shared = _scatter_shared(client, todo)
+            futures = {client.submit(_compute_and_store, item.function, str(_item_path(out, item.key)),
+                                     *(shared.get(id(arg), arg) for arg in item.args), key=f"drs-{item.key}",
                                      pure=False): item.key for item in todo}
             done: Any = as_completed(futures)
             if progress is not None:

@@ -115,11 +115,11 @@ def fit(label: str, pairs: Sequence[Pair], optimizer: str = "pso", particles: in
     train, test = split_pairs([p.name for p in pairs], train_fraction, split_seed)
     by_name = {p.name: p for p in pairs}
     cases = safety_properties.calibration_cases()
-    objective = Objective(model, bounds.names, [by_name[n] for n in train], properties=cases)
-    started = time.perf_counter()
-    global_result = _global_phase(objective, bounds, optimizer, particles, iterations, seed, callback)
-    global_seconds = time.perf_counter() - started
-    result = _refinement(objective, bounds, global_result, optimizer, refine_iterations, callback)
+    with Objective(model, bounds.names, [by_name[n] for n in train], properties=cases) as objective:
+        started = time.perf_counter()
+        global_result = _global_phase(objective, bounds, optimizer, particles, iterations, seed, callback)
+        global_seconds = time.perf_counter() - started
+        result = _refinement(objective, bounds, global_result, optimizer, refine_iterations, callback)
     if not result.fun < INFEASIBLE:
         raise CalibrationError(
             f"{label}: no collision-free parameter set found within the budget (best violation "

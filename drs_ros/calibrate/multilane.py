@@ -28,6 +28,7 @@ import dataclasses
 from collections.abc import Mapping
 from dataclasses import dataclass
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
@@ -68,7 +69,7 @@ class MultilaneReport:
     parallel: int
     parallel_critical: int
 
-    def row(self) -> dict[str, object]:
+    def row(self) -> dict[str, Any]:
         return dataclasses.asdict(self)
 
 

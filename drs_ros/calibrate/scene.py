@@ -8,9 +8,9 @@ vector, sqrt(mean((advice - a_lon)^2 + (advice_lat - a_lat)^2)), and the objecti
 over the recordings. The parameters are the twelve of Table 1, the restriction strengths T_edge,
 T_solid, T_dashed (the paper gives none) and those of the interactive field's variant
 (``drs_ros/model/interaction/``), within their models' bounds; a kind of line no recording's road
-has stays at its default. The model is ``drs-clearance`` or ``drs-clearance-safe`` with that variant (for a variant whose
-weights decide which sources act, every heading is a source: ``max_heading_difference`` 180), with
-or without the stopping-point term, and a set that collides in the car-following safety scenarios
+has stays at its default. The model is ``drs-clearance`` or ``drs-clearance-safe`` with that
+variant (for a variant whose weights decide which sources act, every heading is a source:
+``max_heading_difference`` 180), and a set that collides in the car-following safety scenarios
 is infeasible, as in :func:`drs_ros.calibrate.fit`.
 
 Validation is on held-out time windows: each recording is cut into windows of ``window_s``; a

@@ -80,7 +80,8 @@ def fit_scene_batch(scenes: Sequence[SceneSamples], pairs: Sequence[Pair], setti
     claim_folder(out, {**asdict(settings), "recordings": list(settings.recordings), "pairs": list(settings.pairs),
                        "references": list(settings.references), "variants": sorted(variants),
                        "seeds": sorted(seeds)}, "a folder of scene fits")
-    items = [Item(f"{variant}_seed{seed}", fit_one, (list(scenes), list(pairs), settings, variant, seed, str(out)))
+    scenes, pairs = list(scenes), list(pairs)       # one object each: the batch sends them to the workers once
+    items = [Item(f"{variant}_seed{seed}", fit_one, (scenes, pairs, settings, variant, seed, str(out)))
              for variant in variants for seed in seeds]
     report = run_items(items, out, workers, scheduler, desc=f"fit {len(variants)} variants x {len(seeds)} seeds",
                        progress=progress)

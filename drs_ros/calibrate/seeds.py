@@ -75,7 +75,8 @@ def fit_seeds(pairs: Sequence[Pair], issues: Sequence[PairIssue], settings: Seed
         raise CalibrationError("--seeds must not repeat a seed")
     claim_folder(out, {**asdict(settings), "sources": list(settings.sources), "seeds": sorted(seeds)},
                  "a folder of seeded fits")
-    items = [Item(f"seed{seed}", fit_seed, (list(pairs), list(issues), settings, seed, str(out))) for seed in seeds]
+    pairs, issues = list(pairs), list(issues)       # one object each: the batch sends them to the workers once
+    items = [Item(f"seed{seed}", fit_seed, (pairs, issues, settings, seed, str(out))) for seed in seeds]
     report = run_items(items, out, workers, scheduler, desc=f"fit {settings.label} x {len(seeds)} seeds",
                        progress=progress)
     results = sorted(report.results.values(), key=lambda r: r["seed"])

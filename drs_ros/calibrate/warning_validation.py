@@ -415,7 +415,7 @@ def choose_levels(samples: Samples, targets: Mapping[str, float], rule: str = "p
 
     Where no threshold down to ``lowest`` meets a level's target, ``unmet="error"`` stops; ``unmet="best"``
     takes the threshold closest to the target (the highest precision, or the fewest false alarms; the one
-    closest to 0 among equals) below the previous level.
+    closest to 0 among equals) below the previous level, or the lowest one where none below raises an alarm.
 
     Raises:
         CalibrationError: On an unknown rule, or a target not met even at ``lowest`` (``unmet="error"``).
@@ -426,12 +426,14 @@ def choose_levels(samples: Samples, targets: Mapping[str, float], rule: str = "p
     candidates = np.round(np.arange(-step, lowest - 1e-9, -step), 10)
     chosen: dict[str, float] = {}
     ceiling = 0.0
-    for level in LEVELS:
+    for rank, level in enumerate(LEVELS):
         target = targets[level]
         pick = None
         best: tuple[float, float] | None = None         # (how close to the target, threshold)
+        # Room is left for the levels below (each at least a step lower, none below ``lowest``).
+        floor = lowest + (len(LEVELS) - 1 - rank) * step - 1e-9
         for thr in candidates:
-            if thr > ceiling - step + 1e-9:
+            if thr > ceiling - step + 1e-9 or (unmet == "best" and thr < floor):
                 continue
             stats = alarm_stats(samples, samples.scores["drs"], -thr, lab)
             met = (stats.precision >= target if rule == "precision"
@@ -442,8 +444,10 @@ def choose_levels(samples: Samples, targets: Mapping[str, float], rule: str = "p
             closeness = stats.precision if rule == "precision" else -stats.false_alarms_per_vehicle_hour
             if closeness == closeness and (best is None or closeness > best[0]):
                 best = (closeness, float(thr))
-        if pick is None and unmet == "best" and best is not None:
-            pick = best[1]
+        below = [float(thr) for thr in candidates if floor <= thr <= ceiling - step + 1e-9]
+        if pick is None and unmet == "best" and below:
+            # No alarm at all below the previous level (the advice never gets that low): the lowest threshold.
+            pick = best[1] if best is not None else below[-1]
         if pick is None:
             what = "a precision of" if rule == "precision" else "false alarms per vehicle-hour within"
             raise CalibrationError(f"level {level}: no threshold down to {lowest:g} m/s^2 reaches {what} {target:g} "

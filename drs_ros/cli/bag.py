@@ -92,7 +92,8 @@ def _play(args) -> int:
     from drs_ros.bag.play import play
 
     counts = play(args.bag, rate=args.rate, loop=args.loop, clock=args.clock, topics=args.topics or None,
-                  wait_for_subscribers=args.wait_for_subscribers, start_delay=args.delay,
+                  wait_for_subscribers=args.wait_for_subscribers, subscribers=args.subscribers,
+                  start_delay=args.delay,
                   start_offset=args.start_offset, playback_duration=args.playback_duration)
     print(f"{PROG}: published {', '.join(f'{k}: {v}' for k, v in counts.items())}")
     return 0
@@ -200,7 +201,9 @@ def main(argv: Sequence[str] | None = None) -> int:
     p.add_argument("--clock", action="store_true", help="publish /clock from the bag time (recorded /clock skipped)")
     p.add_argument("--topics", nargs="+", default=None, help="only these topics")
     p.add_argument("--wait-for-subscribers", type=float, default=0.0, metavar="S",
-                   help="wait up to S seconds for a subscriber on every topic before starting")
+                   help="wait up to S seconds for --subscribers subscribers on every topic before starting")
+    p.add_argument("--subscribers", type=int, default=1, metavar="N",
+                   help="how many subscribers every topic waits for (default 1; e.g. several recorders)")
     p.add_argument("--delay", type=float, default=0.0, metavar="S", help="sleep S seconds before the first message")
     p.add_argument("--start-offset", type=float, default=0.0, metavar="S", help="skip the first S seconds of the bag")
     p.add_argument("--playback-duration", type=float, default=None, metavar="S",

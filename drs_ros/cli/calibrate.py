@@ -43,12 +43,12 @@ import numpy as np
 
 from drs_ros.calibrate import (
     CalibrationError,
-    multilane,
     evaluate,
     fit,
     issue_counts,
     load_bounds,
     model_for,
+    multilane,
     per_pair_table,
     scene,
     split_pairs,
@@ -206,6 +206,21 @@ def _evaluate_sets(args) -> int:
     for r in results:
         if r["status"] != "ok":
             print(f"  {r['set']}: {r['status']}: {r['reason']} (see {args.out / SETS_FILE})")
+    return 0
+
+
+def _field_figure(args) -> int:
+    from drs_ros.calibrate.field_figure import variant_figure
+
+    if args.out.exists() and not args.force:
+        raise FileExistsError(f"{args.out} exists; refusing to overwrite (use --force)")
+    pfiles = [_parameter_file(path, "drs", "--params") for path in args.params]
+    titles = args.titles or [f"{path.stem}\n{pf.interaction.label if pf.interaction else 'paper'}"
+                             for path, pf in zip(args.params, pfiles)]
+    if len(titles) != len(pfiles):
+        raise CalibrationError(f"--titles: {len(titles)} titles for {len(pfiles)} parameter files")
+    variant_figure(list(zip(titles, pfiles)), args.out)
+    print(f"{PROG}: field and advice of {len(pfiles)} parameter files -> {args.out}")
     return 0
 
 
@@ -604,6 +619,15 @@ def main(argv: Sequence[str] | None = None) -> int:
     p.add_argument("--case-pairs", nargs="*", default=None, help="pair names for the case plots (default: two)")
     p.add_argument("--out", required=True, type=Path, help="output folder (must not exist)")
     p.set_defaults(func=_figures)
+
+    p = sub.add_parser("field-figure", help="the field and the advice around a car in three-lane traffic",
+                       formatter_class=argparse.RawDescriptionHelpFormatter,
+                       description=__import__("drs_ros.calibrate.field_figure", fromlist=["x"]).__doc__ or "")
+    p.add_argument("--params", nargs="+", required=True, type=Path, help="DRS parameter YAMLs (a column each)")
+    p.add_argument("--titles", nargs="+", default=None, help="column titles (default: file name and variant)")
+    p.add_argument("--out", required=True, type=Path, help="PNG to write")
+    p.add_argument("--force", action="store_true", help="overwrite --out")
+    p.set_defaults(func=_field_figure)
 
     p = sub.add_parser("properties", help="safety properties of parameter files",
                        description="Runs the safety scenarios of drs_ros.model.safety (a leader braking to a stop "

@@ -7,7 +7,7 @@ import io
 import zlib
 from collections.abc import Sequence
 from pathlib import Path
-from typing import IO
+from typing import IO, cast
 
 import numpy as np
 
@@ -21,7 +21,7 @@ _BLOCK = 1 << 23
 NEWLINE = b"\n"
 
 
-def open_table(path: str | Path) -> IO[bytes]:
+def open_table(path: str | Path) -> io.BufferedIOBase:
     """A table file opened for reading bytes; a ``.gz`` file is decompressed as it is read."""
     path = Path(path)
     return gzip.open(path, "rb") if path.suffix == ".gz" else path.open("rb")
@@ -115,7 +115,7 @@ def _field_count(path: Path, line: int, whitespace: bool) -> int:
     """Number of fields on (1-based) line ``line`` (error path only)."""
     import csv
 
-    with io.TextIOWrapper(open_table(path), newline="", encoding="utf-8", errors="replace") as fh:
+    with io.TextIOWrapper(cast(IO[bytes], open_table(path)), newline="", encoding="utf-8", errors="replace") as fh:
         rows = (row.split() for row in fh) if whitespace else csv.reader(fh)
         for k, row in enumerate(rows, start=1):
             if k == line:

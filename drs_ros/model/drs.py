@@ -132,7 +132,7 @@ def leader_field(separation: ArrayLike, v_follower: ArrayLike, v_leader: ArrayLi
     leader's frame):
 
         a = -sign(lambda) |lambda| L_L^s_l W_L^s_w exp(alpha (v_F - v_L) - beta a_L) / k'^beta2,
-        k' = max(k_min, separation s_L)                                          (DESIGN.md section 3's check)
+        k' = max(k_min, separation s_L)                   (docs/design.md, "the paper's field": car following)
 
     Returns:
         ``(log |E_LF|, a)``; ``a`` is 0 where the separation or the stretch is 0 (no direction).
@@ -363,8 +363,9 @@ def _source_geometry(frame: VehicleFrame, pairs: _Pairs, distance: str, g: Guard
 def _vehicle_fields(geo: AssessmentGeometry, config: ParameterFile, size_l: np.ndarray,
                     virtual: VirtualLeaders | None) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Sum over sources j of |E_ji| (Eq. 5) and of the map-frame a_ji (Eq. 8) for every vehicle i, with the
-    file's interaction variant (``drs_ros/model/interaction/``: a lateral scale of the virtual distance and a
-    weight per pair; the paper's has neither)."""
+    file's interaction variant (``drs_ros/model/interaction/``: a lateral scale of the virtual distance, a
+    weight per pair, and ``virtual`` leaders whose car-following field replaces their pair's; the paper's has
+    none of them)."""
     p = cast("DRSParameters", config.parameters)
     g = config.guards
     clip = g.exponent_clip

@@ -21,8 +21,8 @@ Pure numpy over a track table (``t, id, x, y, yaw, v, length, width, lane``): no
 
 from __future__ import annotations
 
-from collections.abc import Mapping
 from dataclasses import dataclass
+from typing import Protocol
 
 import numpy as np
 
@@ -31,6 +31,12 @@ CROSSING_MIN_DEG = 85.0
 LOOKBACK_S = 3.0
 MAX_PET_S = 5.0             # pairs with a larger smallest PET are not reported
 SEGMENT_GAP_S = 0.5         # a track with a longer gap between samples is not interpolated across it
+
+
+class Columns(Protocol):
+    """Named columns of equal length: a :class:`~drs_ros.data.tracks.TrackTable` or a mapping of arrays."""
+
+    def __getitem__(self, name: str) -> np.ndarray: ...
 
 
 @dataclass(frozen=True)
@@ -60,7 +66,7 @@ class Encroachments:
         return Encroachments(**{name: getattr(self, name)[index] for name in self.__dataclass_fields__})
 
 
-def _samples(tracks: Mapping[str, np.ndarray], cell: float) -> tuple[np.ndarray, ...]:
+def _samples(tracks: Columns, cell: float) -> tuple[np.ndarray, ...]:
     """Footprint sample points of every vehicle, at the recorded steps and in between: (x, y, t, id)."""
     order = np.lexsort((tracks["t"], tracks["id"]))
     t, ids = tracks["t"][order], tracks["id"][order]
@@ -93,7 +99,7 @@ def _samples(tracks: Mapping[str, np.ndarray], cell: float) -> tuple[np.ndarray,
     return (px[owner] + lon * c - lat * s, py[owner] + lon * s + lat * c, pt[owner], ids[row][owner])
 
 
-def post_encroachment_times(tracks: Mapping[str, np.ndarray], cell: float = 1.0, max_pet: float = MAX_PET_S,
+def post_encroachment_times(tracks: Columns, cell: float = 1.0, max_pet: float = MAX_PET_S,
                             lookback_s: float = LOOKBACK_S) -> Encroachments:
     """The smallest PET of every ordered pair of vehicles whose footprints crossed a common cell, up to
     ``max_pet`` (module docstring).
@@ -135,7 +141,7 @@ def post_encroachment_times(tracks: Mapping[str, np.ndarray], cell: float = 1.0,
                          _came_apart(tracks, cid[a], cid[b], t_out[a], t_in[b], lookback_s))
 
 
-def _state_at(tracks: Mapping[str, np.ndarray], column: str):
+def _state_at(tracks: Columns, column: str):
     """A lookup of ``column`` of vehicle ``id`` at the recorded sample nearest to time ``t`` (within its track)."""
     order = np.lexsort((tracks["t"], tracks["id"]))
     ids, t, values = tracks["id"][order], tracks["t"][order], tracks[column][order]
@@ -155,7 +161,7 @@ def _state_at(tracks: Mapping[str, np.ndarray], column: str):
     return at
 
 
-def _came_apart(tracks: Mapping[str, np.ndarray], first: np.ndarray, second: np.ndarray, t_out: np.ndarray,
+def _came_apart(tracks: Columns, first: np.ndarray, second: np.ndarray, t_out: np.ndarray,
                 t_in: np.ndarray, lookback_s: float) -> np.ndarray:
     """Whether the two were in different lanes (both known) or headed more than 30 degrees apart (else),
     ``lookback_s`` before the conflict (each at its own crossing time minus ``lookback_s``)."""

@@ -15,7 +15,9 @@ this variant reduces adjacent-lane braking rather than removing it; it needs no 
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from dataclasses import dataclass
+from typing import ClassVar
 
 from drs_ros.model.carfollowing.base import ParameterSet, parameter
 from drs_ros.model.errors import ParameterError
@@ -42,7 +44,7 @@ class AnisotropicInteraction(InteractionVariant):
     Parameters = AnisotropicParameters
     # kappa = 1 is the paper's isotropic (x' s, y'); at 100 a lane offset of 3.75 m weighs like 375 m
     # along the path, beyond the 150 m interaction range: the box spans "no change" to "lanes apart".
-    bounds = {"kappa": (1.0, 100.0)}
+    bounds: ClassVar[Mapping[str, tuple[float, float]]] = {"kappa": (1.0, 100.0)}
     bounds_source = "kappa = 1: the paper; 100: a lane's offset beyond the interaction range (ours)"
 
     @property

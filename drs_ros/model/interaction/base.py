@@ -134,7 +134,8 @@ class InteractionVariant(ABC):
         super().__init_subclass__(**kwargs)
         names = cls.Parameters.names()
         if set(cls.bounds) != set(names):
-            raise TypeError(f"interaction variant {cls.name}: bounds must cover exactly {', '.join(names) or 'nothing'}")
+            raise TypeError(f"interaction variant {cls.name}: bounds must cover exactly "
+                            f"{', '.join(names) or 'nothing'}")
         REGISTRY[cls.name] = cls
 
     def __init__(self, parameters: ParameterSet | None = None) -> None:
@@ -167,7 +168,7 @@ class InteractionVariant(ABC):
         return None
 
     def __eq__(self, other: object) -> bool:
-        return type(other) is type(self) and other.parameters == self.parameters     # type: ignore[attr-defined]
+        return type(other) is type(self) and other.parameters == self.parameters
 
     def __hash__(self) -> int:
         return hash((self.name, self.parameters))

@@ -43,7 +43,9 @@ and it is Eq. 12's interaction vehicle, as in the paper. Parameters: tau and del
 from __future__ import annotations
 
 import math
+from collections.abc import Mapping
 from dataclasses import dataclass
+from typing import ClassVar
 
 import numpy as np
 
@@ -105,8 +107,9 @@ class ConflictPointInteraction(InteractionVariant):
     # tau, delta: as the path-overlap gate's. t_p: SUMO's SSM device flags predicted PETs below 2 s and SSAM
     # reports PETs up to 5 s; from 0.5 s (only near collisions) to 6 s (a crossing vehicle counts as soon as
     # it is 6 s from clearing the subject's path).
-    bounds = {"tau": (0.0, 6.0), "delta": (0.05, 1.5), "t_p": (0.5, 6.0)}
-    bounds_source = "lane-change durations (Toledo and Zohar 2007), lane widths, SUMO SSM and SSAM PET thresholds (ours)"
+    bounds: ClassVar[Mapping[str, tuple[float, float]]] = {"tau": (0.0, 6.0), "delta": (0.05, 1.5), "t_p": (0.5, 6.0)}
+    bounds_source = ("lane-change durations (Toledo and Zohar 2007), lane widths, SUMO SSM and SSAM PET thresholds "
+                     "(ours)")
 
     def _gate(self, pairs: PairGeometry) -> np.ndarray:
         p = self.parameters

@@ -17,7 +17,9 @@ fully.
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from dataclasses import dataclass
+from typing import ClassVar
 
 import numpy as np
 
@@ -51,7 +53,7 @@ class LaneRelativeInteraction(InteractionVariant):
     # w_a: from "adjacent lanes do not count" (0) to the paper's "they count as the own lane" (1). v_c: lateral
     # speeds of lane changes are about 0.5-1.5 m/s (SUMO's default 3 s change over a 3.75 m lane: 1.25 m/s);
     # 0.05 m/s counts any drift, 2 m/s only the briskest change.
-    bounds = {"w_a": (0.0, 1.0), "v_c": (0.05, 2.0)}
+    bounds: ClassVar[Mapping[str, tuple[float, float]]] = {"w_a": (0.0, 1.0), "v_c": (0.05, 2.0)}
     bounds_source = "w_a spans 'ignored' to the paper; lane-change lateral speeds (ours)"
 
     def weights(self, pairs: PairGeometry) -> np.ndarray:

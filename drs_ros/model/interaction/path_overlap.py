@@ -22,7 +22,9 @@ Parameters: the prediction horizon tau (s) and the fade-out width delta (m).
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from dataclasses import dataclass
+from typing import ClassVar
 
 import numpy as np
 
@@ -68,7 +70,7 @@ class PathOverlapInteraction(InteractionVariant):
     # is seen within 6 s of its start; 0 keeps only what overlaps now. delta: a car in the next lane leaves
     # about 1.9 m of lateral clearance (3.75 m lanes, 1.85 m cars), so a gate fading out over up to 1.5 m
     # never reaches parallel traffic, and 0.05 m is a hard cut.
-    bounds = {"tau": (0.0, 6.0), "delta": (0.05, 1.5)}
+    bounds: ClassVar[Mapping[str, tuple[float, float]]] = {"tau": (0.0, 6.0), "delta": (0.05, 1.5)}
     bounds_source = "lane-change durations (Toledo and Zohar 2007) and lane widths (ours)"
 
     def weights(self, pairs: PairGeometry) -> np.ndarray:

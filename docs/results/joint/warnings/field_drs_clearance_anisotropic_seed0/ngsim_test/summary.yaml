@@ -1,0 +1,12 @@
+source: ../shared/data/ngsim_i80/i80_pairs.parquet
+samples: 14159
+vehicle_hours: 0.3933
+drs_parameters: docs/results/joint/levels/field_drs_clearance_anisotropic_seed0.yaml
+idm_parameters: config/idm_ngsim.yaml
+level_thresholds:
+- -8.7
+- -8.75
+- -8.9
+split: test
+units: 28
+dt_s: 0.10000000000000142

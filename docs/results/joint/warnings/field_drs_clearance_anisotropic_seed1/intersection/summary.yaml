@@ -1,0 +1,12 @@
+source: scenarios/intersection/tracks.csv.gz
+samples: 70860
+vehicle_hours: 1.9683
+drs_parameters: docs/results/joint/levels/field_drs_clearance_anisotropic_seed1.yaml
+idm_parameters: config/idm_ngsim.yaml
+level_thresholds:
+- -8.9
+- -8.95
+- -9.0
+split: all
+units: 4801
+dt_s: 0.09999999999999787

@@ -1,0 +1,12 @@
+source: scenarios/merge_w99/tracks.csv.gz
+samples: 62582
+vehicle_hours: 1.7384
+drs_parameters: docs/results/joint/levels/field_drs_clearance_lane_relative_seed1.yaml
+idm_parameters: config/idm_ngsim.yaml
+level_thresholds:
+- -1.4
+- -3.4
+- -3.45
+split: all
+units: 1801
+dt_s: 0.09999999999999787

@@ -1,0 +1,12 @@
+source: ../shared/data/fhwa_stol_pairs
+samples: 5744
+vehicle_hours: 0.1596
+drs_parameters: docs/results/joint/levels/field_drs_clearance_path_overlap_seed1.yaml
+idm_parameters: config/idm_ngsim.yaml
+level_thresholds:
+- -4.5
+- -8.95
+- -9.0
+split: test
+units: 29
+dt_s: 0.09999999999999964

@@ -1,0 +1,12 @@
+source: scenarios/merge_w99/tracks.csv.gz
+samples: 62582
+vehicle_hours: 1.7384
+drs_parameters: docs/results/joint/levels/field_drs_clearance_path_overlap_seed1.yaml
+idm_parameters: config/idm_ngsim.yaml
+level_thresholds:
+- -4.5
+- -8.95
+- -9.0
+split: all
+units: 1801
+dt_s: 0.09999999999999787

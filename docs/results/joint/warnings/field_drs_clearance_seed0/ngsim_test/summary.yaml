@@ -1,0 +1,12 @@
+source: ../shared/data/ngsim_i80/i80_pairs.parquet
+samples: 14159
+vehicle_hours: 0.3933
+drs_parameters: docs/results/joint/levels/field_drs_clearance_seed0.yaml
+idm_parameters: config/idm_ngsim.yaml
+level_thresholds:
+- -3.15
+- -3.3
+- -3.4
+split: test
+units: 28
+dt_s: 0.10000000000000142

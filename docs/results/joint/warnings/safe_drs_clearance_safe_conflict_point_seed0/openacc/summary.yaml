@@ -1,0 +1,12 @@
+source: bags/openacc_platoon
+samples: 99200
+vehicle_hours: 2.7556
+drs_parameters: docs/results/joint/levels/safe_drs_clearance_safe_conflict_point_seed0.yaml
+idm_parameters: config/idm_ngsim.yaml
+level_thresholds:
+- -2.6
+- -3.8
+- -5.2
+split: all
+units: 19840
+dt_s: 0.10000000000000853

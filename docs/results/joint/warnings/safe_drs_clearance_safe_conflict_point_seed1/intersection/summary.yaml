@@ -1,0 +1,12 @@
+source: scenarios/intersection/tracks.csv.gz
+samples: 70860
+vehicle_hours: 1.9683
+drs_parameters: docs/results/joint/levels/safe_drs_clearance_safe_conflict_point_seed1.yaml
+idm_parameters: config/idm_ngsim.yaml
+level_thresholds:
+- -2.75
+- -4.05
+- -5.25
+split: all
+units: 4801
+dt_s: 0.09999999999999787

@@ -1,0 +1,12 @@
+source: bags/sumo_highway (test windows)
+samples: 7927
+vehicle_hours: 0.2202
+drs_parameters: docs/results/joint/levels/safe_drs_clearance_safe_conflict_point_seed1.yaml
+idm_parameters: config/idm_ngsim.yaml
+level_thresholds:
+- -2.75
+- -4.05
+- -5.25
+split: test
+units: 300
+dt_s: 0.09999999999999787

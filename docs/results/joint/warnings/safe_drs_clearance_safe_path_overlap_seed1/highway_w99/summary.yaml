@@ -1,0 +1,12 @@
+source: scenarios/highway_w99/tracks.csv.gz
+samples: 58539
+vehicle_hours: 1.6261
+drs_parameters: docs/results/joint/levels/safe_drs_clearance_safe_path_overlap_seed1.yaml
+idm_parameters: config/idm_ngsim.yaml
+level_thresholds:
+- -4.05
+- -6.75
+- -9.0
+split: all
+units: 1801
+dt_s: 0.09999999999999787

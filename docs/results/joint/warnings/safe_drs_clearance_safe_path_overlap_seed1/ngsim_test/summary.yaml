@@ -1,0 +1,12 @@
+source: ../shared/data/ngsim_i80/i80_pairs.parquet
+samples: 14159
+vehicle_hours: 0.3933
+drs_parameters: docs/results/joint/levels/safe_drs_clearance_safe_path_overlap_seed1.yaml
+idm_parameters: config/idm_ngsim.yaml
+level_thresholds:
+- -4.05
+- -6.75
+- -9.0
+split: test
+units: 28
+dt_s: 0.10000000000000142
