@@ -32,8 +32,8 @@
   <exec_depend>python3-scipy</exec_depend>
   <exec_depend>python3-matplotlib</exec_depend>
   <exec_depend>python3-tqdm</exec_depend>
-  <!-- rosbags, mcap, mcap-ros2-support and dask[distributed] (batch work) have no rosdep keys here:
-       pip install . (setup.py) installs them. -->
+  <!-- rosbags, mcap, mcap-ros2-support, dask[distributed] (batch work) and asn1tools, pymap3d (V2X, the v2x
+       extra) have no rosdep keys here: pip install . (setup.py) installs them. -->
 
   <test_depend>python3-pytest</test_depend>
 

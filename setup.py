@@ -15,6 +15,8 @@ RUNTIME = [
 ROS = ["ros-jazzy-rclpy>=7.1.6,<8", "ros-jazzy-rmw-fastrtps-cpp>=8.4.3,<9", "ros-jazzy-common-interfaces>=5.3.6,<6",
        "ros-jazzy-ament-index-python>=1.8.1,<2"]
 TEST = ["pytest>=9.2.0,<10", "hypothesis>=6.170.15,<7", "ruff==0.17.5", "mypy==2.4.1"]
+# V2X: ETSI CAM/DENM in unaligned PER (drs_ros.v2x, v2x_bridge) and the site frame's geodesy.
+V2X = ["asn1tools>=0.169.0,<0.170", "pymap3d>=3.2.0,<4"]
 # Real SUMO for bench/vs_sumo.py and its test.
 SUMO = ["libsumo>=1.28.0,<1.29", "eclipse-sumo>=1.28.0,<1.29"]
 
@@ -23,7 +25,8 @@ setup(
     version="0.1.0",
     packages=find_packages(include=["drs_ros", "drs_ros.*", "msg_adapters", "msg_adapters.*"]),
     # The interface packages' sources: rosbags reads the .msg files, msg_adapters.interfaces.build builds them.
-    package_data={"msg_adapters.interfaces": ["*.cmake", "*/package.xml", "*/CMakeLists.txt", "*/msg/*.msg"]},
+    package_data={"msg_adapters.interfaces": ["*.cmake", "*/package.xml", "*/CMakeLists.txt", "*/msg/*.msg"],
+                  "drs_ros.v2x": ["asn1/*.asn"]},
     data_files=[
         ("share/ament_index/resource_index/packages", [f"resource/{PACKAGE}"]),
         (f"share/{PACKAGE}", ["package.xml"]),
@@ -32,7 +35,7 @@ setup(
         *[(f"share/{PACKAGE}/{bag.rstrip('/')}", sorted(glob(f"{bag}*"))) for bag in sorted(glob("bags/*/"))],
     ],
     install_requires=["setuptools", *RUNTIME],
-    extras_require={"ros": ROS, "test": TEST, "sumo": SUMO},
+    extras_require={"ros": ROS, "test": TEST, "sumo": SUMO, "v2x": V2X},
     zip_safe=True,
     maintainer="drs_ros maintainers",
     maintainer_email="drs-ros@example.org",
@@ -47,6 +50,7 @@ setup(
             "drs_bag = drs_ros.cli.bag:cli",
             "risk_node = drs_ros.node:cli",
             "risk_lifecycle_node = drs_ros.node:lifecycle_cli",
+            "v2x_bridge = drs_ros.v2x_bridge:cli",
             "drs_demo = drs_ros.cli.demo:cli",
             "drs_calibrate = drs_ros.cli.calibrate:cli",
         ],

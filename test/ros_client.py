@@ -8,7 +8,8 @@ Steps (objects): ``{"set": {NAME: VALUE}}`` sets parameters in one request (resu
 waits for a /diagnostics status whose integer values are at least MIN and prints all its values;
 ``{"risk": N}`` waits for N /drs/risk messages and prints their point counts and stamps; ``{"graph": NODE}`` prints the
 topics NODE (a fully qualified name, ``/drs/risk_node``) publishes and subscribes to and the services it offers;
-``{"matched": [TOPIC, ...]}`` waits until each topic has a publisher and a subscriber other than this client;
+``{"matched": [TOPIC, ...]}`` waits until each topic has a publisher and a subscriber other than this client
+(``TOPIC=N``: N subscribers);
 ``{"lifecycle": TRANSITION}`` asks the (lifecycle) node for a transition (configure, activate, deactivate,
 cleanup, active_shutdown, ...) and prints whether it succeeded; ``{"state": true}`` prints its state;
 ``{"spin": S}`` takes messages for S seconds. Every wait ends after
@@ -140,10 +141,12 @@ class Client:
             return [sum(1 for i in infos(topic) if i.node_name != me) for infos in
                     (self.node.get_publishers_info_by_topic, self.node.get_subscriptions_info_by_topic)]
 
+        wanted = {t.split("=")[0]: int(t.split("=")[1]) if "=" in t else 1 for t in topics}
         deadline = time.monotonic() + TIMEOUT_S
-        while not all(min(counts(t)) >= 1 for t in topics) and time.monotonic() < deadline:
+        while (not all(counts(t)[0] >= 1 and counts(t)[1] >= n for t, n in wanted.items())
+               and time.monotonic() < deadline):
             rclpy.spin_once(self.node, timeout_sec=0.1)
-        return {"matched": {t: counts(t) for t in topics}}
+        return {"matched": {t: counts(t) for t in wanted}}
 
     def wait_risk(self, n: int) -> dict:
         deadline = time.monotonic() + TIMEOUT_S

@@ -123,7 +123,7 @@ def test_declared_dependencies_agree_with_the_pins():
     namespace: dict = {}
     source = (ROOT / "setup.py").read_text()
     exec(source[:source.index("setup(")].replace("from setuptools import find_packages, setup", ""), namespace)
-    for spec in namespace["RUNTIME"] + namespace["ROS"] + namespace["TEST"] + namespace["SUMO"]:
+    for spec in namespace["RUNTIME"] + namespace["ROS"] + namespace["TEST"] + namespace["SUMO"] + namespace["V2X"]:
         req = Requirement(spec)
         assert req.name.lower() in pins, f"{req.name} is declared in setup.py but not pinned in requirements.txt"
         assert req.specifier.contains(pins[req.name.lower()]), (spec, pins[req.name.lower()])
@@ -133,8 +133,8 @@ def test_declared_dependencies_agree_with_the_pins():
             "scipy"} <= declared
 
 
-SCRIPTS = ("risk_node", "risk_lifecycle_node", "drs_bag", "drs_assess", "drs_simulate", "drs_pairs", "drs_demo",
-           "drs_calibrate")
+SCRIPTS = ("risk_node", "risk_lifecycle_node", "v2x_bridge", "drs_bag", "drs_assess", "drs_simulate", "drs_pairs",
+           "drs_demo", "drs_calibrate")
 
 
 @requires_netns

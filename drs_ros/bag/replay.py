@@ -83,6 +83,7 @@ class ReplaySummary:
     rejected: dict[str, int] = field(default_factory=dict)
     withheld: int = 0           # vehicle rows not written: advice resting on estimator warm-up transients
     conflicts: dict[str, int] = field(default_factory=dict)   # events by type, and those dropped (max_open)
+    denm: dict[str, int] = field(default_factory=dict)        # DENMs by action (with a V2X origin)
     time_offset_s: float | None = None      # added to the source's times at conversion (None: not recorded)
     duration_s: float = 0.0
     wall_s: float = 0.0
@@ -101,6 +102,7 @@ class ReplaySummary:
             "vehicles": self.vehicles, "rows": self.rows, "levels": self.level_counts,
             "min_ttc_s": None if not np.isfinite(self.min_ttc_s) else round(float(self.min_ttc_s), 3),
             "rejected": self.rejected, "withheld_estimating": self.withheld, "conflicts": self.conflicts,
+            **({"denm": self.denm} if self.denm else {}),
             "time_offset_s": self.time_offset_s, "duration_s": round(self.duration_s, 3),
             "wall_s": round(self.wall_s, 3), "frames_per_s": round(self.frames_per_s, 1),
             "x_realtime": round(self.x_realtime, 1),
@@ -127,7 +129,8 @@ def replay_bag(bag_path: str | Path, out: str | Path, config: ParameterFile, roa
                markers: bool = False, input_format: str | None = None, frame_id: str = "map",
                progress: Callable[[Iterable, int], Iterable] | None = None,
                batch_frames: int = BATCH_FRAMES, conflicts: ConflictSettings | None = None,
-               ssam: bool = False, figures: bool = False, with_conflicts: bool = True) -> ReplaySummary:
+               ssam: bool = False, figures: bool = False, with_conflicts: bool = True,
+               denm: Any = None) -> ReplaySummary:
     """Assess every input frame of a bag and write an output bag plus a table and a summary.
 
     The output bag has ``/drs/risk`` (PointCloud2, same header as each input
@@ -156,6 +159,8 @@ def replay_bag(bag_path: str | Path, out: str | Path, config: ParameterFile, roa
         figures: Also draw ``conflicts.png`` (needs matplotlib).
         with_conflicts: Extract the conflict events (``False``: no ``conflicts.csv``; the extraction is most of
             a replay's time, docs/conflicts.md).
+        denm: A :class:`drs_ros.v2x.DenmService`: also write ``denm.jsonl``, the DENMs ``v2x_bridge`` sends for
+            the conflicts (docs/v2x.md); the warnings still active after the last frame are cancelled at it.
 
     Raises:
         BagError: Missing bag or topic, wrong topic type, ``out`` exists, ``batch_frames`` < 1.
@@ -164,6 +169,8 @@ def replay_bag(bag_path: str | Path, out: str | Path, config: ParameterFile, roa
         raise BagError(f"batch_frames must be >= 1, got {batch_frames}")
     if not with_conflicts and (ssam or figures):
         raise BagError("--ssam and --figures need the conflict events (drop --no-conflicts)")
+    if not with_conflicts and denm is not None:
+        raise BagError("--v2x-origin (the DENMs of the conflicts) needs the conflict events (drop --no-conflicts)")
     summary = ReplaySummary(str(bag_path))
     with read_bag(bag_path) as bag:
         input_format = input_format or _objects_format(bag)
@@ -180,7 +187,7 @@ def replay_bag(bag_path: str | Path, out: str | Path, config: ParameterFile, roa
             if markers:
                 writer.add_topic(RISK_MARKERS_TOPIC)
             output = _Output(writer, config, road, markers, frame_id, summary,
-                             ConflictTracker(conflicts) if with_conflicts else None, ssam, figures)
+                             ConflictTracker(conflicts) if with_conflicts else None, ssam, figures, denm)
             messages: Iterable = bag.messages([topic], clouds_direct=True)
             if progress is not None:
                 messages = progress(messages, info.count)
@@ -218,8 +225,11 @@ class _Output:
     """Assesses batches of input frames and writes each frame's risk, as it comes, then the tables."""
 
     def __init__(self, writer: Any, config: ParameterFile, road: Road | None, markers: bool, frame_id: str,
-                 summary: ReplaySummary, tracker: ConflictTracker | None, ssam: bool, figures: bool) -> None:
+                 summary: ReplaySummary, tracker: ConflictTracker | None, ssam: bool, figures: bool,
+                 denm: Any = None) -> None:
         self.writer, self.config, self.road, self.markers = writer, config, road, markers
+        self.denm = denm
+        self.denms: list[Any] = []
         self.frame_id, self.summary, self.tracker, self.ssam = frame_id, summary, tracker, ssam
         self.events: list[Conflict] = []
         self.lanes: list[np.ndarray] | None = [] if figures else None     # for the figure's time-space panels
@@ -252,7 +262,12 @@ class _Output:
                               risk_to_markers(risk, frame, item.stamp_ns, header_frame, self.types))
         self.times.append(item.stamp_ns / NS_PER_S)
         if self.tracker is not None:
-            self.events.extend(self.tracker.update(item.stamp_ns / NS_PER_S, frame, risk).closed)
+            tick = self.tracker.update(item.stamp_ns / NS_PER_S, frame, risk)
+            self.events.extend(tick.closed)
+            if self.denm is not None:      # the positions v2x_bridge reads off the /drs/risk message
+                positions = dict(zip(risk.id.tolist(), zip(risk.x.tolist(), risk.y.tolist(), strict=True),
+                                     strict=True))
+                self.denms.extend(self.denm.update(tick.t, tick.open, tick.closed, positions))
         self.risks.append(risk)
         self.speeds.append(frame.v)
         self.ids.append(frame.id)
@@ -280,6 +295,12 @@ class _Output:
         assert self.tracker is not None
         summary = self.summary
         self.events.extend(self.tracker.finish())
+        if self.denm is not None:
+            from drs_ros.v2x.log import DENM_LOG_NAME, write_denm_log
+
+            self.denms.extend(self.denm.finish(self.times[-1]))
+            write_denm_log(self.denms, path / DENM_LOG_NAME)
+            summary.denm = dict(self.denm.sent)
         conflicts = conflict_table(self.events)
         write_table(conflicts, path / CONFLICTS_NAME)
         if self.ssam:

@@ -85,11 +85,11 @@ def _replay(args) -> int:
                          input_format=args.input_format, frame_id=args.frame_id, batch_frames=args.batch_frames,
                          progress=lambda it, total: progress(it, total=total, desc="replaying", unit="frame"),
                          conflicts=_conflict_settings(args), ssam=args.ssam, figures=args.figures,
-                         with_conflicts=not args.no_conflicts)
+                         with_conflicts=not args.no_conflicts, denm=_denm_service(args))
     m = summary.to_mapping()
     print(f"{PROG}: {m['frames']} frames ({m['frames_skipped']} skipped), {m['vehicles']} vehicles, "
           f"{m['rows']} rows -> {args.out}\nlevels: {m['levels']}\nmin TTC: {m['min_ttc_s']} s\n"
-          f"conflicts: {m['conflicts']}\n"
+          f"conflicts: {m['conflicts']}\n" + (f"DENMs: {m['denm']}\n" if "denm" in m else "") +
           f"speed: {m['frames_per_s']} frames/s ({m['x_realtime']}x real time)")
     return 0
 
@@ -97,6 +97,16 @@ def _replay(args) -> int:
 def _conflict_settings(args) -> ConflictSettings:
     ttc, drac, pet = args.conflict_thresholds
     return ConflictSettings(ttc=ttc, drac=drac, pet=pet, hold_s=args.conflict_hold)
+
+
+def _denm_service(args) -> object:
+    """The DENMs of ``--v2x-origin`` (the v2x extra), as v2x_bridge's parameters make them; else ``None``."""
+    from drs_ros.v2x import DenmService, DenmSettings, SiteFrame
+
+    if args.v2x_origin is None:
+        return None
+    return DenmService(SiteFrame.parse(args.v2x_origin),
+                       DenmSettings(args.v2x_station_id, args.denm_min_level, args.transmission_interval))
 
 
 def _play(args) -> int:
@@ -215,6 +225,15 @@ def main(argv: Sequence[str] | None = None) -> int:
                    "extraction takes most of a replay's time (docs/conflicts.md)")
     p.add_argument("--figures", action="store_true", help="also draw conflicts.png: a time-space diagram per lane "
                    "with the conflicts marked, and the distribution of minimum TTC")
+    p.add_argument("--v2x-origin", default=None, metavar="LAT,LON",
+                   help="also write denm.jsonl: the DENMs v2x_bridge sends for the conflicts, positions placed "
+                        "around this site origin (degree; docs/v2x.md; the v2x extra)")
+    p.add_argument("--v2x-station-id", type=int, default=1, metavar="ID",
+                   help="the roadside unit's station ID in the DENMs (v2x_bridge's station_id, default 1)")
+    p.add_argument("--denm-min-level", type=int, default=3, choices=(1, 2, 3),
+                   help="lowest level of the road user at risk that warns (v2x_bridge's denm_min_level, default 3)")
+    p.add_argument("--transmission-interval", type=float, default=1.0, metavar="S",
+                   help="seconds between a DENM's updates (v2x_bridge's transmission_interval, default 1)")
     p.set_defaults(func=_replay)
 
     p = sub.add_parser("play", help="publish a bag (rclpy)", description="Publish the recorded messages as "

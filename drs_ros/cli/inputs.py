@@ -25,7 +25,10 @@ FORMAT_HELP = """input formats:
            vx/vy, or estimated from positions); time in s, ms, us or frames
            (--time-unit, --dt); class numbers or names
   openacc  OpenACC platoon (Time, Speed1..N, IVS1..N-1), 4.5 m x 1.8 m cars assumed
-  scene    the project's scene CSV (t,id,x,y,yaw,v,a,length,width[,lane,cls])"""
+  scene    the project's scene CSV (t,id,x,y,yaw,v,a,length,width[,lane,cls])
+  cam      a recorded CAM log (JSON lines {"t": reception time in s, "uper":
+           "hex"}), with --v2x-origin LAT,LON: the stations as v2x_bridge
+           publishes them (docs/v2x.md)"""
 
 
 def add_input_options(ap: argparse.ArgumentParser) -> None:
@@ -45,6 +48,8 @@ def add_input_options(ap: argparse.ArgumentParser) -> None:
     ap.add_argument("--time-unit", default=None, choices=("s", "ms", "us", "frame"),
                     help="unit of the time column (csv; frame: a frame index, with --dt)")
     ap.add_argument("--dt", type=float, default=None, metavar="S", help="seconds per frame (csv, --time-unit frame)")
+    ap.add_argument("--v2x-origin", default=None, metavar="LAT,LON",
+                    help="site origin (degree) the CAM positions are placed around (cam)")
     ap.add_argument("--road", type=Path, default=None, metavar="YAML",
                     help="road file of the recording (restriction lines), replacing what the format has (highd: "
                          "its lane markings; the other formats have none)")
@@ -59,7 +64,7 @@ def load_input(args: argparse.Namespace) -> Any:
     from drs_ros.data.readers import load_recording
 
     recording = load_recording(args.format, args.inputs, args.rate_hz, args.mapping, column_overrides(args.column),
-                               args.units, args.location, args.time_unit, args.dt, args.period)
+                               args.units, args.location, args.time_unit, args.dt, args.period, args.v2x_origin)
     return with_road(recording, args.road)
 
 

@@ -11,7 +11,7 @@ from drs_ros.data.tables import header_fields
 from drs_ros.data.tracks import Recording, recording_from_tracks, resample
 from drs_ros.model import Pair
 
-FORMATS = ("highd", "ngsim", "csv", "openacc", "scene")
+FORMATS = ("highd", "ngsim", "csv", "openacc", "scene", "cam")
 # What drs_pairs writes beside its pair CSVs.
 PAIRS_SUMMARY = "summary.csv"
 PAIRS_SUMMARY_COLUMNS = ("pair", "follower_id", "leader_id", "lane", "t_start", "t_end", "duration", "steps")
@@ -44,7 +44,7 @@ def layout_signatures() -> tuple[tuple[set[str], str, str], ...]:
 def load_recording(fmt: str, inputs: Sequence[str | Path], rate_hz: float | None = 10.0,
                    mapping: str | Path | None = None, columns: Mapping[str, str] | None = None,
                    units: str | None = None, location: str | None = None, time_unit: str | None = None,
-                   dt: float | None = None, period: int | None = None) -> Recording:
+                   dt: float | None = None, period: int | None = None, origin: str | None = None) -> Recording:
     """Read a dataset as a recording.
 
     Args:
@@ -61,17 +61,38 @@ def load_recording(fmt: str, inputs: Sequence[str | Path], rate_hz: float | None
             periods are laid end to end in time.
         time_unit, dt: The time column's unit (``s``, ``ms``, ``us`` or ``frame`` with ``dt`` seconds per
             frame), replacing the mapping's (``csv`` only).
+        origin: The site origin ``LAT,LON`` (degree) the CAM positions are placed around (``cam`` only).
 
     Raises:
         DataError: On an unknown format, a wrong number of inputs, or any read error.
     """
     try:
+        if fmt == "cam" or origin is not None:
+            return _load_cam_log(fmt, inputs, rate_hz, origin)
         return _load_recording(fmt, inputs, rate_hz, mapping, columns, units, location, time_unit, dt, period)
     except DataError as exc:
         hint = layout_hint(inputs[0], fmt, bool(mapping or columns)) if inputs else ""
         if not hint:
             raise
         raise DataError(f"{exc}; {hint}") from None
+
+
+def _load_cam_log(fmt: str, inputs: Sequence[str | Path], rate_hz: float | None, origin: str | None) -> Recording:
+    """A recorded CAM log (``drs_ros.v2x.log``); it needs the ``v2x`` extra and the site origin."""
+    if fmt != "cam":
+        raise DataError("--v2x-origin applies to --format cam only")
+    if origin is None:
+        raise DataError("--format cam needs --v2x-origin LAT,LON: the site origin the CAM positions are placed "
+                        "around (the map frame's origin)")
+    if len(inputs) != 1:
+        raise DataError(f"format cam takes exactly one input file, got {len(inputs)}")
+    from drs_ros.v2x import SiteFrame, V2XError
+    from drs_ros.v2x.log import read_cam_log
+
+    try:
+        return read_cam_log(inputs[0], SiteFrame.parse(origin), rate_hz)
+    except V2XError as exc:
+        raise DataError(str(exc)) from None
 
 
 def layout_hint(path: str | Path, fmt: str, mapped: bool) -> str:

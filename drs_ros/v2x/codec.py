@@ -1,0 +1,82 @@
+"""CAM and DENM in unaligned PER (asn1tools, the modules of ``asn1/``), and the BTP-B header.
+
+The ASN.1 modules are this package's own transcription of the standards (``asn1/*.asn``); they are compiled
+once per process, on first use.
+"""
+
+from __future__ import annotations
+
+import functools
+import struct
+from pathlib import Path
+from typing import Any
+
+from drs_ros.v2x.errors import V2XError, require_extra
+
+ASN1_DIR = Path(__file__).with_name("asn1")
+PROTOCOL_VERSION = 2          # ITS-Container version 2: CAM EN 302 637-2 V1.4.1, DENM EN 302 637-3 V1.3.1
+MESSAGE_ID = {"denm": 1, "cam": 2}
+# BTP-B (EN 302 636-5-1): destination port and destination port info, 2 bytes each; the well-known ports.
+BTP_B = struct.Struct(">HH")
+BTP_PORT = {"cam": 2001, "denm": 2002}
+
+
+@functools.cache
+def _database() -> Any:
+    return require_extra("asn1tools").compile_files(sorted(str(p) for p in ASN1_DIR.glob("*.asn")), "uper")
+
+
+def _errors() -> tuple[type[Exception], ...]:
+    asn1tools = require_extra("asn1tools")
+    return asn1tools.EncodeError, asn1tools.DecodeError, asn1tools.ConstraintsError
+
+
+def encode(pdu: str, value: dict[str, Any]) -> bytes:
+    """``value`` (asn1tools' Python form) as the UPER bytes of ``pdu`` (``CAM`` or ``DENM``).
+
+    Raises: V2XError on a value outside the type.
+    """
+    try:
+        return bytes(_database().encode(pdu, value, check_constraints=True))
+    except _errors() as exc:
+        raise V2XError(f"cannot encode {pdu}: {exc}") from None
+
+
+def decode(pdu: str, data: bytes) -> dict[str, Any]:
+    """The value of UPER bytes of ``pdu``.
+
+    Raises: V2XError on bytes that are not one.
+    """
+    errors: tuple[type[Exception], ...] = (*_errors(), ValueError, IndexError)
+    try:
+        return dict(_database().decode(pdu, data, check_constraints=True))
+    except errors as exc:
+        raise V2XError(f"not a {pdu}: {exc}") from None
+
+
+def header(data: bytes) -> dict[str, int]:
+    """The ITS PDU header (protocol version, message ID, station ID) at the start of any ITS message.
+
+    Raises: V2XError on fewer than its 6 bytes.
+    """
+    if len(data) < 6:
+        raise V2XError(f"{len(data)} bytes are too few for an ITS PDU header (6)")
+    return dict(_database().decode("ItsPduHeader", data[:6]))
+
+
+def with_btp(message: str, data: bytes) -> bytes:
+    """``data`` behind a BTP-B header to the message's well-known port."""
+    return BTP_B.pack(BTP_PORT[message], 0) + data
+
+
+def without_btp(message: str, datagram: bytes) -> bytes:
+    """The payload behind a BTP-B header.
+
+    Raises: V2XError on a datagram too short for one, or to another port than the message's.
+    """
+    if len(datagram) < BTP_B.size:
+        raise V2XError(f"{len(datagram)} bytes are too few for a BTP-B header")
+    port, _ = BTP_B.unpack_from(datagram)
+    if port != BTP_PORT[message]:
+        raise V2XError(f"BTP-B destination port {port}, not the {message.upper()} port {BTP_PORT[message]}")
+    return datagram[BTP_B.size:]

@@ -1,0 +1,180 @@
+"""Decentralized Environmental Notification Messages (EN 302 637-3 V1.3.1) for conflicts: the roadside unit's
+collision-risk warnings.
+
+:class:`DenmService` turns the conflict events of successive assessed frames (:mod:`drs_ros.conflicts`)
+into DENMs, the same in ``v2x_bridge`` and in ``drs_bag replay --v2x-origin``:
+
+- a conflict whose ego (the road user at risk) has reached ``min_level`` gets a **new** DENM with its own
+  ``actionID`` (the roadside unit's station ID and the next sequence number, modulo 65 536);
+- while the conflict lasts, an **update** (same ``actionID``, new ``referenceTime``, the ego's position) every
+  ``transmission_interval`` of frame time;
+- when it ends (closed, or gone from the open events), a **cancellation** (``termination: isCancellation``).
+
+Contents: cause ``collisionRisk`` (97), sub-cause by the conflict's type (rear_end: longitudinal, crossing:
+crossing, lane_change: lateral collision risk), event position = the ego's position in the frame, station
+type roadSideUnit, relevance distance ``relevance_distance``, traffic direction upstream for rear-end and
+lane-change conflicts (the traffic coming up behind the event) and all directions for crossing ones,
+information quality 1 + 2 x the ego's level (7 at critical), ``transmissionInterval`` and a
+``validityDuration`` of three intervals (at least 1 s), so receivers drop a warning whose updates stopped.
+Times are the frames' stamps as ``TimestampIts`` (:func:`drs_ros.v2x.units.timestamp_its`).
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass
+from typing import Any
+
+from drs_ros.conflicts import Conflict
+from drs_ros.v2x import codec, units
+from drs_ros.v2x.errors import V2XError
+from drs_ros.v2x.site import SiteFrame
+
+CAUSE_COLLISION_RISK = 97
+SUB_CAUSE = {"rear_end": 1, "crossing": 2, "lane_change": 3}     # CollisionRiskSubCauseCode
+STATION_TYPE_ROAD_SIDE_UNIT = 15
+RELEVANCE_DISTANCES = ("lessThan50m", "lessThan100m", "lessThan200m", "lessThan500m", "lessThan1000m",
+                       "lessThan5km", "lessThan10km", "over10km")
+ACTIONS = ("new", "update", "cancel")
+SEQUENCE_MODULUS = 65536
+# A frame this close to the interval counts as due (stamps are rounded to the ns).
+INTERVAL_TOLERANCE_S = 1e-6
+
+
+@dataclass(frozen=True)
+class DenmSettings:
+    """Who sends, from which level, how often (module docstring)."""
+
+    station_id: int
+    min_level: int = 3
+    transmission_interval: float = 1.0      # s
+    relevance_distance: str = "lessThan200m"
+
+    def __post_init__(self) -> None:
+        if not 0 <= self.station_id < 2**32:
+            raise V2XError(f"station_id must be in 0..4294967295, got {self.station_id}")
+        if not 1 <= self.min_level <= 3:
+            raise V2XError(f"denm_min_level must be 1 (caution), 2 (warning) or 3 (critical), got {self.min_level}")
+        if not 0.001 <= self.transmission_interval <= 10.0:
+            raise V2XError(f"transmission_interval must be in 0.001..10 s, got {self.transmission_interval}")
+        if self.relevance_distance not in RELEVANCE_DISTANCES:
+            raise V2XError(f"relevance distance must be one of {', '.join(RELEVANCE_DISTANCES)}")
+
+    @property
+    def validity_s(self) -> int:
+        return max(1, math.ceil(3 * self.transmission_interval))
+
+
+@dataclass(frozen=True)
+class Denm:
+    """One DENM sent: the frame time ``t`` (s) that made it, its action, ``actionID`` sequence number, the
+    conflict's pair and the UPER bytes."""
+
+    t: float
+    action: str
+    sequence: int
+    ego_id: int
+    foe_id: int
+    uper: bytes
+
+    def to_row(self) -> dict[str, Any]:
+        """One line of ``denm.jsonl``."""
+        return {"t": self.t, "action": self.action, "sequence": self.sequence, "ego_id": self.ego_id,
+                "foe_id": self.foe_id, "uper": self.uper.hex()}
+
+
+@dataclass
+class _Active:
+    sequence: int
+    conflict: Conflict
+    detected: float
+    last_sent: float
+    position: tuple[float, float]
+
+
+class DenmService:
+    """DENMs of the conflicts of successive frames (module docstring)."""
+
+    def __init__(self, site: SiteFrame, settings: DenmSettings) -> None:
+        self.site, self.settings = site, settings
+        self._active: dict[tuple[int, int], _Active] = {}
+        self._next_sequence = 0
+        self.sent: dict[str, int] = dict.fromkeys(ACTIONS, 0)
+
+    @property
+    def active(self) -> int:
+        return len(self._active)
+
+    def update(self, t: float, open_events: Sequence[Conflict], closed: Sequence[Conflict],
+               positions: Mapping[int, tuple[float, float]]) -> list[Denm]:
+        """The DENMs of one frame at ``t`` (s): its open and just-closed conflicts and the positions (m, site
+        frame) of the frame's assessed road users by id."""
+        out: list[Denm] = []
+        for ev in closed:
+            out.extend(self._cancel((ev.ego_id, ev.foe_id), t, positions))
+        still_open = {(ev.ego_id, ev.foe_id) for ev in open_events}
+        for key in [key for key in self._active if key not in still_open]:
+            out.extend(self._cancel(key, t, positions))
+        for ev in open_events:
+            key = (ev.ego_id, ev.foe_id)
+            active = self._active.get(key)
+            if active is None and ev.max_level >= self.settings.min_level:
+                active = self._active[key] = _Active(self._next_sequence, ev, t, t, (ev.ego_x, ev.ego_y))
+                self._next_sequence = (self._next_sequence + 1) % SEQUENCE_MODULUS
+                out.append(self._send(active, "new", t, positions))
+            elif active is not None:
+                active.conflict = ev
+                if t - active.last_sent >= self.settings.transmission_interval - INTERVAL_TOLERANCE_S:
+                    out.append(self._send(active, "update", t, positions))
+        return out
+
+    def finish(self, t: float) -> list[Denm]:
+        """Cancel every warning still active (the sender stops)."""
+        return [denm for key in list(self._active) for denm in self._cancel(key, t, {})]
+
+    def _cancel(self, key: tuple[int, int], t: float, positions: Mapping[int, tuple[float, float]]) -> list[Denm]:
+        active = self._active.pop(key, None)
+        return [] if active is None else [self._send(active, "cancel", t, positions)]
+
+    def _send(self, active: _Active, action: str, t: float, positions: Mapping[int, tuple[float, float]]) -> Denm:
+        ev = active.conflict
+        active.position = positions.get(ev.ego_id, active.position)
+        active.last_sent = t
+        self.sent[action] += 1
+        uper = codec.encode("DENM", self._value(active, action, t))
+        return Denm(t, action, active.sequence, ev.ego_id, ev.foe_id, uper)
+
+    def _latitude_longitude(self, position: tuple[float, float]) -> dict[str, int]:
+        """The ETSI latitude and longitude of a site-frame position; *unavailable* where it is not known (an
+        event whose ego was never in a frame with a position)."""
+        if not all(math.isfinite(c) for c in position):
+            return {"latitude": units.UNAVAILABLE["latitude"], "longitude": units.UNAVAILABLE["longitude"]}
+        lat, lon = self.site.to_geodetic(*position)
+        return {"latitude": units.degrees_to_etsi(float(lat)), "longitude": units.degrees_to_etsi(float(lon))}
+
+    def _value(self, active: _Active, action: str, t: float) -> dict[str, Any]:
+        s, ev = self.settings, active.conflict
+        management: dict[str, Any] = {
+            "actionID": {"originatingStationID": s.station_id, "sequenceNumber": active.sequence},
+            "detectionTime": units.timestamp_its(active.detected), "referenceTime": units.timestamp_its(t),
+            "eventPosition": {**self._latitude_longitude(active.position),
+                              "positionConfidenceEllipse": {"semiMajorConfidence": 4095, "semiMinorConfidence": 4095,
+                                                            "semiMajorOrientation": 3601},
+                              "altitude": {"altitudeValue": 800001, "altitudeConfidence": "unavailable"}},
+            "relevanceDistance": s.relevance_distance,
+            "relevanceTrafficDirection": "allTrafficDirections" if ev.type == "crossing" else "upstreamTraffic",
+            "validityDuration": s.validity_s,
+            "transmissionInterval": round(1000 * s.transmission_interval),
+            "stationType": STATION_TYPE_ROAD_SIDE_UNIT,
+        }
+        denm: dict[str, Any] = {"management": management}
+        if action == "cancel":
+            management["termination"] = "isCancellation"
+        else:
+            denm["situation"] = {"informationQuality": min(7, 1 + 2 * int(ev.max_level)),
+                                 "eventType": {"causeCode": CAUSE_COLLISION_RISK,
+                                               "subCauseCode": SUB_CAUSE.get(ev.type, 0)}}
+            denm["location"] = {"traces": [[]]}
+        return {"header": {"protocolVersion": codec.PROTOCOL_VERSION, "messageID": codec.MESSAGE_ID["denm"],
+                           "stationID": s.station_id}, "denm": denm}

@@ -1,0 +1,388 @@
+"""V2X: the ASN.1 wire format against encodings worked out by hand, ETSI units and times, CAM -> objects,
+the DENM life cycle, every class of bad input, the offline path, and the live bridge on loopback."""
+
+from __future__ import annotations
+
+import json
+import math
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from drs_ros.conflicts import Conflict
+from drs_ros.v2x import (
+    CamReceiver,
+    DenmService,
+    DenmSettings,
+    SiteFrame,
+    V2XError,
+    VehicleState,
+    cam_value,
+    codec,
+    encode_cam,
+    units,
+)
+from test.netns import requires_netns, run_in_netns
+from test.v2x_peer import FOLLOWER, LEADER, SITE, closing_pair
+
+T0 = units.timestamp_its(1797600000.0)        # 2026-12-18, 5 leap seconds after the ITS epoch
+
+
+def _bits(fields: list[tuple[int, int]]) -> bytes:
+    """Fields (value, width) packed MSB first and padded with zeros to whole bytes, as UPER does."""
+    text = "".join(format(value, f"0{width}b") for value, width in fields)
+    assert all(len(format(v, "b")) <= w for v, w in fields)
+    text += "0" * (-len(text) % 8)
+    return int(text, 2).to_bytes(len(text) // 8, "big")
+
+
+def test_a_cam_is_the_bits_of_the_standard_worked_out_by_hand():
+    state = VehicleState(7, T0 + 123, 10.0, 5.0, 0.3, 20.0, -1.5, 4.5, 1.8)
+    value = cam_value(state, SITE)
+    pos = value["cam"]["camParameters"]["basicContainer"]["referencePosition"]
+    hf = value["cam"]["camParameters"]["highFrequencyContainer"][1]
+    heading = hf["heading"]["headingValue"]
+    # Widths from the constraints: (lo..hi) takes ceil(log2(hi - lo + 1)) bits, the value less lo.
+    expected = _bits([
+        (2, 8), (2, 8), (7, 32),                               # ItsPduHeader: version 2, messageID cam, station
+        ((T0 + 123) % 65536, 16),                              # generationDeltaTime (0..65535)
+        (0, 1), (0, 2),                                        # CamParameters: extension bit, 2 OPTIONALs absent
+        (0, 1), (5, 8),                                        # BasicContainer: extension bit, passengerCar
+        (pos["latitude"] + 900000000, 31), (pos["longitude"] + 1800000000, 32),
+        (4095, 12), (4095, 12), (3601, 12),                    # confidence ellipse unavailable
+        (800001 + 100000, 20), (15, 4),                        # altitude unavailable
+        (0, 1), (0, 1),                                        # CHOICE: extension bit, alternative 0 of 2
+        (0, 7),                                                # 7 OPTIONALs absent
+        (heading, 12), (127 - 1, 7),                           # heading (0..3601), confidence (1..127)
+        (2000, 14), (127 - 1, 7),                              # 20 m/s in 0.01 m/s, confidence
+        (0, 2),                                                # forward (3 values)
+        (45 - 1, 10), (4, 3),                                  # 4.5 m (1..1023), confidence unavailable (5 values)
+        (18 - 1, 6),                                           # 1.8 m (1..62)
+        (-15 + 160, 9), (102, 7),                              # -1.5 m/s^2 (-160..161), confidence (0..102)
+        (1023 + 1023, 11), (7, 3),                             # curvature unavailable
+        (0, 1), (2, 2),                                        # calculation mode: extension bit, unavailable
+        (32767 + 32766, 16), (8, 4),                           # yaw rate unavailable
+    ])
+    assert encode_cam(state, SITE) == expected
+    assert heading == round((90 - math.degrees(0.3)) * 10)
+    assert codec.header(expected) == {"protocolVersion": 2, "messageID": 2, "stationID": 7}
+
+
+def test_a_denm_cancellation_is_the_bits_of_the_standard_worked_out_by_hand():
+    service = DenmService(SITE, DenmSettings(station_id=9, transmission_interval=0.5))
+    ev = _conflict(max_level=3)
+    new, = service.update(1797600000.0, [ev], [], {FOLLOWER: (0.0, 0.0)})
+    cancel, = service.update(1797600000.1, [], [_closed(ev)], {FOLLOWER: (0.0, 0.0)})
+    detect, ref = units.timestamp_its(1797600000.0), units.timestamp_its(1797600000.1)
+    lat0, lon0 = units.degrees_to_etsi(SITE.lat), units.degrees_to_etsi(SITE.lon)
+    expected = _bits([
+        (2, 8), (1, 8), (9, 32),                               # header: version 2, messageID denm, station 9
+        (0, 3),                                                # situation, location, alacarte absent
+        (0, 1),                                                # ManagementContainer extension bit
+        (1, 1), (1, 1), (1, 1), (1, 1), (1, 1),                # termination, relevance x2, validity, interval
+        (9, 32), (0, 16),                                      # actionID: station 9, sequence 0
+        (detect, 42), (ref, 42),                               # TimestampIts (0..4398046511103): 42 bits
+        (0, 1),                                                # isCancellation (2 values)
+        (lat0 + 900000000, 31), (lon0 + 1800000000, 32), (4095, 12), (4095, 12), (3601, 12), (900001, 20), (15, 4),
+        (2, 3), (1, 2),                                        # lessThan200m (8 values), upstreamTraffic (4)
+        (2, 17),                                               # validity 2 s (0..86400)
+        (500 - 1, 14),                                         # transmissionInterval 500 ms (1..10000)
+        (15, 8),                                               # stationType roadSideUnit
+    ])
+    assert cancel.uper == expected
+    assert new.action == "new" and cancel.action == "cancel" and new.sequence == cancel.sequence == 0
+
+
+def test_timestamp_its_counts_the_leap_seconds_and_generation_time_wraps():
+    assert units.timestamp_its(1167609600.0) == 94694401000            # the standard's example: 2007-01-01
+    assert units.timestamp_its(units.ITS_EPOCH_UNIX_S) == 0
+    assert units.timestamp_its(1483228800.0) - units.timestamp_its(1483228799.0) == 2000   # the 2016 leap second
+    assert units.timestamp_its(1797600000.0) == (1797600000 - 1072915200 + 5) * 1000
+    for unix in (1167609600.0, 1483228800.5, 1797600000.25):
+        assert units.unix_time(units.timestamp_its(unix)) == pytest.approx(unix, abs=1e-6)
+    assert units.generation_delta_time(65536 * 7 + 5) == 5
+    assert units.generation_time(65530, 65536 * 3 + 4) == 65536 * 2 + 65530     # sent before the wrap
+    assert units.generation_time(3, 65536 * 3 + 65534) == 65536 * 4 + 3         # sender's clock a little ahead
+    assert units.generation_time(100, 65536 + 120) == 65536 + 100
+
+
+def test_etsi_units_round_and_clamp():
+    assert units.heading_to_etsi(0.0) == 900 and units.heading_to_etsi(math.pi / 2) == 0
+    assert units.heading_to_etsi(-math.pi / 2) == 1800 and units.heading_to_etsi(math.pi) == 2700
+    assert units.heading_from_etsi(900) == pytest.approx(0.0)
+    assert units.speed_to_etsi(12.345) == 1234 and units.speed_to_etsi(500.0) == 16382
+    assert units.length_to_etsi(4.46) == 45 and units.length_to_etsi(150.0) == 1022
+    assert units.width_to_etsi(10.0) == 61 and units.acceleration_to_etsi(-30.0) == -160
+
+
+@settings(max_examples=60, deadline=None)
+@given(x=st.floats(-2000, 2000), y=st.floats(-2000, 2000), yaw=st.floats(-math.pi, math.pi),
+       v=st.floats(0, 60), a=st.floats(-9, 4), length=st.integers(20, 180), width=st.integers(12, 26))
+def test_cam_to_objects_keeps_positions_within_a_centimetre(x, y, yaw, v, a, length, width):
+    # Lengths in whole decimetres: the centroid is half the CAM's (0.1 m) length behind its front.
+    state = VehicleState(42, T0, x, y, yaw, v, a, length / 10, width / 10)
+    receiver = CamReceiver(SITE)
+    assert receiver.receive(encode_cam(state, SITE), T0 + 20) == "accepted"
+    frame = receiver.frame(T0)
+    assert len(frame) == 1 and int(frame.id[0]) == 42
+    assert math.hypot(frame.x[0] - x, frame.y[0] - y) < 0.01
+    assert abs(frame.v[0] - v) <= 0.005 + 1e-9 and abs(frame.a[0] - a) <= 0.05 + 1e-9
+    assert abs(math.remainder(frame.yaw[0] - yaw, 2 * math.pi)) <= math.radians(0.05) + 1e-9
+    assert frame.length[0] == pytest.approx(length / 10) and frame.width[0] == pytest.approx(width / 10)
+
+
+def test_the_frame_moves_stations_on_to_its_time_and_drops_the_silent():
+    receiver = CamReceiver(SITE, cam_timeout=1.0)
+    receiver.receive(encode_cam(VehicleState(1, T0, 0.0, 0.0, 0.0, 10.0, 0.0), SITE), T0)
+    frame = receiver.frame(T0 + 500)
+    assert frame.x[0] == pytest.approx(5.0, abs=0.01)
+    assert len(receiver.frame(T0 + 1001)) == 0 and receiver.counts["stale"] == 1
+    back = CamReceiver(SITE)
+    back.receive(encode_cam(VehicleState(2, T0, 0.0, 0.0, 0.0, -2.0, 0.5), SITE), T0)
+    f = back.frame(T0)          # backing up: an object heading the way it moves
+    assert f.v[0] == pytest.approx(2.0) and abs(abs(f.yaw[0]) - math.pi) < 1e-3 and f.a[0] == pytest.approx(-0.5)
+
+
+def _cam(**changes) -> bytes:
+    """A CAM of station 5 at T0 with parts of its value replaced (paths as dotted keys)."""
+    value = cam_value(VehicleState(5, T0, 0.0, 0.0, 0.0, 10.0, 0.0), SITE)
+    for path, new in changes.items():
+        node = value
+        keys = path.split(".")
+        for key in keys[:-1]:
+            node = node[key][1] if isinstance(node[key], tuple) else node[key]
+        node[keys[-1]] = new
+    return codec.encode("CAM", value)
+
+
+HF = "cam.camParameters.highFrequencyContainer"
+POSITION = "cam.camParameters.basicContainer.referencePosition"
+
+
+def test_every_class_of_bad_input_is_refused_and_counted():
+    receiver = CamReceiver(SITE, max_stations=3, max_per_call=50)
+    denm = DenmService(SITE, DenmSettings(1)).update(1797600000.0, [_conflict(3)], [], {})[0].uper
+    rsu = cam_value(VehicleState(6, T0, 0.0, 0.0, 0.0, 0.0, 0.0), SITE)
+    rsu["cam"]["camParameters"]["highFrequencyContainer"] = ("rsuContainerHighFrequency", {})
+    cases = {
+        "undecodable": b"\x02\x02\x00",
+        "wrong_message_id": denm,
+        "unsupported_version": _cam(**{"header.protocolVersion": 1}),
+        "not_a_vehicle": codec.encode("CAM", rsu),
+        "unavailable_position": _cam(**{f"{POSITION}.latitude": 900000001}),
+        "unavailable_heading": _cam(**{f"{HF}.heading.headingValue": 3601}),
+        "unavailable_speed": _cam(**{f"{HF}.speed.speedValue": 16383}),
+    }
+    for reason, datagram in cases.items():
+        assert receiver.receive(datagram, T0) == reason, reason
+    assert receiver.stations == 0          # never an object from any of them
+
+    good = _cam()
+    assert receiver.receive(good, T0) == "accepted"
+    assert receiver.receive(good, T0) == "duplicate"
+    state = VehicleState(5, T0 - 100, -1.0, 0.0, 0.0, 10.0, 0.0)
+    assert receiver.receive(encode_cam(state, SITE), T0) == "out_of_order"
+    assert receiver.receive(encode_cam(VehicleState(5, T0 + 20, 0.2, 0.0, 0.0, 10.0, 0.0), SITE), T0) == \
+        "too_frequent"
+    assert receiver.receive(encode_cam(VehicleState(5, T0 + 100, 60.0, 0.0, 0.0, 10.0, 0.0), SITE), T0) == \
+        "position_jump"
+    assert float(receiver.frame(T0).x[0]) == pytest.approx(0.0, abs=0.01)     # the refused CAMs changed nothing
+    for sid in (7, 8):
+        assert receiver.receive(encode_cam(VehicleState(sid, T0, 10.0 * sid, 0.0, 0.0, 0.0, 0.0), SITE), T0) == \
+            "accepted"
+    assert receiver.receive(encode_cam(VehicleState(9, T0, 99.0, 0.0, 0.0, 0.0, 0.0), SITE), T0) == \
+        "too_many_stations"
+    receiver.receive_many([good] * 80, T0)
+    assert receiver.counts["flood"] == 30 and receiver.counts["duplicate"] == 51
+    for reason in (*cases, "duplicate", "out_of_order", "too_frequent", "position_jump", "too_many_stations",
+                   "flood"):
+        assert receiver.counts[reason] >= 1, reason
+
+
+def test_unavailable_size_and_acceleration_are_never_read_as_values():
+    receiver = CamReceiver(SITE)
+    sized = _cam(**{f"{HF}.vehicleLength.vehicleLengthValue": 1023, f"{HF}.vehicleWidth": 62})
+    receiver.receive(sized, T0)
+    assert receiver.counts["size_assumed"] == 1
+    frame = receiver.frame(T0)
+    assert frame.length[0] == pytest.approx(4.5) and frame.width[0] == pytest.approx(1.8)
+    no_accel = CamReceiver(SITE)
+    for k, v in enumerate((10.0, 11.0)):
+        no_accel.receive(encode_cam(VehicleState(3, T0 + 500 * k, 5.0 * k, 0.0, 0.0, v, math.nan), SITE), T0 + 500 * k)
+        if k == 0:
+            assert len(no_accel.frame(T0)) == 0        # no acceleration yet: not an object
+    assert no_accel.frame(T0 + 500).a[0] == pytest.approx(2.0)       # (11 - 10) / 0.5 s
+    assert no_accel.counts["acceleration_from_speed"] == 1
+
+
+def test_btp_headers_are_stripped_and_checked():
+    cam = _cam()
+    receiver = CamReceiver(SITE, btp_header=True)
+    assert receiver.receive(codec.with_btp("cam", cam), T0) == "accepted"
+    assert codec.with_btp("cam", cam)[:4] == bytes([0x07, 0xD1, 0, 0])           # port 2001
+    assert receiver.receive(codec.with_btp("denm", cam), T0) == "undecodable"
+    assert receiver.receive(b"\x07", T0) == "undecodable"
+
+
+def _conflict(max_level: int, ego: int = FOLLOWER, foe: int = LEADER, kind: str = "rear_end") -> Conflict:
+    return Conflict(ego, foe, 1797600000.0, type=kind, max_level=max_level, ego_x=1.0, ego_y=2.0)
+
+
+def _closed(ev: Conflict) -> Conflict:
+    ev.end_reason = "clear"
+    return ev
+
+
+def test_the_denm_life_cycle_new_updates_cancellation_one_action_id_per_conflict():
+    service = DenmService(SITE, DenmSettings(station_id=77, min_level=3, transmission_interval=0.3))
+    t = 1797600000.0
+    low = _conflict(2)
+    assert service.update(t, [low], [], {}) == []                         # below denm_min_level: silent
+    crossing = _conflict(3, 201, 202, "crossing")
+    sent = []
+    for k in range(1, 8):
+        low.max_level = 3 if k >= 2 else 2
+        sent += service.update(t + 0.1 * k, [low, crossing], [], {FOLLOWER: (3.0 + k, 0.0), 201: (50.0, 50.0)})
+    sent += service.update(t + 0.8, [crossing], [_closed(low)], {FOLLOWER: (9.0, 0.0)})
+    sent += service.update(t + 0.9, [], [], {})                            # gone without a close: cancelled
+    by_pair: dict = {}
+    for d in sent:
+        by_pair.setdefault((d.ego_id, d.foe_id), []).append(d)
+    for pair, denms in by_pair.items():
+        assert next(d.action for d in denms) == "new" and denms[-1].action == "cancel", pair
+        assert set(d.action for d in denms[1:-1]) == {"update"}
+        assert len({d.sequence for d in denms}) == 1                       # one actionID per conflict
+        gaps = np.diff([d.t for d in denms[:-1]])
+        assert np.all(gaps >= 0.3 - 1e-6)
+    assert by_pair[(201, 202)][0].sequence == 0 and by_pair[(FOLLOWER, LEADER)][0].sequence == 1
+    decoded = [codec.decode("DENM", d.uper)["denm"] for d in by_pair[(FOLLOWER, LEADER)]]
+    first = decoded[0]
+    assert first["situation"]["eventType"] == {"causeCode": 97, "subCauseCode": 1}
+    assert first["management"]["actionID"] == {"originatingStationID": 77, "sequenceNumber": 1}
+    assert first["management"]["stationType"] == 15 and first["management"]["relevanceDistance"] == "lessThan200m"
+    assert first["management"]["relevanceTrafficDirection"] == "upstreamTraffic"
+    lat, lon = SITE.to_geodetic(5.0, 0.0)                                  # the ego's position at its new DENM
+    assert first["management"]["eventPosition"]["latitude"] == units.degrees_to_etsi(float(lat))
+    assert first["management"]["eventPosition"]["longitude"] == units.degrees_to_etsi(float(lon))
+    assert decoded[-1]["management"]["termination"] == "isCancellation" and "situation" not in decoded[-1]
+    crossing_denm = codec.decode("DENM", by_pair[(201, 202)][0].uper)["denm"]
+    assert crossing_denm["situation"]["eventType"]["subCauseCode"] == 2
+    assert crossing_denm["management"]["relevanceTrafficDirection"] == "allTrafficDirections"
+    assert service.active == 0
+
+
+def test_settings_and_origins_are_checked_in_words():
+    with pytest.raises(V2XError, match="denm_min_level"):
+        DenmSettings(1, min_level=0)
+    with pytest.raises(V2XError, match="LAT,LON"):
+        SiteFrame.parse("48.1")
+    with pytest.raises(V2XError, match="latitude"):
+        SiteFrame(95.0, 0.0)
+
+
+def _write_cam_log(path, seconds: float = 9.0, t0: float = 1797600000.0) -> None:
+    lines = []
+    for k in range(int(seconds * 10)):
+        t = 0.1 * k
+        for state in closing_pair(t, units.timestamp_its(t0 + t)):
+            lines.append(json.dumps({"t": round(t0 + t + 0.02, 3), "uper": encode_cam(state, SITE).hex()}))
+    path.write_text("\n".join(lines) + "\n")
+
+
+def _drs_bag(*args) -> subprocess.CompletedProcess:
+    return subprocess.run([sys.executable, "-m", "drs_ros.cli.bag", *map(str, args)], capture_output=True, text=True,
+                          timeout=300)
+
+
+ORIGIN = f"{SITE.lat},{SITE.lon}"
+
+
+def test_a_cam_log_converts_and_replays_into_the_denms_of_its_conflict(tmp_path):
+    log = tmp_path / "cam.jsonl"
+    _write_cam_log(log)
+    res = _drs_bag("convert", "--format", "cam", log, "--out", tmp_path / "bag")
+    assert res.returncode == 1 and "--v2x-origin" in res.stderr and "Traceback" not in res.stderr
+    res = _drs_bag("convert", "--format", "cam", log, "--v2x-origin", ORIGIN, "--out", tmp_path / "bag")
+    assert res.returncode == 0, res.stderr
+    assert "accepted: 180" in res.stdout
+    res = _drs_bag("replay", tmp_path / "bag", "--out", tmp_path / "replay", "--v2x-origin", ORIGIN)
+    assert res.returncode == 0, res.stderr
+    rows = [json.loads(line) for line in (tmp_path / "replay" / "denm.jsonl").read_text().splitlines()]
+    actions = [r["action"] for r in rows]
+    assert actions[0] == "new" and actions[-1] == "cancel" and set(actions[1:-1]) == {"update"}
+    assert {(r["ego_id"], r["foe_id"], r["sequence"]) for r in rows} == {(FOLLOWER, LEADER, 0)}
+    assert np.all(np.diff([r["t"] for r in rows[:-1]]) >= 1.0 - 1e-6)
+    new = codec.decode("DENM", bytes.fromhex(rows[0]["uper"]))["denm"]
+    assert new["situation"]["eventType"] == {"causeCode": 97, "subCauseCode": 1}
+    pos = new["management"]["eventPosition"]
+    x, y = SITE.to_local(pos["latitude"] / 1e7, pos["longitude"] / 1e7)
+    follower_x = closing_pair(rows[0]["t"] - 1797600000.0, 0)[0].x
+    assert abs(float(x) - follower_x) < 0.05 and abs(float(y)) < 0.05     # the road user at risk, where it is
+    assert new["management"]["referenceTime"] == units.timestamp_its(rows[0]["t"])
+
+
+@requires_netns
+def test_live_bridge_cams_in_denm_out_equal_to_the_offline_replay(tmp_path):
+    """risk_node and v2x_bridge on loopback: the CAMs of a closing pair in over UDP, DENMs collisionRisk out
+    over UDP; the recorded objects replayed offline give the same DENM bytes."""
+    denms, objects = tmp_path / "denms.txt", tmp_path / "objects"
+    res = run_in_netns(f"""
+$PY -m drs_ros.node --ros-args --params-file config/risk_node.yaml > {tmp_path}/node.log 2>&1 &
+NODE=$!
+$PY -m drs_ros.v2x_bridge --ros-args -p origin_lat:={SITE.lat} -p origin_lon:={SITE.lon} -p cam_port:=37001 \
+  -p denm_destination:=127.0.0.1:37002 > {tmp_path}/bridge.log 2>&1 &
+BRIDGE=$!
+$PY -m drs_ros.cli.bag record --topics /drs/objects --out {objects} --type /drs/objects=sensor_msgs/msg/PointCloud2 &
+REC=$!
+$PY -m test.v2x_peer listen --port 37002 --out {denms} --timeout 90 &
+LISTEN=$!
+$PY -m test.ros_client '[{{"matched": ["/drs/objects=2", "/drs/risk", "/drs/conflicts"]}}]'
+while [ ! -f {denms}.ready ]; do sleep 0.05; done
+$PY -m test.v2x_peer send --port 37001 --seconds 9
+wait $LISTEN
+kill -INT $REC; wait $REC
+kill -INT $BRIDGE; wait $BRIDGE || {{ echo "bridge failed"; cat {tmp_path}/bridge.log; exit 3; }}
+kill -INT $NODE; wait $NODE
+""", timeout=300)
+    assert res.returncode == 0, res.stdout + res.stderr
+    assert '"/drs/objects": [1, 2]' in res.stdout, res.stdout
+    live = denms.read_text().split()
+    decoded = [codec.decode("DENM", bytes.fromhex(h))["denm"] for h in live]
+    assert decoded and decoded[0]["situation"]["eventType"] == {"causeCode": 97, "subCauseCode": 1}
+    assert decoded[-1]["management"]["termination"] == "isCancellation"
+    assert len({(d["management"]["actionID"]["originatingStationID"], d["management"]["actionID"]["sequenceNumber"])
+                for d in decoded}) == 1
+    out = tmp_path / "offline"
+    rep = _drs_bag("replay", objects, "--out", out, "--v2x-origin", ORIGIN)
+    assert rep.returncode == 0, rep.stderr
+    offline = [json.loads(line)["uper"] for line in (out / "denm.jsonl").read_text().splitlines()]
+    assert live == offline
+
+
+def test_a_warning_without_a_known_position_says_unavailable():
+    service = DenmService(SITE, DenmSettings(1))
+    ev = _conflict(3)
+    ev.ego_x = ev.ego_y = float("nan")
+    new, = service.update(1797600000.0, [ev], [], {})
+    pos = codec.decode("DENM", new.uper)["denm"]["management"]["eventPosition"]
+    assert (pos["latitude"], pos["longitude"]) == (900000001, 1800000001)
+
+
+@requires_netns
+def test_the_bridge_refuses_a_missing_origin_an_unknown_parameter_and_a_taken_port_in_one_line(tmp_path):
+    res = run_in_netns(f"""
+$PY -m drs_ros.v2x_bridge --ros-args -p cam_port:=37011 || echo "rc=$?"
+$PY -m drs_ros.v2x_bridge --ros-args -p origin_lat:=48.0 -p origin_lon:=11.0 -p cam_prot:=1 || echo "rc=$?"
+$PY -c "import socket, time; s = socket.socket(socket.AF_INET, socket.SOCK_DGRAM); s.bind(('127.0.0.1', 37012)); \
+open('{tmp_path}/bound', 'w').close(); time.sleep(60)" &
+while [ ! -f {tmp_path}/bound ]; do sleep 0.05; done
+$PY -m drs_ros.v2x_bridge --ros-args -p origin_lat:=48.0 -p origin_lon:=11.0 -p cam_port:=37012 || echo "rc=$?"
+""", timeout=120)
+    lines = [line for line in res.stderr.splitlines() if line.startswith("v2x_bridge: error:")]
+    assert res.stdout.count("rc=1") == 3, res.stdout + res.stderr
+    assert "origin_lat and origin_lon" in lines[0] and "cam_prot" in lines[1] and "in use" in lines[2], lines
+    assert "Traceback" not in res.stderr

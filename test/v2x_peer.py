@@ -1,0 +1,80 @@
+"""Test helper process: the V2X side of a roadside unit's radio, over UDP on loopback.
+
+    python -m test.v2x_peer send --port P [--seconds S]    CAMs of a closing pair (:func:`closing_pair`) at 10 Hz,
+                                                            generated now
+    python -m test.v2x_peer listen --port P --out FILE     writes each datagram received as a hex line; touches
+                                                            FILE.ready once bound; ends after a DENM cancellation
+                                                            or --timeout seconds
+"""
+
+from __future__ import annotations
+
+import argparse
+import socket
+import time
+from pathlib import Path
+
+from drs_ros.v2x import SiteFrame, VehicleState, codec, encode_cam, units
+
+SITE = SiteFrame(48.1374, 11.5755)
+FOLLOWER, LEADER = 101, 102
+
+
+def closing_pair(t: float, its_ms: int) -> list[VehicleState]:
+    """A follower at 25 m/s closing on a car standing 70 m ahead, braking at 8 m/s^2 from t = 1 s to a stop
+    1.5 m behind it (centroids, site frame)."""
+    tb = min(max(t - 1.0, 0.0), 25.0 / 8.0)
+    x = 30.0 + 25.0 * min(t, 1.0) + 25.0 * tb - 4.0 * tb * tb
+    v = 25.0 - 8.0 * tb
+    a = -8.0 if 0 < tb < 25.0 / 8.0 else 0.0
+    return [VehicleState(FOLLOWER, its_ms, x, 0.0, 0.0, v, a), VehicleState(LEADER, its_ms, 100.0, 0.0, 0.0, 0.0, 0.0)]
+
+
+def send(port: int, seconds: float) -> None:
+    out = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
+    start = time.monotonic()
+    for k in range(round(seconds * 10)):
+        while time.monotonic() < start + 0.1 * k:       # the CAM rate, against the clock (not a settle sleep)
+            time.sleep(0.002)
+        its = units.timestamp_its(time.time())
+        for state in closing_pair(0.1 * k, its):
+            out.sendto(encode_cam(state, SITE), ("127.0.0.1", port))
+
+
+def listen(port: int, out: Path, timeout: float) -> None:
+    sock = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
+    sock.bind(("127.0.0.1", port))
+    sock.settimeout(0.5)
+    Path(f"{out}.ready").touch()
+    deadline = time.monotonic() + timeout
+    with open(out, "w") as f:
+        while time.monotonic() < deadline:
+            try:
+                data = sock.recv(65535)
+            except TimeoutError:
+                continue
+            f.write(data.hex() + "\n")
+            f.flush()
+            if "termination" in codec.decode("DENM", data)["denm"]["management"]:
+                return
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(prog="v2x_peer")
+    sub = ap.add_subparsers(dest="command", required=True)
+    p = sub.add_parser("send")
+    p.add_argument("--port", type=int, required=True)
+    p.add_argument("--seconds", type=float, default=9.0)
+    p = sub.add_parser("listen")
+    p.add_argument("--port", type=int, required=True)
+    p.add_argument("--out", type=Path, required=True)
+    p.add_argument("--timeout", type=float, default=60.0)
+    args = ap.parse_args()
+    if args.command == "send":
+        send(args.port, args.seconds)
+    else:
+        listen(args.port, args.out, args.timeout)
+
+
+if __name__ == "__main__":
+    main()
