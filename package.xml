@@ -30,10 +30,10 @@
   <exec_depend>python3-yaml</exec_depend>
   <exec_depend>python3-pandas</exec_depend>
   <exec_depend>python3-scipy</exec_depend>
-  <exec_depend>python3-matplotlib</exec_depend>
   <exec_depend>python3-tqdm</exec_depend>
-  <!-- rosbags, mcap, mcap-ros2-support, dask[distributed] (batch work) and asn1tools, pymap3d (V2X, the v2x
-       extra) have no rosdep keys here: pip install . (setup.py) installs them. -->
+  <!-- rosbags, mcap and mcap-ros2-support have no rosdep keys here: pip install . (setup.py) installs them.
+       The extras are not the node's: matplotlib (figures, science), dask[distributed] (batch work, batch),
+       asn1tools and pymap3d (V2X, v2x): pip install '.[science,batch,v2x]'. -->
 
   <test_depend>python3-pytest</test_depend>
 

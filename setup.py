@@ -6,11 +6,16 @@ from setuptools import find_packages, setup
 
 PACKAGE = "drs_ros"
 # Runtime dependencies as ranges; requirements.txt pins a version inside each (test/test_packaging.py checks).
+# What the node and the bag tools need: scipy for the KD-tree of the neighbour search and the detection
+# association (and the calibration's optimisers), pandas/pyarrow for the tables.
 RUNTIME = [
-    "numpy>=2.2.6,<3", "pyyaml>=6.0.3,<7", "pandas>=2.3.3,<3", "pyarrow>=22.0.0,<23", "matplotlib>=3.10.7,<4",
+    "numpy>=2.2.6,<3", "pyyaml>=6.0.3,<7", "pandas>=2.3.3,<3", "pyarrow>=22.0.0,<23",
     "tqdm>=4.70.1,<5", "rosbags>=0.11.9,<0.12", "mcap>=1.6.0,<2", "mcap-ros2-support>=0.6.0,<0.7",
-    "scipy>=1.15.3,<2", "dask[distributed]>=2026.8.0,<2027", "distributed>=2026.8.0,<2027",
+    "scipy>=1.15.3,<2",
 ]
+# The extras (drs_ros/extras.py): figures; batch work on Dask (many-bag replay, per-pair and joint fits).
+SCIENCE = ["matplotlib>=3.10.7,<4"]
+BATCH = ["dask[distributed]>=2026.8.0,<2027", "distributed>=2026.8.0,<2027"]
 # ROS 2 Jazzy from the PyPI wheels (risk_node, drs_bag play/record); a system ROS installation provides them too.
 ROS = ["ros-jazzy-rclpy>=7.1.6,<8", "ros-jazzy-rmw-fastrtps-cpp>=8.4.3,<9", "ros-jazzy-common-interfaces>=5.3.6,<6",
        "ros-jazzy-ament-index-python>=1.8.1,<2"]
@@ -32,10 +37,12 @@ setup(
         (f"share/{PACKAGE}", ["package.xml"]),
         (f"share/{PACKAGE}/config", sorted(glob("config/*.yaml") + glob("config/*.xml"))),
         (f"share/{PACKAGE}/config/mappings", sorted(glob("config/mappings/*.yaml"))),
+        (f"share/{PACKAGE}/launch", sorted(glob("launch/*.launch.xml"))),
         *[(f"share/{PACKAGE}/{bag.rstrip('/')}", sorted(glob(f"{bag}*"))) for bag in sorted(glob("bags/*/"))],
     ],
     install_requires=["setuptools", *RUNTIME],
-    extras_require={"ros": ROS, "test": TEST, "sumo": SUMO, "v2x": V2X},
+    extras_require={"ros": ROS, "test": TEST, "sumo": SUMO, "v2x": V2X,
+                    "science": SCIENCE, "batch": BATCH},
     zip_safe=True,
     maintainer="drs_ros maintainers",
     maintainer_email="drs-ros@example.org",

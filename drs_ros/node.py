@@ -34,7 +34,6 @@ read-only; unknown parameter names are refused at start.
 
 from __future__ import annotations
 
-import contextlib
 import sys
 import time
 from collections import Counter, deque
@@ -48,7 +47,7 @@ from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 from rcl_interfaces.msg import FloatingPointRange, IntegerRange, ParameterDescriptor, SetParametersResult
 from rclpy.clock import Clock, ClockType
 from rclpy.event_handler import SubscriptionEventCallbacks, UnsupportedEventTypeError
-from rclpy.executors import SingleThreadedExecutor
+from rclpy.executors import ExternalShutdownException
 from rclpy.lifecycle import LifecycleNode, LifecycleState, TransitionCallbackReturn
 from rclpy.node import Node
 from rclpy.parameter import Parameter
@@ -61,7 +60,7 @@ from drs_ros.heap import keep_heap
 from drs_ros.model import ParameterFile, Road, assess, load_parameters, load_road
 from drs_ros.model.field_map import field_grid
 from drs_ros.paths import DEFAULT_DRS_PARAMETERS, shipped
-from drs_ros.ros_util import RosArgumentError, rcl_message, ros_session
+from drs_ros.ros_util import check_ros_args, check_security_environment, rcl_message
 from msg_adapters import rclpy_types, risk_to_cloud, risk_to_markers
 from msg_adapters.conflicts import CONFLICT_ARRAY, conflicts_to_message
 from msg_adapters.errors import AdapterError
@@ -85,6 +84,20 @@ LATENCY_WINDOW = 200
 # Parameters rclpy itself declares or accepts on every node.
 ROS_PARAMETERS = ("use_sim_time", "start_type_description_service")
 ROS_PARAMETER_PREFIXES = ("qos_overrides.",)
+
+
+def parameter_overrides(name: str, namespace: str) -> dict[str, Any]:
+    """The parameter overrides (``-p``, ``--params-file``) that apply to the node ``namespace/name``, by name.
+
+    A short-lived node of that name declares them all (``automatically_declare_parameters_from_overrides``,
+    no parameter services, no rosout), so that rcl's own argument parsing decides what applies.
+    """
+    probe = Node(name, namespace=namespace, automatically_declare_parameters_from_overrides=True,
+                 start_parameter_services=False, enable_rosout=False)
+    try:
+        return {p.name: p.value for p in probe.get_parameters(probe.list_parameters([], 0).names)}
+    finally:
+        probe.destroy_node()
 
 
 def _float(description: str, lo: float, hi: float) -> ParameterDescriptor:
@@ -262,6 +275,8 @@ class _RiskAssessment:
     destroy_timer: Any
     destroy_subscription: Any
     get_fully_qualified_name: Any
+    get_name: Any
+    get_namespace: Any
     add_on_set_parameters_callback: Any
     declare_parameter: Any
 
@@ -348,14 +363,14 @@ class _RiskAssessment:
     def _refuse_unknown_parameters(self) -> None:
         """Raises: ValueError for a parameter override (``-p``, ``--params-file``) this node does not have.
 
-        rclpy keeps the overrides in ``_parameter_overrides`` (no public accessor in rclpy 7.1) and
-        otherwise ignores an unknown name silently, so a typo like ``rate_Hz`` would do nothing.
+        rclpy ignores an override of an undeclared name silently, so a typo like ``rate_Hz`` would do nothing;
+        the overrides are read with public API only (:func:`parameter_overrides`).
         """
-        given = getattr(self, "_parameter_overrides", {})
+        given = parameter_overrides(self.get_name(), self.get_namespace())
         removed = sorted(name for name in given if name in REMOVED_PARAMETERS)
         if removed:
             raise ValueError("; ".join(f"parameter {name} was replaced by remapping: --ros-args -r "
-                                       f"{REMOVED_PARAMETERS[name]}:={given[name].value}" for name in removed))
+                                       f"{REMOVED_PARAMETERS[name]}:={given[name]}" for name in removed))
         unknown = sorted(name for name in given if name not in PARAMETERS and name not in ROS_PARAMETERS
                          and not name.startswith(ROS_PARAMETER_PREFIXES))
         if unknown:
@@ -673,32 +688,34 @@ def usage(prog: str = NODE_NAME) -> str:
 
 
 def main(args: Sequence[str] | None = None, node_class: Callable[[], Node] = RiskNode, prog: str = NODE_NAME) -> int:
-    """Run the node until SIGINT/SIGTERM; returns 0 on a clean stop, 1 on a start-up error."""
-    own = list(args or [])[1:]
-    own = own[:own.index("--ros-args")] if "--ros-args" in own else own
+    """Run the node until SIGINT/SIGTERM (rclpy's own signal handling), as the ``ros2/examples`` nodes do;
+    returns 0 on a clean stop, 1 on a start-up error (one line, no traceback)."""
+    argv = list(sys.argv if args is None else args)
+    own = argv[1:argv.index("--ros-args")] if "--ros-args" in argv else argv[1:]
     if "-h" in own or "--help" in own:
         print(usage(prog), end="")
         return 0
     keep_heap()     # a tick's pair arrays come back from the heap, not as page faults (drs_ros.heap)
-    with contextlib.ExitStack() as session:
-        try:
-            stop = session.enter_context(ros_session(list(args) if args is not None else None))
-        except RosArgumentError as exc:
-            print(f"{prog}: error: {exc}", file=sys.stderr, flush=True)
-            return 1
-        try:
-            node = node_class()
-        except Exception as exc:  # noqa: BLE001  (start-up errors: one clear line, no traceback)
-            print(f"{prog}: error: {rcl_message(exc)}", file=sys.stderr, flush=True)
-            return 1
-        executor = SingleThreadedExecutor()
-        executor.add_node(node)
-        try:
-            while not stop.is_set() and rclpy.ok():
-                executor.spin_once(timeout_sec=0.1)
-        finally:
-            executor.remove_node(node)
-            node.destroy_node()
+    try:
+        check_ros_args(argv)
+        check_security_environment()
+        rclpy.init(args=argv)
+    except Exception as exc:  # noqa: BLE001  (RosArgumentError, rclpy's RCLError: one line)
+        print(f"{prog}: error: {rcl_message(exc)}", file=sys.stderr, flush=True)
+        return 1
+    try:
+        node = node_class()
+    except Exception as exc:  # noqa: BLE001  (start-up errors: one clear line, no traceback)
+        print(f"{prog}: error: {rcl_message(exc)}", file=sys.stderr, flush=True)
+        rclpy.try_shutdown()
+        return 1
+    try:
+        rclpy.spin(node)
+    except (KeyboardInterrupt, ExternalShutdownException):
+        pass
+    finally:
+        node.destroy_node()
+        rclpy.try_shutdown()
     return 0
 
 

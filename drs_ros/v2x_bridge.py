@@ -95,6 +95,7 @@ class V2XBridge(Node):
     def __init__(self, **kwargs: Any) -> None:
         kwargs.setdefault("namespace", NAMESPACE)
         super().__init__(NODE_NAME, automatically_declare_parameters_from_overrides=True, **kwargs)
+        codec.require_v2x()
         p = self._parameters_given()
         if any(p[name] != p[name] for name in ("origin_lat", "origin_lon")):      # NaN: not set
             raise ValueError("origin_lat and origin_lon (the site origin, degree) are required: "

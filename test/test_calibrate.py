@@ -147,7 +147,7 @@ def test_split_is_deterministic_and_evaluation_repeatable():
     pairs = load_pairs([PAIRS_DIR])
     pf = load_parameters(ROOT / "config" / "idm_paper.yaml")
     a, b = evaluate(pf, pairs), evaluate(pf, pairs)
-    assert np.array_equal(a.rmse_position, b.rmse_position) and a.split == b.split == ["test"] * 3
+    assert np.array_equal(a.rmse_position, b.rmse_position) and a.split == b.split == ["unsplit"] * 3   # no fit record
 
 
 def run(*args) -> subprocess.CompletedProcess:

@@ -106,7 +106,7 @@ NODE=$!
 $PY -m drs_ros.cli.bag record --topics {topics} --out {out} {types} &
 REC=$!
 {gate}
-$PY -m drs_ros.cli.bag play {bag} --rate {rate} --wait-for-subscribers 30 --delay 1.0 {play_args}
+$PY -m drs_ros.cli.bag play {bag} --rate {rate} --wait-for-subscribers 30 --wait-for-topics {topics} {play_args}
 sleep {settle}
 kill -0 $NODE || {{ echo "risk_node died"; cat {out}.node.log; exit 3; }}
 kill -INT $REC

@@ -49,7 +49,8 @@ $PY -m drs_ros.node --ros-args {node_args} > {out}.node.log 2>&1 &
 NODE=$!
 $PY -m drs_ros.cli.bag record --topics {topics} --out {out} {types} &
 REC=$!
-$PY -m drs_ros.cli.bag play {bag} --topics /drs/objects --rate {PLAY_RATE} --wait-for-subscribers 30 --delay 1.0
+$PY -m drs_ros.cli.bag play {bag} --topics /drs/objects --rate {PLAY_RATE} --wait-for-subscribers 30 \
+    --wait-for-topics {topics}
 sleep 1.5
 kill -0 $NODE || {{ echo "risk_node died"; cat {out}.node.log; exit 3; }}
 kill -INT $REC; wait $REC

@@ -101,6 +101,7 @@ def test_pip_wheel_carries_data_files_and_scripts(tmp_path):
     data = [n for n in names if ".data/data/" in n]
     assert any(n.endswith("share/ament_index/resource_index/packages/drs_ros") for n in data)
     assert any(n.endswith("share/drs_ros/config/risk_node.yaml") for n in data)
+    assert any(n.endswith("share/drs_ros/launch/risk_node.launch.xml") for n in data)
     # The interface definitions travel as package data: rosbags reads them in an installed package.
     assert "msg_adapters/interfaces/autoware_perception_msgs/msg/TrackedObjects.msg" in names
     assert "msg_adapters/interfaces/derived_object_msgs/CMakeLists.txt" in names
@@ -123,14 +124,17 @@ def test_declared_dependencies_agree_with_the_pins():
     namespace: dict = {}
     source = (ROOT / "setup.py").read_text()
     exec(source[:source.index("setup(")].replace("from setuptools import find_packages, setup", ""), namespace)
-    for spec in namespace["RUNTIME"] + namespace["ROS"] + namespace["TEST"] + namespace["SUMO"] + namespace["V2X"]:
+    for spec in (namespace["RUNTIME"] + namespace["ROS"] + namespace["TEST"] + namespace["SUMO"] + namespace["V2X"]
+                 + namespace["SCIENCE"] + namespace["BATCH"]):
         req = Requirement(spec)
         assert req.name.lower() in pins, f"{req.name} is declared in setup.py but not pinned in requirements.txt"
         assert req.specifier.contains(pins[req.name.lower()]), (spec, pins[req.name.lower()])
     # Every module the runtime imports from PyPI is declared.
     declared = {Requirement(s).name.lower() for s in namespace["RUNTIME"]}
-    assert {"numpy", "pyyaml", "pandas", "pyarrow", "matplotlib", "tqdm", "rosbags", "mcap", "mcap-ros2-support",
+    assert {"numpy", "pyyaml", "pandas", "pyarrow", "tqdm", "rosbags", "mcap", "mcap-ros2-support",
             "scipy"} <= declared
+    # ... and no more: figures, Dask and V2X are extras, not the node's.
+    assert not declared & {"matplotlib", "dask", "distributed", "asn1tools", "pymap3d"}
 
 
 SCRIPTS = ("risk_node", "risk_lifecycle_node", "v2x_bridge", "drs_bag", "drs_assess", "drs_simulate", "drs_pairs",
@@ -192,6 +196,34 @@ kill -INT $NODE; wait $NODE; echo rc=$?; cat node.log""", timeout=120)
     assert "rc=0" in res.stdout, res.stdout + res.stderr
     assert "conflicts not published: message type drs_msgs/msg/ConflictArray is not available" in res.stdout
     assert "msg_adapters.interfaces.build" in res.stdout and "cloud input on /drs/objects" in res.stdout
+    _bare_then_extras(bin_, tmp_path, elsewhere, wheel, aw)
+
+
+def _bare_then_extras(bin_: Path, tmp_path: Path, elsewhere: Path, wheel: Path, bag: Path) -> None:
+    """The bare install has no figures, Dask or V2X, and says so in one line where they are asked for; the
+    extras, installed on top, bring them: a per-pair fit on Dask and a replay's conflict figure run."""
+    def run(*cmd: object) -> subprocess.CompletedProcess:
+        return subprocess.run([str(c) for c in cmd], capture_output=True, text=True, timeout=900, cwd=elsewhere)
+
+    for module in ("matplotlib", "dask", "distributed", "asn1tools", "pymap3d"):
+        assert run(bin_ / "python", "-c", f"import {module}").returncode != 0, f"{module} came with the bare install"
+    pairs = ROOT / "test" / "fixtures" / "pairs"
+    fit = (bin_ / "drs_calibrate", "fit", "--per-pair", "--model", "idm", "--pairs", pairs, "--particles", "8",
+           "--iterations", "12", "--refine-iterations", "0", "--drop-invalid", "--workers", "1")
+    wants = {"batch": run(*fit, "--out", tmp_path / "fit_bare"),
+             "science": run(bin_ / "drs_bag", "replay", bag, "--out", tmp_path / "fig_bare", "--figures"),
+             "v2x": run(bin_ / "drs_bag", "replay", bag, "--out", tmp_path / "denm_bare", "--v2x-origin", "48,11")}
+    for extra, res in wants.items():
+        assert res.returncode == 1 and f"pip install 'drs_ros[{extra}]'" in res.stderr, (extra, res.stderr[-2000:])
+        assert "Traceback" not in res.stderr
+    res = run(bin_ / "python", "-m", "pip", "install", "-q", "-c", ROOT / "requirements.txt",
+              f"{wheel}[ros,science,batch,v2x]")
+    assert res.returncode == 0, res.stdout[-3000:] + res.stderr[-3000:]
+    res = run(*fit, "--out", tmp_path / "fit")
+    assert res.returncode == 0 and "1 Dask workers" in res.stdout, res.stdout[-2000:] + res.stderr[-3000:]
+    res = run(bin_ / "drs_bag", "replay", bag, "--out", tmp_path / "fig", "--figures", "--v2x-origin", "48,11")
+    assert res.returncode == 0 and (tmp_path / "fig" / "conflicts.png").is_file(), res.stderr[-3000:]
+    assert (tmp_path / "fig" / "denm.jsonl").is_file()
 
 
 def test_package_xml_declares_every_ros_package_the_code_imports():
@@ -219,3 +251,45 @@ def test_colcon_skips_interface_packages_an_underlay_already_has(tmp_path):
         log = (tmp_path / "log" / "latest_build" / package / "stdout.log").read_text()
         assert f"{package} is already installed in {Path(sys.prefix).resolve()}: not building it again" in log
         assert not list((tmp_path / "install" / package).glob("lib/*.so"))
+
+
+LAUNCH_NODES = {"risk_node": "drs_ros.node", "v2x_bridge": "drs_ros.v2x_bridge"}
+
+
+@pytest.mark.parametrize("launch", sorted((ROOT / "launch").glob("*.launch.xml")), ids=lambda p: p.name)
+def test_launch_files_start_real_executables_with_their_real_parameters(launch):
+    # ros2 launch is not among the wheels: the file is checked against what it names. Every node is one of the
+    # package's console scripts under its own name; every parameter (inline, or a key of the parameter file it
+    # loads) is one the node declares; every remap is one of the node's topics; every $(var) is an <arg>.
+    import importlib
+    import xml.etree.ElementTree as ET
+
+    import yaml
+
+    root = ET.parse(launch).getroot()
+    args = {a.get("name") for a in root.iter("arg")}
+    entry_points = (ROOT / "setup.py").read_text()
+    nodes = list(root.iter("node"))
+    assert nodes
+    for node in nodes:
+        exe = node.get("exec")
+        assert node.get("pkg") == "drs_ros" and f'"{exe} = ' in entry_points, exe
+        module = importlib.import_module(LAUNCH_NODES[exe])
+        assert node.get("name") == module.NODE_NAME and node.get("namespace") in ("/drs", "$(var namespace)")
+        names = set(module.PARAMETERS)
+        for param in node.iter("param"):
+            if param.get("from"):
+                path = Path(param.get("from").replace("$(var params_file)", "$(find-pkg-share drs_ros)/config/"
+                                                      "risk_node.yaml").replace("$(find-pkg-share drs_ros)", str(ROOT)))
+                doc = yaml.safe_load(path.read_text())
+                keys = set(next(iter(doc.values()))["ros__parameters"])
+                assert keys <= names, sorted(keys - names)
+            else:
+                assert param.get("name") in names, param.get("name")
+        topics = {v for k, v in vars(module).items() if k.endswith("_TOPIC")}
+        for remap in node.iter("remap"):
+            assert remap.get("from") in topics, remap.get("from")
+    for used in re.findall(r"\$\(var (\w+)\)", launch.read_text()):
+        assert used in args, used
+    default = next(a for a in root.iter("arg") if a.get("name") == "params_file").get("default")
+    assert default == "$(find-pkg-share drs_ros)/config/risk_node.yaml"

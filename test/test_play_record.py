@@ -33,7 +33,7 @@ def test_play_record_preserves_count_order_payload(tmp_path, rate, duration):
     res = run_in_netns(f"""
 $PY -m drs_ros.cli.bag record --topics /drs/objects /clock --out {out} --idle-timeout 4 &
 REC=$!
-$PY -m drs_ros.cli.bag play {BAG} --rate {rate} --wait-for-subscribers 20 --delay 0.5 --playback-duration {duration}
+$PY -m drs_ros.cli.bag play {BAG} --rate {rate} --wait-for-subscribers 20 --playback-duration {duration}
 wait $REC
 """, timeout=300)
     assert res.returncode == 0, res.stdout + res.stderr
@@ -69,7 +69,7 @@ def test_killed_recording_is_recovered_up_to_the_last_flush(tmp_path):
     res = run_in_netns(f"""
 {start}
 {killers}
-$PY -m drs_ros.cli.bag play {BAG} --wait-for-subscribers 60 --subscribers 3 --delay 1.5 --playback-duration 12
+$PY -m drs_ros.cli.bag play {BAG} --wait-for-subscribers 60 --subscribers 3 --playback-duration 12
 wait
 """, timeout=300)
     assert res.returncode == 0, res.stdout + res.stderr
@@ -89,3 +89,13 @@ wait
             assert n > 0 and [t for t, _ in got[topic]] == [t for t, _ in played[topic][:n]], topic
         for (_, a), (_, b) in zip(got["/drs/objects"], played["/drs/objects"]):
             np.testing.assert_array_equal(a, b)
+
+
+@requires_netns
+def test_play_says_what_the_graph_lacks_when_it_starts_unmatched(tmp_path):
+    res = run_in_netns(f"""
+$PY -m drs_ros.cli.bag play {BAG} --wait-for-subscribers 1 --wait-for-topics /drs/nobody --playback-duration 0.3
+""", timeout=120)
+    assert res.returncode == 0, res.stdout + res.stderr
+    assert "starting unmatched after 1 s" in res.stderr and "/drs/nobody has 0 publishers and 0 subscribers" in \
+        res.stderr, res.stderr

@@ -250,5 +250,6 @@ def test_warnings_on_a_recording_records_the_split_it_used(tmp_path):
         assert res.returncode == 0, res.stderr
         summary = yaml.safe_load((tmp_path / split / "summary.yaml").read_text())
         assert summary["split"] == split
+        assert summary["dt_s"] == 0.1 and "dt_s: 0.1\n" in (tmp_path / split / "summary.yaml").read_text()
         rows[split] = summary["samples"]
     assert rows["all"] == read_scene(scene_csv).n_rows > rows["test"] > 0

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import sys
 import threading
 import time
 from collections.abc import Callable, Iterable, Sequence
@@ -17,7 +18,8 @@ from drs_ros.ros_util import message_class, qos, ros_session
 def play(bag_path: str | Path, rate: float = 1.0, loop: bool = False, clock: bool = False,
          topics: Sequence[str] | None = None, wait_for_subscribers: float = 0.0, depth: int = 1000,
          start_delay: float = 0.0, start_offset: float = 0.0,
-         playback_duration: float | None = None, subscribers: int = 1) -> dict[str, int]:
+         playback_duration: float | None = None, subscribers: int = 1,
+         wait_for_topics: Sequence[str] = ()) -> dict[str, int]:
     """Publish the messages of a bag.
 
     Args:
@@ -34,6 +36,9 @@ def play(bag_path: str | Path, rate: float = 1.0, loop: bool = False, clock: boo
         start_offset: Skip the first seconds of the bag.
         playback_duration: Play only this many seconds of bag time (from the offset).
         subscribers: How many subscriptions each topic waits for (several recorders of one playback).
+        wait_for_topics: Topics downstream of the played ones (``/drs/risk`` of a node -> recorder chain) that
+            must each have a publisher and a subscription, within the same ``wait_for_subscribers`` seconds, so
+            that playback starts once the graph is matched end to end (player -> node -> recorder).
 
     Returns:
         Messages published by topic.
@@ -60,8 +65,15 @@ def play(bag_path: str | Path, rate: float = 1.0, loop: bool = False, clock: boo
             pubs = {t: node.create_publisher(message_class(available[t].msgtype), t, qos(depth=depth))
                     for t in wanted}
             clock_pub = node.create_publisher(message_class(CLOCK), CLOCK_TOPIC, qos(depth=depth)) if clock else None
-            _wait(stop, wait_for_subscribers,
-                  lambda: all(p.get_subscription_count() >= subscribers for p in pubs.values()))
+            def matched() -> bool:
+                return (all(p.get_subscription_count() >= subscribers for p in pubs.values())
+                        and all(node.count_publishers(t) >= 1 and node.count_subscribers(t) >= 1
+                                for t in wait_for_topics))
+
+            _wait(stop, wait_for_subscribers, matched)
+            if wait_for_subscribers > 0 and not matched():
+                print(f"drs_bag play: starting unmatched after {wait_for_subscribers:g} s: "
+                      f"{_unmatched(node, pubs, subscribers, wait_for_topics)}", file=sys.stderr, flush=True)
             time.sleep(start_delay)
             first = bag.start_ns + round(start_offset * NS_PER_S)
             last = None if playback_duration is None else first + round(playback_duration * NS_PER_S) + 1
@@ -74,6 +86,15 @@ def play(bag_path: str | Path, rate: float = 1.0, loop: bool = False, clock: boo
             _wait(stop, 1.0, lambda: False)
             node.destroy_node()
     return published
+
+
+def _unmatched(node: Any, pubs: dict[str, Any], subscribers: int, topics: Sequence[str]) -> str:
+    """What the graph still lacks, in words."""
+    missing = [f"{t} has {p.get_subscription_count()} of {subscribers} subscribers" for t, p in pubs.items()
+               if p.get_subscription_count() < subscribers]
+    missing += [f"{t} has {node.count_publishers(t)} publishers and {node.count_subscribers(t)} subscribers"
+                for t in topics if node.count_publishers(t) < 1 or node.count_subscribers(t) < 1]
+    return "; ".join(missing)
 
 
 def _wait(stop: threading.Event, seconds: float, done: Callable[[], bool]) -> None:

@@ -29,6 +29,7 @@ from drs_ros.bag.layout import (
 )
 from drs_ros.conflicts import KINDS, Conflict, ConflictSettings, ConflictTracker, conflict_table, ssam_table
 from drs_ros.data import Recording, risk_table, write_table
+from drs_ros.extras import require
 from drs_ros.model import ParameterFile, RiskFrame, Road, assess_frames
 from drs_ros.model.drs import LEVEL_NAMES
 from msg_adapters import objects_to_frame, risk_to_array, risk_to_markers, rosbags_types
@@ -169,6 +170,8 @@ def replay_bag(bag_path: str | Path, out: str | Path, config: ParameterFile, roa
         raise BagError(f"batch_frames must be >= 1, got {batch_frames}")
     if not with_conflicts and (ssam or figures):
         raise BagError("--ssam and --figures need the conflict events (drop --no-conflicts)")
+    if figures:
+        require("matplotlib", "science")        # before the work, not after it
     if not with_conflicts and denm is not None:
         raise BagError("--v2x-origin (the DENMs of the conflicts) needs the conflict events (drop --no-conflicts)")
     summary = ReplaySummary(str(bag_path))

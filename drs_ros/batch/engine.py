@@ -24,6 +24,7 @@ from typing import Any
 import yaml
 
 from drs_ros.data.atomic import atomic_path
+from drs_ros.extras import require
 from drs_ros.heap import keep_heap
 
 ITEMS_DIR = "items"
@@ -126,8 +127,8 @@ def dask_client(workers: int | None = None, scheduler: str | None = None) -> Ite
     Raises:
         BatchError: If the scheduler cannot be reached or ``workers`` < 1.
     """
-    from dask.distributed import Client, LocalCluster
-
+    distributed = require("dask.distributed", "batch")
+    Client, LocalCluster = distributed.Client, distributed.LocalCluster
     if scheduler:
         try:
             client = Client(scheduler, timeout=f"{CONNECT_TIMEOUT_S}s")
@@ -175,8 +176,7 @@ def run_items(items: Sequence[Item], out: Path, workers: int | None = None, sche
         else:
             todo.append(item)
     if todo:
-        from dask.distributed import as_completed
-
+        as_completed = require("dask.distributed", "batch").as_completed
         with dask_client(workers, scheduler) as client:
             report.workers = len(client.scheduler_info().get("workers", {}))
             shared = _scatter_shared(client, todo)

@@ -27,6 +27,9 @@ def tukey(values: np.ndarray) -> dict[str, float]:
             "iqr": float(iqr), "lower_adjacent": float(inside.min()), "upper_adjacent": float(inside.max())}
 
 
+UNSPLIT = "unsplit"      # the split of the pairs of a parameter file without a fit record
+
+
 @dataclass(frozen=True)
 class Evaluation:
     """Per-pair results of one parameter file on all pairs."""
@@ -40,7 +43,9 @@ class Evaluation:
 
 
 def evaluate(pfile: ParameterFile, pairs: Sequence[Pair], label: str | None = None) -> Evaluation:
-    """Simulate every pair with one parameter file; pairs in its fit record are ``train``, the rest ``test``.
+    """Simulate every pair with one parameter file; pairs in its fit record are ``train``, the rest ``test``;
+    every pair is ``unsplit`` for a file with no fit record (a published or hand-set file: nothing says which
+    pairs it has seen, so none is called held out).
 
     ``label`` names the file in the tables (default: its model label).
     """
@@ -49,7 +54,7 @@ def evaluate(pfile: ParameterFile, pairs: Sequence[Pair], label: str | None = No
     objective = Objective(model, names, pairs)
     errors = objective.errors(np.array([[params[n] for n in names]]))
     train = set(pfile.fit.get("train_pairs", []) if pfile.fit else [])
-    split = ["train" if p.name in train else "test" for p in pairs]
+    split = ["train" if p.name in train else "test" for p in pairs] if train else [UNSPLIT] * len(pairs)
     return Evaluation(label or pfile.label, [p.name for p in pairs], split, errors.rmse_position[0],
                       errors.rmse_speed[0], errors.collided[0])
 

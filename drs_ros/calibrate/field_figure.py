@@ -21,6 +21,7 @@ import numpy as np
 
 from drs_ros.calibrate.figures import pyplot
 from drs_ros.data.atomic import atomic_path
+from drs_ros.defaults import CAR_LENGTH_M, CAR_WIDTH_M
 from drs_ros.model import ParameterFile, VehicleFrame, assess_frames
 from drs_ros.model.field_map import field_at
 
@@ -36,7 +37,8 @@ def scene_frame(extra: Sequence[tuple[int, float, float, float, int]] = ()) -> V
     rows = list(SCENE) + list(extra)
     return VehicleFrame.from_arrays(id=[r[0] for r in rows], x=[r[1] for r in rows], y=[r[2] for r in rows],
                                     yaw=[math.radians(r[3]) for r in rows], v=[SPEED] * len(rows), a=[0.0] * len(rows),
-                                    length=[4.5] * len(rows), width=[1.8] * len(rows), lane=[r[4] for r in rows])
+                                    length=[CAR_LENGTH_M] * len(rows), width=[CAR_WIDTH_M] * len(rows),
+                                    lane=[r[4] for r in rows])
 
 
 def probe_advice(pfile: ParameterFile, xs: np.ndarray, ys: np.ndarray) -> np.ndarray:

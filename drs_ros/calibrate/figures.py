@@ -31,6 +31,8 @@ import numpy as np
 from drs_ros.calibrate.errors import CalibrationError
 from drs_ros.data.atomic import atomic_path
 from drs_ros.data.scene import write_table
+from drs_ros.defaults import CAR_LENGTH_M, CAR_WIDTH_M
+from drs_ros.extras import require
 from drs_ros.model import (
     DRSParameters,
     FollowerState,
@@ -51,19 +53,18 @@ ONSET_QUIET = 1.0       # s
 RESPONSE_WINDOW = 5.0   # s
 LEADER_SPEED = 20.0     # m/s, the risk-reflection maps
 CUT_SPEED = 17.0        # m/s, the speed-surrogate cuts
-CAR_LENGTH, CAR_WIDTH = 4.5, 1.8
+CAR_LENGTH, CAR_WIDTH = CAR_LENGTH_M, CAR_WIDTH_M
 # One colour per result label, in the registry's order.
 PALETTE = ("#d62728", "#9467bd", "#8c564b", "#1f77b4", "#e6a800", "#2a9d3c", "#17becf", "#7f7f7f", "#bcbd22")
 
 
 def pyplot() -> Any:
-    """matplotlib.pyplot on the Agg backend (imported lazily: the model core needs no matplotlib)."""
-    import matplotlib
+    """matplotlib.pyplot on the Agg backend (imported lazily: the model core needs no matplotlib).
 
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    return plt
+    Raises: MissingExtraError where the science extra is not installed.
+    """
+    require("matplotlib", "science").use("Agg")
+    return require("matplotlib.pyplot", "science")
 
 
 def _label(pfile: ParameterFile) -> str:

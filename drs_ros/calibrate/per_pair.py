@@ -118,11 +118,9 @@ def _write_summary(results: Sequence[dict], settings: PerPairSettings, path: Pat
 
 
 def _write_figure(results: Sequence[dict], settings: PerPairSettings, path: Path) -> None:
-    import matplotlib
+    from drs_ros.calibrate.figures import pyplot
 
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
+    plt = pyplot()
     names = _parameter_names(results)
     if not names:
         return

@@ -102,9 +102,11 @@ def _conflict_settings(args) -> ConflictSettings:
 def _denm_service(args) -> object:
     """The DENMs of ``--v2x-origin`` (the v2x extra), as v2x_bridge's parameters make them; else ``None``."""
     from drs_ros.v2x import DenmService, DenmSettings, SiteFrame
+    from drs_ros.v2x.codec import require_v2x
 
     if args.v2x_origin is None:
         return None
+    require_v2x()
     return DenmService(SiteFrame.parse(args.v2x_origin),
                        DenmSettings(args.v2x_station_id, args.denm_min_level, args.transmission_interval))
 
@@ -114,6 +116,7 @@ def _play(args) -> int:
 
     counts = play(args.bag, rate=args.rate, loop=args.loop, clock=args.clock, topics=args.topics or None,
                   wait_for_subscribers=args.wait_for_subscribers, subscribers=args.subscribers,
+                  wait_for_topics=args.wait_for_topics,
                   start_delay=args.delay,
                   start_offset=args.start_offset, playback_duration=args.playback_duration)
     print(f"{PROG}: published {', '.join(f'{k}: {v}' for k, v in counts.items())}")
@@ -247,6 +250,10 @@ def main(argv: Sequence[str] | None = None) -> int:
                    help="wait up to S seconds for --subscribers subscribers on every topic before starting")
     p.add_argument("--subscribers", type=int, default=1, metavar="N",
                    help="how many subscribers every topic waits for (default 1; e.g. several recorders)")
+    p.add_argument("--wait-for-topics", nargs="+", default=[], metavar="TOPIC",
+                   help="also wait (within --wait-for-subscribers) until each of these topics has a publisher and "
+                        "a subscriber: downstream of the played ones, so that playback starts once the graph is "
+                        "matched end to end (e.g. /drs/risk of risk_node -> a recorder)")
     p.add_argument("--delay", type=float, default=0.0, metavar="S", help="sleep S seconds before the first message")
     p.add_argument("--start-offset", type=float, default=0.0, metavar="S", help="skip the first S seconds of the bag")
     p.add_argument("--playback-duration", type=float, default=None, metavar="S",

@@ -184,9 +184,9 @@ def _evaluate(args) -> int:
         rmse_boxplot(evaluations, tmp / "rmse_boxplot.png")
     print(f"{PROG}: {len(pairs)} pairs ({len(issues)} validation findings) x {len(pfiles)} models -> {args.out}")
     width = max(len(m) for m in summary["model"])
-    print(f"  {'model':<{width}} split     n    mean  median     IQR  upper_adj  collisions")
+    print(f"  {'model':<{width}} split       n    mean  median     IQR  upper_adj  collisions")
     for k in range(summary["model"].shape[0]):
-        print(f"  {summary['model'][k]:<{width}} {summary['split'][k]:<5} {summary['n'][k]:>5} "
+        print(f"  {summary['model'][k]:<{width}} {summary['split'][k]:<7} {summary['n'][k]:>5} "
               f"{summary['mean'][k]:7.3f} {summary['median'][k]:7.3f} {summary['iqr'][k]:7.3f} "
               f"{summary['upper_adjacent'][k]:10.3f} {summary['collisions'][k]:>11}")
     return 0
@@ -308,7 +308,7 @@ def _warnings(args) -> int:
     validation = warning_validation.validate_warnings(samples, thresholds)
     meta = {"drs_parameters": str(args.params), "idm_parameters": str(args.idm) if args.idm else None,
             "level_thresholds": list(thresholds), "split": args.split,
-            "units": units, "dt_s": samples.dt}
+            "units": units, "dt_s": round(float(samples.dt), 6)}
     warning_validation.write_validation(validation, args.out, meta)
     print(f"{PROG}: {len(samples)} samples ({samples.vehicle_hours:.2f} vehicle-hours, {units} "
           f"{'pairs' if args.pairs else 'frames'}) -> {args.out}")

@@ -2,7 +2,8 @@
 
 Starts risk_node with config/risk_node.yaml and sim time, records /drs/risk
 and /drs/conflicts with drs_bag record, plays the bag (with its /clock) into
-the node with drs_bag play, then prints a per-level summary, the conflicts and
+the node with drs_bag play once the graph is matched end to end (the node has
+the player's topics, the recorder the node's), then prints a per-level summary, the conflicts and
 the output bag's path.
 
 DDS stays on this host: every process gets the Fast DDS loopback profile
@@ -68,7 +69,8 @@ NODE=$!
 {py} -m drs_ros.cli.bag record --topics /drs/risk /drs/conflicts --out {shlex.quote(str(out))} --idle-timeout 3 \
     --type /drs/conflicts=drs_msgs/msg/ConflictArray &
 REC=$!
-{py} -m drs_ros.cli.bag play {shlex.quote(str(bag))} --rate {rate} --wait-for-subscribers 30 --delay 0.5
+{py} -m drs_ros.cli.bag play {shlex.quote(str(bag))} --rate {rate} --wait-for-subscribers 30 \
+    --wait-for-topics /drs/risk /drs/conflicts
 PLAY=$?
 wait $REC
 REC_RC=$?

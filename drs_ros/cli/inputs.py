@@ -8,8 +8,9 @@ from typing import Any
 
 from drs_ros.data.errors import DataError
 from drs_ros.data.readers import FORMATS
+from drs_ros.defaults import CAR_LENGTH_M, CAR_WIDTH_M
 
-FORMAT_HELP = """input formats:
+FORMAT_HELP = f"""input formats:
   highd    levelX/highD layout: INPUT is NN_tracks.csv, NN_tracksMeta.csv and
            NN_recordingMeta.csv are found beside it (exiD/AD4CHE-style exports too)
   ngsim    NGSIM trajectories (Vehicle_ID, Frame_ID, Local_X, Local_Y, v_Length,
@@ -24,10 +25,10 @@ FORMAT_HELP = """input formats:
            --column field=header; speed/acceleration may be absent (then from
            vx/vy, or estimated from positions); time in s, ms, us or frames
            (--time-unit, --dt); class numbers or names
-  openacc  OpenACC platoon (Time, Speed1..N, IVS1..N-1), 4.5 m x 1.8 m cars assumed
+  openacc  OpenACC platoon (Time, Speed1..N, IVS1..N-1), {CAR_LENGTH_M:g} m x {CAR_WIDTH_M:g} m cars assumed
   scene    the project's scene CSV (t,id,x,y,yaw,v,a,length,width[,lane,cls])
-  cam      a recorded CAM log (JSON lines {"t": reception time in s, "uper":
-           "hex"}), with --v2x-origin LAT,LON: the stations as v2x_bridge
+  cam      a recorded CAM log (JSON lines {{"t": reception time in s, "uper":
+           "hex"}}), with --v2x-origin LAT,LON: the stations as v2x_bridge
            publishes them (docs/v2x.md)"""
 
 

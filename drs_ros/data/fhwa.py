@@ -17,13 +17,14 @@ import numpy as np
 from drs_ros.data.errors import DataError
 from drs_ros.data.tables import check_increasing, read_numeric_csv
 from drs_ros.data.tracks import check_time_step
+from drs_ros.defaults import CAR_WIDTH_M
 from drs_ros.model import Pair
 from drs_ros.model.frame import CLASS_CAR
 
 FHWA_COLUMNS = ("timestamp", "xLeaderReal", "vLeaderReal", "aLeaderReal", "xFollowerReal",
                 "vFollowerReal", "aFollowerReal")
 ASSUMED_LENGTH = 5.0
-ASSUMED_WIDTH = 1.8
+ASSUMED_WIDTH = CAR_WIDTH_M
 
 
 def read_fhwa_pair(path: str | Path) -> Pair:

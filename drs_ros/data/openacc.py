@@ -20,11 +20,12 @@ import numpy as np
 from drs_ros.data.errors import DataError
 from drs_ros.data.tables import check_increasing, check_text_file, read_numeric_csv, require_file
 from drs_ros.data.tracks import Recording, TrackTable, check_time_step, recording_from_tracks, resample
+from drs_ros.defaults import CAR_LENGTH_M, CAR_WIDTH_M
 from drs_ros.model import Road, RoadLine
 from drs_ros.model.frame import CLASS_CAR
 
-ASSUMED_LENGTH = 4.5
-ASSUMED_WIDTH = 1.8
+ASSUMED_LENGTH = CAR_LENGTH_M
+ASSUMED_WIDTH = CAR_WIDTH_M
 LANE_WIDTH = 3.5
 
 

@@ -25,6 +25,7 @@ from drs_ros.data.errors import DataError
 from drs_ros.data.generic import LENGTH_UNITS, TIME_UNITS
 from drs_ros.data.tables import check_increasing, header_fields, read_numeric_csv, read_text_column, require_file
 from drs_ros.data.tracks import check_time_step
+from drs_ros.defaults import CAR_LENGTH_M, CAR_WIDTH_M
 from drs_ros.model import Pair
 from drs_ros.model.yamlio import load_yaml
 
@@ -45,8 +46,8 @@ class PairMapping:
     length_unit: str = "m"
     time_unit: str = "s"
     speed_unit: str = "m/s"
-    default_length: float = 4.5
-    default_width: float = 1.8
+    default_length: float = CAR_LENGTH_M
+    default_width: float = CAR_WIDTH_M
 
     def __post_init__(self) -> None:
         unknown = set(self.columns) - set(FIELDS)
@@ -84,8 +85,8 @@ class PairMapping:
                        reference=str(data.get("reference", "centroid")), spacing=str(data.get("spacing", "gap")),
                        length_unit=str(units.get("length", "m")), time_unit=str(units.get("time", "s")),
                        speed_unit=str(units.get("speed", "m/s")),
-                       default_length=float(defaults.get("length", 4.5)),
-                       default_width=float(defaults.get("width", 1.8)))
+                       default_length=float(defaults.get("length", CAR_LENGTH_M)),
+                       default_width=float(defaults.get("width", CAR_WIDTH_M)))
         except (DataError, TypeError, ValueError, AttributeError) as exc:
             raise DataError(f"{path}: {str(exc).removeprefix('pair mapping: ')}") from None
 

@@ -87,8 +87,10 @@ def _load_cam_log(fmt: str, inputs: Sequence[str | Path], rate_hz: float | None,
     if len(inputs) != 1:
         raise DataError(f"format cam takes exactly one input file, got {len(inputs)}")
     from drs_ros.v2x import SiteFrame, V2XError
+    from drs_ros.v2x.codec import require_v2x
     from drs_ros.v2x.log import read_cam_log
 
+    require_v2x()
     try:
         return read_cam_log(inputs[0], SiteFrame.parse(origin), rate_hz)
     except V2XError as exc:

@@ -31,6 +31,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from drs_ros.defaults import CAR_LENGTH_M, CAR_WIDTH_M
 from drs_ros.model.carfollowing.base import CarFollowingModel, FollowerState, LeaderState, ParameterValue
 from drs_ros.model.simulate import Pair, PairBatch, simulate
 
@@ -43,7 +44,7 @@ CREEP_SPEED = 0.5           # m/s (walking pace): the slowest approach the horiz
 HORIZON_MAX_S = 1200.0
 FALLBACK_GAP_M, FALLBACK_TIME_GAP_S = 2.0, 1.5
 EQUILIBRIUM_GAP_MAX = 500.0  # m: no zero of the acceleration below this means "no equilibrium"
-CAR_LENGTH, CAR_WIDTH, CAR_CLASS = 4.5, 1.8, 1
+CAR_LENGTH, CAR_WIDTH, CAR_CLASS = CAR_LENGTH_M, CAR_WIDTH_M, 1
 DT = 0.1
 
 

@@ -17,9 +17,10 @@ from typing import Any
 
 import numpy as np
 
+from drs_ros.defaults import CAR_LENGTH_M as CAR_LENGTH
+from drs_ros.defaults import CAR_WIDTH_M as CAR_WIDTH
 from drs_ros.model import VehicleFrame
 from drs_ros.model.frame import CLASS_CAR, CLASS_MOTORCYCLE, CLASS_TRUCK, CLASS_UNKNOWN
-from drs_ros.model.safety import CAR_LENGTH, CAR_WIDTH
 from drs_ros.v2x import codec, units
 from drs_ros.v2x.errors import V2XError
 from drs_ros.v2x.site import SiteFrame

@@ -11,7 +11,8 @@ import struct
 from pathlib import Path
 from typing import Any
 
-from drs_ros.v2x.errors import V2XError, require_extra
+from drs_ros.extras import require
+from drs_ros.v2x.errors import V2XError
 
 ASN1_DIR = Path(__file__).with_name("asn1")
 PROTOCOL_VERSION = 2          # ITS-Container version 2: CAM EN 302 637-2 V1.4.1, DENM EN 302 637-3 V1.3.1
@@ -23,12 +24,19 @@ BTP_PORT = {"cam": 2001, "denm": 2002}
 
 @functools.cache
 def _database() -> Any:
-    return require_extra("asn1tools").compile_files(sorted(str(p) for p in ASN1_DIR.glob("*.asn")), "uper")
+    return require("asn1tools", "v2x").compile_files(sorted(str(p) for p in ASN1_DIR.glob("*.asn")), "uper")
 
 
 def _errors() -> tuple[type[Exception], ...]:
-    asn1tools = require_extra("asn1tools")
+    asn1tools = require("asn1tools", "v2x")
     return asn1tools.EncodeError, asn1tools.DecodeError, asn1tools.ConstraintsError
+
+
+def require_v2x() -> None:
+    """Raises: MissingExtraError where the v2x extra (asn1tools, pymap3d) is not installed: checked before
+    work starts, not at its first message."""
+    require("asn1tools", "v2x")
+    require("pymap3d", "v2x")
 
 
 def encode(pdu: str, value: dict[str, Any]) -> bytes:

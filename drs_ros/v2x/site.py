@@ -7,7 +7,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from drs_ros.v2x.errors import V2XError, require_extra
+from drs_ros.extras import require
+from drs_ros.v2x.errors import V2XError
 
 
 @dataclass(frozen=True)
@@ -38,12 +39,12 @@ class SiteFrame:
 
     def to_local(self, lat: np.ndarray | float, lon: np.ndarray | float) -> tuple[np.ndarray, np.ndarray]:
         """East, north (m) of points on the origin's height."""
-        east, north, _ = require_extra("pymap3d").geodetic2enu(lat, lon, self.height, self.lat, self.lon, self.height)
+        east, north, _ = require("pymap3d", "v2x").geodetic2enu(lat, lon, self.height, self.lat, self.lon, self.height)
         return np.asarray(east, np.float64), np.asarray(north, np.float64)
 
     def to_geodetic(self, east: np.ndarray | float, north: np.ndarray | float) -> tuple[np.ndarray, np.ndarray]:
         """Latitude, longitude (degree) of local points on the origin's horizontal plane."""
-        lat, lon, _ = require_extra("pymap3d").enu2geodetic(east, north, 0.0, self.lat, self.lon, self.height)
+        lat, lon, _ = require("pymap3d", "v2x").enu2geodetic(east, north, 0.0, self.lat, self.lon, self.height)
         return np.asarray(lat, np.float64), np.asarray(lon, np.float64)
 
     def __str__(self) -> str:
