@@ -8,7 +8,7 @@
     input_format: cloud
     rate_hz: 10.0
     frame_id: map
-    params_file: ""              # empty: the project's default DRS set (README, docs/results.md)
+    params_file: ""              # empty: the project's default DRS set (docs/results.md)
     road_file: ""                # empty: no restriction field
     stale_timeout: 0.5
     track_timeout: 1.0

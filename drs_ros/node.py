@@ -129,7 +129,7 @@ PARAMETERS: dict[str, tuple[Any, ParameterDescriptor]] = {
                                     "(DetectedObjects) or derived_objects (ObjectArray)", read_only=True)),
     "rate_hz": (10.0, _float("assessment rate (Hz): the newest frame is assessed once per tick", 0.1, 100.0)),
     "frame_id": ("map", _text("the only accepted input frame id; outputs keep the input header")),
-    "params_file": ("", _text("DRS parameter YAML; empty: the project's default set (README)")),
+    "params_file": ("", _text("DRS parameter YAML; empty: the project's default set (docs/results.md)")),
     "road_file": ("", _text("road YAML with edge/solid/dashed lines; empty: no restriction field")),
     "interaction_range": (FROM_PARAMETER_FILE, _float("vehicle-vehicle interaction range (m); unset: the "
                                                       "parameter file's guards.interaction_range", 1.0, 1000.0)),

@@ -284,6 +284,6 @@ def test_make_bags_without_the_data_folder_says_which_file_and_how(tmp_path):
 
 def test_the_readme_says_where_the_commands_are_and_how_to_give_the_data_folder():
     text = (ROOT / "README.md").read_text()
-    setup = text.split("## ")[0]          # before the first section: what a newcomer reads first
+    setup = text.split("## What")[0]      # the introduction and the two commands: what a newcomer reads first
     assert ". .venv/bin/activate" in setup and 'export PATH="$PWD/.venv/bin:$PATH"' in setup
     assert "make bags SHARED=DIR" in setup

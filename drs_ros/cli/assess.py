@@ -32,7 +32,7 @@ OUT columns: {",".join(RISK_COLUMNS)}
 (gap and ttc are inf where there is no leader / no closing).""")
     ap.add_argument("scene", type=Path, help="scene CSV file")
     ap.add_argument("--params", type=Path, default=None,
-                    help="DRS parameter YAML (default: the project's default set, see README)")
+                    help="DRS parameter YAML (default: the project's default set, docs/results.md)")
     ap.add_argument("--road", type=Path, default=None, help="road file YAML (restriction lines)")
     ap.add_argument("--out", type=Path, default=None,
                     help="output CSV (.parquet for Parquet); default: print CSV to stdout")

@@ -202,7 +202,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     p.add_argument("--out", required=True, type=Path, help="output directory (must not exist; several bags: a "
                    "folder with one replay per bag and replays.csv, resumed when it holds an earlier run)")
     p.add_argument("--params", type=Path, default=None,
-                   help="DRS parameter YAML (default: the project's default set, see README)")
+                   help="DRS parameter YAML (default: the project's default set, docs/results.md)")
     p.add_argument("--road", type=Path, default=None, help="road YAML (default: the bag's road.yaml)")
     p.add_argument("--markers", action="store_true", help="also write /drs/markers")
     p.add_argument("--input-format", choices=INPUT_FORMATS, default=None,
