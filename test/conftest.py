@@ -13,6 +13,11 @@ settings.register_profile("default", deadline=None, suppress_health_check=[Healt
 settings.load_profile(os.environ.get("HYPOTHESIS_PROFILE", "default"))
 
 
+def pytest_configure(config):
+    config.addinivalue_line("markers", "dds: starts real ROS processes (test/netns.py: a private network namespace, "
+                                       "or the loopback profile)")
+
+
 @pytest.fixture
 def paper_drs():
     from drs_ros.model import load_parameters

@@ -1,10 +1,13 @@
-"""Run real ROS processes inside a private network namespace (DDS never leaves loopback)."""
+"""Run real ROS processes with DDS kept on loopback: inside a private network namespace where one can be made
+(root, or user namespaces), else with the Fast DDS loopback profile (config/fastdds_loopback.xml) and a random
+domain, so that the DDS tests run for any contributor. ``DRS_TEST_NETNS=0`` takes the second way here too."""
 
 from __future__ import annotations
 
 import functools
 import itertools
 import os
+import random
 import signal
 import subprocess
 import sys
@@ -19,11 +22,17 @@ ROOT = Path(__file__).resolve().parents[1]
 _domains = itertools.count(int(os.environ.get("DRS_TEST_DOMAIN_BASE", "40")))
 
 
-# Whether a private network namespace can be made here (it needs root or user namespaces).
-netns_available = functools.cache(can_unshare)
+LOOPBACK_PROFILE = ROOT / "config" / "fastdds_loopback.xml"
 
 
-requires_netns = pytest.mark.skipif(not netns_available(), reason="unshare -n (private network namespace) unavailable")
+@functools.cache
+def netns_available() -> bool:
+    """Whether the tests' processes run in a private network namespace (else on the loopback profile)."""
+    return os.environ.get("DRS_TEST_NETNS", "1") != "0" and can_unshare()
+
+
+# The DDS tests run everywhere now (in a namespace or on the loopback profile); the mark names them.
+requires_netns = pytest.mark.dds
 
 
 def ros_env(domain_id: int | None = None) -> dict[str, str]:
@@ -39,15 +48,24 @@ def ros_env(domain_id: int | None = None) -> dict[str, str]:
 
 
 def run_in_netns(script: str, timeout: float, env: dict[str, str] | None = None) -> subprocess.CompletedProcess:
-    """Run a bash script in a new network namespace whose only interface is loopback.
+    """Run a bash script in a new network namespace whose only interface is loopback (or, where none can be made,
+    with the Fast DDS loopback profile and a random domain).
 
     ``$PY`` in the script is this test's Python interpreter. Whatever the script leaves running is stopped: its
     background jobs when it exits (also on a failed step), the whole process group on a timeout.
     """
     full = (f"set -eu\ntrap 'kill $(jobs -p) 2>/dev/null || true' EXIT\nip link set lo up\nPY={sys.executable}\n"
             f"cd {ROOT}\n{script}\n")
-    proc = subprocess.Popen(["unshare", "-n", "bash", "-c", full], stdout=subprocess.PIPE, stderr=subprocess.PIPE,
-                            text=True, env=env or ros_env(), start_new_session=True)
+    env = dict(env or ros_env())
+    if netns_available():
+        cmd = ["unshare", "-n", "bash", "-c", full]
+    else:       # no namespace: the loopback profile keeps DDS on this host, a random domain keeps tests apart
+        full = full.replace("ip link set lo up\n", "", 1)
+        env.setdefault("FASTRTPS_DEFAULT_PROFILES_FILE", str(LOOPBACK_PROFILE))
+        env["ROS_DOMAIN_ID"] = str(random.randint(100, 200))
+        cmd = ["bash", "-c", full]
+    proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=env,
+                            start_new_session=True)
     try:
         out, err = proc.communicate(timeout=timeout)
     except subprocess.TimeoutExpired:

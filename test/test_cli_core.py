@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+import os
 import subprocess
 import sys
 from pathlib import Path
@@ -168,3 +169,43 @@ def test_bad_parameter_file_names_the_key(tmp_path):
     params.write_text((ROOT / "config" / "drs_paper.yaml").read_text().replace("beta2: 0.984", "beta2: -0.984"))
     res = run("assess", FIXTURES / "scene_small.csv", "--params", params)
     assert res.returncode == 1 and "'parameters.beta2'" in res.stderr and len(res.stderr.splitlines()) == 1
+
+
+# Every command that writes an output: (module, subcommand or None).
+WRITERS = [("drs_ros.cli.bag", "convert"), ("drs_ros.cli.bag", "replay"), ("drs_ros.cli.bag", "record"),
+           ("drs_ros.cli.pairs", None), ("drs_ros.cli.pairs", "import"), ("drs_ros.cli.assess", None),
+           ("drs_ros.cli.simulate", None), ("drs_ros.cli.demo", None),
+           *[("drs_ros.cli.calibrate", c) for c in ("fit", "evaluate", "select", "figures", "field-figure",
+                                                     "warnings", "multilane", "levels", "scene")]]
+
+
+@pytest.mark.parametrize("module, command", WRITERS, ids=lambda v: str(v))
+def test_every_command_that_writes_has_one_force_with_one_wording(module, command):
+    from drs_ros.cli.common import FORCE_HELP
+
+    res = subprocess.run([sys.executable, "-m", module, *([command] if command else []), "--help"],
+                         capture_output=True, text=True, timeout=120, cwd=ROOT, env={**os.environ, "COLUMNS": "400"})
+    assert res.returncode == 0, res.stderr
+    assert "--force" in res.stdout and FORCE_HELP in " ".join(res.stdout.split()), res.stdout
+
+
+def test_an_existing_output_is_refused_in_one_wording_and_replaced_with_force(tmp_path):
+    scene = ROOT / "test" / "fixtures" / "scene_small.csv"
+
+    def run(module: str, *args: object) -> subprocess.CompletedProcess:
+        return subprocess.run([sys.executable, "-m", module, *map(str, args)], capture_output=True, text=True,
+                              timeout=300, cwd=ROOT)
+
+    bag, out = tmp_path / "bag", tmp_path / "replay"
+    assert run("drs_ros.cli.bag", "convert", "--format", "scene", scene, "--out", bag).returncode == 0
+    assert run("drs_ros.cli.bag", "replay", bag, "--out", out).returncode == 0
+    for module, args, target in (("drs_ros.cli.bag", ("convert", "--format", "scene", scene, "--out", bag), bag),
+                                 ("drs_ros.cli.bag", ("replay", bag, "--out", out), out)):
+        (target / "stale.txt").write_text("from before")
+        res = run(module, *args)
+        assert res.returncode == 1 and res.stderr.strip() == \
+            f"drs_bag: error: {target} exists; refusing to overwrite (use --force)", res.stderr
+        res = run(module, *args, "--force")
+        assert res.returncode == 0, res.stderr
+        assert not (target / "stale.txt").exists() and (target / "metadata.yaml").is_file()
+    assert (out / "risk.csv").is_file()

@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import json
 import math
+import socket
 import subprocess
 import sys
 
@@ -325,24 +326,35 @@ def test_a_cam_log_converts_and_replays_into_the_denms_of_its_conflict(tmp_path)
     assert new["management"]["referenceTime"] == units.timestamp_its(rows[0]["t"])
 
 
+def _free_udp_ports(n: int) -> list[int]:
+    socks = [socket.socket(socket.AF_INET, socket.SOCK_DGRAM) for _ in range(n)]
+    for s in socks:
+        s.bind(("127.0.0.1", 0))
+    ports = [s.getsockname()[1] for s in socks]
+    for s in socks:
+        s.close()
+    return ports
+
+
 @requires_netns
 def test_live_bridge_cams_in_denm_out_equal_to_the_offline_replay(tmp_path):
     """risk_node and v2x_bridge on loopback: the CAMs of a closing pair in over UDP, DENMs collisionRisk out
     over UDP; the recorded objects replayed offline give the same DENM bytes."""
     denms, objects = tmp_path / "denms.txt", tmp_path / "objects"
+    cam_port, denm_port = _free_udp_ports(2)       # free here too where no namespace is made (test/netns.py)
     res = run_in_netns(f"""
 $PY -m drs_ros.node --ros-args --params-file config/risk_node.yaml > {tmp_path}/node.log 2>&1 &
 NODE=$!
-$PY -m drs_ros.v2x_bridge --ros-args -p origin_lat:={SITE.lat} -p origin_lon:={SITE.lon} -p cam_port:=37001 \
-  -p denm_destination:=127.0.0.1:37002 > {tmp_path}/bridge.log 2>&1 &
+$PY -m drs_ros.v2x_bridge --ros-args -p origin_lat:={SITE.lat} -p origin_lon:={SITE.lon} -p cam_port:={cam_port} \
+  -p denm_destination:=127.0.0.1:{denm_port} > {tmp_path}/bridge.log 2>&1 &
 BRIDGE=$!
 $PY -m drs_ros.cli.bag record --topics /drs/objects --out {objects} --type /drs/objects=sensor_msgs/msg/PointCloud2 &
 REC=$!
-$PY -m test.v2x_peer listen --port 37002 --out {denms} --timeout 90 &
+$PY -m test.v2x_peer listen --port {denm_port} --out {denms} --timeout 90 &
 LISTEN=$!
 $PY -m test.ros_client '[{{"matched": ["/drs/objects=2", "/drs/risk", "/drs/conflicts"]}}]'
 while [ ! -f {denms}.ready ]; do sleep 0.05; done
-$PY -m test.v2x_peer send --port 37001 --seconds 9
+$PY -m test.v2x_peer send --port {cam_port} --seconds 9
 wait $LISTEN
 kill -INT $REC; wait $REC
 kill -INT $BRIDGE; wait $BRIDGE || {{ echo "bridge failed"; cat {tmp_path}/bridge.log; exit 3; }}
@@ -374,13 +386,14 @@ def test_a_warning_without_a_known_position_says_unavailable():
 
 @requires_netns
 def test_the_bridge_refuses_a_missing_origin_an_unknown_parameter_and_a_taken_port_in_one_line(tmp_path):
+    free, taken = _free_udp_ports(2)
     res = run_in_netns(f"""
-$PY -m drs_ros.v2x_bridge --ros-args -p cam_port:=37011 || echo "rc=$?"
+$PY -m drs_ros.v2x_bridge --ros-args -p cam_port:={free} || echo "rc=$?"
 $PY -m drs_ros.v2x_bridge --ros-args -p origin_lat:=48.0 -p origin_lon:=11.0 -p cam_prot:=1 || echo "rc=$?"
-$PY -c "import socket, time; s = socket.socket(socket.AF_INET, socket.SOCK_DGRAM); s.bind(('127.0.0.1', 37012)); \
+$PY -c "import socket, time; s = socket.socket(socket.AF_INET, socket.SOCK_DGRAM); s.bind(('127.0.0.1', {taken})); \
 open('{tmp_path}/bound', 'w').close(); time.sleep(60)" &
 while [ ! -f {tmp_path}/bound ]; do sleep 0.05; done
-$PY -m drs_ros.v2x_bridge --ros-args -p origin_lat:=48.0 -p origin_lon:=11.0 -p cam_port:=37012 || echo "rc=$?"
+$PY -m drs_ros.v2x_bridge --ros-args -p origin_lat:=48.0 -p origin_lon:=11.0 -p cam_port:={taken} || echo "rc=$?"
 """, timeout=120)
     lines = [line for line in res.stderr.splitlines() if line.startswith("v2x_bridge: error:")]
     assert res.stdout.count("rc=1") == 3, res.stdout + res.stderr

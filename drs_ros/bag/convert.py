@@ -38,7 +38,7 @@ def default_time_offset(recording: Recording) -> float:
 
 def recording_to_bag(recording: Recording, out: str | Path, markers: bool = False, frame_id: str = "map",
                      time_offset: float | None = None, progress: Callable[[Iterable], Iterable] | None = None,
-                     objects_type: str = "cloud") -> dict[str, int]:
+                     objects_type: str = "cloud", overwrite: bool = False) -> dict[str, int]:
     """Write a recording as a bag: one ``/drs/objects`` message and one ``/clock`` per frame.
 
     Header stamps and bag timestamps are the frame times plus ``time_offset``
@@ -55,6 +55,7 @@ def recording_to_bag(recording: Recording, out: str | Path, markers: bool = Fals
         progress: Wraps the frame iterator (a progress bar).
         objects_type: The message type of ``/drs/objects``: ``cloud`` (PointCloud2), ``autoware_tracked``
             (TrackedObjects), ``autoware_detected`` (DetectedObjects) or ``derived_objects`` (ObjectArray).
+        overwrite: Replace an existing ``out`` once the new bag is complete.
 
     Returns:
         Message counts by topic.
@@ -75,7 +76,7 @@ def recording_to_bag(recording: Recording, out: str | Path, markers: bool = Fals
         custom[ESTIMATED_KEY] = ESTIMATED_NOTE.format(fields=", ".join(recording.estimated))
     if recording.notes:
         custom[NOTES_KEY] = "\n".join(recording.notes)
-    with write_bag(out, road=recording.road, custom_data=custom) as bag:
+    with write_bag(out, road=recording.road, custom_data=custom, overwrite=overwrite) as bag:
         _write_frames(bag, recording, markers, frame_id, offset, types, progress, objects_type)
         return dict(bag.counts)
 

@@ -5,6 +5,7 @@ from __future__ import annotations
 import contextlib
 import functools
 import os
+import shutil
 from collections.abc import Iterator, Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
@@ -78,7 +79,7 @@ def _open_writer(path: Path) -> Any:
 
 @contextlib.contextmanager
 def write_bag(path: str | Path, road: Road | None = None, extra_files: Sequence[tuple[str, bytes]] = (),
-              custom_data: Mapping[str, str] | None = None) -> Iterator[BagWriter]:
+              custom_data: Mapping[str, str] | None = None, overwrite: bool = False) -> Iterator[BagWriter]:
     """Write a rosbag2 directory (MCAP storage, zstd-compressed chunks) atomically.
 
     The bag is written under a temporary name beside ``path`` and renamed when
@@ -89,12 +90,13 @@ def write_bag(path: str | Path, road: Road | None = None, extra_files: Sequence[
         road: Road file to store as ``road.yaml`` inside the bag.
         extra_files: ``(name, content)`` of further files for the bag directory.
         custom_data: String pairs for ``metadata.yaml``'s ``custom_data`` (where a bag came from).
+        overwrite: Replace an existing ``path`` (once the new bag is complete).
 
     Raises:
-        BagError: If ``path`` exists.
+        BagError: If ``path`` exists (and ``overwrite`` is not set).
     """
     try:
-        with atomic_path(path, directory=True) as tmp:
+        with atomic_path(path, directory=True, overwrite=overwrite) as tmp:
             writer = _open_writer(tmp)
             for key, value in (custom_data or {}).items():
                 writer.set_custom_data(key, value)
@@ -111,7 +113,7 @@ def write_bag(path: str | Path, road: Road | None = None, extra_files: Sequence[
 
 
 @contextlib.contextmanager
-def record_bag(path: str | Path) -> Iterator[BagWriter]:
+def record_bag(path: str | Path, overwrite: bool = False) -> Iterator[BagWriter]:
     """Write a bag under its final name from the start, so that a crash leaves a recoverable bag.
 
     While open, the directory holds the MCAP file and a ``.drs_recording`` marker
@@ -120,12 +122,16 @@ def record_bag(path: str | Path) -> Iterator[BagWriter]:
     marker removed. After a kill, ``drs_bag recover`` rebuilds the bag from the
     flushed chunks.
 
+    ``overwrite`` removes an existing ``path`` first (a recording is written under its final name).
+
     Raises:
-        BagError: If ``path`` exists.
+        BagError: If ``path`` exists (and ``overwrite`` is not set).
     """
     path = Path(path)
-    if path.exists():
+    if path.exists() and not overwrite:
         raise BagError(f"{path} exists; refusing to overwrite")
+    if path.exists():
+        shutil.rmtree(path)
     path.parent.mkdir(parents=True, exist_ok=True)
     writer = _open_writer(path)
     marker = path / RECORDING_MARKER

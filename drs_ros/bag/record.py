@@ -35,7 +35,7 @@ def _resolve_types(node, topics: Sequence[str], explicit: dict[str, str], wait: 
 
 def record(topics: Sequence[str], out: str | Path, duration: float | None = None, max_messages: int | None = None,
            idle_timeout: float | None = None, types: dict[str, str] | None = None, depth: int = 1000,
-           discovery_wait: float = 5.0, use_sim_time: bool = False) -> dict[str, int]:
+           discovery_wait: float = 5.0, use_sim_time: bool = False, overwrite: bool = False) -> dict[str, int]:
     """Record topics until SIGINT/SIGTERM, ``duration``, ``max_messages`` or ``idle_timeout``.
 
     Messages are stored as received (serialized bytes) with the receive time of
@@ -44,13 +44,15 @@ def record(topics: Sequence[str], out: str | Path, duration: float | None = None
     recording ends normally or by signal, and after a kill ``drs_bag recover``
     rebuilds it from what was flushed.
 
+    ``overwrite`` replaces an existing ``out`` (removed when recording starts).
+
     Raises:
-        BagError: If ``out`` exists or a topic's type cannot be determined.
+        BagError: If ``out`` exists (and ``overwrite`` is not set) or a topic's type cannot be determined.
     """
     from rclpy.node import Node
     from rclpy.parameter import Parameter
 
-    if Path(out).exists():
+    if Path(out).exists() and not overwrite:
         raise BagError(f"{out} exists; refusing to overwrite")
     with ros_session() as stop:
         node = Node("drs_bag_recorder",
@@ -65,7 +67,7 @@ def record(topics: Sequence[str], out: str | Path, duration: float | None = None
                 for t in topics]
         import rclpy
 
-        with record_bag(out) as bag:
+        with record_bag(out, overwrite=overwrite) as bag:
             for t in topics:
                 bag.add_topic(t, topic_types[t])
             start = flushed = time.monotonic()

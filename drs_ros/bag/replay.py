@@ -131,7 +131,7 @@ def replay_bag(bag_path: str | Path, out: str | Path, config: ParameterFile, roa
                progress: Callable[[Iterable, int], Iterable] | None = None,
                batch_frames: int = BATCH_FRAMES, conflicts: ConflictSettings | None = None,
                ssam: bool = False, figures: bool = False, with_conflicts: bool = True,
-               denm: Any = None) -> ReplaySummary:
+               denm: Any = None, overwrite: bool = False) -> ReplaySummary:
     """Assess every input frame of a bag and write an output bag plus a table and a summary.
 
     The output bag has ``/drs/risk`` (PointCloud2, same header as each input
@@ -162,9 +162,11 @@ def replay_bag(bag_path: str | Path, out: str | Path, config: ParameterFile, roa
             a replay's time, docs/conflicts.md).
         denm: A :class:`drs_ros.v2x.DenmService`: also write ``denm.jsonl``, the DENMs ``v2x_bridge`` sends for
             the conflicts (docs/v2x.md); the warnings still active after the last frame are cancelled at it.
+        overwrite: Replace an existing ``out`` once the new replay is complete.
 
     Raises:
-        BagError: Missing bag or topic, wrong topic type, ``out`` exists, ``batch_frames`` < 1.
+        BagError: Missing bag or topic, wrong topic type, ``out`` exists (without ``overwrite``),
+            ``batch_frames`` < 1.
     """
     if batch_frames < 1:
         raise BagError(f"batch_frames must be >= 1, got {batch_frames}")
@@ -185,7 +187,7 @@ def replay_bag(bag_path: str | Path, out: str | Path, config: ParameterFile, roa
         info = bag.require(topic, msgtype)
         if road is None:
             road = bag.road()
-        with write_bag(out, road=road) as writer:
+        with write_bag(out, road=road, overwrite=overwrite) as writer:
             writer.add_topic(RISK_TOPIC)
             if markers:
                 writer.add_topic(RISK_MARKERS_TOPIC)

@@ -290,7 +290,7 @@ def default_case_pairs(pairs: Sequence[Pair], n: int = 2) -> list[str]:
 
 
 def make_figures(pfiles: Sequence[ParameterFile], pairs: Sequence[Pair], out: str | Path,
-                 case_pairs: Sequence[str] | None = None) -> list[Path]:
+                 case_pairs: Sequence[str] | None = None, overwrite: bool = False) -> list[Path]:
     """Write every figure and the response-time table into a new folder ``out``.
 
     Raises:
@@ -306,7 +306,7 @@ def make_figures(pfiles: Sequence[ParameterFile], pairs: Sequence[Pair], out: st
         raise CalibrationError(f"case pair {unknown[0]!r} is not among the pairs")
     ordered = sorted(pfiles, key=lambda pf: (model_class(pf.model).plot_order, result_labels().index(pf.label)))
     written = []
-    with atomic_path(out, directory=True) as tmp:
+    with atomic_path(out, directory=True, overwrite=overwrite) as tmp:
         tmp.mkdir()
         risk_reflection_maps(ordered, tmp / "risk_reflection.png")
         speed_surrogate_maps(drs_files[0], tmp / "speed_surrogate.png")

@@ -465,7 +465,8 @@ def _columns(rows: Sequence[dict]) -> dict[str, np.ndarray]:
     return {key: np.array([r[key] for r in rows]) for key in (rows[0] if rows else {})}
 
 
-def write_validation(validation: Validation, out_dir: str | Path, meta: Mapping[str, object]) -> list[Path]:
+def write_validation(validation: Validation, out_dir: str | Path, meta: Mapping[str, object],
+                     overwrite: bool = False) -> list[Path]:
     """``auc.csv``, ``alarms.csv``, ``summary.yaml`` and one ROC figure per event into a new folder.
 
     Raises:
@@ -477,7 +478,7 @@ def write_validation(validation: Validation, out_dir: str | Path, meta: Mapping[
 
     out_dir = Path(out_dir)
     written = []
-    with atomic_path(out_dir, directory=True, overwrite=False) as tmp:
+    with atomic_path(out_dir, directory=True, overwrite=overwrite) as tmp:
         tmp.mkdir()
         write_table(_columns(validation.auc), tmp / "auc.csv")
         write_table(_columns(validation.alarms), tmp / "alarms.csv")

@@ -8,7 +8,7 @@ from pathlib import Path
 
 import numpy as np
 
-from drs_ros.cli.common import parser, progress, run
+from drs_ros.cli.common import add_force, parser, progress, run
 from drs_ros.data import RISK_COLUMNS, SCENE_COLUMNS, atomic_path, read_scene, risk_table, write_table
 from drs_ros.model import assess, load_parameters, load_road
 from drs_ros.paths import DEFAULT_DRS_PARAMETERS, shipped
@@ -36,7 +36,7 @@ OUT columns: {",".join(RISK_COLUMNS)}
     ap.add_argument("--road", type=Path, default=None, help="road file YAML (restriction lines)")
     ap.add_argument("--out", type=Path, default=None,
                     help="output CSV (.parquet for Parquet); default: print CSV to stdout")
-    ap.add_argument("--force", action="store_true", help="overwrite an existing --out file")
+    add_force(ap)
     args = ap.parse_args(argv)
 
     pfile = load_parameters(args.params or default_params_path())

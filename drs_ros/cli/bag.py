@@ -15,6 +15,7 @@ them too. convert/info/replay need no ROS installation.
 from __future__ import annotations
 
 import json
+import shutil
 import sys
 from collections.abc import Sequence
 from pathlib import Path
@@ -22,7 +23,7 @@ from pathlib import Path
 from drs_ros.bag.errors import BagError
 from drs_ros.bag.layout import ESTIMATED_NOTE
 from drs_ros.bag.replay import BATCH_FRAMES, BATCH_OBJECTS
-from drs_ros.cli.common import parser, progress, run
+from drs_ros.cli.common import add_force, parser, progress, refuse_existing, run
 from drs_ros.cli.inputs import FORMAT_HELP, add_input_options, load_input
 from drs_ros.conflicts import ConflictSettings
 from msg_adapters.pipeline import INPUT_FORMATS
@@ -34,10 +35,9 @@ PROG = "drs_bag"
 def _convert(args) -> int:
     from drs_ros.bag.convert import recording_to_bag
 
-    if args.out.exists():
-        raise BagError(f"{args.out} exists; refusing to overwrite")
+    refuse_existing(args.out, args.force)
     recording = load_input(args)
-    counts = recording_to_bag(recording, args.out, markers=args.markers, frame_id=args.frame_id,
+    counts = recording_to_bag(recording, args.out, markers=args.markers, frame_id=args.frame_id, overwrite=args.force,
                               time_offset=args.time_offset, objects_type=args.objects_type,
                               progress=lambda it: progress(it, total=len(recording), desc="writing", unit="frame"))
     print(f"{PROG}: {len(recording)} frames, {recording.n_rows} objects -> {args.out} "
@@ -75,17 +75,20 @@ def _replay(args) -> int:
     from drs_ros.paths import DEFAULT_DRS_PARAMETERS, shipped
 
     if len(args.bag) > 1:
+        if args.force and args.out.exists():       # a batch folder resumes; --force starts it afresh
+            shutil.rmtree(args.out)
         return _replay_many(args)
     if args.workers is not None or args.scheduler is not None:
         raise BagError("--workers and --scheduler replay several bags; one bag replays here")
     args.bag = args.bag[0]
+    refuse_existing(args.out, args.force)
     config = load_parameters(args.params or shipped(DEFAULT_DRS_PARAMETERS))
     road = load_road(args.road) if args.road else None
     summary = replay_bag(args.bag, args.out, config, road=road, markers=args.markers,
                          input_format=args.input_format, frame_id=args.frame_id, batch_frames=args.batch_frames,
                          progress=lambda it, total: progress(it, total=total, desc="replaying", unit="frame"),
                          conflicts=_conflict_settings(args), ssam=args.ssam, figures=args.figures,
-                         with_conflicts=not args.no_conflicts, denm=_denm_service(args))
+                         with_conflicts=not args.no_conflicts, denm=_denm_service(args), overwrite=args.force)
     m = summary.to_mapping()
     print(f"{PROG}: {m['frames']} frames ({m['frames_skipped']} skipped), {m['vehicles']} vehicles, "
           f"{m['rows']} rows -> {args.out}\nlevels: {m['levels']}\nmin TTC: {m['min_ttc_s']} s\n"
@@ -133,7 +136,8 @@ def _record(args) -> int:
         topic, msgtype = item.split("=", 1)
         types[topic] = msgtype
     counts = record(args.topics, args.out, duration=args.duration, max_messages=args.max_messages,
-                    idle_timeout=args.idle_timeout, types=types, use_sim_time=args.use_sim_time)
+                    idle_timeout=args.idle_timeout, types=types, use_sim_time=args.use_sim_time,
+                    overwrite=args.force)
     print(f"{PROG}: recorded {', '.join(f'{k}: {v}' for k, v in counts.items())} -> {args.out}")
     return 0
 
@@ -141,7 +145,7 @@ def _record(args) -> int:
 def _recover(args) -> int:
     from drs_ros.bag.recover import recover_bag
 
-    print(f"{PROG}: {recover_bag(args.bag, force=args.force).summary()}")
+    print(f"{PROG}: {recover_bag(args.bag, force=args.rebuild).summary()}")
     return 0
 
 
@@ -182,6 +186,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     p.add_argument("--frame-id", default="map", help="header frame id (default map)")
     p.add_argument("--time-offset", type=float, default=None,
                    help="seconds added to every time (default: 0, or what makes the bag start at 1 s)")
+    add_force(p)
     p.set_defaults(func=_convert)
 
     p = sub.add_parser("info", help="what a bag holds", description="Topics, types, message counts and duration "
@@ -237,6 +242,7 @@ def main(argv: Sequence[str] | None = None) -> int:
                    help="lowest level of the road user at risk that warns (v2x_bridge's denm_min_level, default 3)")
     p.add_argument("--transmission-interval", type=float, default=1.0, metavar="S",
                    help="seconds between a DENM's updates (v2x_bridge's transmission_interval, default 1)")
+    add_force(p, "several bags: starts the batch folder afresh")
     p.set_defaults(func=_replay)
 
     p = sub.add_parser("play", help="publish a bag (rclpy)", description="Publish the recorded messages as "
@@ -274,6 +280,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     p.add_argument("--idle-timeout", type=float, default=None,
                    help="stop this many seconds after the last message")
     p.add_argument("--use-sim-time", action="store_true", help="timestamp with /clock time")
+    add_force(p, "the old bag is removed when recording starts")
     p.set_defaults(func=_record)
 
     p = sub.add_parser("recover", help="rebuild a killed recording", description="Rebuild a bag whose "
@@ -281,7 +288,7 @@ def main(argv: Sequence[str] | None = None) -> int:
                        "MCAP file: writes a complete MCAP file and metadata.yaml in place and reports what was "
                        "kept and dropped. Refuses a complete bag and one still being recorded.")
     p.add_argument("bag", type=Path, help="bag directory")
-    p.add_argument("--force", action="store_true",
+    p.add_argument("--rebuild", action="store_true",
                    help="rebuild a bag that opens too (one whose metadata.yaml disagrees with its data)")
     p.set_defaults(func=_recover)
 

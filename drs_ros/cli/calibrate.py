@@ -60,7 +60,7 @@ from drs_ros.calibrate import (
 from drs_ros.calibrate.fit import SPLIT_SEED, TRAIN_FRACTION, save_fit
 from drs_ros.calibrate.select import AGREE_TOLERANCE, select_fits
 from drs_ros.calibrate.validate import MIN_STEPS, require_usable
-from drs_ros.cli.common import parser, progress, run
+from drs_ros.cli.common import add_force, parser, progress, refuse_existing, run
 from drs_ros.data import Recording, atomic_path, write_table
 from drs_ros.data.readers import load_pairs
 from drs_ros.model import load_parameters, result_labels, save_parameters
@@ -87,8 +87,7 @@ def _fit(args) -> int:
     if args.workers is not None or args.scheduler is not None:
         raise CalibrationError("--workers and --scheduler run --per-pair or --seeds fits; a single fit runs here")
     pairs, issues = _load(args)
-    if args.out.exists() and not args.force:
-        raise FileExistsError(f"{args.out} exists; refusing to overwrite (use --force)")
+    refuse_existing(args.out, args.force)
     bounds = load_bounds(model_for(args.model).name, args.bounds)
     refine_iterations = bounds.refine_iterations if args.refine_iterations is None else args.refine_iterations
     # At most: the global phase, then refinement (which stops early once converged).
@@ -167,12 +166,13 @@ def _evaluate(args) -> int:
 
     if args.per_set:
         return _evaluate_sets(args)
+    refuse_existing(args.out, args.force)
     pairs, issues = _load(args)
     pfiles = [load_parameters(p) for p in args.params]
     labels = evaluation_labels(args.params, pfiles)
     evaluations = [evaluate(pf, pairs, label) for pf, label in
                    progress(list(zip(pfiles, labels)), desc="evaluating", unit="model")]
-    with atomic_path(args.out, directory=True, overwrite=False) as tmp:
+    with atomic_path(args.out, directory=True, overwrite=args.force) as tmp:
         tmp.mkdir()
         write_table(per_pair_table(evaluations), tmp / "per_pair.csv")
         summary = summary_table(evaluations)
@@ -211,8 +211,7 @@ def _evaluate_sets(args) -> int:
 
 
 def _field_figure(args) -> int:
-    if args.out.exists() and not args.force:
-        raise FileExistsError(f"{args.out} exists; refusing to overwrite (use --force)")
+    refuse_existing(args.out, args.force)
     pfiles = [_parameter_file(path, "drs", "--params") for path in args.params]
     titles = args.titles or [f"{path.stem}\n{pf.interaction.label if pf.interaction else 'paper'}"
                              for path, pf in zip(args.params, pfiles)]
@@ -226,9 +225,10 @@ def _field_figure(args) -> int:
 def _figures(args) -> int:
     from drs_ros.calibrate.figures import make_figures
 
+    refuse_existing(args.out, args.force)
     pairs, _ = _load(args)
     pfiles = [load_parameters(p) for p in args.params]
-    written = make_figures(pfiles, pairs, args.out, case_pairs=args.case_pairs)
+    written = make_figures(pfiles, pairs, args.out, case_pairs=args.case_pairs, overwrite=args.force)
     print(f"{PROG}: {len(written)} files -> {args.out}")
     return 0
 
@@ -299,8 +299,7 @@ def _parameter_file(path: Path, model: str, option: str):
 
 
 def _warnings(args) -> int:
-    if args.out.exists():
-        raise FileExistsError(f"{args.out} exists; refusing to overwrite")
+    refuse_existing(args.out, args.force)
     drs = _parameter_file(args.params, "drs", "--params")
     idm = _parameter_file(args.idm, "idm", "--idm") if args.idm else None
     samples, units = _warning_samples(args, drs, idm)
@@ -309,7 +308,7 @@ def _warnings(args) -> int:
     meta = {"drs_parameters": str(args.params), "idm_parameters": str(args.idm) if args.idm else None,
             "level_thresholds": list(thresholds), "split": args.split,
             "units": units, "dt_s": round(float(samples.dt), 6)}
-    warning_validation.write_validation(validation, args.out, meta)
+    warning_validation.write_validation(validation, args.out, meta, overwrite=args.force)
     print(f"{PROG}: {len(samples)} samples ({samples.vehicle_hours:.2f} vehicle-hours, {units} "
           f"{'pairs' if args.pairs else 'frames'}) -> {args.out}")
     print("  ROC AUC at H = 2 s:   " + "  ".join(f"{p:>6}" for p in samples.scores))
@@ -323,8 +322,7 @@ def _warnings(args) -> int:
 def _levels(args) -> int:
     wv = warning_validation
     drs = _parameter_file(args.params, "drs", "--params")
-    if args.out.exists() and not args.force:
-        raise FileExistsError(f"{args.out} exists; refusing to overwrite (use --force)")
+    refuse_existing(args.out, args.force)
     targets = dict(zip(wv.LEVELS, args.target or LEVEL_TARGETS[args.rule]))
     pairs, _ = _load(args)
     pairs = _held_out(pairs, [drs], args.split)
@@ -408,8 +406,8 @@ def _scene_batch(args, scenes: list, pairs: list) -> int:
 def _scene(args) -> int:
     if args.seeds is None and len(args.interaction) > 1:
         raise CalibrationError("several --interaction variants need --seeds (a batch of fits into the folder --out)")
-    if args.seeds is None and args.out.exists() and not args.force:
-        raise FileExistsError(f"{args.out} exists; refusing to overwrite (use --force)")
+    if args.seeds is None:
+        refuse_existing(args.out, args.force)
     scenes = [scene.scene_samples(r) for r in _recordings(args)]
     pairs = _load(args)[0] if args.pairs else []
     if args.seeds is not None:
@@ -447,8 +445,7 @@ def _scene(args) -> int:
 def _multilane(args) -> int:
     from drs_ros.calibrate.multilane import multilane_report
 
-    if args.out is not None and args.out.exists() and not args.force:
-        raise FileExistsError(f"{args.out} exists; refusing to overwrite (use --force)")
+    refuse_existing(args.out, args.force)
     recordings = _recordings(args)
     if args.split != "all":
         recordings = [_windows(r, args, args.split) for r in recordings]
@@ -575,7 +572,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     p.add_argument("--train-fraction", type=float, default=TRAIN_FRACTION,
                    help=f"share of the pairs fitted on (default {TRAIN_FRACTION:g})")
     p.add_argument("--out", required=True, type=Path, help="parameter YAML to write (--per-pair: a folder)")
-    p.add_argument("--force", action="store_true", help="overwrite --out")
+    add_force(p)
     p.add_argument("--per-pair", action="store_true",
                    help="one parameter set per pair (each pair alone, the same seed and budget), on Dask; --out is "
                         "a folder: per_pair.csv, summary.yaml (parameter distributions), "
@@ -597,6 +594,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     p.add_argument("--out", required=True, type=Path, help="output folder (must not exist; --per-set: resumable)")
     p.add_argument("--per-set", action="store_true", help="evaluate each --pairs source as its own set, on Dask")
     _dask_options(p, "--per-set")
+    add_force(p, "not with --per-set: a batch resumes")
     p.set_defaults(func=_evaluate)
 
     p = sub.add_parser("select", help="choose the reported fit per model", description="Group fitted "
@@ -608,7 +606,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     p.add_argument("--suffix", required=True, help="file-name suffix, e.g. the dataset: drs_centroid_<suffix>.yaml")
     p.add_argument("--agree-tol", type=float, default=AGREE_TOLERANCE,
                    help=f"objective difference (m) within which converged runs agree (default {AGREE_TOLERANCE:g})")
-    p.add_argument("--force", action="store_true", help="overwrite existing files")
+    add_force(p)
     p.set_defaults(func=_select)
 
     p = sub.add_parser("figures", help="the paper's figures", description="Risk-reflection maps, speed-surrogate "
@@ -617,6 +615,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     p.add_argument("--params", nargs="+", required=True, type=Path, help="parameter YAMLs (DRS, IDM, DRPFM)")
     p.add_argument("--case-pairs", nargs="*", default=None, help="pair names for the case plots (default: two)")
     p.add_argument("--out", required=True, type=Path, help="output folder (must not exist)")
+    add_force(p)
     p.set_defaults(func=_figures)
 
     p = sub.add_parser("field-figure", help="the field and the advice around a car in three-lane traffic",
@@ -625,7 +624,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     p.add_argument("--params", nargs="+", required=True, type=Path, help="DRS parameter YAMLs (a column each)")
     p.add_argument("--titles", nargs="+", default=None, help="column titles (default: file name and variant)")
     p.add_argument("--out", required=True, type=Path, help="PNG to write")
-    p.add_argument("--force", action="store_true", help="overwrite --out")
+    add_force(p)
     p.set_defaults(func=_field_figure)
 
     p = sub.add_parser("properties", help="safety properties of parameter files",
@@ -652,6 +651,7 @@ def main(argv: Sequence[str] | None = None) -> int:
                         "'train' the others; 'all' everything")
     _window_options(p)
     p.add_argument("--out", required=True, type=Path, help="output folder (must not exist)")
+    add_force(p)
     p.set_defaults(func=_warnings)
 
     p = sub.add_parser("multilane", help="multi-lane and crossing checks of DRS parameter files",
@@ -665,7 +665,7 @@ def main(argv: Sequence[str] | None = None) -> int:
                         "recording (the split of 'scene': --window, --test-fraction, --split-seed)")
     _window_options(p)
     p.add_argument("--out", type=Path, default=None, help="CSV table to write")
-    p.add_argument("--force", action="store_true", help="overwrite --out")
+    add_force(p)
     p.set_defaults(func=_multilane)
 
     p = sub.add_parser("levels", help="choose level thresholds from data",
@@ -692,7 +692,7 @@ def main(argv: Sequence[str] | None = None) -> int:
                    help="which pairs of the file's fit record to choose on (default train: the held-out ones stay "
                         "for validation)")
     p.add_argument("--out", required=True, type=Path, help="parameter YAML to write")
-    p.add_argument("--force", action="store_true", help="overwrite --out")
+    add_force(p)
     p.set_defaults(func=_levels)
 
     p = sub.add_parser("scene", help="scene calibration on multi-lane recordings",
@@ -721,7 +721,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     p.add_argument("--compare", nargs="*", type=Path, default=[], help="parameter files to evaluate on the same "
                    "held-out windows")
     p.add_argument("--out", required=True, type=Path, help="parameter YAML to write (--seeds: a folder)")
-    p.add_argument("--force", action="store_true", help="overwrite --out (not with --seeds: a batch resumes)")
+    add_force(p, "not with --seeds: a batch resumes")
     p.set_defaults(func=_scene)
 
     args = ap.parse_args(argv)

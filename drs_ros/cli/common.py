@@ -7,6 +7,7 @@ import signal
 import sys
 import threading
 from collections.abc import Callable, Iterable, Sequence
+from pathlib import Path
 from typing import Any
 
 from drs_ros.bag.errors import BagError
@@ -62,6 +63,21 @@ def run(prog: str, main: Callable[[Sequence[str] | None], int], argv: Sequence[s
     finally:
         if previous is not None:
             signal.signal(signal.SIGTERM, previous)
+
+
+FORCE_HELP = "replace --out if it exists (default: refuse; the old one goes once the new one is complete)"
+
+
+def add_force(ap: argparse.ArgumentParser, note: str = "") -> None:
+    """``--force``: one flag and one wording for every command that writes an output (``note``: what else it
+    means for this command)."""
+    ap.add_argument("--force", action="store_true", help=FORCE_HELP + (f"; {note}" if note else ""))
+
+
+def refuse_existing(path: Path | None, force: bool) -> None:
+    """Raises: FileExistsError for an existing output without ``--force``, before any work is done."""
+    if path is not None and path.exists() and not force:
+        raise FileExistsError(f"{path} exists; refusing to overwrite (use --force)")
 
 
 def parser(prog: str, description: str, epilog: str | None = None) -> argparse.ArgumentParser:

@@ -26,7 +26,7 @@ from pathlib import Path
 
 import numpy as np
 
-from drs_ros.cli.common import parser, run
+from drs_ros.cli.common import add_force, parser, refuse_existing, run
 from drs_ros.paths import shipped
 
 PROG = "drs_demo"
@@ -89,14 +89,13 @@ def main(argv: Sequence[str] | None = None) -> int:
     ap.add_argument("--rate", type=float, default=5.0, help="playback speed factor (default 5)")
     ap.add_argument("--params-file", type=Path, default=None,
                     help="risk_node parameters (default config/risk_node.yaml)")
-    ap.add_argument("--force", action="store_true", help="replace an existing --out bag")
+    add_force(ap)
     args = ap.parse_args(argv)
     bag = args.bag or shipped("bags/sumo_highway")
     params_file = args.params_file or shipped("config/risk_node.yaml")
     road = bag / "road.yaml"
-    if args.out.exists():
-        if not args.force:
-            raise FileExistsError(f"{args.out} exists; refusing to overwrite (use --force)")
+    refuse_existing(args.out, args.force)
+    if args.out.exists():           # the recorder writes under the final name: the old bag goes first
         shutil.rmtree(args.out)
     args.out.parent.mkdir(parents=True, exist_ok=True)
     env = loopback_env(log_dir=str(args.out.parent / "ros_log"))
@@ -118,9 +117,9 @@ def main(argv: Sequence[str] | None = None) -> int:
 def node_thresholds(params_file: Path) -> tuple[float, float, float]:
     """The level thresholds risk_node uses with a --params-file: its level_* parameters where set, else
     those of its DRS parameter file (the project's default when params_file is empty)."""
+    from drs_ros.assessment import LEVEL_PARAMETERS
     from drs_ros.model import ParameterError, load_parameters
     from drs_ros.model.yamlio import load_yaml
-    from drs_ros.node import LEVEL_PARAMETERS
     from drs_ros.paths import DEFAULT_DRS_PARAMETERS
 
     data = load_yaml(params_file, ParameterError, "risk_node parameter file")

@@ -9,7 +9,7 @@ from pathlib import Path
 import numpy as np
 
 from drs_ros.calibrate.validate import MIN_STEPS, issue_counts, require_usable, validate_pairs
-from drs_ros.cli.common import parser, run
+from drs_ros.cli.common import add_force, parser, refuse_existing, run
 from drs_ros.cli.inputs import FORMAT_HELP, add_input_options, load_input
 from drs_ros.data import PAIR_COLUMNS, DataError, atomic_path, read_pair_csv, write_pair_csv, write_table
 from drs_ros.data.pairs import MIN_DURATION, MIN_LANE_EPISODE, PairSegment, extract_pairs
@@ -40,16 +40,18 @@ def _import(argv: Sequence[str]) -> int:
     ap.add_argument("--mapping", type=Path, default=None, help="pair mapping YAML")
     ap.add_argument("--column", action="append", default=[], metavar="FIELD=HEADER",
                     help="map one field to a header (repeatable; wins over the mapping)")
-    ap.add_argument("--out", required=True, type=Path, help="output folder (must not exist)")
+    ap.add_argument("--out", required=True, type=Path, help="output folder")
+    add_force(ap)
     ap.add_argument("--min-steps", type=int, default=MIN_STEPS,
                     help=f"shortest usable pair (or piece) in steps, as drs_calibrate's (default {MIN_STEPS})")
     ap.add_argument("--drop-invalid", action="store_true",
                     help="split or drop invalid pairs, as drs_calibrate --drop-invalid does, instead of stopping")
     args = ap.parse_args(argv)
+    refuse_existing(args.out, args.force)
     imported = import_pairs(args.inputs, mapping_from(args.mapping, column_overrides(args.column)))
     pairs, issues = validate_pairs(imported, args.min_steps)
     require_usable(pairs, issues, args.drop_invalid)
-    with atomic_path(args.out, directory=True) as tmp:
+    with atomic_path(args.out, directory=True, overwrite=args.force) as tmp:
         tmp.mkdir()
         for pair in pairs:
             target = tmp / f"{pair.name}.csv"
@@ -95,13 +97,15 @@ layouts instead (drs_pairs import --help).
 
 {FORMAT_HELP}""")
     add_input_options(ap)
-    ap.add_argument("--out", required=True, type=Path, help="output folder (must not exist)")
+    ap.add_argument("--out", required=True, type=Path, help="output folder")
+    add_force(ap)
     ap.add_argument("--min-duration", type=float, default=MIN_DURATION, help="shortest pair in s (default 15)")
     ap.add_argument("--max-duration", type=float, default=None,
                     help="cut longer pairs into consecutive pieces of this many s (default: keep them whole)")
     ap.add_argument("--min-lane-episode", type=float, default=MIN_LANE_EPISODE,
                     help="lane episodes shorter than this (s) are lane-change blips and cut (default 0.5)")
     args = ap.parse_args(argv)
+    refuse_existing(args.out, args.force)
     recording = load_input(args)
     for note in recording.notes:
         print(f"{PROG}: {note}")
@@ -110,7 +114,7 @@ layouts instead (drs_pairs import --help).
         raise DataError(f"{', '.join(args.inputs)}: no pair of at least {args.min_duration:g} s "
                         f"(lanes known for {np.mean([np.mean(f.lane >= 0) for f in recording.frames]):.0%} "
                         f"of the samples)")
-    with atomic_path(args.out, directory=True) as tmp:
+    with atomic_path(args.out, directory=True, overwrite=args.force) as tmp:
         tmp.mkdir()
         for pair in pairs:
             write_pair_csv(pair, tmp / f"{pair.name}.csv")

@@ -6,7 +6,7 @@ import sys
 from collections.abc import Sequence
 from pathlib import Path
 
-from drs_ros.cli.common import parser, run
+from drs_ros.cli.common import add_force, parser, run
 from drs_ros.data import PAIR_COLUMNS, atomic_path, read_pair_csv, write_table
 from drs_ros.model import PairBatch, load_parameters, model_from_parameters, simulate
 from drs_ros.model.carfollowing import models
@@ -31,7 +31,7 @@ Eq. 18) and whether the simulated follower collided (gap <= 0).""")
                     help="car-following model (the parameter file's model:)")
     ap.add_argument("--params", required=True, type=Path, help="parameter YAML of that model")
     ap.add_argument("--out", type=Path, default=None, help="simulated trajectory CSV")
-    ap.add_argument("--force", action="store_true", help="overwrite an existing --out file")
+    add_force(ap)
     args = ap.parse_args(argv)
 
     pfile = load_parameters(args.params)

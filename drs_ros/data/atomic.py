@@ -76,14 +76,15 @@ def atomic_path(target: str | Path, overwrite: bool = False, directory: bool = F
 
     Args:
         target: Final file or directory path.
-        overwrite: Replace an existing ``target`` (files only).
+        overwrite: Replace an existing ``target`` (a file, or a folder: the old one is removed only once the new
+            one is complete).
         directory: The output is a directory (the temporary path does not exist yet).
 
     Raises:
         FileExistsError: If ``target`` exists and may not be replaced.
     """
     target = Path(target)
-    if target.exists() and (directory or not overwrite):
+    if target.exists() and not overwrite:
         raise FileExistsError(f"{target} exists; refusing to overwrite")
     target.parent.mkdir(parents=True, exist_ok=True)
     remove_stale_partials(target.parent, target.name)
@@ -92,8 +93,10 @@ def atomic_path(target: str | Path, overwrite: bool = False, directory: bool = F
     tmp = tmp_root / target.name
     try:
         yield tmp
-        if target.exists() and (directory or not overwrite):
+        if target.exists() and not overwrite:
             raise FileExistsError(f"{target} appeared while writing; refusing to overwrite")
+        if target.is_dir() and not target.is_symlink():
+            os.replace(target, tmp_root / ".replaced")       # a folder cannot be replaced in one rename
         os.replace(tmp, target)
     finally:
         shutil.rmtree(tmp_root, ignore_errors=True)

@@ -1,0 +1,446 @@
+"""risk_node's assessment pipeline, without ROS: parameters, input, pacing, assessment, outputs, diagnostics.
+
+:class:`RiskAssessment` is everything ``risk_node`` and ``risk_lifecycle_node`` do with a message except
+sending and receiving it (:mod:`drs_ros.node` is the thin rclpy shell around it): it validates the node
+parameters (:class:`Settings`), runs each input message through decoding, validation and the per-track
+estimator (:class:`msg_adapters.pipeline.ObjectPipeline`), paces the assessment (at most ``rate_hz`` frames
+per second of message time, :class:`msg_adapters.pacing.RateSlots`), assesses the newest frame once, builds
+the output messages and keeps the counters of ``/diagnostics``. Messages are built with a
+:class:`msg_adapters.types.MessageTypes` provider: rclpy's in the node, any other in a test.
+"""
+
+from __future__ import annotations
+
+import time
+from collections import Counter, deque
+from collections.abc import Callable
+from dataclasses import dataclass, field, replace
+from typing import Any
+
+import numpy as np
+
+from drs_ros.conflicts import ConflictSettings, ConflictTracker
+from drs_ros.model import ParameterFile, Road, assess, load_parameters, load_road
+from drs_ros.model.field_map import field_grid
+from drs_ros.paths import DEFAULT_DRS_PARAMETERS, shipped
+from msg_adapters import risk_to_cloud, risk_to_markers
+from msg_adapters.conflicts import conflicts_to_message
+from msg_adapters.grid import field_to_occupancy_grid
+from msg_adapters.pacing import RateSlots
+from msg_adapters.pipeline import InputFrame, ObjectPipeline, check_input_format, settled
+from msg_adapters.types import NS_PER_S, MessageTypes
+
+NODE_NAME = "risk_node"
+MIRRORED_FORMATS = ("autoware_tracked", "autoware_detected")
+LATENCY_WINDOW = 200
+# /diagnostics levels (diagnostic_msgs/DiagnosticStatus's OK and WARN).
+OK, WARN = 0, 1
+
+
+@dataclass(frozen=True)
+class Described:
+    """What a parameter is: its description, its range (numbers) and whether it can change live."""
+
+    description: str
+    lo: float | None = None
+    hi: float | None = None
+    read_only: bool = False
+
+
+def _float(description: str, lo: float, hi: float) -> Described:
+    return Described(description, lo, hi)
+
+
+def _int(description: str, lo: int, hi: int) -> Described:
+    return Described(description, lo, hi)
+
+
+def _text(description: str, read_only: bool = False) -> Described:
+    if read_only:
+        description += " (read-only: takes effect at start)"
+    return Described(description, read_only=read_only)
+
+
+# The parameter file's value, unless the node parameter is set (a float parameter declared without a default).
+FROM_PARAMETER_FILE = None
+# The node parameters that replace the parameter file's guards.level_thresholds when set.
+LEVEL_PARAMETERS = ("level_caution", "level_warning", "level_critical")
+
+CONFLICT_DEFAULTS = ConflictSettings()
+# name: (default, descriptor). Declared up front; all but the read-only ones can change live.
+PARAMETERS: dict[str, tuple[Any, Described]] = {
+    "input_format": ("cloud", _text("what arrives on objects: cloud (PointCloud2, one point per object), markers "
+                                    "(MarkerArray of CUBEs), autoware_tracked (TrackedObjects), autoware_detected "
+                                    "(DetectedObjects) or derived_objects (ObjectArray)", read_only=True)),
+    "rate_hz": (10.0, _float("assessment rate (Hz): the newest frame is assessed once per tick", 0.1, 100.0)),
+    "frame_id": ("map", _text("the only accepted input frame id; outputs keep the input header")),
+    "params_file": ("", _text("DRS parameter YAML; empty: the project's default set (docs/results.md)")),
+    "road_file": ("", _text("road YAML with edge/solid/dashed lines; empty: no restriction field")),
+    "interaction_range": (FROM_PARAMETER_FILE, _float("vehicle-vehicle interaction range (m); unset: the "
+                                                      "parameter file's guards.interaction_range", 1.0, 1000.0)),
+    "stale_timeout": (0.5, _float("seconds without input after which nothing is published and "
+                                  "/diagnostics warns", 0.01, 60.0)),
+    "track_timeout": (1.0, _float("seconds after which an unseen track is forgotten by the estimator", 0.05, 60.0)),
+    "max_objects": (5000, _int("messages with more objects are dropped", 1, 100000)),
+    "publish_markers": (False, _text("also publish risk boxes on markers")),
+    "publish_mirror": (False, _text("Autoware input: also publish on risk_objects the input objects behind the "
+                                    "risk rows (same message type; objects[k] is the k-th risk row at or above "
+                                    "mirror_min_level)")),
+    "mirror_min_level": (0, _int("lowest level (0 none .. 3 critical) whose objects risk_objects carries", 0, 3)),
+    "min_existence_probability": (0.0, _float("Autoware input: objects less likely to exist are dropped (counted)",
+                                              0.0, 1.0)),
+    "publish_field_map": (False, _text("also publish the vehicles' field over a grid on field_map "
+                                       "(nav_msgs/OccupancyGrid: 0-100 on a log scale of the field strength)")),
+    "field_map_rate_hz": (1.0, _float("at most this many field maps per second of message time", 0.01, 1.0)),
+    "field_map_resolution": (2.0, _float("field map cell side (m)", 0.1, 50.0)),
+    "field_map_size": (200.0, _float("field map side (m), a square centred on the assessed vehicles", 10.0, 5000.0)),
+    "field_map_low": (0.01, _float("field strength shown as 0 (and below)", 1e-12, 1e12)),
+    "field_map_high": (100.0, _float("field strength shown as 100 (and above)", 1e-12, 1e12)),
+    "publish_conflicts": (True, _text("publish the conflict events on conflicts (drs_msgs/ConflictArray)")),
+    "conflict_ttc": (CONFLICT_DEFAULTS.ttc, _float("a pair is in conflict at a TTC at or below this (s)", 0.1, 60.0)),
+    "conflict_drac": (CONFLICT_DEFAULTS.drac, _float("... or a DRAC at or above this (m/s^2)", 0.1, 100.0)),
+    "conflict_pet": (CONFLICT_DEFAULTS.pet, _float("... or a PET where paths cross at or below this (s)", 0.1, 60.0)),
+    "conflict_hold": (CONFLICT_DEFAULTS.hold_s, _float("a conflict ends this long after its last frame in "
+                                                       "conflict (s)", 0.0, 60.0)),
+    "conflict_range": (CONFLICT_DEFAULTS.range_m, _float("pairs farther apart are not measured (m)", 1.0, 1000.0)),
+    "max_open_conflicts": (CONFLICT_DEFAULTS.max_open, _int("open conflicts at most; more are counted in "
+                                                            "/diagnostics (conflicts_dropped)", 1, 1000000)),
+    "max_conflict_objects": (1000, _int("frames with more objects get no conflict extraction (counted in "
+                                        "/diagnostics: conflict_frames_skipped; its cost grows with the objects)",
+                                        2, 100000)),
+    "level_caution": (FROM_PARAMETER_FILE, _float("advised acceleration (m/s^2) at or below which level is 1; "
+                                                  "unset: the parameter file's guards.level_thresholds", -50.0, 0.0)),
+    "level_warning": (FROM_PARAMETER_FILE, _float("advised acceleration (m/s^2) at or below which level is 2; "
+                                                  "unset: the parameter file's", -50.0, 0.0)),
+    "level_critical": (FROM_PARAMETER_FILE, _float("advised acceleration (m/s^2) at or below which level is 3; "
+                                                   "unset: the parameter file's", -50.0, 0.0)),
+}
+
+
+@dataclass(frozen=True)
+class Settings:
+    """What the node parameters mean, validated: built at start and again for every live change."""
+
+    config: ParameterFile
+    road: Road | None
+    frame_id: str
+    rate_hz: float
+    stale_timeout: float
+    track_timeout: float
+    max_objects: int
+    publish_markers: bool
+    publish_mirror: bool
+    mirror_min_level: int
+    min_existence_probability: float
+    field_map: FieldMapSettings | None
+    conflicts: ConflictSettings | None
+    max_conflict_objects: int
+
+    @classmethod
+    def from_parameters(cls, p: dict[str, Any]) -> Settings:
+        """Raises: ValueError, ModelError or OSError naming what is wrong."""
+        check_input_format(p["input_format"])
+        if not str(p["frame_id"]):
+            raise ValueError("frame_id must not be empty")
+        field_map = FieldMapSettings.from_parameters(p) if p["publish_field_map"] else None
+        if p["publish_mirror"] and p["input_format"] not in MIRRORED_FORMATS:
+            raise ValueError(f"publish_mirror needs Autoware input ({' or '.join(MIRRORED_FORMATS)}), "
+                             f"input_format is {p['input_format']}")
+        return cls(config=_model_config(p), road=load_road(p["road_file"]) if p["road_file"] else None,
+                   frame_id=str(p["frame_id"]), rate_hz=float(p["rate_hz"]),
+                   stale_timeout=float(p["stale_timeout"]), track_timeout=float(p["track_timeout"]),
+                   max_objects=int(p["max_objects"]), publish_markers=bool(p["publish_markers"]),
+                   publish_mirror=bool(p["publish_mirror"]), mirror_min_level=int(p["mirror_min_level"]),
+                   min_existence_probability=float(p["min_existence_probability"]), field_map=field_map,
+                   conflicts=_conflict_settings(p) if p["publish_conflicts"] else None,
+                   max_conflict_objects=int(p["max_conflict_objects"]))
+
+
+def _conflict_settings(p: dict[str, Any]) -> ConflictSettings:
+    """The conflict parameters; the tracks restart where the estimator's do (track_timeout)."""
+    return ConflictSettings(ttc=float(p["conflict_ttc"]), drac=float(p["conflict_drac"]), pet=float(p["conflict_pet"]),
+                            hold_s=float(p["conflict_hold"]), range_m=float(p["conflict_range"]),
+                            max_open=int(p["max_open_conflicts"]), reset_gap_s=float(p["track_timeout"]))
+
+
+@dataclass(frozen=True)
+class FieldMapSettings:
+    """The field map's grid and scale (``publish_field_map``)."""
+
+    period_ns: int
+    resolution: float
+    cells: int          # per side
+    low: float
+    high: float
+
+    @classmethod
+    def from_parameters(cls, p: dict[str, Any]) -> FieldMapSettings:
+        """Raises: ValueError on a scale that is not low < high."""
+        if not float(p["field_map_low"]) < float(p["field_map_high"]):
+            raise ValueError(f"field_map_low ({p['field_map_low']:g}) must be below field_map_high "
+                             f"({p['field_map_high']:g})")
+        resolution = float(p["field_map_resolution"])
+        return cls(int(NS_PER_S / float(p["field_map_rate_hz"])), resolution,
+                   max(1, round(float(p["field_map_size"]) / resolution)), float(p["field_map_low"]),
+                   float(p["field_map_high"]))
+
+    def origin(self, frame: Any) -> tuple[float, float]:
+        """The grid's corner: the map centred on the middle of the vehicles' extent."""
+        half = 0.5 * self.cells * self.resolution
+        return (0.5 * (float(frame.x.min()) + float(frame.x.max())) - half,
+                0.5 * (float(frame.y.min()) + float(frame.y.max())) - half)
+
+
+def _model_config(p: dict[str, Any]) -> ParameterFile:
+    """The DRS parameter file, with the guards that node parameters set explicitly replaced.
+
+    Precedence: a node parameter that is set wins; an unset one leaves the parameter file's value
+    (so every calibrated file's own interaction range and level thresholds apply by default).
+    """
+    pfile = load_parameters(p["params_file"] or shipped(DEFAULT_DRS_PARAMETERS))
+    if pfile.model != "drs":
+        raise ValueError(f"{p['params_file']}: risk_node needs a DRS parameter file, got '{pfile.model}'")
+    guards = pfile.guards.with_overrides(p["interaction_range"], [p[name] for name in LEVEL_PARAMETERS])
+    guards.validate("risk_node parameters")
+    return replace(pfile, guards=guards)
+
+
+@dataclass
+class Outputs:
+    """The messages of one assessed frame; ``None`` for an output that is off or not due."""
+
+    risk: Any
+    markers: Any = None
+    mirror: Any = None
+    conflicts: Any = None
+    field_map: Any = None
+
+
+@dataclass
+class Log:
+    """Where the assessment's messages go (the node's logger, throttled, or a list in a test)."""
+
+    info: Callable[[str], None] = print
+    warn: Callable[[str], None] = print
+    error: Callable[[str], None] = print
+
+
+@dataclass
+class _Window:
+    """The recent figures of /diagnostics."""
+
+    received: deque[float] = field(default_factory=lambda: deque(maxlen=100))       # monotonic arrival times
+    assess_ms: deque[float] = field(default_factory=lambda: deque(maxlen=LATENCY_WINDOW))
+    objects: deque[int] = field(default_factory=lambda: deque(maxlen=LATENCY_WINDOW))
+
+
+class RiskAssessment:
+    """The pipeline of risk_node (module docstring). Times ``now_ns`` are the node's (ROS) clock: sim time under
+    ``use_sim_time``, as the stale and track timeouts count it.
+
+    Args:
+        values: The node parameters by name (:data:`PARAMETERS`; ``None`` for one declared without a default).
+        types: Builds the output messages.
+        now_ns: The node clock at start (the stale timeout counts from it).
+        log: Where warnings go.
+        conflicts_available: Whether drs_msgs is built (else no conflicts are extracted or published).
+
+    Raises: ValueError, ModelError or OSError naming a parameter that is wrong.
+    """
+
+    def __init__(self, values: dict[str, Any], types: MessageTypes, now_ns: int, log: Log | None = None,
+                 conflicts_available: bool = True) -> None:
+        self.values = dict(values)
+        self.types, self.log, self.conflicts_available = types, log or Log(), conflicts_available
+        settings = Settings.from_parameters(self.values)
+        self.input_format = str(values["input_format"])
+        self.pipeline = ObjectPipeline(frame_id=settings.frame_id, input_format=self.input_format,
+                                       max_objects=settings.max_objects, track_timeout=settings.track_timeout,
+                                       min_existence_probability=settings.min_existence_probability)
+        self.counters: Counter[str] = Counter()
+        self.conflicts: ConflictTracker | None = None
+        self.lost_supported = True
+        self.received = 0
+        self.last_capped = self.last_withheld = 0
+        self.last_input_ns = now_ns
+        self._window = _Window()
+        self._last_field_map_ns: int | None = None
+        self._pending: InputFrame | None = None      # newest frame not yet assessed
+        self._pending_message: Any = None            # ... and its message (for risk_objects)
+        self.apply(settings)
+
+    # --- parameters -----------------------------------------------------------------------------
+
+    def apply(self, settings: Settings) -> None:
+        """Make ``settings`` the assessment's: the pipeline's limits, the pacing, the conflict tracker."""
+        previous = getattr(self, "settings", None)
+        self.settings = settings
+        self.pipeline.frame_id = settings.frame_id
+        self.pipeline.max_objects = settings.max_objects
+        self.pipeline.estimator.timeout = settings.track_timeout
+        self.pipeline.min_existence_probability = settings.min_existence_probability
+        if previous is None or previous.rate_hz != settings.rate_hz:
+            self.stamp_slots = RateSlots(int(NS_PER_S / settings.rate_hz))    # message time: the arrival path
+            self.clock_slots = RateSlots(int(NS_PER_S / settings.rate_hz))    # node time: the tick path
+        if settings.conflicts is not None and self.conflicts_available:
+            if self.conflicts is None or self.conflicts.settings != settings.conflicts:
+                self.conflicts = ConflictTracker(settings.conflicts)     # new thresholds: events start afresh
+
+    def change(self, changes: dict[str, Any]) -> Settings:
+        """Validate a live change of parameters (all or nothing) and apply it.
+
+        Raises: ValueError, ModelError or OSError naming what is wrong (nothing changed then).
+        """
+        values = {**self.values, **changes}
+        settings = Settings.from_parameters(values)
+        self.values = values
+        self.apply(settings)
+        return settings
+
+    # --- input ------------------------------------------------------------------------------------
+
+    def take(self, msg: Any, now_ns: int) -> bool:
+        """Run an input message through the pipeline; ``True`` if its frame is due for assessment now (on
+        arrival: its stamp opens a new slot), else it waits for the tick (or is superseded, counted)."""
+        before = sum(self.pipeline.rejected.values())
+        resets = self.pipeline.resets
+        item = self.pipeline.process(msg)
+        if sum(self.pipeline.rejected.values()) != before:
+            last = f"; last refused message: {self.pipeline.last_error}" if self.pipeline.last_error else ""
+            self.log.warn(f"input rejected so far: {dict(self.pipeline.rejected)}{last}")
+        if self.pipeline.resets != resets:
+            self.log.warn(f"{self.pipeline.estimator.last_reset} (resets so far: {self.pipeline.resets})")
+        if item is None:
+            return False
+        self.last_input_ns = now_ns
+        self.received += 1
+        self._window.received.append(time.monotonic())
+        if self._pending is not None:
+            self.counters["frames_superseded"] += 1
+        self._pending, self._pending_message = item, msg
+        return self.stamp_slots.due(item.stamp_ns)
+
+    def due(self, now_ns: int) -> bool:
+        """The tick path: whether the waiting frame is due at ``now_ns``."""
+        return self._pending is not None and self.clock_slots.due(now_ns)
+
+    def drop_pending(self) -> None:
+        """Forget the frame waiting for assessment (an inactive lifecycle node)."""
+        self._pending = self._pending_message = None
+
+    def stale(self, now_ns: int) -> bool:
+        """No valid input for longer than ``stale_timeout`` of node time."""
+        return now_ns - self.last_input_ns > self.settings.stale_timeout * NS_PER_S
+
+    # --- assessment ---------------------------------------------------------------------------------
+
+    def assess(self, now_ns: int) -> Outputs | None:
+        """Assess the waiting frame once: its outputs, or ``None`` (nothing waiting, or input gone stale)."""
+        item, message = self._pending, self._pending_message
+        self._pending = self._pending_message = None
+        if item is None:
+            return None
+        self.stamp_slots.take(item.stamp_ns)
+        self.clock_slots.take(now_ns)
+        if self.stale(now_ns):
+            self.counters["stale_frames_dropped"] += 1
+            return None
+        s = self.settings
+        t0 = time.perf_counter()
+        risk = assess(item.frame, s.config, s.road)
+        keep = settled(item, risk)
+        self.last_capped = int(risk.capped.sum())
+        self.last_withheld = int((~keep).sum())
+        self.counters["vehicles_withheld_estimating"] += self.last_withheld
+        self.counters["frames_with_capped_sources"] += int(self.last_capped > 0)
+        published, frame = (risk, item.frame) if keep.all() else (risk.take(keep), item.frame.take(keep))
+        out = Outputs(risk_to_cloud(published, item.stamp_ns, s.frame_id, self.types))
+        elapsed_s = time.perf_counter() - t0
+        self._window.assess_ms.append(1000.0 * elapsed_s)
+        self._window.objects.append(len(item.frame))
+        self.counters["frames_assessed"] += 1
+        if elapsed_s > 1.0 / s.rate_hz:
+            self.counters["frames_over_budget"] += 1
+            self.log.warn(f"assessing {len(item.frame)} objects took {1000 * elapsed_s:.0f} ms, more than a tick "
+                          f"({1000 / s.rate_hz:.0f} ms): newer frames are skipped, not queued")
+        if s.publish_markers:
+            out.markers = risk_to_markers(published, frame, item.stamp_ns, s.frame_id, self.types,
+                                          lifetime_ns=int(NS_PER_S * s.stale_timeout))
+        if s.publish_mirror:
+            rows = item.source_index[keep][published.level >= s.mirror_min_level]
+            out.mirror = type(message)(header=message.header, objects=[message.objects[i] for i in rows])
+        if s.conflicts is not None and self.conflicts is not None:
+            out.conflicts = self._conflicts(item, frame, published)
+        if s.field_map is not None:
+            out.field_map = self._field_map(item, s, s.field_map)
+        return out
+
+    def _conflicts(self, item: InputFrame, frame: Any, risk: Any) -> Any:
+        """The frame through the conflict tracker, as a drs_msgs/ConflictArray; a frame of more than
+        ``max_conflict_objects`` objects is skipped (counted): the tracker restarts after the gap."""
+        assert self.conflicts is not None
+        if len(frame) > self.settings.max_conflict_objects:
+            self.counters["conflict_frames_skipped"] += 1
+            return None
+        tick = self.conflicts.update(item.stamp_ns / NS_PER_S, frame, risk)
+        return conflicts_to_message(tick, self.conflicts.dropped, item.stamp_ns, self.settings.frame_id, self.types)
+
+    def _field_map(self, item: InputFrame, s: Settings, fm: FieldMapSettings) -> Any:
+        """The vehicles' field over the grid (drs_ros.model.field_map), at most once per ``period_ns`` of message
+        time, after the frame's risk (its cost is not in the assessment time of /diagnostics)."""
+        last = self._last_field_map_ns
+        if last is not None and 0 <= item.stamp_ns - last < fm.period_ns:     # time going back (a bag loop)
+            return None                                                            # starts the maps again
+        self._last_field_map_ns = item.stamp_ns
+        origin = fm.origin(item.frame)
+        grid = field_grid(item.frame, s.config, origin, fm.resolution, fm.cells, fm.cells)
+        self.counters["field_maps_published"] += 1
+        return field_to_occupancy_grid(grid, origin, fm.resolution, item.stamp_ns, s.frame_id, self.types, fm.low,
+                                       fm.high)
+
+    # --- diagnostics ----------------------------------------------------------------------------------
+
+    def diagnostics(self, now_ns: int) -> tuple[int, str, dict[str, str]]:
+        """The /diagnostics status: its level (:data:`OK` or :data:`WARN`), message and values."""
+        now = time.monotonic()
+        recent = [t for t in self._window.received if now - t <= 5.0]
+        rate = (len(recent) - 1) / (recent[-1] - recent[0]) if len(recent) > 1 and recent[-1] > recent[0] else 0.0
+        ms = np.array(self._window.assess_ms) if self._window.assess_ms else np.zeros(1)
+        c = self.counters
+        values = {
+            "input_rate_hz": f"{rate:.2f}", "frames_received": str(self.received),
+            "objects_per_frame": f"{np.mean(self._window.objects):.1f}" if self._window.objects else "0",
+            "assess_ms_p50": f"{np.percentile(ms, 50):.3f}", "assess_ms_p99": f"{np.percentile(ms, 99):.3f}",
+            **{key: str(c[key]) for key in ("frames_assessed", "frames_superseded", "frames_over_budget",
+                                            "stale_frames_dropped", "vehicles_withheld_estimating",
+                                            "frames_with_capped_sources", "internal_errors",
+                                            "field_maps_published", "conflict_frames_skipped")},
+            "conflicts_open": str(len(self.conflicts.open_events)) if self.conflicts else "off",
+            "conflicts_closed": str(self.conflicts.closed_count) if self.conflicts else "off",
+            "conflicts_dropped": str(self.conflicts.dropped) if self.conflicts else "off",
+            "vehicles_withheld_last_frame": str(self.last_withheld),
+            "vehicles_capped_last_frame": str(self.last_capped),
+            "max_field_sources": str(self.settings.config.guards.max_field_sources),
+            "messages_lost": str(c["messages_lost"]) if self.lost_supported else "not reported by this rmw",
+            "track_resets": str(self.pipeline.resets), "tracks": str(self.pipeline.estimator.n_tracks),
+            "last_track_reset": self.pipeline.estimator.last_reset or "none",
+        }
+        for reason, count in sorted(self.pipeline.rejected.items()):
+            values[f"rejected_{reason}"] = str(count)
+        level, message = OK, "assessing"
+        if self.stale(now_ns):
+            level, message = WARN, f"no valid input for more than {self.settings.stale_timeout:g} s"
+        elif c["internal_errors"]:
+            level, message = WARN, "internal errors (see log)"
+        elif np.percentile(ms, 50) > 1000.0 / self.settings.rate_hz:
+            level, message = WARN, "assessment slower than the tick: frames are skipped"
+        return level, message, values
+
+    def describe(self, topic: str) -> str:
+        """The start-up line: the parameter set, the road, the input, the rate, the range and the levels."""
+        s = self.settings
+        road = f"with {len(s.road.lines)} lines" if s.road else "none"
+        levels = "/".join(f"{t:g}" for t in s.config.guards.level_thresholds)
+        return (f"{NODE_NAME}: {s.config.label} parameters ({s.config.description or 'custom'}), road {road}, "
+                f"{self.input_format} input on {topic}, {s.rate_hz:g} Hz, interaction range "
+                f"{s.config.guards.interaction_range:g} m, level thresholds {levels} m/s^2")

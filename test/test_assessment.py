@@ -1,0 +1,118 @@
+"""risk_node's assessment pipeline in process, without DDS or rclpy (drs_ros.assessment): the same risk and
+conflicts as the offline replay, the pacing, the stale timeout, live changes, bad input."""
+
+from __future__ import annotations
+
+import subprocess
+import sys
+
+import numpy as np
+import pandas as pd
+import pytest
+
+from drs_ros.assessment import FROM_PARAMETER_FILE, OK, PARAMETERS, WARN, Log, RiskAssessment
+from drs_ros.bag import read_bag, replay_bag
+from drs_ros.bag.layout import OBJECTS_TOPIC
+from msg_adapters import array_to_cloud, frame_to_objects, rosbags_types
+from msg_adapters.conflicts import message_to_conflict
+from msg_adapters.pointcloud import cloud_to_array
+from test.helpers import ROOT, default_drs_parameters, frame, risk_outputs, sumo_conflict_window
+
+BAG = ROOT / "bags" / "sumo_highway"
+MS = 1_000_000
+
+
+def _values(**changes) -> dict:
+    values = {name: (None if default is FROM_PARAMETER_FILE else default) for name, (default, _) in PARAMETERS.items()}
+    return {**values, **changes}
+
+
+def _stamp(msg) -> int:
+    return msg.header.stamp.sec * 10**9 + msg.header.stamp.nanosec
+
+
+def test_the_pipeline_imports_no_ros():
+    res = subprocess.run([sys.executable, "-c", "import sys, drs_ros.assessment; "
+                          "sys.exit(1 if any(m.split('.')[0] in ('rclpy', 'rcl_interfaces') for m in sys.modules) "
+                          "else 0)"], capture_output=True, text=True, timeout=120)
+    assert res.returncode == 0, res.stderr
+
+
+def test_in_process_risk_and_conflicts_equal_the_offline_replay(tmp_path):
+    window = tmp_path / "window"
+    frames = sumo_conflict_window(window)
+    replay_bag(window, tmp_path / "offline", default_drs_parameters())
+    offline, _ = risk_outputs(tmp_path / "offline")
+    assessment = RiskAssessment(_values(road_file=str(BAG / "road.yaml")), rosbags_types(), now_ns=0)
+    live, closed, last_open = {}, [], []
+    with read_bag(window) as bag:
+        for _, _, msg in bag.messages([OBJECTS_TOPIC]):
+            stamp = _stamp(msg)             # the node clock under use_sim_time: the bag's time
+            assert assessment.take(msg, stamp), "a frame at the tick rate is due on arrival"
+            out = assessment.assess(stamp)
+            live[stamp] = cloud_to_array(out.risk).copy()
+            closed += [message_to_conflict(c) for c in out.conflicts.closed]
+            last_open = [message_to_conflict(c) for c in out.conflicts.open]
+    assert len(live) == frames and set(live) == set(offline)
+    for stamp, points in live.items():
+        for name in points.dtype.names:
+            np.testing.assert_array_equal(points[name], offline[stamp][name], err_msg=name)
+    events = pd.read_csv(tmp_path / "offline" / "conflicts.csv")
+    assert len(closed) + len(last_open) == len(events) >= 3
+    assert sorted((c.ego_id, c.foe_id, c.t_begin) for c in closed + last_open) == \
+        sorted(zip(events.ego_id, events.foe_id, events.t_begin))
+    level, _, values = assessment.diagnostics(stamp)
+    assert level == OK and values["frames_assessed"] == str(frames) and values["frames_superseded"] == "0"
+
+
+def _cloud(stamp_ns: int, frame_id: str = "map", x0: float = 0.0):
+    car = {"y": 0.0, "yaw": 0.0, "a": 0.0, "length": 4.5, "width": 1.8}
+    f = frame([{**car, "id": 1, "x": x0, "v": 20.0}, {**car, "id": 2, "x": x0 + 40.0, "v": 15.0}])
+    return array_to_cloud(frame_to_objects(f), stamp_ns, frame_id, rosbags_types())
+
+
+def test_pacing_assesses_on_arrival_supersedes_between_ticks_and_the_tick_takes_the_newest():
+    a = RiskAssessment(_values(rate_hz=10.0), rosbags_types(), now_ns=0)
+    assert a.take(_cloud(100 * MS), 100 * MS)                 # a new slot: due on arrival
+    first = a.assess(100 * MS)
+    assert _stamp(first.risk) == 100 * MS
+    assert not a.take(_cloud(120 * MS, x0=0.4), 120 * MS)      # 20 ms later: waits for its slot
+    assert not a.take(_cloud(140 * MS, x0=0.8), 140 * MS)      # ... and is superseded by the next
+    assert not a.due(150 * MS) and a.due(200 * MS)
+    out = a.assess(200 * MS)
+    assert _stamp(out.risk) == 140 * MS and a.counters["frames_superseded"] == 1
+    assert a.assess(200 * MS) is None                          # assessed once
+
+
+def test_stale_input_is_not_published_and_diagnostics_warn():
+    a = RiskAssessment(_values(stale_timeout=0.5), rosbags_types(), now_ns=0)
+    a.take(_cloud(100 * MS), 100 * MS)
+    assert a.assess(700 * MS) is None and a.counters["stale_frames_dropped"] == 1
+    level, message, _ = a.diagnostics(700 * MS)
+    assert level == WARN and "no valid input for more than 0.5 s" in message
+
+
+def test_live_changes_are_all_or_nothing():
+    a = RiskAssessment(_values(), rosbags_types(), now_ns=0)
+    with pytest.raises(ValueError, match="field_map_low"):
+        a.change({"rate_hz": 5.0, "publish_field_map": True, "field_map_low": 10.0, "field_map_high": 1.0})
+    assert a.values["rate_hz"] == 10.0 and a.settings.rate_hz == 10.0 and a.stamp_slots.period_ns == 100 * MS
+    a.change({"rate_hz": 5.0, "publish_markers": True})
+    assert a.settings.rate_hz == 5.0 and a.stamp_slots.period_ns == 200 * MS
+    a.take(_cloud(100 * MS), 100 * MS)
+    assert a.assess(100 * MS).markers is not None
+
+
+def test_bad_input_is_counted_and_logged_never_raised():
+    warnings: list[str] = []
+    a = RiskAssessment(_values(), rosbags_types(), now_ns=0, log=Log(warn=warnings.append))
+    assert not a.take(_cloud(100 * MS, frame_id="elsewhere"), 100 * MS)
+    _, _, values = a.diagnostics(100 * MS)
+    assert values["rejected_wrong_frame_id"] == "1" and values["frames_received"] == "0"
+    assert warnings and "wrong_frame_id" in warnings[0]
+
+
+def test_without_drs_msgs_no_conflicts_are_extracted():
+    a = RiskAssessment(_values(), rosbags_types(), now_ns=0, conflicts_available=False)
+    a.take(_cloud(100 * MS), 100 * MS)
+    assert a.assess(100 * MS).conflicts is None and a.diagnostics(100 * MS)[2]["conflicts_open"] == "off"
