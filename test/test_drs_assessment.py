@@ -12,7 +12,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from drs_ros.model import Road, RoadLine, assess
-from drs_ros.model import drs as drs_core
+from drs_ros.model import risk_field as drs_core
 from drs_ros.model.carfollowing import DRSFollowing, FollowerState, LeaderState
 from drs_ros.model.parameters import StoppingPoint
 from test.helpers import MILD, PAPER, drs_file, frame, line_pair, random_scene

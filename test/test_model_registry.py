@@ -26,7 +26,7 @@ from drs_ros.model.carfollowing import (
     parameter,
 )
 from drs_ros.model.parameters import require
-from test.helpers import FIXTURES
+from test.helpers import FIXTURES, ROOT
 
 
 @dataclass(frozen=True)
@@ -106,3 +106,16 @@ def test_registry_order_is_the_papers_whatever_the_import_order():
     assert names[:3] == ["drs", "idm", "drpfm"] and "ctg" in names[3:]
     assert result_labels()[:6] == ("drs-centroid", "drs-clearance", "drs-centroid-safe", "drs-clearance-safe",
                                    "idm", "drpfm")
+
+
+def test_the_parameter_files_and_the_models_import_only_downwards():
+    # parameters.py (the file schema) and registry.py never import the models at run time (only for types);
+    # the models import them. An import inside a function would hide a cycle: none is allowed either.
+    import ast
+
+    for name in ("parameters", "registry"):
+        tree = ast.parse((ROOT / "drs_ros" / "model" / f"{name}.py").read_text())
+        type_only = {id(n) for node in ast.walk(tree) if isinstance(node, ast.If)
+                     and ast.unparse(node.test) == "TYPE_CHECKING" for n in ast.walk(node)}
+        runtime = [n for n in ast.walk(tree) if isinstance(n, ast.ImportFrom) and id(n) not in type_only]
+        assert not [n.module for n in runtime if "carfollowing" in (n.module or "") or "interaction" in (n.module or "")]

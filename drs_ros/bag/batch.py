@@ -18,7 +18,7 @@ from drs_ros.bag.replay import CONFLICTS_NAME, SUMMARY_NAME, replay_bag
 from drs_ros.batch import BatchReport, Item, item_key, run_items
 from drs_ros.data import replace_table
 from drs_ros.model import load_parameters, load_road
-from drs_ros.model.drs import LEVEL_NAMES
+from drs_ros.model.risk_field import LEVEL_NAMES
 from drs_ros.paths import DEFAULT_DRS_PARAMETERS, shipped
 
 TABLE_NAME = "replays.csv"

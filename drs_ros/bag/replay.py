@@ -31,7 +31,7 @@ from drs_ros.conflicts import KINDS, Conflict, ConflictSettings, ConflictTracker
 from drs_ros.data import Recording, risk_table, write_table
 from drs_ros.extras import require
 from drs_ros.model import ParameterFile, RiskFrame, Road, assess_frames
-from drs_ros.model.drs import LEVEL_NAMES
+from drs_ros.model.risk_field import LEVEL_NAMES
 from msg_adapters import objects_to_frame, risk_to_array, risk_to_markers, rosbags_types
 from msg_adapters.cdr import encode_pointcloud2
 from msg_adapters.pipeline import (

@@ -46,7 +46,7 @@ from drs_ros.model import (
     simulate,
     time_to_collision,
 )
-from drs_ros.model import drs as drs_core
+from drs_ros.model import risk_field as drs_core
 
 ONSET_ACCEL = 0.5       # m/s^2
 ONSET_QUIET = 1.0       # s

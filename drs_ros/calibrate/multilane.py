@@ -35,8 +35,8 @@ import numpy as np
 from drs_ros.calibrate.errors import CalibrationError
 from drs_ros.data.tracks import Recording
 from drs_ros.model import ParameterFile, assess_frames
-from drs_ros.model.drs import LEVEL_CAUTION, LEVEL_CRITICAL, LEVEL_WARNING
 from drs_ros.model.encroachment import post_encroachment_times
+from drs_ros.model.risk_field import LEVEL_CAUTION, LEVEL_CRITICAL, LEVEL_WARNING
 
 PET_CONFLICT_S = 2.0        # SUMO's SSM default PET threshold
 WARNING_WINDOW_S = 3.0

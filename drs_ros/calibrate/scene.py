@@ -54,10 +54,10 @@ from drs_ros.model import (
     safety,
 )
 from drs_ros.model.carfollowing import DRSFollowing
-from drs_ros.model.drs import AssessmentGeometry, assess_prepared, prepare_frames
 from drs_ros.model.interaction import REGISTRY as INTERACTIONS
 from drs_ros.model.interaction import InteractionVariant
 from drs_ros.model.parameters import StoppingPoint
+from drs_ros.model.risk_field import AssessmentGeometry, assess_prepared, prepare_frames
 
 LATERAL_STEP_S = 0.5
 
@@ -172,9 +172,9 @@ def scene_errors(pfile: ParameterFile, samples: SceneSamples) -> SceneErrors:
 
 @dataclass(frozen=True)
 class PreparedScene:
-    """A scene's frames prepared once (:func:`drs_ros.model.drs.prepare_frames`: pairs, leaders, road geometry), with
-    the observed accelerations of the vehicle-frames where both are known; every candidate set of a fit is
-    evaluated on it (:func:`drs_ros.model.drs.assess_prepared`)."""
+    """A scene's frames prepared once (:func:`drs_ros.model.risk_field.prepare_frames`: pairs, leaders, road
+    geometry), with the observed accelerations of the vehicle-frames where both are known; every candidate set
+    of a fit is evaluated on it (:func:`drs_ros.model.risk_field.assess_prepared`)."""
 
     geometry: AssessmentGeometry | None
     known: np.ndarray

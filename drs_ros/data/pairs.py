@@ -10,7 +10,7 @@ and where either vehicle sits in a lane "blip" (a lane id held for less than
 less than 0.5 s). Pieces shorter than ``min_duration`` (15 s) are dropped.
 
 Where a vehicle's lane is unknown (-1), its leader is found as the replay and
-risk_node find it (:func:`drs_ros.model.drs.leaders`: the nearest vehicle ahead
+risk_node find it (:func:`drs_ros.model.risk_field.leaders`: the nearest vehicle ahead
 within the lateral tolerance of 1.8 m, heading the same way within 30 degrees),
 and the pair's positions are measured along the pair's mean heading; such
 pairs have lane -1.
@@ -25,7 +25,7 @@ import numpy as np
 from drs_ros.data.errors import DataError
 from drs_ros.data.tracks import Recording, TrackTable
 from drs_ros.model import Pair
-from drs_ros.model.drs import leaders as drs_leaders
+from drs_ros.model.risk_field import leaders as drs_leaders
 
 MIN_DURATION = 15.0
 MIN_LANE_EPISODE = 0.5
@@ -72,7 +72,7 @@ def along_lane(tracks: TrackTable) -> np.ndarray:
 def leaders(tracks: TrackTable, recording: Recording | None = None) -> np.ndarray:
     """Row index of each row's leader (next vehicle ahead in the same lane at the same time), -1 for none.
 
-    Rows of unknown lane take the leader :func:`drs_ros.model.drs.leaders` finds in their frame
+    Rows of unknown lane take the leader :func:`drs_ros.model.risk_field.leaders` finds in their frame
     (``recording``'s frames are the table's rows, frame by frame, as :meth:`Recording.to_tracks` makes them).
     """
     s = along_lane(tracks)

@@ -27,7 +27,6 @@ from drs_ros.model.carfollowing import (
     model_from_parameters,
     result_labels,
 )
-from drs_ros.model.drs import RiskFrame, assess, assess_frames, risk_level
 from drs_ros.model.errors import FrameError, ModelError, ParameterError, RoadError
 from drs_ros.model.frame import VehicleFrame
 from drs_ros.model.parameters import (
@@ -38,6 +37,7 @@ from drs_ros.model.parameters import (
     parse_parameters,
     save_parameters,
 )
+from drs_ros.model.risk_field import RiskFrame, assess, assess_frames, risk_level
 from drs_ros.model.road import Road, RoadLine, load_road, parse_road, save_road
 from drs_ros.model.simulate import Pair, PairBatch, Simulation, simulate
 from drs_ros.model.ttc import time_to_collision

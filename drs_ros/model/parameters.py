@@ -29,6 +29,7 @@ import numpy as np
 import yaml
 
 from drs_ros.model.errors import ParameterError
+from drs_ros.model.registry import REGISTRY, model_class, models
 from drs_ros.model.yamlio import load_yaml
 
 if TYPE_CHECKING:
@@ -176,7 +177,7 @@ class StoppingPoint:
     """The stopping-point term of the ``safe`` DRS variant (ours, not the paper's).
 
     The advice never exceeds what keeps the follower able to stop ``margin`` behind the
-    leader's stopping point at ``deceleration`` (see :func:`drs_ros.model.drs.stopping_point_acceleration`).
+    leader's stopping point at ``deceleration`` (see :func:`drs_ros.model.risk_field.stopping_point_acceleration`).
 
     Attributes:
         deceleration: Planning deceleration b (m/s^2); 3.4 m/s^2 is the design deceleration of
@@ -292,15 +293,11 @@ class ParameterFile:
     def label(self) -> str:
         """Model name as used in result tables: ``drs-centroid``, ``drs-clearance[-safe]``, ``idm``, ``drpfm``;
         a DRS file with an interaction variant of ours adds it (``drs-clearance-safe+path_overlap``)."""
-        from drs_ros.model.carfollowing import model_class
-
         return model_class(self.model).file_label({"distance": self.distance, "safety": self.safety,
                                                     "interaction": self.interaction})
 
     def to_mapping(self) -> dict[str, Any]:
         """The file's content as plain YAML-ready data."""
-        from drs_ros.model.carfollowing import model_class
-
         keys = model_class(self.model).file_keys
         out: dict[str, Any] = {"model": self.model}
         if self.description:
@@ -332,8 +329,6 @@ def parse_parameters(data: Any, source: str = "<parameters>") -> ParameterFile:
     Raises:
         ParameterError: On any invalid content, naming the key.
     """
-    from drs_ros.model.carfollowing import REGISTRY, models
-
     if not isinstance(data, Mapping):
         raise ParameterError(f"{source}: a parameter file must be a YAML mapping")
     try:

@@ -1,6 +1,6 @@
 """Car-following models behind one interface: a new model is one new file in this package.
 
-Every module here is imported below, so that its model registers itself (``base.REGISTRY``);
+Every module here is imported below, so that its model registers itself (``drs_ros.model.registry``);
 parameter files, the commands' model choices, calibration bounds and figures all come from
 the registry through the functions of this module.
 """
@@ -26,25 +26,10 @@ from drs_ros.model.carfollowing.drs import DRSFollowing, DRSParameters
 from drs_ros.model.carfollowing.idm import IDM, IDMParameters
 from drs_ros.model.errors import ModelError
 from drs_ros.model.parameters import Guards, ParameterFile
+from drs_ros.model.registry import model_class, models
 
 for _module in pkgutil.iter_modules(__path__):
     importlib.import_module(f"{__name__}.{_module.name}")
-
-
-def models() -> list[type[CarFollowingModel]]:
-    """The registered models by ``rank`` (the paper's DRS, IDM, DRPFM, then any other by name)."""
-    return sorted(REGISTRY.values(), key=lambda cls: (cls.rank, cls.name))
-
-
-def model_class(name: str) -> type[CarFollowingModel]:
-    """The registered model of a parameter file's ``model:``.
-
-    Raises:
-        ModelError: naming the registered models.
-    """
-    if name not in REGISTRY:
-        raise ModelError(f"unknown model {name!r} (registered: {', '.join(cls.name for cls in models())})")
-    return REGISTRY[name]
 
 
 def result_labels() -> tuple[str, ...]:

@@ -10,7 +10,7 @@ A model is one file in this package (as in SUMO's ``src/microsim/cfmodels/``), d
   with variants, like DRS, has several) and its display names.
 
 ``carfollowing/__init__`` imports every module of this package, and every subclass registers
-itself in :data:`REGISTRY` by ``name``; parameter loading, the commands' choices, calibration,
+itself in :data:`drs_ros.model.registry.REGISTRY` by ``name``; parameter loading, the commands' choices, calibration,
 bounds and figures all derive from the registry. A model defined anywhere else registers when
 its module is imported.
 
@@ -29,9 +29,9 @@ import numpy as np
 
 from drs_ros.model.errors import ParameterError
 from drs_ros.model.parameters import Guards, ParameterFile, number
+from drs_ros.model.registry import REGISTRY
 from drs_ros.model.ttc import bumper_gap_between
 
-REGISTRY: dict[str, type[CarFollowingModel]] = {}
 # A parameter's value: one number, or one per parameter set / pair, broadcasting with the states.
 ParameterValue = np.ndarray | float
 

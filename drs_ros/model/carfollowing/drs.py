@@ -14,7 +14,7 @@ from typing import Any, ClassVar
 
 import numpy as np
 
-from drs_ros.model import drs
+from drs_ros.model import risk_field
 from drs_ros.model.carfollowing.base import (
     Budget,
     CarFollowingModel,
@@ -187,12 +187,14 @@ class DRSFollowing(CarFollowingModel):
             separation = np.maximum(g.k_min, bumper_gap(follower, leader))
         else:
             separation = np.maximum(0.0, leader.x - follower.x)
-        size_l = drs.size_log(leader.length, leader.width, p["s_l"], p["s_w"])
-        _, a_vehicle = drs.leader_field(separation, follower.v, leader.v, leader.a, size_l, p["w1"], p["w2"],
-                                        p["alpha"], p["beta"], p["lambda"], p["beta2"], g.k_min, g.exponent_clip)
-        v_d = drs.desired_speed(p["v0"], p["gamma"], leader.v, g.v_cap)
-        accel = a_vehicle + drs.speed_acceleration(follower.v, v_d, p["a_max"], p["sigma"], g.exponent_clip)
+        size_l = risk_field.size_log(leader.length, leader.width, p["s_l"], p["s_w"])
+        _, a_vehicle = risk_field.leader_field(separation, follower.v, leader.v, leader.a, size_l, p["w1"], p["w2"],
+                                               p["alpha"], p["beta"], p["lambda"], p["beta2"], g.k_min,
+                                               g.exponent_clip)
+        v_d = risk_field.desired_speed(p["v0"], p["gamma"], leader.v, g.v_cap)
+        accel = a_vehicle + risk_field.speed_acceleration(follower.v, v_d, p["a_max"], p["sigma"], g.exponent_clip)
         if self.safety is not None:
-            accel = np.minimum(accel, drs.stopping_point_acceleration(bumper_gap(follower, leader), follower.v,
-                                                                      leader.v, leader.a, self.safety))
+            accel = np.minimum(accel, risk_field.stopping_point_acceleration(bumper_gap(follower, leader),
+                                                                             follower.v, leader.v, leader.a,
+                                                                             self.safety))
         return accel

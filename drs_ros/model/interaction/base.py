@@ -1,7 +1,7 @@
 """What every variant of the interactive-vehicle field is and owns (the paper's Eq. 2-8 and ours).
 
 A variant changes the paper's field of a source vehicle j on a subject vehicle i in at most two places,
-both marked in :func:`drs_ros.model.drs.assess`:
+both marked in :func:`drs_ros.model.risk_field.assess`:
 
 - the virtual distance of Eq. 4, through a lateral scale kappa (1 in the paper):
   k' = max(k_min, |(x' s_j, kappa y')|), and a_ji points along (x' s_j, kappa y') in j's frame;
@@ -9,7 +9,7 @@ both marked in :func:`drs_ros.model.drs.assess`:
 
 and it may map a source onto the subject's path as a virtual leader (none in the paper): that pair's field
 is then the paper's car-following field of a leader at the given separation ahead, with the given speed and
-acceleration along the subject's heading (:func:`drs_ros.model.drs.leader_field`), times its weight, in
+acceleration along the subject's heading (:func:`drs_ros.model.risk_field.leader_field`), times its weight, in
 place of Eq. 5 and 8 for the pair.
 
 In single-lane car following (the leader straight ahead, y' = 0, on the subject's path) every variant's
@@ -42,7 +42,7 @@ REGISTRY: dict[str, type[InteractionVariant]] = {}
 class PairGeometry:
     """The ordered pairs (source j acts on subject i) of one assessment, in the subject's frame.
 
-    Built from the pair arrays of :func:`drs_ros.model.drs.assess` (``dx, dy`` = p_i - p_j, unit headings);
+    Built from the pair arrays of :func:`drs_ros.model.risk_field.assess` (``dx, dy`` = p_i - p_j, unit headings);
     the derived quantities are computed once, when a variant first asks for them.
     """
 

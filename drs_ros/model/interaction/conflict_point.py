@@ -29,7 +29,7 @@ left (t_out,j > 0) and i has not reached the area (s_i - L_i/2 - c_i > 0), j is 
     w_ji     = 1 if PPET <= 0, else max(0, 1 - PPET / t_p)^2
 
 A leader's field is the paper's car-following field (Eq. 4, 5, 8 with the leader straight ahead:
-:func:`drs_ros.model.drs.leader_field`) times its weight, in place of Eq. 5 and 8 for the pair; and the
+:func:`drs_ros.model.risk_field.leader_field`) times its weight, in place of Eq. 5 and 8 for the pair; and the
 nearest leader of the largest weight is Eq. 12's interaction vehicle: the speed surrogate's leader speed
 becomes w v_l + (1 - w) v_leader (v0 without a leader), so that a vehicle approaching a crossing one
 slows as it would behind a vehicle standing there. Sources behind or oncoming keep the paper's field,
