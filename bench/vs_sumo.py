@@ -2,7 +2,12 @@
 
 Prints one JSON object:
     {"sumo": "<version>", "cases": {"<pair>": {"steps": .., "max_position_difference_m": ..}, ..},
-     "max_position_difference_m": .., "follower_steps_per_s": {"sumo": .., "drs_ros": ..}, "speed_ratio": ..}
+     "max_position_difference_m": .., "follower_steps_per_s": {..}, "speed_ratio": {..}}
+
+Speed is measured against SUMO at its best as well as pair by pair: ``sumo_one_simulation`` is the vehicle-steps
+per second of one SUMO simulation of 1,500 IDM vehicles on a lane (no per-step calls but the step itself), as
+SUMO's users run it; ``sumo_one_pair_at_a_time`` is the comparison's own runs, a pair per simulation with the
+leader set by libsumo every step. ``speed_ratio`` divides the project's batched simulator by each.
 
 Each case is one car-following pair: the shipped FHWA pairs (test/fixtures/pairs) and a synthetic stop-and-go
 leader. SUMO drives the leader at the pair's recorded speeds (speed mode 0) and the follower with its IDM
@@ -146,7 +151,7 @@ def project_follower(pair: Pair, sumo: SumoRun) -> tuple[np.ndarray, float]:
     return sim.x[0, 0] + half_f, wall
 
 
-def compare(pairs: Sequence[Pair]) -> dict:
+def compare(pairs: Sequence[Pair], platoon: tuple[int, int] = (1500, 600)) -> dict:
     import libsumo
 
     cases, sumo_steps, sumo_wall, own_wall = {}, 0, 0.0, 0.0
@@ -162,10 +167,39 @@ def compare(pairs: Sequence[Pair]) -> dict:
             sumo_steps += len(pair)
             sumo_wall += run.wall_s
             own_wall += wall
+        best = sumo_one_simulation(folder, net, *platoon)
     return {"sumo": libsumo.getVersion()[1] if hasattr(libsumo, "getVersion") else "libsumo", "cases": cases,
             "max_position_difference_m": max(c["max_position_difference_m"] for c in cases.values()),
-            "follower_steps_per_s": {"sumo_one_pair_at_a_time": sumo_steps / sumo_wall,
+            "follower_steps_per_s": {"sumo_one_simulation": best, "sumo_one_pair_at_a_time": sumo_steps / sumo_wall,
                                      "drs_ros_one_pair_at_a_time": sumo_steps / own_wall}}
+
+
+def sumo_one_simulation(folder: Path, net: Path, vehicles: int = 1500, steps: int = 600) -> float:
+    """Vehicle-steps per second of one SUMO simulation of ``vehicles`` IDM cars, 40 m apart at 20 m/s on the
+    lane, run for ``steps`` 0.1 s steps with nothing but ``simulationStep`` (SUMO at its best)."""
+    import libsumo
+
+    p = IDM
+    cars = "".join(f'<vehicle id="v{k}" type="idm" route="r" depart="0" departPos="{START_M + 40.0 * k:.1f}" '
+                   f'departSpeed="20" insertionChecks="none"/>' for k in reversed(range(vehicles)))
+    routes = folder / "platoon.rou.xml"
+    routes.write_text(f'<routes><vType id="idm" carFollowModel="IDM" accel="{p["a_max"]}" decel="{p["b"]}" '
+                      f'emergencyDecel="9" minGap="{p["s0"]}" tau="{p["T"]}" delta="{p["delta"]}" '
+                      f'maxSpeed="{p["v0"]}" speedFactor="1" speedDev="0" stepping="0.25"/>'
+                      f'<route id="r" edges="road"/>{cars}</routes>')
+    libsumo.start(["sumo", "-n", str(net), "-r", str(routes), "--step-length", str(STEP_S),
+                   "--step-method.ballistic", "true", "--no-step-log", "true", "--no-warnings", "true",
+                   "--collision.action", "none", "--default.speeddev", "0"])
+    try:
+        libsumo.simulationStep()                       # every car inserted
+        assert libsumo.vehicle.getIDCount() == vehicles
+        start = time.perf_counter()
+        for _ in range(steps):
+            libsumo.simulationStep()
+        wall = time.perf_counter() - start
+    finally:
+        libsumo.close()
+    return vehicles * steps / wall
 
 
 def batched_speed(pairs: Sequence[Pair], sets: int = 40, repeats: int = 150) -> float:
@@ -183,11 +217,13 @@ def main(argv: Sequence[str] | None = None) -> int:
     ap.add_argument("--smoke", action="store_true", help="the stop-and-go case only (CI smoke run)")
     args = ap.parse_args(argv)
     pairs = [stop_and_go()] if args.smoke else [*shipped_pairs(), stop_and_go()]
-    result = compare(pairs)
+    result = compare(pairs, (200, 100) if args.smoke else (1500, 600))
     steps = result["follower_steps_per_s"]
     steps["drs_ros_batched_40_sets"] = batched_speed(pairs)
-    result["speed_ratio"] = {"drs_ros_batched_over_sumo": steps["drs_ros_batched_40_sets"]
-                             / steps["sumo_one_pair_at_a_time"]}
+    result["speed_ratio"] = {
+        "drs_ros_batched_over_sumo_one_simulation": steps["drs_ros_batched_40_sets"] / steps["sumo_one_simulation"],
+        "drs_ros_batched_over_sumo_one_pair_at_a_time": steps["drs_ros_batched_40_sets"]
+        / steps["sumo_one_pair_at_a_time"]}
     print(json.dumps(result))
     return 0
 
