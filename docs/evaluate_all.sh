@@ -40,7 +40,7 @@ for step in $STEPS; do
     for f in config/drs_*_ngsim.yaml $JOINT $SCENE; do $CAL levels --pairs $NG --drop-invalid --params $f --out $f --force; done
     for f in $R/fhwa/selected/drs_*_fhwa.yaml; do $CAL levels --pairs $FH --drop-invalid --params $f --out $f --force; done ;;
   evaluate)
-    [ -d $OA ] || $PY -m drs_ros.cli.pairs --format openacc $OA_CSV --max-duration 120 --out $OA
+    [ -d $OA ] || $PY -m drs_ros.cli.pairs extract --format openacc $OA_CSV --max-duration 120 --out $OA
     fresh $R/ngsim/eval $R/ngsim/eval_paper_table1 $R/fhwa/eval $R/fhwa/eval_ngsim_params $R/openacc/eval
     $CAL evaluate --pairs $NG --drop-invalid --params $NGSIM_SETS $JOINT --out $R/ngsim/eval
     $CAL evaluate --pairs $NG --drop-invalid --params $PAPER --out $R/ngsim/eval_paper_table1

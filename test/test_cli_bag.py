@@ -59,7 +59,7 @@ def test_convert_highd_and_pairs(tmp_path):
     res = run("bag", "convert", "--format", "highd", HIGHD, "--out", tmp_path / "b", "--rate-hz", "25")
     assert res.returncode == 0, res.stderr
     assert (tmp_path / "b" / "road.yaml").is_file()
-    res = run("pairs", "--format", "scene", FIXTURES / "scene_sumo_highway.csv", "--out", tmp_path / "pairs",
+    res = run("pairs", "extract", "--format", "scene", FIXTURES / "scene_sumo_highway.csv", "--out", tmp_path / "pairs",
               "--min-duration", "5")
     assert res.returncode == 0, res.stderr and "pairs ->" in res.stdout
     assert (tmp_path / "pairs" / "summary.csv").is_file()
@@ -102,7 +102,7 @@ def test_malformed_inputs(tmp_path, name, command):
     src.mkdir()
     args, message = CASES[name](src)
     out = tmp_path / "out"
-    res = run(command, *(["convert"] if command == "bag" else []), *args, "--out", out)
+    res = run(command, "convert" if command == "bag" else "extract", *args, "--out", out)
     assert_one_error_line(res, message)
     assert not out.exists() and sorted(p.name for p in tmp_path.iterdir()) == ["src"]
 

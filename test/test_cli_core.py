@@ -173,7 +173,7 @@ def test_bad_parameter_file_names_the_key(tmp_path):
 
 # Every command that writes an output: (module, subcommand or None).
 WRITERS = [("drs_ros.cli.bag", "convert"), ("drs_ros.cli.bag", "replay"), ("drs_ros.cli.bag", "record"),
-           ("drs_ros.cli.pairs", None), ("drs_ros.cli.pairs", "import"), ("drs_ros.cli.assess", None),
+           ("drs_ros.cli.pairs", "extract"), ("drs_ros.cli.pairs", "import"), ("drs_ros.cli.assess", None),
            ("drs_ros.cli.simulate", None), ("drs_ros.cli.demo", None),
            *[("drs_ros.cli.calibrate", c) for c in ("fit", "evaluate", "select", "figures", "field-figure",
                                                      "warnings", "multilane", "levels", "scene")]]

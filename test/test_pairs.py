@@ -100,7 +100,7 @@ def test_a_drs_pairs_folder_is_a_pair_source(tmp_path):
     from test.helpers import FIXTURES, ROOT
 
     out = tmp_path / "pairs"
-    res = subprocess.run([sys.executable, "-m", "drs_ros.cli.pairs", "--format", "scene",
+    res = subprocess.run([sys.executable, "-m", "drs_ros.cli.pairs", "extract", "--format", "scene",
                           str(FIXTURES / "scene_sumo_highway.csv"), "--min-duration", "3", "--out", str(out)],
                          cwd=ROOT, capture_output=True, text=True, timeout=300)
     assert res.returncode == 0, res.stderr
@@ -155,3 +155,10 @@ def test_pair_import_refuses_a_wrong_reference_in_one_line(tmp_path):
     lines = res.stderr.strip().splitlines()
     assert res.returncode == 1 and len(lines) == 1 and "bumper gap -1.50 m <= 0" in lines[0]
     assert "reference (centroid) and spacing (gap)" in lines[0] and not (tmp_path / "o").exists()
+
+
+def test_drs_pairs_without_a_command_says_which_to_name():
+    res = subprocess.run([sys.executable, "-m", "drs_ros.cli.pairs", "--format", "scene", "x.csv", "--out", "o"],
+                         capture_output=True, text=True, timeout=120)
+    assert res.returncode == 1 and "name the command first: drs_pairs extract --format scene" in res.stderr
+    assert "Traceback" not in res.stderr

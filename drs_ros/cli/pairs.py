@@ -1,4 +1,8 @@
-"""drs_pairs: extract car-following pairs from a trajectory dataset and write one pair CSV each."""
+"""drs_pairs: car-following pairs as the project's pair CSVs, one per pair.
+
+  extract  pairs from a trajectory dataset (the readers of drs_bag convert)
+  import   pair tables of other layouts (a pair mapping)
+"""
 
 from __future__ import annotations
 
@@ -31,22 +35,10 @@ naming it, unless --drop-invalid, which splits or drops it as they would and say
 What the import writes, drs_calibrate reads without a complaint."""
 
 
-def _import(argv: Sequence[str]) -> int:
+def _import(args) -> int:
     from drs_ros.cli.inputs import column_overrides
     from drs_ros.data.pair_import import import_pairs, mapping_from
 
-    ap = parser(f"{PROG} import", IMPORT_HELP)
-    ap.add_argument("inputs", nargs="+", metavar="INPUT", help="pair table CSV(s)")
-    ap.add_argument("--mapping", type=Path, default=None, help="pair mapping YAML")
-    ap.add_argument("--column", action="append", default=[], metavar="FIELD=HEADER",
-                    help="map one field to a header (repeatable; wins over the mapping)")
-    ap.add_argument("--out", required=True, type=Path, help="output folder")
-    add_force(ap)
-    ap.add_argument("--min-steps", type=int, default=MIN_STEPS,
-                    help=f"shortest usable pair (or piece) in steps, as drs_calibrate's (default {MIN_STEPS})")
-    ap.add_argument("--drop-invalid", action="store_true",
-                    help="split or drop invalid pairs, as drs_calibrate --drop-invalid does, instead of stopping")
-    args = ap.parse_args(argv)
     refuse_existing(args.out, args.force)
     imported = import_pairs(args.inputs, mapping_from(args.mapping, column_overrides(args.column)))
     pairs, issues = validate_pairs(imported, args.min_steps)
@@ -77,34 +69,15 @@ def _write_summary(path: Path, segments: Sequence[PairSegment]) -> None:
     write_table({c: np.array([getattr(s, column[c]) for s in segments]) for c in PAIRS_SUMMARY_COLUMNS}, path)
 
 
-def main(argv: Sequence[str] | None = None) -> int:
-    """Entry point; returns the exit status."""
-    argv = list(sys.argv[1:] if argv is None else argv)
-    if argv[:1] == ["import"]:
-        return _import(argv[1:])
-    ap = parser(PROG, __doc__ + f"""
+EXTRACT_HELP = f"""Extract car-following pairs from a trajectory dataset. Per time step, vehicles are grouped by
+lane and sorted along the lane; the leader is the next vehicle ahead. A pair is a maximal run with the same
+leader in the same lane, cut at lane changes; pieces shorter than --min-duration are dropped (paper section
+3.1); with --max-duration longer ones are cut into pieces. Writes OUT/<pair>.csv ({",".join(PAIR_COLUMNS)})
+and OUT/summary.csv (pair,follower_id,leader_id,lane,t_start,t_end,duration,steps); the folder is a pair
+source for drs_calibrate and drs_simulate as it is."""
 
-Per time step, vehicles are grouped by lane and sorted along the lane; the
-leader is the next vehicle ahead. A pair is a maximal run with the same leader
-in the same lane, cut at lane changes; pieces shorter than --min-duration are
-dropped (paper section 3.1); with --max-duration longer ones are cut into pieces.
-Writes OUT/<pair>.csv ({",".join(PAIR_COLUMNS)})
-and OUT/summary.csv (pair,follower_id,leader_id,lane,t_start,t_end,duration,steps); the
-folder is a pair source for drs_calibrate and drs_simulate as it is.
 
-drs_pairs import TABLE... --mapping YAML --out OUT converts pair tables of other
-layouts instead (drs_pairs import --help).
-
-{FORMAT_HELP}""")
-    add_input_options(ap)
-    ap.add_argument("--out", required=True, type=Path, help="output folder")
-    add_force(ap)
-    ap.add_argument("--min-duration", type=float, default=MIN_DURATION, help="shortest pair in s (default 15)")
-    ap.add_argument("--max-duration", type=float, default=None,
-                    help="cut longer pairs into consecutive pieces of this many s (default: keep them whole)")
-    ap.add_argument("--min-lane-episode", type=float, default=MIN_LANE_EPISODE,
-                    help="lane episodes shorter than this (s) are lane-change blips and cut (default 0.5)")
-    args = ap.parse_args(argv)
+def _extract(args) -> int:
     refuse_existing(args.out, args.force)
     recording = load_input(args)
     for note in recording.notes:
@@ -124,6 +97,41 @@ layouts instead (drs_pairs import --help).
           f"median {np.median(durations):.1f}, max {durations.max():.1f}, total {durations.sum():.1f}")
     return 0
 
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Entry point; returns the exit status."""
+    argv = list(sys.argv[1:] if argv is None else argv)
+    if argv[:1] and argv[0].startswith("--") and argv[0] != "--help":
+        raise DataError(f"name the command first: {PROG} extract {' '.join(argv[:2])} ... (pairs from a dataset) "
+                        f"or {PROG} import ... (pair tables)")
+    ap = parser(PROG, __doc__)
+    sub = ap.add_subparsers(dest="command", required=True, metavar="COMMAND")
+    p = sub.add_parser("extract", help="pairs from a trajectory dataset", description=EXTRACT_HELP,
+                       epilog=FORMAT_HELP, formatter_class=ap.formatter_class)
+    add_input_options(p)
+    p.add_argument("--out", required=True, type=Path, help="output folder")
+    add_force(p)
+    p.add_argument("--min-duration", type=float, default=MIN_DURATION, help="shortest pair in s (default 15)")
+    p.add_argument("--max-duration", type=float, default=None,
+                   help="cut longer pairs into consecutive pieces of this many s (default: keep them whole)")
+    p.add_argument("--min-lane-episode", type=float, default=MIN_LANE_EPISODE,
+                   help="lane episodes shorter than this (s) are lane-change blips and cut (default 0.5)")
+    p.set_defaults(func=_extract)
+    p = sub.add_parser("import", help="pair tables of other layouts", description=IMPORT_HELP,
+                       formatter_class=ap.formatter_class)
+    p.add_argument("inputs", nargs="+", metavar="INPUT", help="pair table CSV(s)")
+    p.add_argument("--mapping", type=Path, default=None, help="pair mapping YAML")
+    p.add_argument("--column", action="append", default=[], metavar="FIELD=HEADER",
+                   help="map one field to a header (repeatable; wins over the mapping)")
+    p.add_argument("--out", required=True, type=Path, help="output folder")
+    add_force(p)
+    p.add_argument("--min-steps", type=int, default=MIN_STEPS,
+                   help=f"shortest usable pair (or piece) in steps, as drs_calibrate's (default {MIN_STEPS})")
+    p.add_argument("--drop-invalid", action="store_true",
+                   help="split or drop invalid pairs, as drs_calibrate --drop-invalid does, instead of stopping")
+    p.set_defaults(func=_import)
+    args = ap.parse_args(argv)
+    return args.func(args)
 
 def cli() -> None:
     """Console-script wrapper."""
