@@ -118,4 +118,6 @@ def test_the_parameter_files_and_the_models_import_only_downwards():
         type_only = {id(n) for node in ast.walk(tree) if isinstance(node, ast.If)
                      and ast.unparse(node.test) == "TYPE_CHECKING" for n in ast.walk(node)}
         runtime = [n for n in ast.walk(tree) if isinstance(n, ast.ImportFrom) and id(n) not in type_only]
-        assert not [n.module for n in runtime if "carfollowing" in (n.module or "") or "interaction" in (n.module or "")]
+        upward = [n.module for n in runtime
+                  if any(part in (n.module or "") for part in ("carfollowing", "interaction"))]
+        assert not upward, (name, upward)

@@ -23,7 +23,7 @@ from __future__ import annotations
 from abc import ABC, abstractmethod
 from collections.abc import Mapping
 from dataclasses import asdict, field, fields
-from typing import Any, ClassVar, NamedTuple, cast
+from typing import Any, ClassVar, NamedTuple, TypeVar, cast
 
 import numpy as np
 
@@ -34,6 +34,7 @@ from drs_ros.model.ttc import bumper_gap_between
 
 # A parameter's value: one number, or one per parameter set / pair, broadcasting with the states.
 ParameterValue = np.ndarray | float
+SetT = TypeVar("SetT", bound="ParameterSet")
 
 
 def parameter(unit: str, symbol: str, meaning: str) -> Any:
@@ -83,6 +84,12 @@ class ParameterSet:
         obj = cls(**{name: number(values[key], f"{where}.{key}") for name, key in by_field.items()})
         obj.validate(where)
         return obj
+
+    @classmethod
+    def view(cls: type[SetT], values: Mapping[str, ParameterValue]) -> SetT:
+        """The typed parameters of values by symbol, unvalidated: each value is a number or one per parameter set
+        (arrays that broadcast with the states, as the simulator passes them), read by field name."""
+        return cls(**{f.name: values[cls.YAML_KEYS.get(f.name, f.name)] for f in fields(cast(Any, cls))})
 
     def to_mapping(self) -> dict[str, float]:
         """The parameter set as ``{symbol: value}``."""

@@ -180,19 +180,18 @@ class DRSFollowing(CarFollowingModel):
     def acceleration(self, follower: FollowerState, leader: LeaderState,
                      params: Mapping[str, ParameterValue]) -> np.ndarray:
         g = self.guards
-        p = params
+        p = DRSParameters.view(params)
         # On a line with L ahead: cos(phi_LF) = -1, cos(phi_FL) = +1, and the
         # follower sits at x' = -g in L's frame.
         if self.distance == "clearance":
             separation = np.maximum(g.k_min, bumper_gap(follower, leader))
         else:
             separation = np.maximum(0.0, leader.x - follower.x)
-        size_l = risk_field.size_log(leader.length, leader.width, p["s_l"], p["s_w"])
-        _, a_vehicle = risk_field.leader_field(separation, follower.v, leader.v, leader.a, size_l, p["w1"], p["w2"],
-                                               p["alpha"], p["beta"], p["lambda"], p["beta2"], g.k_min,
-                                               g.exponent_clip)
-        v_d = risk_field.desired_speed(p["v0"], p["gamma"], leader.v, g.v_cap)
-        accel = a_vehicle + risk_field.speed_acceleration(follower.v, v_d, p["a_max"], p["sigma"], g.exponent_clip)
+        size_l = risk_field.size_log(leader.length, leader.width, p.s_l, p.s_w)
+        _, a_vehicle = risk_field.leader_field(separation, follower.v, leader.v, leader.a, size_l, p.w1, p.w2,
+                                               p.alpha, p.beta, p.lambda_, p.beta2, g.k_min, g.exponent_clip)
+        v_d = risk_field.desired_speed(p.v0, p.gamma, leader.v, g.v_cap)
+        accel = a_vehicle + risk_field.speed_acceleration(follower.v, v_d, p.a_max, p.sigma, g.exponent_clip)
         if self.safety is not None:
             accel = np.minimum(accel, risk_field.stopping_point_acceleration(bumper_gap(follower, leader),
                                                                              follower.v, leader.v, leader.a,
