@@ -38,12 +38,10 @@ import sys
 from collections.abc import Callable, Sequence
 from typing import Any
 
-import rclpy
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 from rcl_interfaces.msg import FloatingPointRange, IntegerRange, ParameterDescriptor, SetParametersResult
 from rclpy.clock import Clock, ClockType
 from rclpy.event_handler import SubscriptionEventCallbacks, UnsupportedEventTypeError
-from rclpy.executors import ExternalShutdownException
 from rclpy.lifecycle import LifecycleNode, LifecycleState, TransitionCallbackReturn
 from rclpy.node import Node
 from rclpy.parameter import Parameter
@@ -63,7 +61,7 @@ from drs_ros.assessment import (
     Settings,
 )
 from drs_ros.heap import keep_heap
-from drs_ros.ros_util import check_ros_args, check_security_environment, rcl_message
+from drs_ros.ros_util import rcl_message, run_node
 from msg_adapters import rclpy_types
 from msg_adapters.conflicts import CONFLICT_ARRAY
 from msg_adapters.errors import AdapterError
@@ -374,36 +372,10 @@ def usage(prog: str = NODE_NAME) -> str:
 
 
 def main(args: Sequence[str] | None = None, node_class: Callable[[], Node] = RiskNode, prog: str = NODE_NAME) -> int:
-    """Run the node until SIGINT/SIGTERM (rclpy's own signal handling), as the ``ros2/examples`` nodes do;
-    returns 0 on a clean stop, 1 on a start-up error (one line, no traceback)."""
-    argv = list(sys.argv if args is None else args)
-    own = argv[1:argv.index("--ros-args")] if "--ros-args" in argv else argv[1:]
-    if "-h" in own or "--help" in own:
-        print(usage(prog), end="")
-        return 0
+    """Run the node until SIGINT/SIGTERM (:func:`drs_ros.ros_util.run_node`); 0 on a clean stop, 1 on a start-up
+    error."""
     keep_heap()     # a tick's pair arrays come back from the heap, not as page faults (drs_ros.heap)
-    try:
-        check_ros_args(argv)
-        check_security_environment()
-        rclpy.init(args=argv)
-    except Exception as exc:  # noqa: BLE001  (RosArgumentError, rclpy's RCLError: one line)
-        print(f"{prog}: error: {rcl_message(exc)}", file=sys.stderr, flush=True)
-        return 1
-    try:
-        node = node_class()
-    except Exception as exc:  # noqa: BLE001  (start-up errors: one clear line, no traceback)
-        print(f"{prog}: error: {rcl_message(exc)}", file=sys.stderr, flush=True)
-        rclpy.try_shutdown()
-        return 1
-    try:
-        rclpy.spin(node)
-    except (KeyboardInterrupt, ExternalShutdownException):
-        pass
-    finally:
-        node.destroy_node()
-        rclpy.try_shutdown()
-    return 0
-
+    return run_node(prog, sys.argv if args is None else args, node_class, lambda: usage(prog))
 
 def cli() -> None:
     """Console-script wrapper: risk_node."""

@@ -7,8 +7,9 @@ import itertools
 import os
 import re
 import signal
+import sys
 import threading
-from collections.abc import Iterator
+from collections.abc import Callable, Iterator, Sequence
 from typing import Any
 
 from msg_adapters.errors import AdapterError
@@ -99,3 +100,38 @@ def qos(reliable: bool = True, depth: int = 100, transient: bool = False) -> Any
     return QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=depth,
                       reliability=ReliabilityPolicy.RELIABLE if reliable else ReliabilityPolicy.BEST_EFFORT,
                       durability=DurabilityPolicy.TRANSIENT_LOCAL if transient else DurabilityPolicy.VOLATILE)
+
+
+def run_node(prog: str, argv: Sequence[str], node_class: Callable[[], Any], usage: Callable[[], str]) -> int:
+    """A node's ``main``, as the ``ros2/examples`` nodes do it: ``--help`` (before ``--ros-args``) prints
+    ``usage()``; else ``rclpy.init``, the node, ``rclpy.spin`` with rclpy's own SIGINT/SIGTERM handling, and a
+    clean shutdown. Returns 0 on a clean stop, 1 on a start-up error (one line, no traceback)."""
+    import rclpy
+    from rclpy.executors import ExternalShutdownException
+
+    argv = list(argv)
+    own = argv[1:argv.index("--ros-args")] if "--ros-args" in argv else argv[1:]
+    if "-h" in own or "--help" in own:
+        print(usage(), end="")
+        return 0
+    try:
+        check_ros_args(argv)
+        check_security_environment()
+        rclpy.init(args=argv)
+    except Exception as exc:  # noqa: BLE001  (RosArgumentError, rclpy's RCLError: one line)
+        print(f"{prog}: error: {rcl_message(exc)}", file=sys.stderr, flush=True)
+        return 1
+    try:
+        node = node_class()
+    except Exception as exc:  # noqa: BLE001  (start-up errors: one clear line, no traceback)
+        print(f"{prog}: error: {rcl_message(exc)}", file=sys.stderr, flush=True)
+        rclpy.try_shutdown()
+        return 1
+    try:
+        rclpy.spin(node)
+    except (KeyboardInterrupt, ExternalShutdownException):
+        pass
+    finally:
+        node.destroy_node()
+        rclpy.try_shutdown()
+    return 0

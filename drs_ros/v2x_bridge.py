@@ -24,14 +24,12 @@ from collections import Counter
 from collections.abc import Callable, Sequence
 from typing import Any, TypeVar
 
-import rclpy
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
-from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
 from rclpy.qos import HistoryPolicy, QoSProfile, ReliabilityPolicy
 from sensor_msgs.msg import PointCloud2
 
-from drs_ros.ros_util import rcl_message
+from drs_ros.ros_util import run_node
 from drs_ros.v2x import CamReceiver, DenmService, DenmSettings, SiteFrame, codec, units
 from msg_adapters import array_to_cloud, frame_to_objects, rclpy_types
 from msg_adapters.conflicts import CONFLICT_ARRAY, message_to_conflict
@@ -251,28 +249,9 @@ def usage() -> str:
 
 
 def main(args: Sequence[str] | None = None) -> int:
-    """Run the bridge until SIGINT/SIGTERM; 0 on a clean stop, 1 on a start-up error."""
-    argv = list(sys.argv if args is None else args)
-    own = argv[1:argv.index("--ros-args")] if "--ros-args" in argv else argv[1:]
-    if "-h" in own or "--help" in own:
-        print(usage(), end="")
-        return 0
-    rclpy.init(args=argv)
-    try:
-        node = V2XBridge()
-    except Exception as exc:  # noqa: BLE001  (start-up errors: one clear line, no traceback)
-        print(f"{NODE_NAME}: error: {rcl_message(exc)}", file=sys.stderr, flush=True)
-        rclpy.try_shutdown()
-        return 1
-    try:
-        rclpy.spin(node)
-    except (KeyboardInterrupt, ExternalShutdownException):
-        pass
-    finally:
-        node.destroy_node()
-        rclpy.try_shutdown()
-    return 0
-
+    """Run the bridge until SIGINT/SIGTERM (:func:`drs_ros.ros_util.run_node`); 0 on a clean stop, 1 on a
+    start-up error."""
+    return run_node(NODE_NAME, sys.argv if args is None else args, V2XBridge, usage)
 
 def cli() -> None:
     """Console-script wrapper: v2x_bridge."""
