@@ -87,20 +87,6 @@ ROS_PARAMETER_PREFIXES = ("qos_overrides.",)
 OUTPUT_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=10, reliability=ReliabilityPolicy.RELIABLE)
 
 
-def parameter_overrides(name: str, namespace: str) -> dict[str, Any]:
-    """The parameter overrides (``-p``, ``--params-file``) that apply to the node ``namespace/name``, by name.
-
-    A short-lived node of that name declares them all (``automatically_declare_parameters_from_overrides``,
-    no parameter services, no rosout), so that rcl's own argument parsing decides what applies.
-    """
-    probe = Node(name, namespace=namespace, automatically_declare_parameters_from_overrides=True,
-                 start_parameter_services=False, enable_rosout=False)
-    try:
-        return {p.name: p.value for p in probe.get_parameters(probe.list_parameters([], 0).names)}
-    finally:
-        probe.destroy_node()
-
-
 def descriptor(default: Any, described: Described) -> ParameterDescriptor:
     """The rcl descriptor of one of :data:`PARAMETERS`: its range (floats, integers) and read-only flag."""
     out = ParameterDescriptor(description=described.description, read_only=described.read_only)
@@ -136,7 +122,14 @@ class _Wiring:
                  destroy_publisher: Callable[[Any], Any]) -> None:
         self.node = node
         self.create_publisher, self.destroy_publisher = create_publisher, destroy_publisher
-        refuse_unknown_parameters(parameter_overrides(node.get_name(), node.get_namespace()))
+        # The node declared every override (automatically_declare_parameters_from_overrides: rclpy's public way to
+        # see them); unknown names are refused, ours declared again with their descriptors (ranges, read-only),
+        # which takes the override's value once more.
+        given = list(node.list_parameters([], 0).names)
+        refuse_unknown_parameters({name: node.get_parameter(name).value for name in given})
+        for name in given:
+            if name in PARAMETERS:
+                node.undeclare_parameter(name)
         # The declared values (None for a parameter declared without a default and not set).
         self.values = {name: node.declare_parameter(name, Parameter.Type.DOUBLE if default is FROM_PARAMETER_FILE
                                                     else default, descriptor(default, described)).value
@@ -158,10 +151,10 @@ class _Wiring:
 
         Raises: ValueError, ModelError, OSError or AdapterError naming what is wrong.
         """
-        msg_type = rclpy_class(INPUT_MSGTYPES[str(self.values["input_format"])])    # AdapterError: not built
         conflicts_available = self._conflicts_available()
         self.assessment = RiskAssessment(self.values, rclpy_types(), self.now_ns(), self._log(),
-                                         conflicts_available)
+                                         conflicts_available)                  # validates the parameters first
+        msg_type = rclpy_class(INPUT_MSGTYPES[str(self.values["input_format"])])    # AdapterError: not built
         self._subscribe(msg_type)
         self.publishers = {RISK_TOPIC: self.create_publisher(PointCloud2, RISK_TOPIC, OUTPUT_QOS),
                            DIAGNOSTICS_TOPIC: self.create_publisher(DiagnosticArray, DIAGNOSTICS_TOPIC, OUTPUT_QOS)}
@@ -288,6 +281,8 @@ class _Wiring:
     def _on_diagnostics(self) -> None:
         assert self.assessment is not None
         level, message, values = self.assessment.diagnostics(self.now_ns())
+        # The publishers the input subscription has matched, from its own side (drs_bag play --wait-for-input-of).
+        values["input_publishers"] = str(self.subscription.get_publisher_count())
         status = DiagnosticStatus(level=bytes([level]), name=f"drs_ros: {NODE_NAME}", message=message,
                                   hardware_id=self.node.get_fully_qualified_name(),
                                   values=[KeyValue(key=k, value=v) for k, v in values.items()])
@@ -301,7 +296,7 @@ class RiskNode(Node):
 
     def __init__(self, **kwargs: Any) -> None:
         kwargs.setdefault("namespace", NAMESPACE)
-        super().__init__(NODE_NAME, **kwargs)
+        super().__init__(NODE_NAME, automatically_declare_parameters_from_overrides=True, **kwargs)
         self.wiring = _Wiring(self, self.create_publisher, self.destroy_publisher)
         self.wiring.start()
         self.wiring.active = True
@@ -314,7 +309,7 @@ class RiskLifecycleNode(LifecycleNode):
 
     def __init__(self, **kwargs: Any) -> None:
         kwargs.setdefault("namespace", NAMESPACE)
-        super().__init__(NODE_NAME, **kwargs)
+        super().__init__(NODE_NAME, automatically_declare_parameters_from_overrides=True, **kwargs)
         self.wiring = _Wiring(self, self.create_lifecycle_publisher, self.destroy_lifecycle_publisher)
 
     def on_configure(self, state: LifecycleState) -> TransitionCallbackReturn:

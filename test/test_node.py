@@ -103,10 +103,12 @@ def _chain(bag, out, rate, node_args="", play_args="", diagnostics=True, settle=
     return run_in_netns(f"""
 $PY -m drs_ros.node --ros-args --params-file config/risk_node.yaml {node_args} > {out}.node.log 2>&1 &
 NODE=$!
-$PY -m drs_ros.cli.bag record --topics {topics} --out {out} {types} &
+$PY -m drs_ros.cli.bag record --topics {topics} --out {out} {types} --ready-file {out}.ready &
 REC=$!
+while [ ! -f {out}.ready ]; do sleep 0.05; done     # the recorder has matched the node's outputs
 {gate}
-$PY -m drs_ros.cli.bag play {bag} --rate {rate} --wait-for-subscribers 30 --wait-for-topics {topics} {play_args}
+$PY -m drs_ros.cli.bag play {bag} --rate {rate} --wait-for-subscribers 30 --wait-for-topics {topics} \
+    --wait-for-input-of risk_node {play_args}
 sleep {settle}
 kill -0 $NODE || {{ echo "risk_node died"; cat {out}.node.log; exit 3; }}
 kill -INT $REC

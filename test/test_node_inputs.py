@@ -47,10 +47,11 @@ def _run(bag, out, node_args, topics="/drs/risk", types=""):
     return run_in_netns(f"""
 $PY -m drs_ros.node --ros-args {node_args} > {out}.node.log 2>&1 &
 NODE=$!
-$PY -m drs_ros.cli.bag record --topics {topics} --out {out} {types} &
+$PY -m drs_ros.cli.bag record --topics {topics} --out {out} {types} --ready-file {out}.ready &
 REC=$!
+while [ ! -f {out}.ready ]; do sleep 0.05; done     # the recorder has matched the node's outputs
 $PY -m drs_ros.cli.bag play {bag} --topics /drs/objects --rate {PLAY_RATE} --wait-for-subscribers 30 \
-    --wait-for-topics {topics}
+    --wait-for-topics {topics} --wait-for-input-of risk_node
 sleep 1.5
 kill -0 $NODE || {{ echo "risk_node died"; cat {out}.node.log; exit 3; }}
 kill -INT $REC; wait $REC

@@ -348,12 +348,14 @@ NODE=$!
 $PY -m drs_ros.v2x_bridge --ros-args -p origin_lat:={SITE.lat} -p origin_lon:={SITE.lon} -p cam_port:={cam_port} \
   -p denm_destination:=127.0.0.1:{denm_port} > {tmp_path}/bridge.log 2>&1 &
 BRIDGE=$!
-$PY -m drs_ros.cli.bag record --topics /drs/objects --out {objects} --type /drs/objects=sensor_msgs/msg/PointCloud2 &
+$PY -m drs_ros.cli.bag record --topics /drs/objects --out {objects} --type /drs/objects=sensor_msgs/msg/PointCloud2 \
+  --ready-file {objects}.ready &
 REC=$!
 $PY -m test.v2x_peer listen --port {denm_port} --out {denms} --timeout 90 &
 LISTEN=$!
-$PY -m test.ros_client '[{{"matched": ["/drs/objects=2", "/drs/risk", "/drs/conflicts"]}}]'
-while [ ! -f {denms}.ready ]; do sleep 0.05; done
+$PY -m test.ros_client '[{{"matched": ["/drs/objects=2", "/drs/risk", "/drs/conflicts"]}}, \
+  {{"diagnostics": {{"input_publishers": 1}}}}]'
+while [ ! -f {denms}.ready ] || [ ! -f {objects}.ready ]; do sleep 0.05; done
 $PY -m test.v2x_peer send --port {cam_port} --seconds 9
 wait $LISTEN
 kill -INT $REC; wait $REC

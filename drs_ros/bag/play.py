@@ -19,7 +19,7 @@ def play(bag_path: str | Path, rate: float = 1.0, loop: bool = False, clock: boo
          topics: Sequence[str] | None = None, wait_for_subscribers: float = 0.0, depth: int = 1000,
          start_delay: float = 0.0, start_offset: float = 0.0,
          playback_duration: float | None = None, subscribers: int = 1,
-         wait_for_topics: Sequence[str] = ()) -> dict[str, int]:
+         wait_for_topics: Sequence[str] = (), wait_for_input_of: Sequence[str] = ()) -> dict[str, int]:
     """Publish the messages of a bag.
 
     Args:
@@ -39,6 +39,10 @@ def play(bag_path: str | Path, rate: float = 1.0, loop: bool = False, clock: boo
         wait_for_topics: Topics downstream of the played ones (``/drs/risk`` of a node -> recorder chain) that
             must each have a publisher and a subscription, within the same ``wait_for_subscribers`` seconds, so
             that playback starts once the graph is matched end to end (player -> node -> recorder).
+        wait_for_input_of: Nodes (a part of their /diagnostics status name, ``risk_node``) whose /diagnostics
+            must report ``input_publishers`` >= 1, within the same time: the node's own subscription has matched
+            a publisher. The player seeing the node's subscription does not mean the node has seen the player's
+            publisher yet, and a best-effort subscription drops what arrives before it has.
 
     Returns:
         Messages published by topic.
@@ -65,15 +69,19 @@ def play(bag_path: str | Path, rate: float = 1.0, loop: bool = False, clock: boo
             pubs = {t: node.create_publisher(message_class(available[t].msgtype), t, qos(depth=depth))
                     for t in wanted}
             clock_pub = node.create_publisher(message_class(CLOCK), CLOCK_TOPIC, qos(depth=depth)) if clock else None
+            inputs_matched = _input_matched(node, wait_for_input_of)
+
             def matched() -> bool:
                 return (all(p.get_subscription_count() >= subscribers for p in pubs.values())
                         and all(node.count_publishers(t) >= 1 and node.count_subscribers(t) >= 1
-                                for t in wait_for_topics))
+                                for t in wait_for_topics) and inputs_matched())
 
             _wait(stop, wait_for_subscribers, matched)
             if wait_for_subscribers > 0 and not matched():
-                print(f"drs_bag play: starting unmatched after {wait_for_subscribers:g} s: "
-                      f"{_unmatched(node, pubs, subscribers, wait_for_topics)}", file=sys.stderr, flush=True)
+                lacking = _unmatched(node, pubs, subscribers, wait_for_topics) or (
+                    f"no input_publishers >= 1 in the /diagnostics of {', '.join(wait_for_input_of)}")
+                print(f"drs_bag play: starting unmatched after {wait_for_subscribers:g} s: {lacking}",
+                      file=sys.stderr, flush=True)
             time.sleep(start_delay)
             first = bag.start_ns + round(start_offset * NS_PER_S)
             last = None if playback_duration is None else first + round(playback_duration * NS_PER_S) + 1
@@ -86,6 +94,30 @@ def play(bag_path: str | Path, rate: float = 1.0, loop: bool = False, clock: boo
             _wait(stop, 1.0, lambda: False)
             node.destroy_node()
     return published
+
+
+def _input_matched(node: Any, names: Sequence[str]) -> Callable[[], bool]:
+    """Whether every named node's /diagnostics has said ``input_publishers`` >= 1 (spinning to hear it)."""
+    if not names:
+        return lambda: True
+    import rclpy
+    from rclpy.qos import QoSProfile
+
+    heard: set[str] = set()
+
+    def take(msg: Any) -> None:
+        for status in msg.status:
+            values = {kv.key: kv.value for kv in status.values}
+            if values.get("input_publishers", "0").isdigit() and int(values["input_publishers"]) >= 1:
+                heard.update(n for n in names if n in status.name)
+
+    node.create_subscription(message_class("diagnostic_msgs/msg/DiagnosticArray"), "/diagnostics", take,
+                             QoSProfile(depth=50))
+
+    def matched() -> bool:
+        rclpy.spin_once(node, timeout_sec=0.0)
+        return heard >= set(names)
+    return matched
 
 
 def _unmatched(node: Any, pubs: dict[str, Any], subscribers: int, topics: Sequence[str]) -> str:

@@ -35,7 +35,8 @@ def _resolve_types(node, topics: Sequence[str], explicit: dict[str, str], wait: 
 
 def record(topics: Sequence[str], out: str | Path, duration: float | None = None, max_messages: int | None = None,
            idle_timeout: float | None = None, types: dict[str, str] | None = None, depth: int = 1000,
-           discovery_wait: float = 5.0, use_sim_time: bool = False, overwrite: bool = False) -> dict[str, int]:
+           discovery_wait: float = 5.0, use_sim_time: bool = False, overwrite: bool = False,
+           ready_file: str | Path | None = None) -> dict[str, int]:
     """Record topics until SIGINT/SIGTERM, ``duration``, ``max_messages`` or ``idle_timeout``.
 
     Messages are stored as received (serialized bytes) with the receive time of
@@ -44,7 +45,9 @@ def record(topics: Sequence[str], out: str | Path, duration: float | None = None
     recording ends normally or by signal, and after a kill ``drs_bag recover``
     rebuilds it from what was flushed.
 
-    ``overwrite`` replaces an existing ``out`` (removed when recording starts).
+    ``overwrite`` replaces an existing ``out`` (removed when recording starts). ``ready_file`` is created once
+    every topic's subscription has matched a publisher, from the recorder's own side (the graph seen from
+    elsewhere does not tell): a script starts its source after it, and nothing is lost to late matching.
 
     Raises:
         BagError: If ``out`` exists (and ``overwrite`` is not set) or a topic's type cannot be determined.
@@ -73,8 +76,12 @@ def record(topics: Sequence[str], out: str | Path, duration: float | None = None
             start = flushed = time.monotonic()
             last = None
             total = 0
+            ready = ready_file is None
             while not stop.is_set():
                 rclpy.spin_once(node, timeout_sec=0.05)
+                if ready_file is not None and not ready and all(s.get_publisher_count() >= 1 for s in subs):
+                    Path(ready_file).touch()
+                    ready = True
                 while queue:
                     topic, stamp, data = queue.popleft()
                     bag.write_raw(topic, stamp, data)

@@ -119,7 +119,7 @@ def _play(args) -> int:
 
     counts = play(args.bag, rate=args.rate, loop=args.loop, clock=args.clock, topics=args.topics or None,
                   wait_for_subscribers=args.wait_for_subscribers, subscribers=args.subscribers,
-                  wait_for_topics=args.wait_for_topics,
+                  wait_for_topics=args.wait_for_topics, wait_for_input_of=args.wait_for_input_of,
                   start_delay=args.delay,
                   start_offset=args.start_offset, playback_duration=args.playback_duration)
     print(f"{PROG}: published {', '.join(f'{k}: {v}' for k, v in counts.items())}")
@@ -137,7 +137,7 @@ def _record(args) -> int:
         types[topic] = msgtype
     counts = record(args.topics, args.out, duration=args.duration, max_messages=args.max_messages,
                     idle_timeout=args.idle_timeout, types=types, use_sim_time=args.use_sim_time,
-                    overwrite=args.force)
+                    overwrite=args.force, ready_file=args.ready_file)
     print(f"{PROG}: recorded {', '.join(f'{k}: {v}' for k, v in counts.items())} -> {args.out}")
     return 0
 
@@ -260,6 +260,10 @@ def main(argv: Sequence[str] | None = None) -> int:
                    help="also wait (within --wait-for-subscribers) until each of these topics has a publisher and "
                         "a subscriber: downstream of the played ones, so that playback starts once the graph is "
                         "matched end to end (e.g. /drs/risk of risk_node -> a recorder)")
+    p.add_argument("--wait-for-input-of", nargs="+", default=[], metavar="NODE",
+                   help="also wait until each of these nodes (risk_node) says on /diagnostics that its input has "
+                        "matched a publisher (input_publishers >= 1): a best-effort subscription drops what arrives "
+                        "before it has matched the player")
     p.add_argument("--delay", type=float, default=0.0, metavar="S", help="sleep S seconds before the first message")
     p.add_argument("--start-offset", type=float, default=0.0, metavar="S", help="skip the first S seconds of the bag")
     p.add_argument("--playback-duration", type=float, default=None, metavar="S",
@@ -280,6 +284,9 @@ def main(argv: Sequence[str] | None = None) -> int:
     p.add_argument("--idle-timeout", type=float, default=None,
                    help="stop this many seconds after the last message")
     p.add_argument("--use-sim-time", action="store_true", help="timestamp with /clock time")
+    p.add_argument("--ready-file", type=Path, default=None, metavar="PATH",
+                   help="create PATH once every topic's subscription has matched a publisher (start the source "
+                        "after it: nothing is lost to late matching)")
     add_force(p, "the old bag is removed when recording starts")
     p.set_defaults(func=_record)
 

@@ -3,7 +3,8 @@
 Starts risk_node with config/risk_node.yaml and sim time, records /drs/risk
 and /drs/conflicts with drs_bag record, plays the bag (with its /clock) into
 the node with drs_bag play once the graph is matched end to end (the node has
-the player's topics, the recorder the node's), then prints a per-level summary, the conflicts and
+matched the player's topics, by its own /diagnostics, and the recorder the
+node's), then prints a per-level summary, the conflicts and
 the output bag's path.
 
 DDS stays on this host: every process gets the Fast DDS loopback profile
@@ -58,19 +59,23 @@ def chain_script(bag: Path, out: Path, rate: float, params_file: Path, road: Pat
                  extra_node_args: Sequence[str] = ()) -> str:
     """The bash script of the chain (node, recorder, player); exits with the first failure."""
     py = shlex.quote(sys.executable)
+    ready = out.with_name(f".{out.name}.ready")       # the recorder has matched the node's outputs
     node_args = ["--ros-args", "--params-file", str(params_file), "-p", "use_sim_time:=true"]
     if road is not None:
         node_args += ["-p", f"road_file:={road}"]
     node_args += list(extra_node_args)
     return f"""
 set -u
+rm -f {shlex.quote(str(ready))}
 {py} -m drs_ros.node {" ".join(shlex.quote(a) for a in node_args)} &
 NODE=$!
 {py} -m drs_ros.cli.bag record --topics /drs/risk /drs/conflicts --out {shlex.quote(str(out))} --idle-timeout 3 \
-    --type /drs/conflicts=drs_msgs/msg/ConflictArray &
+    --type /drs/conflicts=drs_msgs/msg/ConflictArray --ready-file {shlex.quote(str(ready))} &
 REC=$!
+while [ ! -f {shlex.quote(str(ready))} ]; do kill -0 $REC 2>/dev/null || exit 1; sleep 0.05; done
+rm -f {shlex.quote(str(ready))}
 {py} -m drs_ros.cli.bag play {shlex.quote(str(bag))} --rate {rate} --wait-for-subscribers 30 \
-    --wait-for-topics /drs/risk /drs/conflicts
+    --wait-for-topics /drs/risk /drs/conflicts --wait-for-input-of risk_node
 PLAY=$?
 wait $REC
 REC_RC=$?
