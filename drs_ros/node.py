@@ -61,7 +61,7 @@ from drs_ros.assessment import (
     Settings,
 )
 from drs_ros.heap import keep_heap
-from drs_ros.ros_util import rcl_message, run_node
+from drs_ros.ros_util import rcl_message, refuse_unknown_parameters, run_node
 from msg_adapters import rclpy_types
 from msg_adapters.conflicts import CONFLICT_ARRAY
 from msg_adapters.errors import AdapterError
@@ -80,9 +80,6 @@ DIAGNOSTICS_TOPIC = "/diagnostics"
 # Parameters of earlier releases that remapping replaced: name -> the topic to remap.
 REMOVED_PARAMETERS = {"input_topic": OBJECTS_TOPIC, "output_topic": RISK_TOPIC, "markers_topic": MARKERS_TOPIC}
 LOG_THROTTLE_S = 5.0
-# Parameters rclpy itself declares or accepts on every node.
-ROS_PARAMETERS = ("use_sim_time", "start_type_description_service")
-ROS_PARAMETER_PREFIXES = ("qos_overrides.",)
 # Outputs are reliable; the input takes the sensor-data QoS (best effort accepts every publisher).
 OUTPUT_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=10, reliability=ReliabilityPolicy.RELIABLE)
 
@@ -99,17 +96,13 @@ def descriptor(default: Any, described: Described) -> ParameterDescriptor:
     return out
 
 
-def refuse_unknown_parameters(given: dict[str, Any]) -> None:
-    """Raises: ValueError for a parameter override this node does not have (rclpy ignores an override of an
-    undeclared name silently, so a typo like ``rate_Hz`` would do nothing), or one that remapping replaced."""
+def refuse_replaced_and_unknown_parameters(given: dict[str, Any]) -> None:
+    """Raises: ValueError for a parameter override that remapping replaced, or one this node does not have."""
     removed = sorted(name for name in given if name in REMOVED_PARAMETERS)
     if removed:
         raise ValueError("; ".join(f"parameter {name} was replaced by remapping: --ros-args -r "
                                    f"{REMOVED_PARAMETERS[name]}:={given[name]}" for name in removed))
-    unknown = sorted(name for name in given if name not in PARAMETERS and name not in ROS_PARAMETERS
-                     and not name.startswith(ROS_PARAMETER_PREFIXES))
-    if unknown:
-        raise ValueError(f"unknown parameter(s) {', '.join(unknown)}; {NODE_NAME} has {', '.join(PARAMETERS)}")
+    refuse_unknown_parameters(NODE_NAME, given, list(PARAMETERS))
 
 
 class _Wiring:
@@ -126,7 +119,7 @@ class _Wiring:
         # see them); unknown names are refused, ours declared again with their descriptors (ranges, read-only),
         # which takes the override's value once more.
         given = list(node.list_parameters([], 0).names)
-        refuse_unknown_parameters({name: node.get_parameter(name).value for name in given})
+        refuse_replaced_and_unknown_parameters({name: node.get_parameter(name).value for name in given})
         for name in given:
             if name in PARAMETERS:
                 node.undeclare_parameter(name)

@@ -9,7 +9,7 @@ import re
 import signal
 import sys
 import threading
-from collections.abc import Callable, Iterator, Sequence
+from collections.abc import Callable, Iterable, Iterator, Sequence
 from typing import Any
 
 from msg_adapters.errors import AdapterError
@@ -100,6 +100,20 @@ def qos(reliable: bool = True, depth: int = 100, transient: bool = False) -> Any
     return QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=depth,
                       reliability=ReliabilityPolicy.RELIABLE if reliable else ReliabilityPolicy.BEST_EFFORT,
                       durability=DurabilityPolicy.TRANSIENT_LOCAL if transient else DurabilityPolicy.VOLATILE)
+
+
+# Parameters rclpy itself declares or accepts on every node.
+ROS_PARAMETERS = ("use_sim_time", "start_type_description_service")
+ROS_PARAMETER_PREFIXES = ("qos_overrides.",)
+
+
+def refuse_unknown_parameters(prog: str, given: Iterable[str], ours: Sequence[str]) -> None:
+    """Raises: ValueError naming the overrides (``-p``, ``--params-file``) that are neither ``ours`` nor rclpy's:
+    rclpy ignores an override of an undeclared name silently, so a typo like ``rate_Hz`` would do nothing."""
+    unknown = sorted(name for name in given if name not in ours and name not in ROS_PARAMETERS
+                     and not name.startswith(ROS_PARAMETER_PREFIXES))
+    if unknown:
+        raise ValueError(f"unknown parameter(s) {', '.join(unknown)}; {prog} has {', '.join(ours)}")
 
 
 def run_node(prog: str, argv: Sequence[str], node_class: Callable[[], Any], usage: Callable[[], str]) -> int:

@@ -29,10 +29,11 @@ from rclpy.node import Node
 from rclpy.qos import HistoryPolicy, QoSProfile, ReliabilityPolicy
 from sensor_msgs.msg import PointCloud2
 
-from drs_ros.ros_util import run_node
+from drs_ros.ros_util import refuse_unknown_parameters, run_node
 from drs_ros.v2x import CamReceiver, DenmService, DenmSettings, SiteFrame, codec, units
 from msg_adapters import array_to_cloud, frame_to_objects, rclpy_types
 from msg_adapters.conflicts import CONFLICT_ARRAY, message_to_conflict
+from msg_adapters.pipeline import message_stamp_ns
 from msg_adapters.pointcloud import cloud_to_array
 from msg_adapters.types import NS_PER_S, rclpy_class
 
@@ -59,7 +60,6 @@ PARAMETERS: dict[str, tuple[Any, str]] = {
     "frame_id": ("map", "frame id of the objects (the site frame)"),
     "max_stations": (1000, "stations kept at most (more are counted as cam_too_many_stations)"),
 }
-ROS_PARAMETERS = ("use_sim_time", "start_type_description_service")
 LOG_THROTTLE_S = 5.0
 Callback = TypeVar("Callback", bound=Callable[..., None])
 
@@ -130,11 +130,8 @@ class V2XBridge(Node):
 
     def _parameters_given(self) -> dict[str, Any]:
         """Our parameters (declared here unless given), after refusing names this node does not have."""
-        given = set(self._parameter_names())
-        unknown = sorted(n for n in given if n not in PARAMETERS and n not in ROS_PARAMETERS
-                         and not n.startswith("qos_overrides."))
-        if unknown:
-            raise ValueError(f"unknown parameter(s) {', '.join(unknown)}; {NODE_NAME} has {', '.join(PARAMETERS)}")
+        given = set(self.list_parameters([], 0).names)      # every override is declared (see __init__)
+        refuse_unknown_parameters(NODE_NAME, given, list(PARAMETERS))
         values = {}
         for name, (default, _) in PARAMETERS.items():
             value = self.get_parameter(name).value if name in given else self.declare_parameter(name, default).value
@@ -142,9 +139,6 @@ class V2XBridge(Node):
                 raise ValueError(f"parameter {name} must be a {type(default).__name__}, got {value!r}")
             values[name] = value
         return values
-
-    def _parameter_names(self) -> list[str]:
-        return list(self.list_parameters([], 0).names)
 
     # --- CAMs in -------------------------------------------------------------------------------
 
@@ -174,7 +168,7 @@ class V2XBridge(Node):
     @_guarded
     def _on_risk(self, msg: Any) -> None:
         points = cloud_to_array(msg)
-        stamp = msg.header.stamp.sec * NS_PER_S + msg.header.stamp.nanosec
+        stamp = message_stamp_ns(msg)
         self._risk[stamp] = {int(i): (float(x), float(y)) for i, x, y in zip(points["id"], points["x"], points["y"],
                                                                              strict=True)}
         while len(self._risk) > RISK_FRAMES_KEPT:
@@ -189,9 +183,9 @@ class V2XBridge(Node):
     def _flush(self, newest_risk_ns: int) -> None:
         """Turn the waiting conflicts frames into DENMs, in stamp order, each with its risk frame's positions
         (or without, once that frame is ``PAIRING_WAIT_NS`` overdue)."""
-        self._waiting.sort(key=_stamp_ns)
+        self._waiting.sort(key=message_stamp_ns)
         while self._waiting:
-            stamp = _stamp_ns(self._waiting[0])
+            stamp = message_stamp_ns(self._waiting[0])
             if stamp not in self._risk and newest_risk_ns - stamp < PAIRING_WAIT_NS:
                 return
             if stamp not in self._risk:
@@ -234,10 +228,6 @@ class V2XBridge(Node):
         super().destroy_node()
 
 
-def _stamp_ns(msg: Any) -> int:
-    return int(msg.header.stamp.sec) * NS_PER_S + int(msg.header.stamp.nanosec)
-
-
 def usage() -> str:
     params = "\n".join(f"  {name:<22} {text} (default {default!r})" for name, (default, text) in PARAMETERS.items())
     return (f"usage: {NODE_NAME} [--ros-args [-p NAME:=VALUE]... [--params-file FILE] [-r FROM:=TO]...]\n\n"
@@ -252,6 +242,7 @@ def main(args: Sequence[str] | None = None) -> int:
     """Run the bridge until SIGINT/SIGTERM (:func:`drs_ros.ros_util.run_node`); 0 on a clean stop, 1 on a
     start-up error."""
     return run_node(NODE_NAME, sys.argv if args is None else args, V2XBridge, usage)
+
 
 def cli() -> None:
     """Console-script wrapper: v2x_bridge."""

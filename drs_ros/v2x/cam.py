@@ -25,8 +25,6 @@ from drs_ros.v2x import codec, units
 from drs_ros.v2x.errors import V2XError
 from drs_ros.v2x.site import SiteFrame
 
-STATION_TYPE_PASSENGER_CAR = 5
-STATION_TYPE_ROAD_SIDE_UNIT = 15
 # ETSI station types -> drs_ros vehicle classes (drs_ros.model.frame); the rest are CLASS_UNKNOWN.
 STATION_CLASS = {3: CLASS_MOTORCYCLE, 4: CLASS_MOTORCYCLE, 5: CLASS_CAR, 6: CLASS_TRUCK, 7: CLASS_TRUCK,
                  8: CLASS_TRUCK, 9: CLASS_TRUCK}
@@ -56,7 +54,7 @@ class VehicleState:
     a: float
     length: float = CAR_LENGTH
     width: float = CAR_WIDTH
-    station_type: int = STATION_TYPE_PASSENGER_CAR
+    station_type: int = codec.STATION_TYPE_PASSENGER_CAR
     size_assumed: bool = False      # the CAM's length or width was unavailable: the default car's is used
 
     def at(self, its_ms: int) -> tuple[float, float]:
@@ -88,14 +86,10 @@ def cam_value(state: VehicleState, site: SiteFrame) -> dict[str, Any]:
         "yawRate": {"yawRateValue": 32767, "yawRateConfidence": "unavailable"},
     }
     return {
-        "header": {"protocolVersion": codec.PROTOCOL_VERSION, "messageID": codec.MESSAGE_ID["cam"],
-                   "stationID": state.station_id},
+        "header": codec.pdu_header("cam", state.station_id),
         "cam": {"generationDeltaTime": units.generation_delta_time(state.its_ms), "camParameters": {
-            "basicContainer": {"stationType": state.station_type, "referencePosition": {
-                "latitude": units.degrees_to_etsi(float(lat)), "longitude": units.degrees_to_etsi(float(lon)),
-                "positionConfidenceEllipse": {"semiMajorConfidence": 4095, "semiMinorConfidence": 4095,
-                                              "semiMajorOrientation": 3601},
-                "altitude": {"altitudeValue": 800001, "altitudeConfidence": "unavailable"}}},
+            "basicContainer": {"stationType": state.station_type,
+                               "referencePosition": codec.reference_position(float(lat), float(lon))},
             "highFrequencyContainer": ("basicVehicleContainerHighFrequency", vehicle)}},
     }
 
@@ -116,7 +110,7 @@ def state_from_cam(cam: dict[str, Any], site: SiteFrame, reference_its_ms: int) 
     params = cam["cam"]["camParameters"]
     kind, hf = params["highFrequencyContainer"]
     station_type = params["basicContainer"]["stationType"]
-    if kind != "basicVehicleContainerHighFrequency" or station_type == STATION_TYPE_ROAD_SIDE_UNIT:
+    if kind != "basicVehicleContainerHighFrequency" or station_type == codec.STATION_TYPE_ROAD_SIDE_UNIT:
         return "not_a_vehicle"
     pos = params["basicContainer"]["referencePosition"]
     if pos["latitude"] == units.UNAVAILABLE["latitude"] or pos["longitude"] == units.UNAVAILABLE["longitude"]:

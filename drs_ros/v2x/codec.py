@@ -7,11 +7,13 @@ once per process, on first use.
 from __future__ import annotations
 
 import functools
+import math
 import struct
 from pathlib import Path
 from typing import Any
 
 from drs_ros.extras import require
+from drs_ros.v2x import units
 from drs_ros.v2x.errors import V2XError
 
 ASN1_DIR = Path(__file__).with_name("asn1")
@@ -20,6 +22,24 @@ MESSAGE_ID = {"denm": 1, "cam": 2}
 # BTP-B (EN 302 636-5-1): destination port and destination port info, 2 bytes each; the well-known ports.
 BTP_B = struct.Struct(">HH")
 BTP_PORT = {"cam": 2001, "denm": 2002}
+STATION_TYPE_PASSENGER_CAR, STATION_TYPE_ROAD_SIDE_UNIT = 5, 15
+
+
+def pdu_header(message: str, station_id: int) -> dict[str, int]:
+    """The ITS PDU header of a ``cam`` or ``denm`` of :data:`PROTOCOL_VERSION`."""
+    return {"protocolVersion": PROTOCOL_VERSION, "messageID": MESSAGE_ID[message], "stationID": station_id}
+
+
+def reference_position(lat: float, lon: float) -> dict[str, Any]:
+    """A ``ReferencePosition`` at a latitude and longitude (degree; *unavailable* where not finite), its
+    confidence ellipse and altitude *unavailable* (drs_ros knows neither)."""
+    known = math.isfinite(lat) and math.isfinite(lon)
+    return {"latitude": units.degrees_to_etsi(lat) if known else units.UNAVAILABLE["latitude"],
+            "longitude": units.degrees_to_etsi(lon) if known else units.UNAVAILABLE["longitude"],
+            "positionConfidenceEllipse": {"semiMajorConfidence": units.UNAVAILABLE["semi_axis"],
+                                          "semiMinorConfidence": units.UNAVAILABLE["semi_axis"],
+                                          "semiMajorOrientation": units.UNAVAILABLE["heading"]},
+            "altitude": {"altitudeValue": units.UNAVAILABLE["altitude"], "altitudeConfidence": "unavailable"}}
 
 
 @functools.cache

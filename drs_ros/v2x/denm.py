@@ -33,7 +33,6 @@ from drs_ros.v2x.site import SiteFrame
 
 CAUSE_COLLISION_RISK = 97
 SUB_CAUSE = {"rear_end": 1, "crossing": 2, "lane_change": 3}     # CollisionRiskSubCauseCode
-STATION_TYPE_ROAD_SIDE_UNIT = 15
 RELEVANCE_DISTANCES = ("lessThan50m", "lessThan100m", "lessThan200m", "lessThan500m", "lessThan1000m",
                        "lessThan5km", "lessThan10km", "over10km")
 ACTIONS = ("new", "update", "cancel")
@@ -145,28 +144,25 @@ class DenmService:
         uper = codec.encode("DENM", self._value(active, action, t))
         return Denm(t, action, active.sequence, ev.ego_id, ev.foe_id, uper)
 
-    def _latitude_longitude(self, position: tuple[float, float]) -> dict[str, int]:
-        """The ETSI latitude and longitude of a site-frame position; *unavailable* where it is not known (an
-        event whose ego was never in a frame with a position)."""
+    def _event_position(self, position: tuple[float, float]) -> dict[str, Any]:
+        """The ``ReferencePosition`` of a site-frame position; *unavailable* where it is not known (an event
+        whose ego was never in a frame with a position)."""
         if not all(math.isfinite(c) for c in position):
-            return {"latitude": units.UNAVAILABLE["latitude"], "longitude": units.UNAVAILABLE["longitude"]}
+            return codec.reference_position(math.nan, math.nan)
         lat, lon = self.site.to_geodetic(*position)
-        return {"latitude": units.degrees_to_etsi(float(lat)), "longitude": units.degrees_to_etsi(float(lon))}
+        return codec.reference_position(float(lat), float(lon))
 
     def _value(self, active: _Active, action: str, t: float) -> dict[str, Any]:
         s, ev = self.settings, active.conflict
         management: dict[str, Any] = {
             "actionID": {"originatingStationID": s.station_id, "sequenceNumber": active.sequence},
             "detectionTime": units.timestamp_its(active.detected), "referenceTime": units.timestamp_its(t),
-            "eventPosition": {**self._latitude_longitude(active.position),
-                              "positionConfidenceEllipse": {"semiMajorConfidence": 4095, "semiMinorConfidence": 4095,
-                                                            "semiMajorOrientation": 3601},
-                              "altitude": {"altitudeValue": 800001, "altitudeConfidence": "unavailable"}},
+            "eventPosition": self._event_position(active.position),
             "relevanceDistance": s.relevance_distance,
             "relevanceTrafficDirection": "allTrafficDirections" if ev.type == "crossing" else "upstreamTraffic",
             "validityDuration": s.validity_s,
             "transmissionInterval": round(1000 * s.transmission_interval),
-            "stationType": STATION_TYPE_ROAD_SIDE_UNIT,
+            "stationType": codec.STATION_TYPE_ROAD_SIDE_UNIT,
         }
         denm: dict[str, Any] = {"management": management}
         if action == "cancel":
@@ -176,5 +172,4 @@ class DenmService:
                                  "eventType": {"causeCode": CAUSE_COLLISION_RISK,
                                                "subCauseCode": SUB_CAUSE.get(ev.type, 0)}}
             denm["location"] = {"traces": [[]]}
-        return {"header": {"protocolVersion": codec.PROTOCOL_VERSION, "messageID": codec.MESSAGE_ID["denm"],
-                           "stationID": s.station_id}, "denm": denm}
+        return {"header": codec.pdu_header("denm", s.station_id), "denm": denm}
