@@ -204,8 +204,9 @@ def main(argv: Sequence[str] | None = None) -> int:
                        "parallel on Dask (a local cluster, or --scheduler), one such folder each inside OUTDIR plus "
                        "replays.csv; rerun the same command to finish a batch that was killed.")
     p.add_argument("bag", type=Path, nargs="+", help="input bag directory (several: replayed in parallel on Dask)")
-    p.add_argument("--out", required=True, type=Path, help="output directory (must not exist; several bags: a "
-                   "folder with one replay per bag and replays.csv, resumed when it holds an earlier run)")
+    p.add_argument("--out", required=True, type=Path,
+                   help="output directory (refused if it exists, see --force; several bags: a folder with one "
+                        "replay per bag and replays.csv, resumed when it holds an earlier run)")
     p.add_argument("--params", type=Path, default=None,
                    help="DRS parameter YAML (default: the project's default set, docs/results.md)")
     p.add_argument("--road", type=Path, default=None, help="road YAML (default: the bag's road.yaml)")

@@ -591,7 +591,8 @@ def main(argv: Sequence[str] | None = None) -> int:
                        "and rerunning the same command finishes a batch that was killed.")
     _pairs_options(p)
     p.add_argument("--params", nargs="+", required=True, type=Path, help="parameter YAMLs (one per model)")
-    p.add_argument("--out", required=True, type=Path, help="output folder (must not exist; --per-set: resumable)")
+    p.add_argument("--out", required=True, type=Path,
+                   help="output folder (refused if it exists, see --force; --per-set: resumable)")
     p.add_argument("--per-set", action="store_true", help="evaluate each --pairs source as its own set, on Dask")
     _dask_options(p, "--per-set")
     add_force(p, "not with --per-set: a batch resumes")
@@ -614,7 +615,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     _pairs_options(p)
     p.add_argument("--params", nargs="+", required=True, type=Path, help="parameter YAMLs (DRS, IDM, DRPFM)")
     p.add_argument("--case-pairs", nargs="*", default=None, help="pair names for the case plots (default: two)")
-    p.add_argument("--out", required=True, type=Path, help="output folder (must not exist)")
+    p.add_argument("--out", required=True, type=Path, help="output folder (refused if it exists, see --force)")
     add_force(p)
     p.set_defaults(func=_figures)
 
@@ -650,7 +651,7 @@ def main(argv: Sequence[str] | None = None) -> int:
                         "windows of a recording (the split of 'scene': --window, --test-fraction, --split-seed); "
                         "'train' the others; 'all' everything")
     _window_options(p)
-    p.add_argument("--out", required=True, type=Path, help="output folder (must not exist)")
+    p.add_argument("--out", required=True, type=Path, help="output folder (refused if it exists, see --force)")
     add_force(p)
     p.set_defaults(func=_warnings)
 
