@@ -19,9 +19,11 @@ BATCH = ["dask[distributed]>=2026.8.0,<2027", "distributed>=2026.8.0,<2027"]
 # ROS 2 Jazzy from the PyPI wheels (risk_node, drs_bag play/record); a system ROS installation provides them too.
 ROS = ["ros-jazzy-rclpy>=7.1.6,<8", "ros-jazzy-rmw-fastrtps-cpp>=8.4.3,<9", "ros-jazzy-common-interfaces>=5.3.6,<6",
        "ros-jazzy-ament-index-python>=1.8.1,<2"]
-TEST = ["pytest>=9.2.0,<10", "hypothesis>=6.170.15,<7", "ruff==0.17.5", "mypy==2.4.1"]
+TEST = ["pytest>=9.2.0,<10", "pytest-xdist>=3.8.0,<4", "hypothesis>=6.170.15,<7", "ruff==0.17.5", "mypy==2.4.1"]
 # V2X: ETSI CAM/DENM in unaligned PER (drs_ros.v2x, v2x_bridge) and the site frame's geodesy.
 V2X = ["asn1tools>=0.169.0,<0.170", "pymap3d>=3.2.0,<4"]
+# Lane maps (drs_ros.maps): Lanelet2 maps through the Lanelet2 project's wheel, SUMO networks through sumolib.
+MAPS = ["lanelet2>=1.2.3,<1.3", "sumolib>=1.28.0,<1.29"]
 # Real SUMO for bench/vs_sumo.py and its test.
 SUMO = ["libsumo>=1.28.0,<1.29", "eclipse-sumo>=1.28.0,<1.29"]
 
@@ -42,7 +44,7 @@ setup(
     ],
     install_requires=["setuptools", *RUNTIME],
     extras_require={"ros": ROS, "test": TEST, "sumo": SUMO, "v2x": V2X,
-                    "science": SCIENCE, "batch": BATCH},
+                    "science": SCIENCE, "batch": BATCH, "maps": MAPS},
     zip_safe=True,
     maintainer="drs_ros maintainers",
     maintainer_email="drs-ros@example.org",

@@ -8,6 +8,7 @@ from types import ModuleType
 
 # extra -> what it is for; setup.py's extras_require has the packages.
 EXTRAS = {"science": "figures (matplotlib)", "batch": "batch work on Dask (dask[distributed])",
+          "maps": "lane maps (lanelet2 for Lanelet2 .osm, sumolib for SUMO .net.xml)",
           "v2x": "ETSI CAM/DENM (asn1tools, pymap3d)"}
 
 

@@ -1,0 +1,12 @@
+"""The road model: lane maps (Lanelet2, SUMO networks) compiled into arrays, matching vehicles to lanes, and
+the paths they may drive along the map.
+
+Everything below the readers is pure numpy; the readers need the ``maps`` extra (``lanelet2``, ``sumolib``).
+"""
+
+from drs_ros.maps.errors import MapError
+from drs_ros.maps.io import MAP_FORMATS, load_map, map_format
+from drs_ros.maps.lanemap import LINE_TYPES, STOP_KINDS, ConflictSpec, LaneMap, LaneSpec, StopLineSpec, compile_map
+
+__all__ = ["LINE_TYPES", "MAP_FORMATS", "STOP_KINDS", "ConflictSpec", "LaneMap", "LaneSpec", "MapError",
+           "StopLineSpec", "compile_map", "load_map", "map_format"]
