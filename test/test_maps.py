@@ -58,7 +58,8 @@ def test_lanelet2_example_has_the_wheels_lanes_successors_neighbours_and_conflic
     # What is left out is said in one line with the count: relations whose lanes a car on either centreline
     # never touches.
     dropped = len(graph_pairs) - len(ours)
-    assert any(note.startswith(f"{dropped} conflict relation(s)") for note in example_map.report), example_map.report
+    notes = example_map.report
+    assert any(note.startswith(f"{dropped} conflict relation(s) between lanes whose") for note in notes), notes
     assert len(ours) >= 0.9 * len(graph_pairs)
 
 
@@ -106,12 +107,14 @@ def _straight(lane_id: str, start, end, width: float = 4.0, successors=(), **kw)
 
 
 def test_conflict_area_extent_of_two_perpendicular_lanes_is_hand_derived():
-    # A along x through the origin, B along y: a car on A's centreline touches B's 4 m wide outline while its
-    # point is 2 m either side of B's centreline, i.e. at s = 18..22 m on A (B likewise), sampled every 0.25 m.
+    # A along x through the origin, B along y: a car (1.8 m wide) on A's centreline touches the corridor of a
+    # car on B's centreline while its point is 0.9 m either side of B's centreline, i.e. at s = 19.1..20.9 m on
+    # A (B likewise), sampled every 0.25 m.
     lm = compile_map([_straight("A", (-20, 0), (20, 0)), _straight("B", (0, -20), (0, 20))],
                      [ConflictSpec("A", "B", a_yields=True)], [StopLineSpec("A", "yield", 15.0)], "synthetic")
     assert lm.n_conflicts == 1
-    np.testing.assert_allclose(lm.conflict_s[0], [[18.0, 22.0], [18.0, 22.0]], atol=0.25 + 1e-9)
+    np.testing.assert_allclose(lm.conflict_s[0], [[19.1, 20.9], [19.1, 20.9]], atol=0.25 + 1e-9)
+    assert not lm.conflict_merge[0]
     assert tuple(lm.conflict_yields[0]) == (True, False)
     # Each side once, sorted by lane.
     assert lm.side_conflict.tolist() == [0, 0] and lm.side_other.tolist() == [1, 0]
@@ -232,7 +235,7 @@ def test_partly_invalid_maps_load_and_say_what_is_wrong(tmp_path):
     lm = compile_map(lanes, [ConflictSpec("C", "D")], [], "part.osm")
     notes = " | ".join(lm.report)
     assert "1 pair(s) of lanes overlap without a conflict relation (first: A/B)" in notes
-    assert "1 conflict relation(s) between lanes that do not overlap" in notes
+    assert "1 conflict relation(s) between lanes whose cars' corridors do not overlap" in notes
     assert "4 lane(s) have no successor" in notes
     assert lm.n_conflicts == 0
 

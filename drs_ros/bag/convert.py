@@ -6,12 +6,17 @@ from __future__ import annotations
 from collections.abc import Callable, Iterable
 from pathlib import Path
 
+import numpy as np
+
 from drs_ros.bag.errors import BagError
 from drs_ros.bag.io import BagWriter, write_bag
 from drs_ros.bag.layout import (
     CLOCK_TOPIC,
     ESTIMATED_KEY,
     ESTIMATED_NOTE,
+    MAP_FILE_KEY,
+    MAP_ORIGIN_KEY,
+    MAP_STEM,
     NOTES_KEY,
     NS_PER_S,
     OBJECTS_MARKERS_TOPIC,
@@ -20,6 +25,7 @@ from drs_ros.bag.layout import (
     TIME_OFFSET_KEY,
 )
 from drs_ros.data import Recording
+from drs_ros.maps import MapSource, check_fit, map_suffix
 from msg_adapters import frame_to_markers, rosbags_types
 from msg_adapters.pipeline import INPUT_MSGTYPES
 from msg_adapters.writers import OBJECT_TYPES, frame_to_message
@@ -38,7 +44,8 @@ def default_time_offset(recording: Recording) -> float:
 
 def recording_to_bag(recording: Recording, out: str | Path, markers: bool = False, frame_id: str = "map",
                      time_offset: float | None = None, progress: Callable[[Iterable], Iterable] | None = None,
-                     objects_type: str = "cloud", overwrite: bool = False) -> dict[str, int]:
+                     objects_type: str = "cloud", overwrite: bool = False, lane_map: MapSource | None = None
+                     ) -> dict[str, int]:
     """Write a recording as a bag: one ``/drs/objects`` message and one ``/clock`` per frame.
 
     Header stamps and bag timestamps are the frame times plus ``time_offset``
@@ -56,12 +63,14 @@ def recording_to_bag(recording: Recording, out: str | Path, markers: bool = Fals
         objects_type: The message type of ``/drs/objects``: ``cloud`` (PointCloud2), ``autoware_tracked``
             (TrackedObjects), ``autoware_detected`` (DetectedObjects) or ``derived_objects`` (ObjectArray).
         overwrite: Replace an existing ``out`` once the new bag is complete.
+        lane_map: A lane map to keep with the bag (copied in as ``map.osm`` / ``map.net.xml``, its origin in
+            ``metadata.yaml``), once it loads and fits the recording's first frames.
 
     Returns:
         Message counts by topic.
 
     Raises:
-        BagError: If ``out`` exists or the recording is empty.
+        BagError: If ``out`` exists, the recording is empty, or the map does not load or fit the recording.
     """
     if objects_type not in OBJECT_TYPES:
         raise BagError(f"objects type must be one of {', '.join(OBJECT_TYPES)}, got {objects_type!r}")
@@ -76,9 +85,32 @@ def recording_to_bag(recording: Recording, out: str | Path, markers: bool = Fals
         custom[ESTIMATED_KEY] = ESTIMATED_NOTE.format(fields=", ".join(recording.estimated))
     if recording.notes:
         custom[NOTES_KEY] = "\n".join(recording.notes)
-    with write_bag(out, road=recording.road, custom_data=custom, overwrite=overwrite) as bag:
+    extra: list[tuple[str, bytes]] = []
+    if lane_map is not None:
+        name = _checked_map(lane_map, recording)
+        custom[MAP_FILE_KEY], custom[MAP_ORIGIN_KEY] = name, lane_map.origin_text()
+        extra.append((name, lane_map.path.read_bytes()))
+    with write_bag(out, road=recording.road, custom_data=custom, overwrite=overwrite, extra_files=extra) as bag:
         _write_frames(bag, recording, markers, frame_id, offset, types, progress, objects_type)
         return dict(bag.counts)
+
+
+# The first frames a map must fit before it is kept with a bag.
+FIT_FRAMES = 50
+
+
+def _checked_map(source: MapSource, recording: Recording) -> str:
+    """The name the map is kept under, once it loads and fits the recording's first frames.
+
+    Raises: MapError (does not load), BagError (does not fit).
+    """
+    lane_map = source.load()
+    frames = recording.frames[:FIT_FRAMES]
+    reason = check_fit(lane_map, *(np.concatenate([getattr(f, name) for f in frames]) for name in ("id", "x", "y",
+                                                                                                   "yaw")))
+    if reason is not None:
+        raise BagError(f"{reason}; the map is not kept with the bag")
+    return MAP_STEM + map_suffix(source.path)
 
 
 def _write_frames(bag: BagWriter, recording: Recording, markers: bool, frame_id: str, offset: float, types,

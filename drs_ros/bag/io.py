@@ -12,8 +12,9 @@ from pathlib import Path
 from typing import Any
 
 from drs_ros.bag.errors import BagError
-from drs_ros.bag.layout import RECORDING_MARKER, ROAD_FILE, TIME_OFFSET_KEY, TOPIC_TYPES
+from drs_ros.bag.layout import MAP_FILE_KEY, MAP_ORIGIN_KEY, RECORDING_MARKER, ROAD_FILE, TIME_OFFSET_KEY, TOPIC_TYPES
 from drs_ros.data.atomic import atomic_path, process_alive
+from drs_ros.maps import LaneMap, MapError, MapSource, parse_origin
 from drs_ros.model import Road, RoadError, load_road, save_road
 from msg_adapters.cdr import decode_pointcloud2
 from msg_adapters.types import POINTCLOUD2, rosbags_typestore
@@ -273,6 +274,33 @@ class BagReader:
                 raise BagError(f"{self.path}: a {topic} message at {timestamp} ns does not deserialize "
                                f"({type(exc).__name__}: {exc})") from None
             yield topic, timestamp, msg
+
+    def map_source(self) -> MapSource | None:
+        """The lane map kept with the bag, with its origin (``None``: the bag has no map).
+
+        Raises:
+            BagError: If ``metadata.yaml`` names a map that is not there, or a malformed origin.
+        """
+        name = self.custom_data.get(MAP_FILE_KEY)
+        if not name:
+            return None
+        path = self.path / Path(name).name
+        if not path.is_file():
+            raise BagError(f"{self.path}: metadata.yaml names the map {name}, which is not in the bag")
+        origin = self.custom_data.get(MAP_ORIGIN_KEY)
+        try:
+            return MapSource(path, parse_origin(origin) if origin else None)
+        except MapError as exc:
+            raise BagError(f"{self.path}: {exc}") from None
+
+    def lane_map(self) -> LaneMap | None:
+        """The lane map kept with the bag, loaded (``None``: none).
+
+        Raises:
+            BagError: As :meth:`map_source`; MapError if the map does not load.
+        """
+        found = self.map_source()
+        return None if found is None else found.load()
 
     def road(self) -> Road | None:
         """The ``road.yaml`` stored in the bag directory, if any.

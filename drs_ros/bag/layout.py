@@ -22,6 +22,11 @@ TOPIC_TYPES = {
     RISK_TOPIC: POINTCLOUD2, RISK_MARKERS_TOPIC: MARKER_ARRAY, DIAGNOSTICS_TOPIC: DIAGNOSTIC_ARRAY,
 }
 ROAD_FILE = "road.yaml"
+# A lane map kept with the bag: the file, named "map" with its format's ending (map.osm, map.net.xml), and in
+# custom_data its name and the origin it is projected about (Lanelet2).
+MAP_STEM = "map"
+MAP_FILE_KEY = "drs_ros.map_file"
+MAP_ORIGIN_KEY = "drs_ros.map_origin"
 # metadata.yaml custom_data of a converted bag: seconds added to the source's times, and the source.
 TIME_OFFSET_KEY = "drs_ros.time_offset_s"
 SOURCE_KEY = "drs_ros.source"

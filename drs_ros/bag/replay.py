@@ -30,6 +30,8 @@ from drs_ros.bag.layout import (
 from drs_ros.conflicts import KINDS, Conflict, ConflictSettings, ConflictTracker, conflict_table, ssam_table
 from drs_ros.data import Recording, risk_table, write_table
 from drs_ros.extras import require
+from drs_ros.maps import LaneMap
+from drs_ros.maps.frame import MapTracker
 from drs_ros.model import ParameterFile, RiskFrame, Road, assess_frames
 from drs_ros.model.risk_field import LEVEL_NAMES
 from msg_adapters import objects_to_frame, risk_to_array, risk_to_markers, rosbags_types
@@ -86,6 +88,7 @@ class ReplaySummary:
     conflicts: dict[str, int] = field(default_factory=dict)   # events by type, and those dropped (max_open)
     denm: dict[str, int] = field(default_factory=dict)        # DENMs by action (with a V2X origin)
     time_offset_s: float | None = None      # added to the source's times at conversion (None: not recorded)
+    off_map: int | None = None              # with a lane map: vehicle-frames matched to no lane
     duration_s: float = 0.0
     wall_s: float = 0.0
 
@@ -104,6 +107,7 @@ class ReplaySummary:
             "min_ttc_s": None if not np.isfinite(self.min_ttc_s) else round(float(self.min_ttc_s), 3),
             "rejected": self.rejected, "withheld_estimating": self.withheld, "conflicts": self.conflicts,
             **({"denm": self.denm} if self.denm else {}),
+            **({"off_map": self.off_map} if self.off_map is not None else {}),
             "time_offset_s": self.time_offset_s, "duration_s": round(self.duration_s, 3),
             "wall_s": round(self.wall_s, 3), "frames_per_s": round(self.frames_per_s, 1),
             "x_realtime": round(self.x_realtime, 1),
@@ -131,7 +135,7 @@ def replay_bag(bag_path: str | Path, out: str | Path, config: ParameterFile, roa
                progress: Callable[[Iterable, int], Iterable] | None = None,
                batch_frames: int = BATCH_FRAMES, conflicts: ConflictSettings | None = None,
                ssam: bool = False, figures: bool = False, with_conflicts: bool = True,
-               denm: Any = None, overwrite: bool = False) -> ReplaySummary:
+               denm: Any = None, overwrite: bool = False, lane_map: LaneMap | None = None) -> ReplaySummary:
     """Assess every input frame of a bag and write an output bag plus a table and a summary.
 
     The output bag has ``/drs/risk`` (PointCloud2, same header as each input
@@ -163,6 +167,9 @@ def replay_bag(bag_path: str | Path, out: str | Path, config: ParameterFile, roa
         denm: A :class:`drs_ros.v2x.DenmService`: also write ``denm.jsonl``, the DENMs ``v2x_bridge`` sends for
             the conflicts (docs/v2x.md); the warnings still active after the last frame are cancelled at it.
         overwrite: Replace an existing ``out`` once the new replay is complete.
+        lane_map: A lane map (:mod:`drs_ros.maps`): every vehicle-frame is matched to its lane (``lane`` in
+            ``risk.csv``, the map's lane id, empty off the map) and the conflict events are found on the map
+            (:mod:`drs_ros.conflicts.map_measures`).
 
     Raises:
         BagError: Missing bag or topic, wrong topic type, ``out`` exists (without ``overwrite``),
@@ -192,7 +199,8 @@ def replay_bag(bag_path: str | Path, out: str | Path, config: ParameterFile, roa
             if markers:
                 writer.add_topic(RISK_MARKERS_TOPIC)
             output = _Output(writer, config, road, markers, frame_id, summary,
-                             ConflictTracker(conflicts) if with_conflicts else None, ssam, figures, denm)
+                             ConflictTracker(conflicts, lane_map) if with_conflicts else None, ssam, figures, denm,
+                             lane_map)
             messages: Iterable = bag.messages([topic], clouds_direct=True)
             if progress is not None:
                 messages = progress(messages, info.count)
@@ -231,8 +239,11 @@ class _Output:
 
     def __init__(self, writer: Any, config: ParameterFile, road: Road | None, markers: bool, frame_id: str,
                  summary: ReplaySummary, tracker: ConflictTracker | None, ssam: bool, figures: bool,
-                 denm: Any = None) -> None:
+                 denm: Any = None, lane_map: LaneMap | None = None) -> None:
         self.writer, self.config, self.road, self.markers = writer, config, road, markers
+        self.lane_map = lane_map
+        self.on_map = MapTracker(lane_map) if lane_map is not None else None
+        self.map_lanes: list[np.ndarray] = []
         self.denm = denm
         self.denms: list[Any] = []
         self.frame_id, self.summary, self.tracker, self.ssam = frame_id, summary, tracker, ssam
@@ -266,8 +277,12 @@ class _Output:
             self.writer.write(RISK_MARKERS_TOPIC, bag_stamp,
                               risk_to_markers(risk, frame, item.stamp_ns, header_frame, self.types))
         self.times.append(item.stamp_ns / NS_PER_S)
+        on_map = None
+        if self.on_map is not None:
+            on_map = self.on_map.update(frame.id, frame.x, frame.y, frame.yaw, frame.v, frame.width)
+            self.map_lanes.append(on_map.matches.lane)
         if self.tracker is not None:
-            tick = self.tracker.update(item.stamp_ns / NS_PER_S, frame, risk)
+            tick = self.tracker.update(item.stamp_ns / NS_PER_S, frame, risk, on_map)
             self.events.extend(tick.closed)
             if self.denm is not None:      # the positions v2x_bridge reads off the /drs/risk message
                 positions = dict(zip(risk.id.tolist(), zip(risk.x.tolist(), risk.y.tolist(), strict=True),
@@ -283,6 +298,11 @@ class _Output:
         """The tables and the summary, beside the output bag."""
         summary, path = self.summary, self.writer.path
         table = risk_table(self.times, self.risks, self.speeds, summary.time_offset_s)
+        if self.lane_map is not None:
+            lanes = np.concatenate(self.map_lanes) if self.map_lanes else np.zeros(0, np.int32)
+            ids = np.array([*self.lane_map.ids, ""], dtype=object)
+            table["lane"] = ids[np.where(lanes >= 0, lanes, len(self.lane_map.ids))]
+            summary.off_map = int(np.count_nonzero(lanes < 0))
         write_table(table, path / TABLE_NAME)
         write_table(table, path / CSV_NAME)
         summary.frames = len(self.risks)

@@ -23,6 +23,10 @@ At most ``max_open`` events are open at once; a pair that would open one more is
 (once per frame in which it is refused).
 The tracker sees one frame at a time and only what came before it, so a live node and an offline replay of
 the same frames give the same events.
+
+With a lane map (:class:`drs_ros.maps.LaneMap`, and each frame's :class:`drs_ros.maps.frame.MapFrame`), the
+pairs and their TTC and DRAC come from the map (:mod:`drs_ros.conflicts.map_measures`), and a PET counts only
+for a pair whose predicted paths met in one of the map's conflict areas within the last ``pet_memory_s``.
 """
 
 from __future__ import annotations
@@ -34,8 +38,11 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from drs_ros.conflicts.errors import ConflictError
-from drs_ros.conflicts.measures import KINDS, MAX_PARTNERS, kind_of, pair_measures
+from drs_ros.conflicts.map_measures import MIN_COURSE_SHARE, map_pair_measures
+from drs_ros.conflicts.measures import KINDS, MAX_PARTNERS, PairMeasures, kind_of, pair_measures
 from drs_ros.conflicts.pet import EncroachmentTracker, PetSample
+from drs_ros.maps import LaneMap
+from drs_ros.maps.frame import MapFrame
 from drs_ros.model import RiskFrame, VehicleFrame
 
 END_REASONS = ("clear", "track_lost", "track_reset", "end_of_input")
@@ -54,6 +61,8 @@ class ConflictSettings:
     max_open: int = 1000        # open events at most
     cell_m: float = 1.0         # conflict cells of the PET
     reset_gap_s: float = 1.0    # stamps going back, or on by more than this, restart the tracks (track_timeout)
+    pet_memory_s: float = 5.0   # with a map: a PET counts if the pair's paths met in a conflict area this recently
+    course_share: float = MIN_COURSE_SHARE  # with a map: share of the path combinations a conflict must hold on
 
     def __post_init__(self) -> None:
         for name in ("ttc", "drac", "pet", "range_m", "cell_m", "reset_gap_s"):
@@ -112,22 +121,27 @@ class TickConflicts:
 class ConflictTracker:
     """Conflict events over successive frames (module docstring)."""
 
-    def __init__(self, settings: ConflictSettings | None = None) -> None:
+    def __init__(self, settings: ConflictSettings | None = None, lane_map: LaneMap | None = None) -> None:
         self.settings = settings or ConflictSettings()
+        self.lane_map = lane_map
+        self._met: dict[tuple[int, int], float] = {}        # with a map: pairs whose paths met, and when
         self._pet = EncroachmentTracker(self.settings.cell_m, self.settings.pet + 1e-9)   # samples up to the threshold
         self._open: dict[tuple[int, int], Conflict] = {}
         self.dropped = 0
         self.closed_count = 0
         self._last_t: float | None = None
+        self._now = 0.0
 
     @property
     def open_events(self) -> tuple[Conflict, ...]:
         return tuple(self._open.values())
 
-    def update(self, t: float, frame: VehicleFrame, risk: RiskFrame | None = None) -> TickConflicts:
+    def update(self, t: float, frame: VehicleFrame, risk: RiskFrame | None = None,
+               on_map: MapFrame | None = None) -> TickConflicts:
         """Advance to the frame at ``t`` (s): measure its pairs, open, extend and close events.
 
-        ``risk`` is the frame's assessment (rows in the frame's order), for the events' DRS advice and level.
+        ``risk`` is the frame's assessment (rows in the frame's order), for the events' DRS advice and level;
+        ``on_map`` the frame on the tracker's lane map (required with a map).
         """
         s = self.settings
         closed: list[Conflict] = []
@@ -137,7 +151,7 @@ class ConflictTracker:
         index = {vid: k for k, vid in enumerate(frame.id.tolist())}
         closed.extend(self._close(key, "track_lost") for key in list(self._open)
                       if key[0] not in index or key[1] not in index)
-        m = pair_measures(frame, s.range_m, s.ttc, s.max_partners)
+        m = self._measures(t, frame, on_map)
         hit = np.flatnonzero((m.ttc <= s.ttc) | (m.drac >= s.drac))
         for k in hit:
             ev = self._event(int(frame.id[m.ego[k]]), int(frame.id[m.foe[k]]), t)
@@ -145,7 +159,8 @@ class ConflictTracker:
                 _measured(ev, t, frame, int(m.ego[k]), int(m.foe[k]), float(m.ttc[k]), float(m.drac[k]),
                           float(m.angle[k]))
         for sample in self._pet.update(t, frame):
-            if sample.crossing_paths and sample.pet <= s.pet and sample.second in index and sample.first in index:
+            if sample.crossing_paths and sample.pet <= s.pet and sample.second in index and sample.first in index \
+                    and self._paths_met(sample.first, sample.second):
                 ev = self._event(sample.second, sample.first, t)
                 if ev is not None:
                     _encroached(ev, t, sample)
@@ -155,9 +170,34 @@ class ConflictTracker:
                 closed.append(self._close(key, "clear"))
         return TickConflicts(t, self.open_events, tuple(closed))
 
+    def _measures(self, t: float, frame: VehicleFrame, on_map: MapFrame | None) -> PairMeasures:
+        s = self.settings
+        if self.lane_map is None:
+            return pair_measures(frame, s.range_m, s.ttc, s.max_partners)
+        if on_map is None:
+            raise ConflictError("a conflict tracker with a lane map needs each frame on the map")
+        p, q = on_map.crossing
+        vid = frame.id.astype(np.int64)
+        for a, b in zip(vid[on_map.conflicts.vehicle[p]].tolist(), vid[on_map.conflicts.vehicle[q]].tolist(),
+                        strict=True):
+            self._met[(a, b)] = t
+        if len(self._met) > 4 * max(len(frame), 1):
+            self._met = {k: v for k, v in self._met.items() if t - v <= s.pet_memory_s}
+        self._now = t
+        return map_pair_measures(frame, self.lane_map, on_map, s.range_m, s.ttc, s.max_partners, s.drac,
+                                 s.course_share)
+
+    def _paths_met(self, first: int, second: int) -> bool:
+        """Without a map every PET counts; with one, the pair's paths met in a conflict area recently."""
+        if self.lane_map is None:
+            return True
+        when = self._met.get((first, second), self._met.get((second, first)))
+        return when is not None and self._now - when <= self.settings.pet_memory_s
+
     def reset(self) -> tuple[Conflict, ...]:
         """Close every open event (``track_reset``) and forget the encroachments."""
         self._pet.reset()
+        self._met.clear()
         return tuple(self._close(key, "track_reset") for key in list(self._open))
 
     def finish(self) -> tuple[Conflict, ...]:

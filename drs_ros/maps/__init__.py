@@ -5,8 +5,9 @@ Everything below the readers is pure numpy; the readers need the ``maps`` extra 
 """
 
 from drs_ros.maps.errors import MapError
-from drs_ros.maps.io import MAP_FORMATS, load_map, map_format
+from drs_ros.maps.io import MAP_FORMATS, MapSource, check_fit, load_map, map_format, map_suffix, parse_origin
 from drs_ros.maps.lanemap import LINE_TYPES, STOP_KINDS, ConflictSpec, LaneMap, LaneSpec, StopLineSpec, compile_map
 
 __all__ = ["LINE_TYPES", "MAP_FORMATS", "STOP_KINDS", "ConflictSpec", "LaneMap", "LaneSpec", "MapError",
-           "StopLineSpec", "compile_map", "load_map", "map_format"]
+           "MapSource", "StopLineSpec", "check_fit", "compile_map", "load_map", "map_format", "map_suffix",
+           "parse_origin"]

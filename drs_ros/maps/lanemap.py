@@ -21,12 +21,15 @@ from drs_ros.maps.errors import MapError
 LINE_TYPES = ("virtual", "dashed", "solid", "edge")
 # What governs the end of a lane into a junction. Traffic lights are a flag: the map knows no signal state.
 STOP_KINDS = ("yield", "stop", "all_way_stop", "traffic_light")
+# Lanes are numbered in a vehicle frame's int16 lane column.
+MAX_LANES = 32767
 # Centrelines are resampled to this spacing (m) so that matching finds a lane from its nearest vertex.
 RESAMPLE_STEP_M = 1.0
 # A centreline that runs at least this far (m) inside another lane's outline overlaps it.
 MIN_OVERLAP_M = 0.5
-# A conflict area's extent along a lane is where a car driving on the lane's centreline touches the other
-# lane's outline (the default car's half width): lanes that overlap only at their edges still conflict.
+# A conflict area is where the corridors of two cars driving on the two lanes' centrelines overlap (the
+# default car's width), as SUMO's SSM device takes the foe's width about its path: its extent along a lane is
+# where a car on it touches the corridor of a car on the other lane.
 BODY_HALF_WIDTH_M = 0.5 * CAR_WIDTH_M
 
 
@@ -101,6 +104,7 @@ class LaneMap:
     conflict_s: np.ndarray
     conflict_yields: np.ndarray
     conflict_signalised: np.ndarray
+    conflict_merge: np.ndarray
     side_offsets: np.ndarray
     side_conflict: np.ndarray
     side_other: np.ndarray
@@ -158,13 +162,16 @@ def compile_map(lanes: Sequence[LaneSpec], conflicts: Sequence[ConflictSpec], st
 
     Raises:
         MapError: naming ``source`` and the first invalid element (a lane with fewer than two distinct points
-        or non-finite ones, a relation to an unknown lane, an unknown line type or stop kind).
+        or non-finite ones, a relation to an unknown lane, an unknown line type or stop kind), or a map of
+        more lanes than a frame's lane column holds.
     """
     if not lanes:
         raise MapError(f"{source}: the map has no lanes a vehicle may drive on")
     ids = tuple(lane.id for lane in lanes)
     if len(set(ids)) != len(ids):
         raise MapError(f"{source}: lane ids repeat")
+    if len(ids) > MAX_LANES:
+        raise MapError(f"{source}: {len(ids)} lanes, more than the {MAX_LANES} a frame's lane number holds")
     index = {lane_id: k for k, lane_id in enumerate(ids)}
     centrelines = [_checked_line(lane.centreline, source, f"lane {lane.id}") for lane in lanes]
     geometry_arrays = _compile_geometry(lanes, centrelines, source)
@@ -172,7 +179,10 @@ def compile_map(lanes: Sequence[LaneSpec], conflicts: Sequence[ConflictSpec], st
     notes = list(report)
     polygons = [geometry.lane_polygon(_checked_line(ln.left, source, f"lane {ln.id} left bound"),
                                       _checked_line(ln.right, source, f"lane {ln.id} right bound")) for ln in lanes]
-    conflict_arrays = _compile_conflicts(conflicts, index, centrelines, polygons, source, notes)
+    corridors = [geometry.lane_polygon(geometry.offset(c, BODY_HALF_WIDTH_M), geometry.offset(c, -BODY_HALF_WIDTH_M))
+                 for c in centrelines]
+    conflict_arrays = _compile_conflicts(conflicts, index, centrelines, corridors, source, notes)
+    conflict_arrays["conflict_merge"] = _merging(conflict_arrays["conflict_lanes"], relations, centrelines)
     notes += _unrelated_overlaps(lanes, centrelines, polygons, relations, conflict_arrays["conflict_lanes"])
     notes += _dead_ends(ids, relations["succ_offsets"])
     stop_arrays = _compile_stops(stops, index, centrelines, source)
@@ -247,7 +257,7 @@ def _compile_relations(lanes: Sequence[LaneSpec], index: dict[str, int], source:
 
 
 def _compile_conflicts(conflicts: Sequence[ConflictSpec], index: dict[str, int], centrelines: list[np.ndarray],
-                       polygons: list[np.ndarray], source: str, notes: list[str]) -> dict:
+                       corridors: list[np.ndarray], source: str, notes: list[str]) -> dict:
     rows, skipped = [], []
     seen: set[tuple[int, int]] = set()
     for c in conflicts:
@@ -256,16 +266,16 @@ def _compile_conflicts(conflicts: Sequence[ConflictSpec], index: dict[str, int],
         if a == b or key in seen:
             continue
         seen.add(key)
-        on_a = _extent(centrelines[a], polygons[b])
-        on_b = _extent(centrelines[b], polygons[a])
+        on_a = _extent(centrelines[a], corridors[b])
+        on_b = _extent(centrelines[b], corridors[a])
         if on_a is None or on_b is None:
             if c.stated:
                 skipped.append(f"{c.a}/{c.b}")
             continue
         rows.append((a, b, *on_a, *on_b, c.a_yields, c.b_yields, c.signalised))
     if skipped:
-        notes.append(f"{len(skipped)} conflict relation(s) between lanes that do not overlap, left out "
-                     f"(first: {', '.join(skipped[:3])})")
+        notes.append(f"{len(skipped)} conflict relation(s) between lanes whose cars' corridors do not overlap, "
+                     f"left out (first: {', '.join(skipped[:3])})")
     table = np.array(rows, dtype=np.float64).reshape(-1, 9)
     lanes = table[:, :2].astype(np.int32)
     s = table[:, 2:6].reshape(-1, 2, 2)
@@ -276,6 +286,17 @@ def _compile_conflicts(conflicts: Sequence[ConflictSpec], index: dict[str, int],
 
 def _extent(centreline: np.ndarray, polygon: np.ndarray) -> tuple[float, float] | None:
     return geometry.extent_inside(centreline, geometry.arc_length(centreline), polygon, BODY_HALF_WIDTH_M)
+
+
+def _merging(lanes: np.ndarray, relations: dict, centrelines: list[np.ndarray]) -> np.ndarray:
+    """Whether each conflict's two lanes merge (they lead into a common lane, or end at one point) rather than
+    cross."""
+    offsets, succ = relations["succ_offsets"], relations["succ"]
+    out = np.zeros(lanes.shape[0], dtype=bool)
+    for k, (a, b) in enumerate(lanes):
+        common = set(succ[offsets[a]:offsets[a + 1]].tolist()) & set(succ[offsets[b]:offsets[b + 1]].tolist())
+        out[k] = bool(common) or float(np.hypot(*(centrelines[a][-1] - centrelines[b][-1]))) < MIN_OVERLAP_M
+    return out
 
 
 def _conflict_sides(lanes: np.ndarray, s: np.ndarray, yields: np.ndarray, n_lanes: int) -> dict:

@@ -40,12 +40,14 @@ CANDIDATE_VERTICES = 32
 @dataclass(frozen=True)
 class LaneMatches:
     """Per vehicle: its lane (-1: off the map), the arc length along the lane's centreline ``s``, the signed
-    lateral ``offset`` from it (left positive) and the heading error (vehicle minus lane, rad)."""
+    lateral ``offset`` from it (left positive), the heading error (vehicle minus lane, rad) and the centreline
+    vertex that starts the segment it was projected on (-1 off the map)."""
 
     lane: np.ndarray
     s: np.ndarray
     offset: np.ndarray
     heading_error: np.ndarray
+    vertex: np.ndarray
 
     @property
     def off_map(self) -> int:
@@ -59,6 +61,7 @@ class _Candidates:
     s: np.ndarray
     offset: np.ndarray
     heading_error: np.ndarray
+    vertex: np.ndarray
     cost: np.ndarray
 
     def take(self, index: np.ndarray) -> _Candidates:
@@ -96,8 +99,9 @@ class MapMatcher:
         order = np.lexsort((cand.lane, cand.cost - bonus, cand.vehicle))
         first = order[np.r_[True, cand.vehicle[order][1:] != cand.vehicle[order][:-1]]] if order.size else order
         best = cand.take(first)
-        out = LaneMatches(np.full(n, -1, np.int32), np.full(n, np.nan), np.full(n, np.nan), np.full(n, np.nan))
-        for name in ("lane", "s", "offset", "heading_error"):
+        out = LaneMatches(np.full(n, -1, np.int32), np.full(n, np.nan), np.full(n, np.nan), np.full(n, np.nan),
+                          np.full(n, -1, np.int64))
+        for name in ("lane", "s", "offset", "heading_error", "vertex"):
             getattr(out, name)[best.vehicle] = getattr(best, name)
         sort = np.argsort(ids, kind="stable")
         self._ids, self._lanes = np.asarray(ids, np.int64)[sort], out.lane[sort]
@@ -131,7 +135,7 @@ class MapMatcher:
         ok = (np.abs(offset) <= half + self.max_offset_m) & (np.abs(error) <= self.max_heading_rad)
         cost = (offset**2 + (OVERSHOOT_WEIGHT * beyond) ** 2) / np.maximum(half, 0.1) ** 2 \
             + (error / HEADING_SCALE_RAD) ** 2
-        return _Candidates(vehicle[ok], lane[ok], s[ok], offset[ok], error[ok], cost[ok])
+        return _Candidates(vehicle[ok], lane[ok], s[ok], offset[ok], error[ok], seg[ok], cost[ok])
 
 
 def _project(lm: LaneMap, vertex: np.ndarray, px: np.ndarray, py: np.ndarray) -> tuple[np.ndarray, ...]:

@@ -152,6 +152,8 @@ def conflicts_along(lane_map: LaneMap, paths: PredictedPaths) -> PathConflicts:
 def crossing_pairs(found: PathConflicts) -> tuple[np.ndarray, np.ndarray]:
     """Row pairs ``(p, q)`` of ``found`` where two different vehicles' paths meet in one conflict area from its
     two sides (``p``'s lane is ``q``'s other lane); each such encounter in both orders."""
+    if not len(found):
+        return np.zeros(0, np.int64), np.zeros(0, np.int64)
     order = np.argsort(found.conflict, kind="stable")
     conflict = found.conflict[order]
     bounds = np.flatnonzero(np.r_[True, conflict[1:] != conflict[:-1], True])

@@ -1,0 +1,157 @@
+"""A frame on the map: where each vehicle is (lane, position along it), where it may go (its predicted paths),
+whom it follows along them and whose paths it meets in a conflict area. :class:`MapTracker` computes it for
+successive frames of a stream (matching keeps each vehicle's lane from frame to frame); the field and the
+conflict log read the same :class:`MapFrame`.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from drs_ros.maps.lanemap import LaneMap
+from drs_ros.maps.matching import LaneMatches, MapMatcher
+from drs_ros.maps.paths import (
+    PathConflicts,
+    PredictedPaths,
+    conflicts_along,
+    crossing_pairs,
+    predict_paths,
+    route_table,
+)
+
+# Paths are predicted this long at each vehicle's present speed, and at least this far (m).
+HORIZON_S = 5.0
+MIN_PATH_M = 30.0
+
+
+@dataclass(frozen=True)
+class MapFrame:
+    """One frame on the map. ``matches``: each vehicle's lane, arc length and offset; ``shadow``: the
+    neighbouring lane its body reaches into (-1: none; a vehicle changing lanes is on both, as SUMO's shadow
+    lane); ``paths`` and ``conflicts``: its predicted paths and the conflict areas on them; ``crossing``: row
+    pairs of ``conflicts`` where two vehicles' paths meet from the two sides of an area."""
+
+    matches: LaneMatches
+    shadow: np.ndarray
+    paths: PredictedPaths
+    conflicts: PathConflicts
+    crossing: tuple[np.ndarray, np.ndarray]
+
+    @property
+    def on_map(self) -> np.ndarray:
+        return self.matches.lane >= 0
+
+
+class MapTracker:
+    """The map's view of successive frames of one stream."""
+
+    def __init__(self, lane_map: LaneMap, horizon_s: float = HORIZON_S, min_path_m: float = MIN_PATH_M) -> None:
+        self.map = lane_map
+        self.matcher = MapMatcher(lane_map)
+        self.routes = route_table(lane_map)
+        self.horizon_s, self.min_path_m = horizon_s, min_path_m
+
+    def reset(self) -> None:
+        self.matcher.reset()
+
+    def update(self, ids: np.ndarray, x: np.ndarray, y: np.ndarray, yaw: np.ndarray, v: np.ndarray,
+               width: np.ndarray) -> MapFrame:
+        """The frame's vehicles (centroids ``x``, ``y``, heading, speed, body width) on the map."""
+        matches = self.matcher.match(ids, x, y, yaw)
+        paths = predict_paths(self.map, self.routes, matches, v, self.horizon_s, self.min_path_m)
+        found = conflicts_along(self.map, paths)
+        return MapFrame(matches, shadow_lanes(self.map, matches, width), paths, found, crossing_pairs(found))
+
+
+def shadow_lanes(lane_map: LaneMap, matches: LaneMatches, width: np.ndarray) -> np.ndarray:
+    """The neighbouring lane each vehicle's body reaches into (its centre offset plus half its width beyond the
+    lane's half width on that side), -1 where none."""
+    lane = matches.lane
+    out = np.full(lane.shape[0], -1, dtype=np.int32)
+    on = np.flatnonzero(lane >= 0)
+    if not on.size:
+        return out
+    vertex = matches.vertex[on]
+    reach = np.abs(matches.offset[on]) + 0.5 * np.asarray(width, np.float64)[on]
+    left_side = matches.offset[on] >= 0
+    half = np.where(left_side, lane_map.half_left[vertex], lane_map.half_right[vertex])
+    neighbour = np.where(left_side, lane_map.left[lane[on]], lane_map.right[lane[on]])
+    out[on] = np.where((reach > half) & (neighbour >= 0), neighbour, -1)
+    return out
+
+
+def vehicles_ahead(frame: MapFrame, max_distance_m: float, nearest: bool = False) -> tuple[np.ndarray, ...]:
+    """Per vehicle ``e``, the other vehicles ``f`` ahead on its paths' lanes (on a lane as their matched lane or
+    their shadow) within ``max_distance_m`` between the points (``nearest``: only the nearest on each path):
+    ``(e, f, along, share)`` with ``along`` the distance from e's point to f's along the path, each (e, f) once
+    at its least distance, sorted by e, then f, and ``share`` the share of e's paths on which f is ahead (each
+    path equally likely; 1 for a vehicle in the lane e's body reaches into).
+    A vehicle whose body reaches into a neighbouring lane also follows that lane's vehicles ahead (along its
+    own heading's arc length, the lanes being side by side)."""
+    m = frame.matches
+    occupant, occupied = _occupancy(m.lane, frame.shadow)
+    by_lane = np.argsort(occupied, kind="stable")
+    lane_sorted = occupied[by_lane]
+    rows, depth = np.nonzero(frame.paths.lanes >= 0)
+    lanes = frame.paths.lanes[rows, depth]
+    starts = frame.paths.start[rows, depth]
+    owners = frame.paths.vehicle[rows]
+    # The ego's shadow lane as one more path lane, starting where its own lane starts.
+    shadowed = np.flatnonzero(frame.shadow >= 0)
+    rows = np.concatenate([rows, -1 - shadowed])
+    lanes = np.concatenate([lanes, frame.shadow[shadowed]])
+    starts = np.concatenate([starts, -m.s[shadowed]])
+    owners = np.concatenate([owners, shadowed])
+    lo, hi = np.searchsorted(lane_sorted, lanes, "left"), np.searchsorted(lane_sorted, lanes, "right")
+    counts = hi - lo
+    k = np.repeat(lo, counts) + (np.arange(int(counts.sum())) - np.repeat(np.cumsum(counts) - counts, counts))
+    f = occupant[by_lane[k]]
+    e = np.repeat(owners, counts)
+    along = np.repeat(starts, counts) + m.s[f]
+    path = np.repeat(rows, counts)
+    keep = (f != e) & (along > 0) & (along <= max_distance_m)
+    e, f, along, path = e[keep], f[keep], along[keep], path[keep]
+    n_paths = np.bincount(frame.paths.vehicle, minlength=m.lane.shape[0])
+    weight = np.where(path < 0, 1.0, 1.0 / np.maximum(n_paths[e], 1))
+    if nearest:
+        order = np.lexsort((along, path, e))
+        first = order[np.r_[True, (path[order][1:] != path[order][:-1]) | (e[order][1:] != e[order][:-1])]] \
+            if order.size else order
+        e, f, along, path, weight = e[first], f[first], along[first], path[first], weight[first]
+    # Each (e, f) once; its share sums the weights of the distinct paths it was found on.
+    order = np.lexsort((along, path, f, e))
+    distinct = np.r_[True, (e[order][1:] != e[order][:-1]) | (f[order][1:] != f[order][:-1])
+                     | (path[order][1:] != path[order][:-1])] if order.size else np.zeros(0, bool)
+    order_pair = np.lexsort((along, f, e))
+    head = np.r_[True, (e[order_pair][1:] != e[order_pair][:-1]) | (f[order_pair][1:] != f[order_pair][:-1])] \
+        if order_pair.size else np.zeros(0, bool)
+    pair_of = np.empty(e.shape[0], dtype=np.int64)
+    pair_of[order_pair] = np.cumsum(head) - 1
+    share = np.bincount(pair_of[order[distinct]], weights=weight[order[distinct]], minlength=int(head.sum()))
+    first = order_pair[head]
+    return e[first], f[first], along[first], np.minimum(share, 1.0)
+
+
+def lateral_in_lane(lane_map: LaneMap, frame: MapFrame, e: np.ndarray, f: np.ndarray) -> np.ndarray:
+    """Vehicle f's lateral offset from the centreline of vehicle e's lane (left positive): its own offset where
+    it is on e's lane or one e's lane leads to, shifted by the two half widths where it is on a neighbouring
+    lane of e's (lanes further apart: inf)."""
+    m = frame.matches
+    le, lf = m.lane[e], m.lane[f]
+    ve, vf = m.vertex[e], m.vertex[f]
+    left = lane_map.left[le] == lf
+    right = lane_map.right[le] == lf
+    shift = np.where(left, lane_map.half_left[ve] + lane_map.half_right[vf],
+                     np.where(right, -(lane_map.half_right[ve] + lane_map.half_left[vf]), 0.0))
+    beside = (lane_map.left[lf] >= 0) & ((lane_map.left[lf] == lane_map.right[le]) | (lane_map.right[lf] ==
+                                                                                      lane_map.left[le]))
+    return np.where(~left & ~right & beside & (lf != le), np.inf, m.offset[f] + shift)
+
+
+def _occupancy(lane: np.ndarray, shadow: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """(vehicle, lane) for every lane a vehicle occupies: its own and its shadow."""
+    own = np.flatnonzero(lane >= 0)
+    sh = np.flatnonzero(shadow >= 0)
+    return np.concatenate([own, sh]), np.concatenate([lane[own], shadow[sh]])
