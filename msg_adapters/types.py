@@ -84,10 +84,14 @@ class MessageTypes:
 
     def marker(self, *, header: Any, ns: str, id: int, type: int, action: int, x: float, y: float, z: float,
                yaw: float, scale: tuple[float, float, float], rgba: tuple[float, float, float, float],
-               text: str = "", lifetime_ns: int = 0) -> Any:
-        """A complete visualization_msgs/Marker (every field set, as rosbags requires)."""
+               text: str = "", lifetime_ns: int = 0, points: np.ndarray | None = None) -> Any:
+        """A complete visualization_msgs/Marker (every field set, as rosbags requires); ``points`` (K, 2) or
+        (K, 3) for line strips and lists."""
         c = self.cls
         pose = self.pose(x, y, z, yaw)
+        point = c("geometry_msgs/msg/Point")
+        pts = [] if points is None else [point(x=float(p[0]), y=float(p[1]), z=float(p[2]) if len(p) > 2 else 0.0)
+                                         for p in points]
         sec, nsec = divmod(int(lifetime_ns), NS_PER_S)
         return c("visualization_msgs/msg/Marker")(
             header=header, ns=ns, id=int(id), type=int(type), action=int(action), pose=pose,
@@ -95,7 +99,7 @@ class MessageTypes:
             color=c("std_msgs/msg/ColorRGBA")(r=float(rgba[0]), g=float(rgba[1]), b=float(rgba[2]),
                                               a=float(rgba[3])),
             lifetime=c("builtin_interfaces/msg/Duration")(sec=sec, nanosec=nsec), frame_locked=False,
-            points=[], colors=[], texture_resource="",
+            points=pts, colors=[], texture_resource="",
             texture=c("sensor_msgs/msg/CompressedImage")(header=header, format="", data=self.to_bytes(
                 np.empty(0, np.uint8))),
             uv_coordinates=[], text=text, mesh_resource="",

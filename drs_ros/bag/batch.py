@@ -17,6 +17,7 @@ from drs_ros.bag.errors import BagError
 from drs_ros.bag.replay import CONFLICTS_NAME, SUMMARY_NAME, replay_bag
 from drs_ros.batch import BatchReport, Item, item_key, run_items
 from drs_ros.data import replace_table
+from drs_ros.maps import MapSource
 from drs_ros.model import load_parameters, load_road
 from drs_ros.model.risk_field import LEVEL_NAMES
 from drs_ros.paths import DEFAULT_DRS_PARAMETERS, shipped
@@ -25,22 +26,26 @@ TABLE_NAME = "replays.csv"
 
 
 def replay_item(bag: str, target: str, params: str | None, road: str | None, markers: bool,
-                input_format: str | None, frame_id: str) -> dict[str, Any]:
+                input_format: str | None, frame_id: str, lane_map: MapSource | None = None,
+                use_bag_map: bool = True) -> dict[str, Any]:
     """One bag's replay (on a worker); a replay already complete in ``target`` is read, not redone."""
     done = Path(target) / SUMMARY_NAME
     if done.is_file():
         return dict(yaml.safe_load(done.read_text()))
     config = load_parameters(params or shipped(DEFAULT_DRS_PARAMETERS))
     summary = replay_bag(bag, target, config, road=load_road(road) if road else None, markers=markers,
-                         input_format=input_format, frame_id=frame_id)
+                         input_format=input_format, frame_id=frame_id,
+                         lane_map=lane_map.load() if lane_map is not None else None, use_bag_map=use_bag_map)
     return summary.to_mapping()
 
 
 def replay_many(bags: Sequence[Path], out: Path, params: Path | None = None, road: Path | None = None,
                 markers: bool = False, input_format: str | None = None, frame_id: str = "map",
                 workers: int | None = None, scheduler: str | None = None,
-                progress: Callable[..., Any] | None = None) -> BatchReport:
-    """Replay every bag on Dask into ``out`` and write ``replays.csv``.
+                progress: Callable[..., Any] | None = None, lane_map: MapSource | None = None,
+                use_bag_map: bool = True) -> BatchReport:
+    """Replay every bag on Dask into ``out`` and write ``replays.csv`` (with ``lane_map``, every bag on that map;
+    else each on the map kept with it, unless ``use_bag_map`` is false).
 
     Raises:
         BagError: If two bags share a folder name.
@@ -50,7 +55,8 @@ def replay_many(bags: Sequence[Path], out: Path, params: Path | None = None, roa
         raise BagError("bags to replay together need distinct folder names (their outputs are <out>/<name>)")
     name_of = {item_key(name): name for name in names}
     items = [Item(item_key(name), replay_item, (str(bag), str(out / name), str(params) if params else None,
-                                                str(road) if road else None, markers, input_format, frame_id))
+                                                str(road) if road else None, markers, input_format, frame_id,
+                                                lane_map, use_bag_map))
              for name, bag in zip(names, bags, strict=True)]
     report = run_items(items, out, workers, scheduler, desc="replaying bags", progress=progress)
     rows = list(report.results.values())

@@ -11,6 +11,8 @@ import numpy as np
 from drs_ros.bag.errors import BagError
 from drs_ros.bag.io import read_bag, typestore
 from drs_ros.bag.layout import ESTIMATED_KEY, NOTES_KEY, NS_PER_S, OBJECTS_TOPIC, POINTCLOUD2, RISK_TOPIC, SOURCE_KEY
+from drs_ros.extras import MissingExtraError
+from drs_ros.maps import MapError
 from msg_adapters import AdapterError, cloud_to_array
 
 
@@ -53,6 +55,7 @@ def bag_info(path: str | Path) -> dict[str, Any]:
             "time_offset_s": bag.time_offset_s, "source": bag.custom_data.get(SOURCE_KEY),
             "estimated": bag.custom_data.get(ESTIMATED_KEY), "notes": bag.custom_data.get(NOTES_KEY),
         }
+        info.update(_map_info(bag))
         claimed = {name: t.count for name, t in topics.items()}
         if claimed != {name: counts[name] for name in topics}:
             info["metadata_mismatch"] = (f"metadata.yaml claims {sum(claimed.values())} messages, the file holds "
@@ -107,6 +110,19 @@ def _messages(bag: Any, topics: dict) -> Any:
                            f"({type(exc).__name__}: {exc})") from None
 
 
+def _map_info(bag: Any) -> dict[str, Any]:
+    """The lane map kept with the bag: its file, origin and what it holds (or why it does not load)."""
+    source = bag.map_source()
+    if source is None:
+        return {}
+    out: dict[str, Any] = {"map": source.path.name, "map_origin": source.origin_text() or None}
+    try:
+        out["map_summary"] = source.load().summary()
+    except (MapError, MissingExtraError) as exc:
+        out["map_summary"] = f"does not load: {exc}"
+    return out
+
+
 def format_info(info: dict[str, Any]) -> str:
     """Human-readable lines."""
     start = f"log time from {info['start_s']} s" if info["start_s"] is not None else "no messages"
@@ -116,6 +132,9 @@ def format_info(info: dict[str, Any]) -> str:
     if stamped:
         lines.append(f"stamped:   {', '.join(stamped)} (header.stamp, the time replay uses)")
     lines.append(f"road.yaml: {'yes' if info['road'] else 'no'}")
+    if info.get("map"):
+        origin = f", origin {info['map_origin']}" if info.get("map_origin") else ""
+        lines.append(f"map:       {info['map']}{origin}: {info['map_summary']}")
     if info.get("time_offset_s") is not None:
         lines.append(f"source:    {info.get('source') or 'unknown'}, its times + {info['time_offset_s']:g} s "
                      "= the stamps")

@@ -12,6 +12,7 @@ OBJECTS_MARKERS_TOPIC = "/drs/objects_markers"
 CLOCK_TOPIC = "/clock"
 RISK_TOPIC = "/drs/risk"
 RISK_MARKERS_TOPIC = "/drs/markers"
+MAP_TOPIC = "/drs/map"          # the lane map's markers (risk_node: once, transient local; a replay: at its start)
 DIAGNOSTICS_TOPIC = "/diagnostics"
 
 CLOCK = "rosgraph_msgs/msg/Clock"
@@ -20,6 +21,7 @@ DIAGNOSTIC_ARRAY = "diagnostic_msgs/msg/DiagnosticArray"
 TOPIC_TYPES = {
     OBJECTS_TOPIC: POINTCLOUD2, OBJECTS_MARKERS_TOPIC: MARKER_ARRAY, CLOCK_TOPIC: CLOCK,
     RISK_TOPIC: POINTCLOUD2, RISK_MARKERS_TOPIC: MARKER_ARRAY, DIAGNOSTICS_TOPIC: DIAGNOSTIC_ARRAY,
+    MAP_TOPIC: MARKER_ARRAY,
 }
 ROAD_FILE = "road.yaml"
 # A lane map kept with the bag: the file, named "map" with its format's ending (map.osm, map.net.xml), and in

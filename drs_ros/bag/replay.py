@@ -20,6 +20,7 @@ import yaml
 from drs_ros.bag.errors import BagError
 from drs_ros.bag.io import BagReader, read_bag, write_bag
 from drs_ros.bag.layout import (
+    MAP_TOPIC,
     NS_PER_S,
     OBJECTS_MARKERS_TOPIC,
     OBJECTS_TOPIC,
@@ -34,7 +35,7 @@ from drs_ros.maps import LaneMap
 from drs_ros.maps.frame import MapTracker
 from drs_ros.model import ParameterFile, RiskFrame, Road, assess_frames
 from drs_ros.model.risk_field import LEVEL_NAMES
-from msg_adapters import objects_to_frame, risk_to_array, risk_to_markers, rosbags_types
+from msg_adapters import lane_map_to_markers, objects_to_frame, risk_to_array, risk_to_markers, rosbags_types
 from msg_adapters.cdr import encode_pointcloud2
 from msg_adapters.pipeline import (
     INPUT_MSGTYPES,
@@ -88,6 +89,7 @@ class ReplaySummary:
     conflicts: dict[str, int] = field(default_factory=dict)   # events by type, and those dropped (max_open)
     denm: dict[str, int] = field(default_factory=dict)        # DENMs by action (with a V2X origin)
     time_offset_s: float | None = None      # added to the source's times at conversion (None: not recorded)
+    map: str | None = None                  # the lane map's file, where one was used
     off_map: int | None = None              # with a lane map: vehicle-frames matched to no lane
     duration_s: float = 0.0
     wall_s: float = 0.0
@@ -107,7 +109,7 @@ class ReplaySummary:
             "min_ttc_s": None if not np.isfinite(self.min_ttc_s) else round(float(self.min_ttc_s), 3),
             "rejected": self.rejected, "withheld_estimating": self.withheld, "conflicts": self.conflicts,
             **({"denm": self.denm} if self.denm else {}),
-            **({"off_map": self.off_map} if self.off_map is not None else {}),
+            **({"map": self.map, "off_map": self.off_map} if self.map is not None else {}),
             "time_offset_s": self.time_offset_s, "duration_s": round(self.duration_s, 3),
             "wall_s": round(self.wall_s, 3), "frames_per_s": round(self.frames_per_s, 1),
             "x_realtime": round(self.x_realtime, 1),
@@ -135,7 +137,8 @@ def replay_bag(bag_path: str | Path, out: str | Path, config: ParameterFile, roa
                progress: Callable[[Iterable, int], Iterable] | None = None,
                batch_frames: int = BATCH_FRAMES, conflicts: ConflictSettings | None = None,
                ssam: bool = False, figures: bool = False, with_conflicts: bool = True,
-               denm: Any = None, overwrite: bool = False, lane_map: LaneMap | None = None) -> ReplaySummary:
+               denm: Any = None, overwrite: bool = False, lane_map: LaneMap | None = None,
+               use_bag_map: bool = True) -> ReplaySummary:
     """Assess every input frame of a bag and write an output bag plus a table and a summary.
 
     The output bag has ``/drs/risk`` (PointCloud2, same header as each input
@@ -167,9 +170,11 @@ def replay_bag(bag_path: str | Path, out: str | Path, config: ParameterFile, roa
         denm: A :class:`drs_ros.v2x.DenmService`: also write ``denm.jsonl``, the DENMs ``v2x_bridge`` sends for
             the conflicts (docs/v2x.md); the warnings still active after the last frame are cancelled at it.
         overwrite: Replace an existing ``out`` once the new replay is complete.
-        lane_map: A lane map (:mod:`drs_ros.maps`): every vehicle-frame is matched to its lane (``lane`` in
-            ``risk.csv``, the map's lane id, empty off the map) and the conflict events are found on the map
-            (:mod:`drs_ros.conflicts.map_measures`).
+        lane_map: A lane map (:mod:`drs_ros.maps`; default: the map kept with the bag, if any, and
+            ``use_bag_map``): every vehicle-frame is matched to its lane (``lane`` in ``risk.csv``, the map's
+            lane id, empty off the map), the conflict events are found on the map
+            (:mod:`drs_ros.conflicts.map_measures`), and the output bag has the map's markers on ``/drs/map``.
+        use_bag_map: Use the map kept with the bag where ``lane_map`` is not given.
 
     Raises:
         BagError: Missing bag or topic, wrong topic type, ``out`` exists (without ``overwrite``),
@@ -194,8 +199,12 @@ def replay_bag(bag_path: str | Path, out: str | Path, config: ParameterFile, roa
         info = bag.require(topic, msgtype)
         if road is None:
             road = bag.road()
+        if lane_map is None and use_bag_map:
+            lane_map = bag.lane_map()
         with write_bag(out, road=road, overwrite=overwrite) as writer:
             writer.add_topic(RISK_TOPIC)
+            if lane_map is not None:
+                writer.add_topic(MAP_TOPIC)
             if markers:
                 writer.add_topic(RISK_MARKERS_TOPIC)
             output = _Output(writer, config, road, markers, frame_id, summary,
@@ -276,6 +285,9 @@ class _Output:
         if self.markers:
             self.writer.write(RISK_MARKERS_TOPIC, bag_stamp,
                               risk_to_markers(risk, frame, item.stamp_ns, header_frame, self.types))
+        if self.lane_map is not None and not self.times:       # the map's markers once, at the first frame
+            self.writer.write(MAP_TOPIC, bag_stamp, lane_map_to_markers(self.lane_map, item.stamp_ns, header_frame,
+                                                                       self.types))
         self.times.append(item.stamp_ns / NS_PER_S)
         on_map = None
         if self.on_map is not None:
@@ -302,7 +314,7 @@ class _Output:
             lanes = np.concatenate(self.map_lanes) if self.map_lanes else np.zeros(0, np.int32)
             ids = np.array([*self.lane_map.ids, ""], dtype=object)
             table["lane"] = ids[np.where(lanes >= 0, lanes, len(self.lane_map.ids))]
-            summary.off_map = int(np.count_nonzero(lanes < 0))
+            summary.map, summary.off_map = self.lane_map.source, int(np.count_nonzero(lanes < 0))
         write_table(table, path / TABLE_NAME)
         write_table(table, path / CSV_NAME)
         summary.frames = len(self.risks)

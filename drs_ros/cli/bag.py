@@ -24,7 +24,7 @@ from drs_ros.bag.errors import BagError
 from drs_ros.bag.layout import ESTIMATED_NOTE
 from drs_ros.bag.replay import BATCH_FRAMES, BATCH_OBJECTS
 from drs_ros.cli.common import add_force, parser, progress, refuse_existing, run
-from drs_ros.cli.inputs import FORMAT_HELP, add_input_options, load_input
+from drs_ros.cli.inputs import FORMAT_HELP, add_input_options, add_map_options, load_input, map_source
 from drs_ros.conflicts import ConflictSettings
 from msg_adapters.pipeline import INPUT_FORMATS
 from msg_adapters.writers import OBJECT_TYPES
@@ -37,11 +37,15 @@ def _convert(args) -> int:
 
     refuse_existing(args.out, args.force)
     recording = load_input(args)
+    source = map_source(args)
     counts = recording_to_bag(recording, args.out, markers=args.markers, frame_id=args.frame_id, overwrite=args.force,
                               time_offset=args.time_offset, objects_type=args.objects_type,
-                              progress=lambda it: progress(it, total=len(recording), desc="writing", unit="frame"))
+                              progress=lambda it: progress(it, total=len(recording), desc="writing", unit="frame"),
+                              lane_map=source)
     print(f"{PROG}: {len(recording)} frames, {recording.n_rows} objects -> {args.out} "
           f"({', '.join(f'{k}: {v}' for k, v in counts.items())})")
+    if source is not None:
+        print(f"{PROG}: kept the map {source.path} with the bag")
     if recording.estimated:
         print(f"{PROG}: {ESTIMATED_NOTE.format(fields=', '.join(recording.estimated))}")
     for note in recording.notes:
@@ -62,7 +66,8 @@ def _replay_many(args) -> int:
 
     report = replay_many(args.bag, args.out, params=args.params, road=args.road, markers=args.markers,
                          input_format=args.input_format, frame_id=args.frame_id, workers=args.workers,
-                         scheduler=args.scheduler, progress=progress)
+                         scheduler=args.scheduler, progress=progress, lane_map=map_source(args),
+                         use_bag_map=not args.no_map)
     rows = sum(r["rows"] for r in report.results.values())
     print(f"{PROG}: {len(report.results)} bags, {rows} rows ({report.describe('replayed')}) -> "
           f"{args.out / TABLE_NAME}")
@@ -84,7 +89,12 @@ def _replay(args) -> int:
     refuse_existing(args.out, args.force)
     config = load_parameters(args.params or shipped(DEFAULT_DRS_PARAMETERS))
     road = load_road(args.road) if args.road else None
-    summary = replay_bag(args.bag, args.out, config, road=road, markers=args.markers,
+    source = map_source(args)
+    if source is not None and args.no_map:
+        raise BagError("--map and --no-map contradict each other")
+    lane_map = source.load() if source is not None else None
+    summary = replay_bag(args.bag, args.out, config, road=road, markers=args.markers, lane_map=lane_map,
+                         use_bag_map=not args.no_map,
                          input_format=args.input_format, frame_id=args.frame_id, batch_frames=args.batch_frames,
                          progress=lambda it, total: progress(it, total=total, desc="replaying", unit="frame"),
                          conflicts=_conflict_settings(args), ssam=args.ssam, figures=args.figures,
@@ -93,6 +103,7 @@ def _replay(args) -> int:
     print(f"{PROG}: {m['frames']} frames ({m['frames_skipped']} skipped), {m['vehicles']} vehicles, "
           f"{m['rows']} rows -> {args.out}\nlevels: {m['levels']}\nmin TTC: {m['min_ttc_s']} s\n"
           f"conflicts: {m['conflicts']}\n" + (f"DENMs: {m['denm']}\n" if "denm" in m else "") +
+          (f"map: {m['map']}; {m['off_map']} of {m['rows']} vehicle-frames off the map\n" if "map" in m else "") +
           f"speed: {m['frames_per_s']} frames/s ({m['x_realtime']}x real time)")
     return 0
 
@@ -186,6 +197,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     p.add_argument("--frame-id", default="map", help="header frame id (default map)")
     p.add_argument("--time-offset", type=float, default=None,
                    help="seconds added to every time (default: 0, or what makes the bag start at 1 s)")
+    add_map_options(p, "kept with the bag once it fits the first frames; replay uses it")
     add_force(p)
     p.set_defaults(func=_convert)
 
@@ -210,6 +222,8 @@ def main(argv: Sequence[str] | None = None) -> int:
     p.add_argument("--params", type=Path, default=None,
                    help="DRS parameter YAML (default: the project's default set, docs/results.md)")
     p.add_argument("--road", type=Path, default=None, help="road YAML (default: the bag's road.yaml)")
+    add_map_options(p, "default: the map kept with the bag, if any; lanes in risk.csv, conflicts on the map")
+    p.add_argument("--no-map", action="store_true", help="ignore the map kept with the bag")
     p.add_argument("--markers", action="store_true", help="also write /drs/markers")
     p.add_argument("--input-format", choices=INPUT_FORMATS, default=None,
                    help="how to read the objects: markers reads /drs/objects_markers, the others /drs/objects "

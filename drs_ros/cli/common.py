@@ -17,6 +17,7 @@ from drs_ros.conflicts.errors import ConflictError
 from drs_ros.data.errors import DataError
 from drs_ros.extras import MissingExtraError
 from drs_ros.heap import keep_heap
+from drs_ros.maps.errors import MapError
 from drs_ros.model.errors import ModelError
 from drs_ros.ros_util import MessageTypeError, RosArgumentError
 from drs_ros.v2x.errors import V2XError
@@ -48,7 +49,7 @@ def run(prog: str, main: Callable[[Sequence[str] | None], int], argv: Sequence[s
     try:
         return main(argv)
     except (DataError, ModelError, BagError, AdapterError, CalibrationError, ConflictError, MessageTypeError,
-            RosArgumentError, BatchError, V2XError, MissingExtraError, FileExistsError) as exc:
+            RosArgumentError, BatchError, V2XError, MissingExtraError, MapError, FileExistsError) as exc:
         print(f"{prog}: error: {exc}", file=sys.stderr)
         return EXIT_INPUT_ERROR
     except OSError as exc:

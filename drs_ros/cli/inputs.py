@@ -82,6 +82,30 @@ def with_road(recording: Any, road: Path | None) -> Any:
     return recording if road is None else replace(recording, road=load_road(road))
 
 
+def add_map_options(ap: argparse.ArgumentParser, what: str) -> None:
+    """--map FILE and --map-origin LAT,LON (docs/maps.md)."""
+    ap.add_argument("--map", type=Path, default=None, metavar="FILE",
+                    help=f"lane map, a Lanelet2 .osm or a SUMO .net.xml ({what}; the maps extra; docs/maps.md)")
+    ap.add_argument("--map-origin", default=None, metavar="LAT,LON",
+                    help="the origin a Lanelet2 map is projected about, in degrees (default 0,0, as the INTERACTION "
+                         "dataset's maps; a SUMO network is in its own frame)")
+
+
+def map_source(args: argparse.Namespace) -> Any:
+    """The :class:`drs_ros.maps.MapSource` of :func:`add_map_options` (``None`` without ``--map``).
+
+    Raises:
+        MapError: An origin without a map, or a malformed origin.
+    """
+    from drs_ros.maps import MapError, MapSource, parse_origin
+
+    if args.map is None:
+        if args.map_origin is not None:
+            raise MapError("--map-origin needs --map")
+        return None
+    return MapSource(args.map, parse_origin(args.map_origin) if args.map_origin else None)
+
+
 def column_overrides(items: list[str]) -> dict[str, str]:
     """Parse ``--column field=header`` items.
 

@@ -1,0 +1,81 @@
+"""Maps on the command line: drs_bag convert --map keeps a map that fits (and refuses one that does not, in one
+line), info shows it, replay uses it (or --map / --no-map), and the output bag carries the map's markers."""
+
+from __future__ import annotations
+
+import numpy as np
+import pandas as pd
+import pytest
+
+from drs_ros.bag.io import read_bag
+from drs_ros.cli.bag import main as drs_bag
+from drs_ros.maps import load_map
+from test.helpers import FIXTURES, ROOT
+
+EXAMPLE = FIXTURES / "maps" / "lanelet2_example" / "mapping_example.osm"
+ORIGIN = "49.0,8.4"
+INTERSECTION = ROOT / "scenarios" / "intersection"
+
+
+@pytest.fixture(scope="module")
+def example_scene(tmp_path_factory):
+    """A scene CSV of cars driving 10 frames along the middle of the example map's first 40 lanes."""
+    lm = load_map(EXAMPLE, (49.0, 8.4))
+    rows = []
+    for k in range(40):
+        centre, s = lm.centreline(k)
+        mid = len(s) // 2
+        heading = float(np.arctan2(*(centre[mid + 1] - centre[mid])[::-1]))
+        for step in range(10):
+            rows.append((step * 0.1, k + 1, centre[mid, 0], centre[mid, 1], heading, 0.0, 0.0, 4.5, 1.8, -1, 1))
+    path = tmp_path_factory.mktemp("scene") / "tracks.csv"
+    pd.DataFrame(rows, columns=["t", "id", "x", "y", "yaw", "v", "a", "length", "width", "lane", "cls"]).to_csv(
+        path, index=False)
+    return path
+
+
+def test_convert_keeps_a_map_that_fits_and_refuses_one_that_does_not(example_scene, tmp_path, capsys):
+    assert drs_bag(["convert", "--format", "scene", str(example_scene), "--out", str(tmp_path / "bag"),
+                    "--map", str(EXAMPLE), "--map-origin", ORIGIN]) == 0
+    assert (tmp_path / "bag" / "map.osm").read_bytes() == EXAMPLE.read_bytes()
+    with read_bag(tmp_path / "bag") as bag:
+        source = bag.map_source()
+        assert source is not None and source.origin == (49.0, 8.4)
+    capsys.readouterr()
+    assert drs_bag(["info", str(tmp_path / "bag")]) == 0
+    assert "map:       map.osm, origin 49.0,8.4: 388 lanes" in capsys.readouterr().out
+    # 1 km north: every position is off the map; nothing is written.
+    from drs_ros.cli.common import run
+
+    status = run("drs_bag", lambda argv: drs_bag(["convert", "--format", "scene", str(example_scene), "--out",
+                                                  str(tmp_path / "wrong"), "--map", str(EXAMPLE),
+                                                  "--map-origin", "49.009,8.4"]))
+    err = capsys.readouterr().err
+    assert status != 0 and "400 of 400 vehicle positions are off the map" in err and err.count("\n") == 1
+    assert not (tmp_path / "wrong").exists()
+    status = run("drs_bag", lambda argv: drs_bag(["convert", "--format", "scene", str(example_scene), "--out",
+                                                  str(tmp_path / "x"), "--map-origin", ORIGIN]))
+    assert status != 0 and "--map-origin needs --map" in capsys.readouterr().err
+
+
+def test_replay_uses_the_bags_map_or_the_one_given_or_none(tmp_path, capsys):
+    tracks = INTERSECTION / "tracks.csv.gz"
+    net = INTERSECTION / "net.net.xml"
+    assert drs_bag(["convert", "--format", "scene", str(tracks), "--out", str(tmp_path / "bag"), "--map",
+                    str(net)]) == 0
+    assert drs_bag(["replay", str(tmp_path / "bag"), "--out", str(tmp_path / "with")]) == 0
+    assert "map: " in capsys.readouterr().out
+    assert drs_bag(["replay", str(tmp_path / "bag"), "--out", str(tmp_path / "without"), "--no-map"]) == 0
+    with_map = pd.read_csv(tmp_path / "with" / "risk.csv")
+    without = pd.read_csv(tmp_path / "without" / "risk.csv")
+    assert "lane" in with_map.columns and "lane" not in without.columns
+    # The map changes where conflicts are found, not the field: the risk columns are the same.
+    pd.testing.assert_frame_equal(with_map.drop(columns="lane"), without)
+    with read_bag(tmp_path / "with") as bag:
+        maps = [msg for _, _, msg in bag.messages(["/drs/map"])]
+    assert len(maps) == 1
+    namespaces = {m.ns for m in maps[0].markers}
+    assert {"map/bounds", "map/centrelines", "map/conflicts", "map/stop_lines"} <= namespaces
+    lm = load_map(net)
+    assert sum(m.ns == "map/centrelines" for m in maps[0].markers) == lm.n_lanes
+    assert sum(m.ns == "map/conflicts" for m in maps[0].markers) == 2 * lm.n_conflicts
