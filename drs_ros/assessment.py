@@ -11,19 +11,24 @@ the output messages and keeps the counters of ``/diagnostics``. Messages are bui
 
 from __future__ import annotations
 
+import functools
 import time
 from collections import Counter, deque
 from collections.abc import Callable
 from dataclasses import dataclass, field, replace
+from pathlib import Path
 from typing import Any
 
 import numpy as np
 
 from drs_ros.conflicts import ConflictSettings, ConflictTracker
+from drs_ros.extras import MissingExtraError
+from drs_ros.maps import MAX_OFF_MAP_SHARE, LaneMap, MapError, MapSource, parse_origin
+from drs_ros.maps.frame import MapFrame, MapTracker
 from drs_ros.model import ParameterFile, Road, assess, load_parameters, load_road
 from drs_ros.model.field_map import field_grid
 from drs_ros.paths import DEFAULT_DRS_PARAMETERS, shipped
-from msg_adapters import risk_to_cloud, risk_to_markers
+from msg_adapters import lane_map_to_markers, risk_to_cloud, risk_to_markers
 from msg_adapters.conflicts import conflicts_to_message
 from msg_adapters.grid import field_to_occupancy_grid
 from msg_adapters.pacing import RateSlots
@@ -33,6 +38,8 @@ from msg_adapters.types import NS_PER_S, MessageTypes
 NODE_NAME = "risk_node"
 MIRRORED_FORMATS = ("autoware_tracked", "autoware_detected")
 LATENCY_WINDOW = 200
+# The first frames over which a lane map must fit the input (at most MAX_OFF_MAP_SHARE of the vehicles off it).
+MAP_FIT_FRAMES = 20
 # /diagnostics levels (diagnostic_msgs/DiagnosticStatus's OK and WARN).
 OK, WARN = 0, 1
 
@@ -76,6 +83,10 @@ PARAMETERS: dict[str, tuple[Any, Described]] = {
     "frame_id": ("map", _text("the only accepted input frame id; outputs keep the input header")),
     "params_file": ("", _text("DRS parameter YAML; empty: the project's default set (docs/results.md)")),
     "road_file": ("", _text("road YAML with edge/solid/dashed lines; empty: no restriction field")),
+    "map_file": ("", _text("lane map: a Lanelet2 .osm or a SUMO .net.xml (the maps extra; docs/maps.md); each "
+                           "vehicle's lane in risk, the conflicts on the map, the map on map once; empty: none",
+                           read_only=True)),
+    "map_origin": ("", _text("LAT,LON (degrees) a Lanelet2 map is projected about; empty: 0,0", read_only=True)),
     "interaction_range": (FROM_PARAMETER_FILE, _float("vehicle-vehicle interaction range (m); unset: the "
                                                       "parameter file's guards.interaction_range", 1.0, 1000.0)),
     "stale_timeout": (0.5, _float("seconds without input after which nothing is published and "
@@ -123,6 +134,7 @@ class Settings:
 
     config: ParameterFile
     road: Road | None
+    lane_map: LaneMap | None
     frame_id: str
     rate_hz: float
     stale_timeout: float
@@ -147,13 +159,30 @@ class Settings:
             raise ValueError(f"publish_mirror needs Autoware input ({' or '.join(MIRRORED_FORMATS)}), "
                              f"input_format is {p['input_format']}")
         return cls(config=_model_config(p), road=load_road(p["road_file"]) if p["road_file"] else None,
-                   frame_id=str(p["frame_id"]), rate_hz=float(p["rate_hz"]),
+                   lane_map=_lane_map(str(p["map_file"]), str(p["map_origin"])), frame_id=str(p["frame_id"]),
+                   rate_hz=float(p["rate_hz"]),
                    stale_timeout=float(p["stale_timeout"]), track_timeout=float(p["track_timeout"]),
                    max_objects=int(p["max_objects"]), publish_markers=bool(p["publish_markers"]),
                    publish_mirror=bool(p["publish_mirror"]), mirror_min_level=int(p["mirror_min_level"]),
                    min_existence_probability=float(p["min_existence_probability"]), field_map=field_map,
                    conflicts=_conflict_settings(p) if p["publish_conflicts"] else None,
                    max_conflict_objects=int(p["max_conflict_objects"]))
+
+
+@functools.lru_cache(maxsize=4)
+def _lane_map(path: str, origin: str) -> LaneMap | None:
+    """The node's lane map, loaded once (the parameters are read-only; live changes validate them again).
+
+    Raises: ValueError naming what is wrong.
+    """
+    if not path:
+        if origin:
+            raise ValueError("map_origin needs map_file")
+        return None
+    try:
+        return MapSource(Path(path), parse_origin(origin) if origin else None).load()
+    except (MapError, MissingExtraError) as exc:
+        raise ValueError(str(exc)) from None
 
 
 def _conflict_settings(p: dict[str, Any]) -> ConflictSettings:
@@ -261,12 +290,15 @@ class RiskAssessment:
         self.conflicts: ConflictTracker | None = None
         self.lost_supported = True
         self.received = 0
-        self.last_capped = self.last_withheld = 0
+        self.last_capped = self.last_withheld = self.last_off_map = 0
         self.last_input_ns = now_ns
         self._window = _Window()
         self._last_field_map_ns: int | None = None
         self._pending: InputFrame | None = None      # newest frame not yet assessed
         self._pending_message: Any = None            # ... and its message (for risk_objects)
+        self.on_map = MapTracker(settings.lane_map) if settings.lane_map is not None else None
+        self.map_state = "off" if settings.lane_map is None else f"on: {settings.lane_map.summary()}"
+        self._fit = [0, 0]      # vehicle-frames off the map, and in all, over the first MAP_FIT_FRAMES frames
         self.apply(settings)
 
     # --- parameters -----------------------------------------------------------------------------
@@ -284,7 +316,8 @@ class RiskAssessment:
             self.clock_slots = RateSlots(int(NS_PER_S / settings.rate_hz))    # node time: the tick path
         if settings.conflicts is not None and self.conflicts_available:
             if self.conflicts is None or self.conflicts.settings != settings.conflicts:
-                self.conflicts = ConflictTracker(settings.conflicts)     # new thresholds: events start afresh
+                # New thresholds: events start afresh.
+                self.conflicts = ConflictTracker(settings.conflicts, self.on_map.map if self.on_map else None)
 
     def change(self, changes: dict[str, Any]) -> Settings:
         """Validate a live change of parameters (all or nothing) and apply it.
@@ -354,7 +387,9 @@ class RiskAssessment:
         self.counters["vehicles_withheld_estimating"] += self.last_withheld
         self.counters["frames_with_capped_sources"] += int(self.last_capped > 0)
         published, frame = (risk, item.frame) if keep.all() else (risk.take(keep), item.frame.take(keep))
-        out = Outputs(risk_to_cloud(published, item.stamp_ns, s.frame_id, self.types))
+        on_map = self._on_map(frame)
+        out = Outputs(risk_to_cloud(published, item.stamp_ns, s.frame_id, self.types,
+                                    None if on_map is None else on_map.matches.lane))
         elapsed_s = time.perf_counter() - t0
         self._window.assess_ms.append(1000.0 * elapsed_s)
         self._window.objects.append(len(item.frame))
@@ -370,19 +405,52 @@ class RiskAssessment:
             rows = item.source_index[keep][published.level >= s.mirror_min_level]
             out.mirror = type(message)(header=message.header, objects=[message.objects[i] for i in rows])
         if s.conflicts is not None and self.conflicts is not None:
-            out.conflicts = self._conflicts(item, frame, published)
+            out.conflicts = self._conflicts(item, frame, published, on_map)
         if s.field_map is not None:
             out.field_map = self._field_map(item, s, s.field_map)
         return out
 
-    def _conflicts(self, item: InputFrame, frame: Any, risk: Any) -> Any:
+    def _on_map(self, frame: Any) -> MapFrame | None:
+        """The frame on the lane map (``None`` without one). Over the first :data:`MAP_FIT_FRAMES` frames the
+        vehicles off the map are counted; where more than half are, the map does not fit the input (a wrong
+        origin, another place): it is dropped, said once, and the node runs on without it."""
+        if self.on_map is None:
+            return None
+        on_map = self.on_map.update(frame.id, frame.x, frame.y, frame.yaw, frame.v, frame.width)
+        off = on_map.matches.off_map
+        self.counters["vehicle_frames_off_map"] += off
+        self.last_off_map = off
+        if self.counters["frames_assessed"] < MAP_FIT_FRAMES:
+            self._fit = [self._fit[0] + off, self._fit[1] + len(frame)]
+            if self.counters["frames_assessed"] == MAP_FIT_FRAMES - 1 and self._fit[0] > MAX_OFF_MAP_SHARE * \
+                    self._fit[1]:
+                self._drop_map(f"{self._fit[0]} of {self._fit[1]} vehicle positions of the first {MAP_FIT_FRAMES} "
+                               f"frames are off the map {self.on_map.map.source} (is map_origin right, and is it "
+                               "a map of this place?)")
+                return None
+        return on_map
+
+    def _drop_map(self, reason: str) -> None:
+        self.log.error(f"{reason}; running without the map")
+        self.on_map, self.map_state = None, f"dropped: {reason}"
+        if self.conflicts is not None:
+            self.conflicts = ConflictTracker(self.conflicts.settings)
+
+    def map_markers(self, now_ns: int) -> Any:
+        """The lane map's markers for ``map`` (published once, transient local), or ``None`` without a map."""
+        if self.settings.lane_map is None:
+            return None
+        return lane_map_to_markers(self.settings.lane_map, now_ns, self.settings.frame_id, self.types)
+
+    def _conflicts(self, item: InputFrame, frame: Any, risk: Any, on_map: MapFrame | None) -> Any:
         """The frame through the conflict tracker, as a drs_msgs/ConflictArray; a frame of more than
         ``max_conflict_objects`` objects is skipped (counted): the tracker restarts after the gap."""
         assert self.conflicts is not None
         if len(frame) > self.settings.max_conflict_objects:
             self.counters["conflict_frames_skipped"] += 1
             return None
-        tick = self.conflicts.update(item.stamp_ns / NS_PER_S, frame, risk)
+        tick = self.conflicts.update(item.stamp_ns / NS_PER_S, frame, risk,
+                                     on_map if self.conflicts.lane_map is not None else None)
         return conflicts_to_message(tick, self.conflicts.dropped, item.stamp_ns, self.settings.frame_id, self.types)
 
     def _field_map(self, item: InputFrame, s: Settings, fm: FieldMapSettings) -> Any:
@@ -423,6 +491,8 @@ class RiskAssessment:
             "max_field_sources": str(self.settings.config.guards.max_field_sources),
             "messages_lost": str(c["messages_lost"]) if self.lost_supported else "not reported by this rmw",
             "track_resets": str(self.pipeline.resets), "tracks": str(self.pipeline.estimator.n_tracks),
+            "map": self.map_state, "vehicle_frames_off_map": str(c["vehicle_frames_off_map"]),
+            "vehicles_off_map_last_frame": str(self.last_off_map),
             "last_track_reset": self.pipeline.estimator.last_reset or "none",
         }
         for reason, count in sorted(self.pipeline.rejected.items()):
@@ -441,6 +511,7 @@ class RiskAssessment:
         s = self.settings
         road = f"with {len(s.road.lines)} lines" if s.road else "none"
         levels = "/".join(f"{t:g}" for t in s.config.guards.level_thresholds)
-        return (f"{NODE_NAME}: {s.config.label} parameters ({s.config.description or 'custom'}), road {road}, "
-                f"{self.input_format} input on {topic}, {s.rate_hz:g} Hz, interaction range "
+        lane_map = f", map {s.lane_map.source} ({s.lane_map.summary()})" if s.lane_map else ""
+        return (f"{NODE_NAME}: {s.config.label} parameters ({s.config.description or 'custom'}), road "
+                f"{road}{lane_map}, {self.input_format} input on {topic}, {s.rate_hz:g} Hz, interaction range "
                 f"{s.config.guards.interaction_range:g} m, level thresholds {levels} m/s^2")

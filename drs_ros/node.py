@@ -45,7 +45,7 @@ from rclpy.event_handler import SubscriptionEventCallbacks, UnsupportedEventType
 from rclpy.lifecycle import LifecycleNode, LifecycleState, TransitionCallbackReturn
 from rclpy.node import Node
 from rclpy.parameter import Parameter
-from rclpy.qos import HistoryPolicy, QoSProfile, ReliabilityPolicy, qos_profile_sensor_data
+from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy, qos_profile_sensor_data
 from sensor_msgs.msg import PointCloud2
 from visualization_msgs.msg import MarkerArray
 
@@ -76,12 +76,16 @@ NAMESPACE = "/drs"        # the default; -r __ns:=... moves every topic below
 OBJECTS_TOPIC, RISK_TOPIC, MARKERS_TOPIC, MIRROR_TOPIC = "objects", "risk", "markers", "risk_objects"
 FIELD_MAP_TOPIC = "field_map"
 CONFLICTS_TOPIC = "conflicts"
+MAP_TOPIC = "map"
 DIAGNOSTICS_TOPIC = "/diagnostics"
 # Parameters of earlier releases that remapping replaced: name -> the topic to remap.
 REMOVED_PARAMETERS = {"input_topic": OBJECTS_TOPIC, "output_topic": RISK_TOPIC, "markers_topic": MARKERS_TOPIC}
 LOG_THROTTLE_S = 5.0
 # Outputs are reliable; the input takes the sensor-data QoS (best effort accepts every publisher).
 OUTPUT_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=10, reliability=ReliabilityPolicy.RELIABLE)
+# The lane map is published once and latched: a viewer that subscribes later (transient local) still gets it.
+MAP_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1, reliability=ReliabilityPolicy.RELIABLE,
+                     durability=DurabilityPolicy.TRANSIENT_LOCAL)
 
 
 def descriptor(default: Any, described: Described) -> ParameterDescriptor:
@@ -154,7 +158,16 @@ class _Wiring:
         self.timers.append(self.node.create_timer(1.0, self._on_diagnostics,
                                                   clock=Clock(clock_type=ClockType.STEADY_TIME)))
         self._outputs()
+        if self.assessment.settings.lane_map is not None:
+            self.publishers[MAP_TOPIC] = self.create_publisher(MarkerArray, MAP_TOPIC, MAP_QOS)
         self.node.get_logger().info(self.assessment.describe(self.subscription.topic_name))
+
+    def activate(self) -> None:
+        """Start taking input and publishing; the lane map goes out now, once (a lifecycle publisher sends
+        nothing before its node is active)."""
+        self.active = True
+        if MAP_TOPIC in self.publishers and self.assessment is not None:
+            self.publishers[MAP_TOPIC].publish(self.assessment.map_markers(self.now_ns()))
 
     def _conflicts_available(self) -> bool:
         """Whether drs_msgs is built; where not (a node installed with pip alone), it still assesses and
@@ -292,7 +305,7 @@ class RiskNode(Node):
         super().__init__(NODE_NAME, automatically_declare_parameters_from_overrides=True, **kwargs)
         self.wiring = _Wiring(self, self.create_publisher, self.destroy_publisher)
         self.wiring.start()
-        self.wiring.active = True
+        self.wiring.activate()
 
 
 class RiskLifecycleNode(LifecycleNode):
@@ -317,8 +330,9 @@ class RiskLifecycleNode(LifecycleNode):
     def on_activate(self, state: LifecycleState) -> TransitionCallbackReturn:
         if self.wiring.assessment is not None:
             self.wiring.assessment.last_input_ns = self.wiring.now_ns()    # the stale timeout counts from here
-        self.wiring.active = True
-        return super().on_activate(state)
+        result = super().on_activate(state)        # activates the lifecycle publishers
+        self.wiring.activate()
+        return result
 
     def on_deactivate(self, state: LifecycleState) -> TransitionCallbackReturn:
         self.wiring.active = False
@@ -351,6 +365,7 @@ def usage(prog: str = NODE_NAME) -> str:
         (FIELD_MAP_TOPIC, "the vehicles' field over a grid (nav_msgs/OccupancyGrid) with publish_field_map"),
         (CONFLICTS_TOPIC, "the conflict events (drs_msgs/ConflictArray) at every assessed frame, with "
                           "publish_conflicts"),
+        (MAP_TOPIC, "the lane map (visualization_msgs/MarkerArray), once, transient local, with map_file"),
         (DIAGNOSTICS_TOPIC, "diagnostic_msgs/DiagnosticArray at 1 Hz")))
     managed = ("\nA managed (lifecycle) node: configure, then activate, to start.\n" if prog == LIFECYCLE_PROG
                else "")

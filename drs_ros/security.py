@@ -46,7 +46,7 @@ NODE = "drs/risk_node"      # the node's fully qualified name (default namespace
 # The node's DDS topics in its default namespace (ROS topic /a/b is DDS topic rt/a/b; a service's request
 # and reply topics are rq/NODE/NAMERequest and rr/NODE/NAMEReply).
 PUBLISHED = ("rt/drs/risk", "rt/drs/markers", "rt/drs/risk_objects", "rt/drs/field_map", "rt/drs/conflicts",
-             "rt/diagnostics", "rt/rosout", "rt/parameter_events", f"rr/{NODE}/*Reply")
+             "rt/drs/map", "rt/diagnostics", "rt/rosout", "rt/parameter_events", f"rr/{NODE}/*Reply")
 SUBSCRIBED = ("rt/drs/objects", "rt/clock", f"rq/{NODE}/*Request")
 
 

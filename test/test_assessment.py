@@ -13,6 +13,7 @@ import pytest
 from drs_ros.assessment import FROM_PARAMETER_FILE, OK, PARAMETERS, WARN, Log, RiskAssessment
 from drs_ros.bag import read_bag, replay_bag
 from drs_ros.bag.layout import OBJECTS_TOPIC
+from drs_ros.maps import load_map
 from msg_adapters import array_to_cloud, frame_to_objects, rosbags_types
 from msg_adapters.conflicts import message_to_conflict
 from msg_adapters.pointcloud import cloud_to_array
@@ -116,3 +117,66 @@ def test_without_drs_msgs_no_conflicts_are_extracted():
     a = RiskAssessment(_values(), rosbags_types(), now_ns=0, conflicts_available=False)
     a.take(_cloud(100 * MS), 100 * MS)
     assert a.assess(100 * MS).conflicts is None and a.diagnostics(100 * MS)[2]["conflicts_open"] == "off"
+
+
+def _intersection_bag(tmp_path, seconds: float = 30.0):
+    """The first ``seconds`` of the held-out intersection scene as a bag (the scene's times + 1 s)."""
+    from dataclasses import replace
+
+    from drs_ros.bag.convert import recording_to_bag
+    from drs_ros.data.scene import read_scene_folder
+
+    recording = read_scene_folder(ROOT / "scenarios" / "intersection")
+    n = int(np.searchsorted(recording.times, recording.times[0] + seconds))
+    recording = replace(recording, times=recording.times[:n], frames=recording.frames[:n])
+    recording_to_bag(recording, tmp_path / "bag")
+    return tmp_path / "bag"
+
+
+def test_with_a_map_the_lanes_and_conflicts_equal_the_offline_replay(tmp_path):
+    lane_map = ROOT / "scenarios" / "intersection" / "net.net.xml"
+    bag = _intersection_bag(tmp_path)
+    replay_bag(bag, tmp_path / "offline", default_drs_parameters(), lane_map=load_map(lane_map))
+    offline, _ = risk_outputs(tmp_path / "offline")
+    a = RiskAssessment(_values(map_file=str(lane_map), road_file=str(bag / "road.yaml")), rosbags_types(), now_ns=0)
+    assert a.map_markers(0) is not None and "map" in a.describe("objects")
+    closed, last_open = [], []
+    with read_bag(bag) as reader:
+        for _, _, msg in reader.messages([OBJECTS_TOPIC]):
+            stamp = _stamp(msg)
+            assert a.take(msg, stamp)
+            out = a.assess(stamp)
+            points = cloud_to_array(out.risk)
+            for name in points.dtype.names:
+                np.testing.assert_array_equal(points[name], offline[stamp][name], err_msg=name)
+            closed += [message_to_conflict(c) for c in out.conflicts.closed]
+            last_open = [message_to_conflict(c) for c in out.conflicts.open]
+    assert "lane" in points.dtype.names and np.all(points["lane"] >= 0)
+    events = pd.read_csv(tmp_path / "offline" / "conflicts.csv")
+    assert sorted((c.ego_id, c.foe_id, c.t_begin) for c in closed + last_open) == \
+        sorted(zip(events.ego_id, events.foe_id, events.t_begin)) and len(events) >= 3
+    _, _, values = a.diagnostics(stamp)
+    assert values["map"].startswith("on: 22 lanes") and values["vehicle_frames_off_map"] == "0"
+
+
+def test_a_map_that_does_not_fit_is_dropped_once_and_the_node_runs_on(tmp_path):
+    # The Lanelet2 example map (Karlsruhe) under the SUMO intersection's vehicles: all off the map.
+    errors: list[str] = []
+    example = ROOT / "test" / "fixtures" / "maps" / "lanelet2_example" / "mapping_example.osm"
+    a = RiskAssessment(_values(map_file=str(example), map_origin="49.0,8.4"), rosbags_types(), now_ns=0,
+                       log=Log(error=errors.append))
+    with read_bag(_intersection_bag(tmp_path, 5.0)) as reader:
+        outs = []
+        for _, _, msg in reader.messages([OBJECTS_TOPIC]):
+            a.take(msg, _stamp(msg))
+            outs.append(a.assess(_stamp(msg)))
+    assert len(errors) == 1 and "off the map" in errors[0] and "running without the map" in errors[0]
+    assert a.on_map is None and a.conflicts is not None and a.conflicts.lane_map is None
+    assert "lane" in cloud_to_array(outs[0].risk).dtype.names
+    assert "lane" not in cloud_to_array(outs[-1].risk).dtype.names
+    _, _, values = a.diagnostics(0)
+    assert values["map"].startswith("dropped: ")
+    with pytest.raises(ValueError, match="map_origin needs map_file"):
+        RiskAssessment(_values(map_origin="49.0,8.4"), rosbags_types(), now_ns=0)
+    with pytest.raises(ValueError, match="no such map file"):
+        RiskAssessment(_values(map_file=str(tmp_path / "none.osm")), rosbags_types(), now_ns=0)

@@ -11,6 +11,7 @@ import subprocess
 import pytest
 
 from drs_ros.security import PUBLISHED, SUBSCRIBED, make_keystore, tls_client_profile, tls_server_profile
+from test.helpers import ROOT
 from test.netns import requires_netns, run_in_netns
 
 ENCLAVE = "/drs/risk_node"
@@ -72,11 +73,13 @@ def _dds(ros_topic: str) -> str:
 
 @requires_netns
 def test_permissions_grant_exactly_the_topics_the_node_uses(tmp_path):
-    # The node with every optional endpoint (markers, the Autoware mirror, the field map, conflicts, /clock), as the
-    # live graph shows it.
+    # The node with every optional endpoint (markers, the Autoware mirror, the field map, conflicts, the lane map,
+    # /clock), as the live graph shows it.
+    lane_map = ROOT / "scenarios" / "intersection" / "net.net.xml"
     res = run_in_netns(f"""
 $PY -m drs_ros.node --ros-args -p publish_markers:=true -p use_sim_time:=true -p input_format:=autoware_tracked \
-    -p publish_mirror:=true -p publish_field_map:=true -p publish_conflicts:=true > {tmp_path}/node.log 2>&1 &
+    -p publish_mirror:=true -p publish_field_map:=true -p publish_conflicts:=true -p map_file:={lane_map} \
+    > {tmp_path}/node.log 2>&1 &
 NODE=$!
 $PY -m test.ros_client '[{{"graph": "/drs/risk_node"}}]' > {tmp_path}/graph.json
 kill -INT $NODE; wait $NODE

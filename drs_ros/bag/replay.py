@@ -279,8 +279,13 @@ class _Output:
             self.summary.withheld += int((~keep).sum())
             risk, frame = risk.take(keep), frame.take(keep)
         header_frame = message_frame_id(msg) or self.frame_id
+        on_map = None
+        if self.on_map is not None:
+            on_map = self.on_map.update(frame.id, frame.x, frame.y, frame.yaw, frame.v, frame.width)
+            self.map_lanes.append(on_map.matches.lane)
         # The CDR bytes of risk_to_cloud's message, written directly (msg_adapters.cdr).
-        self.writer.write_raw(RISK_TOPIC, bag_stamp, encode_pointcloud2(risk_to_array(risk), item.stamp_ns,
+        lanes = None if on_map is None else on_map.matches.lane
+        self.writer.write_raw(RISK_TOPIC, bag_stamp, encode_pointcloud2(risk_to_array(risk, lanes), item.stamp_ns,
                                                                          header_frame))
         if self.markers:
             self.writer.write(RISK_MARKERS_TOPIC, bag_stamp,
@@ -289,10 +294,6 @@ class _Output:
             self.writer.write(MAP_TOPIC, bag_stamp, lane_map_to_markers(self.lane_map, item.stamp_ns, header_frame,
                                                                        self.types))
         self.times.append(item.stamp_ns / NS_PER_S)
-        on_map = None
-        if self.on_map is not None:
-            on_map = self.on_map.update(frame.id, frame.x, frame.y, frame.yaw, frame.v, frame.width)
-            self.map_lanes.append(on_map.matches.lane)
         if self.tracker is not None:
             tick = self.tracker.update(item.stamp_ns / NS_PER_S, frame, risk, on_map)
             self.events.extend(tick.closed)
