@@ -117,19 +117,17 @@ class MapMatcher:
     def _candidates(self, x: np.ndarray, y: np.ndarray, yaw: np.ndarray) -> _Candidates:
         """Every (vehicle, lane) within reach, projected on the lane's nearest segment, with its cost."""
         lm = self.map
-        _dist, vertex = self._tree.query(np.column_stack([x, y]), k=min(CANDIDATE_VERTICES, lm.points.shape[0]),
-                                        distance_upper_bound=self._reach + RESAMPLE_STEP_M)
+        _, vertex = self._tree.query(np.column_stack([x, y]), k=min(CANDIDATE_VERTICES, lm.points.shape[0]),
+                                     distance_upper_bound=self._reach + RESAMPLE_STEP_M)
         vertex = vertex.reshape(x.shape[0], -1)
         vehicle, column = np.nonzero(vertex < lm.points.shape[0])
         vertex = vertex[vehicle, column]
-        proj = _project(lm, vertex, x[vehicle], y[vehicle])
-        # One candidate per (vehicle, lane): its nearest projection.
-        lane = lm.point_lane[vertex]
-        order = np.lexsort((proj[3], lane, vehicle))
-        head = np.r_[True, (vehicle[order][1:] != vehicle[order][:-1]) | (lane[order][1:] != lane[order][:-1])]
-        pick = order[head] if order.size else order
-        s, offset, heading, _, seg, beyond = (p[pick] for p in proj)
-        vehicle, lane = vehicle[pick], lane[pick]
+        # One candidate per (vehicle, lane), at the lane's nearest vertex (the tree gives each vehicle's vertices
+        # nearest first, so the first of a (vehicle, lane) is it): the nearest point of a centreline resampled at
+        # RESAMPLE_STEP_M lies on a segment next to it.
+        _, pick = np.unique(vehicle.astype(np.int64) * lm.n_lanes + lm.point_lane[vertex], return_index=True)
+        vehicle, lane = vehicle[pick], lm.point_lane[vertex[pick]]
+        s, offset, heading, _, seg, beyond = _project(lm, vertex[pick], x[vehicle], y[vehicle])
         error = wrap_angle(yaw[vehicle] - heading)
         half = np.where(offset >= 0, lm.half_left[seg], lm.half_right[seg])
         ok = (np.abs(offset) <= half + self.max_offset_m) & (np.abs(error) <= self.max_heading_rad)
