@@ -36,7 +36,7 @@ import numpy as np
 
 from drs_ros.conflicts.measures import CROSSING_CLEARANCE_M, PairMeasures, pair_measures
 from drs_ros.maps import LaneMap
-from drs_ros.maps.frame import MapFrame, lateral_in_lane, vehicles_ahead
+from drs_ros.maps.frame import MapFrame, offset_in_lane, vehicles_ahead
 from drs_ros.model import VehicleFrame
 
 # A pair is on a collision course when it is on more than this share of the combinations of the two vehicles'
@@ -82,8 +82,8 @@ def _following(gap: np.ndarray, closing: np.ndarray) -> tuple[np.ndarray, np.nda
 
 def _rear_end(frame: VehicleFrame, lane_map: LaneMap, on_map: MapFrame, range_m: float, course_share: float
               ) -> PairMeasures:
-    e, f, along, share = vehicles_ahead(on_map, range_m)
-    likely = (share > course_share + 1e-9) & _on_course_sideways(frame, lane_map, on_map, e, f)
+    e, f, along, share, lane = vehicles_ahead(on_map, range_m)
+    likely = (share > course_share + 1e-9) & _on_course_sideways(frame, lane_map, on_map, e, f, lane)
     e, f, along = e[likely], f[likely], along[likely]
     angle, rel = _angle(frame, e, f)
     gap = along - 0.5 * (frame.length[e] + frame.length[f])
@@ -91,13 +91,13 @@ def _rear_end(frame: VehicleFrame, lane_map: LaneMap, on_map: MapFrame, range_m:
     return PairMeasures(e.astype(np.int64), f.astype(np.int64), angle, ttc, drac)
 
 
-def _on_course_sideways(frame: VehicleFrame, lane_map: LaneMap, on_map: MapFrame, e: np.ndarray, f: np.ndarray
-                        ) -> np.ndarray:
-    """Whether the foe ahead is in the ego's way sideways, in the ego's lane's frame: the bodies overlap
-    laterally, or the ego moves toward the foe faster than :data:`LANE_CHANGE_SPEED` and is within
+def _on_course_sideways(frame: VehicleFrame, lane_map: LaneMap, on_map: MapFrame, e: np.ndarray, f: np.ndarray,
+                        lane: np.ndarray) -> np.ndarray:
+    """Whether the foe ahead is in the ego's way sideways, in the frame of the lane it was found on: the bodies
+    overlap laterally, or the ego moves toward the foe faster than :data:`LANE_CHANGE_SPEED` and is within
     ``CROSSING_CLEARANCE_M`` of it (a lane change into its lane)."""
-    lat_f = lateral_in_lane(lane_map, on_map, e, f)
-    lat_e = on_map.matches.offset[e]
+    lat_f = offset_in_lane(lane_map, on_map, f, lane)
+    lat_e = offset_in_lane(lane_map, on_map, e, lane)
     clearance = np.abs(lat_f - lat_e) - 0.5 * (frame.width[e] + frame.width[f])
     toward = np.sign(lat_f - lat_e) * frame.v[e] * np.sin(on_map.matches.heading_error[e]) > LANE_CHANGE_SPEED
     return (clearance < 0) | ((clearance < CROSSING_CLEARANCE_M) & toward)

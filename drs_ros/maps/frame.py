@@ -85,9 +85,9 @@ def shadow_lanes(lane_map: LaneMap, matches: LaneMatches, width: np.ndarray) -> 
 def vehicles_ahead(frame: MapFrame, max_distance_m: float, nearest: bool = False) -> tuple[np.ndarray, ...]:
     """Per vehicle ``e``, the other vehicles ``f`` ahead on its paths' lanes (on a lane as their matched lane or
     their shadow) within ``max_distance_m`` between the points (``nearest``: only the nearest on each path):
-    ``(e, f, along, share)`` with ``along`` the distance from e's point to f's along the path, each (e, f) once
-    at its least distance, sorted by e, then f, and ``share`` the share of e's paths on which f is ahead (each
-    path equally likely; 1 for a vehicle in the lane e's body reaches into).
+    ``(e, f, along, share, lane)`` with ``along`` the distance from e's point to f's along the path, each (e, f)
+    once at its least distance, sorted by e, then f; ``share`` the share of e's paths on which f is ahead (each
+    path equally likely; 1 for a vehicle in the lane e's body reaches into) and ``lane`` the lane f was found on.
     A vehicle whose body reaches into a neighbouring lane also follows that lane's vehicles ahead (along its
     own heading's arc length, the lanes being side by side)."""
     m = frame.matches
@@ -111,15 +111,17 @@ def vehicles_ahead(frame: MapFrame, max_distance_m: float, nearest: bool = False
     e = np.repeat(owners, counts)
     along = np.repeat(starts, counts) + m.s[f]
     path = np.repeat(rows, counts)
+    found_on = np.repeat(lanes, counts)
     keep = (f != e) & (along > 0) & (along <= max_distance_m)
-    e, f, along, path = e[keep], f[keep], along[keep], path[keep]
+    e, f, along, path, found_on = e[keep], f[keep], along[keep], path[keep], found_on[keep]
     n_paths = np.bincount(frame.paths.vehicle, minlength=m.lane.shape[0])
     weight = np.where(path < 0, 1.0, 1.0 / np.maximum(n_paths[e], 1))
     if nearest:
         order = np.lexsort((along, path, e))
         first = order[np.r_[True, (path[order][1:] != path[order][:-1]) | (e[order][1:] != e[order][:-1])]] \
             if order.size else order
-        e, f, along, path, weight = e[first], f[first], along[first], path[first], weight[first]
+        e, f, along, path, weight, found_on = e[first], f[first], along[first], path[first], weight[first], \
+            found_on[first]
     # Each (e, f) once; its share sums the weights of the distinct paths it was found on.
     order = np.lexsort((along, path, f, e))
     distinct = np.r_[True, (e[order][1:] != e[order][:-1]) | (f[order][1:] != f[order][:-1])
@@ -131,23 +133,22 @@ def vehicles_ahead(frame: MapFrame, max_distance_m: float, nearest: bool = False
     pair_of[order_pair] = np.cumsum(head) - 1
     share = np.bincount(pair_of[order[distinct]], weights=weight[order[distinct]], minlength=int(head.sum()))
     first = order_pair[head]
-    return e[first], f[first], along[first], np.minimum(share, 1.0)
+    return e[first], f[first], along[first], np.minimum(share, 1.0), found_on[first]
 
 
-def lateral_in_lane(lane_map: LaneMap, frame: MapFrame, e: np.ndarray, f: np.ndarray) -> np.ndarray:
-    """Vehicle f's lateral offset from the centreline of vehicle e's lane (left positive): its own offset where
-    it is on e's lane or one e's lane leads to, shifted by the two half widths where it is on a neighbouring
-    lane of e's (lanes further apart: inf)."""
+def offset_in_lane(lane_map: LaneMap, frame: MapFrame, vehicle: np.ndarray, lane: np.ndarray) -> np.ndarray:
+    """Each vehicle's lateral offset from the centreline of ``lane`` (left positive): its own offset where that is
+    its lane (or one its lane leads to or comes from), shifted by the two lanes' half widths where ``lane`` is a
+    neighbour of its lane."""
     m = frame.matches
-    le, lf = m.lane[e], m.lane[f]
-    ve, vf = m.vertex[e], m.vertex[f]
-    left = lane_map.left[le] == lf
-    right = lane_map.right[le] == lf
-    shift = np.where(left, lane_map.half_left[ve] + lane_map.half_right[vf],
-                     np.where(right, -(lane_map.half_right[ve] + lane_map.half_left[vf]), 0.0))
-    beside = (lane_map.left[lf] >= 0) & ((lane_map.left[lf] == lane_map.right[le]) | (lane_map.right[lf] ==
-                                                                                      lane_map.left[le]))
-    return np.where(~left & ~right & beside & (lf != le), np.inf, m.offset[f] + shift)
+    own = m.lane[vehicle]
+    at = m.vertex[vehicle]
+    to_left = lane_map.left[own] == lane           # lane is left of the vehicle's: its centre is further left
+    to_right = lane_map.right[own] == lane
+    mean_left, mean_right = lane_map.mean_half_widths
+    shift = np.where(to_left, -(lane_map.half_left[at] + mean_right[lane]),
+                     np.where(to_right, lane_map.half_right[at] + mean_left[lane], 0.0))
+    return m.offset[vehicle] + shift
 
 
 def _occupancy(lane: np.ndarray, shadow: np.ndarray) -> tuple[np.ndarray, np.ndarray]:

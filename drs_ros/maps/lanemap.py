@@ -7,6 +7,7 @@ whose arrays every per-frame query (matching, paths, conflict areas) reads witho
 
 from __future__ import annotations
 
+import functools
 from collections.abc import Sequence
 from dataclasses import dataclass, field
 
@@ -116,6 +117,13 @@ class LaneMap:
     stop_kind: np.ndarray
     bounds: tuple[tuple[str, np.ndarray], ...]
     report: tuple[str, ...] = field(default=())
+
+    @functools.cached_property
+    def mean_half_widths(self) -> tuple[np.ndarray, np.ndarray]:
+        """Each lane's mean left and right half width (over its centreline's vertices)."""
+        count = np.bincount(self.point_lane, minlength=self.n_lanes)
+        return (np.bincount(self.point_lane, self.half_left, self.n_lanes) / count,
+                np.bincount(self.point_lane, self.half_right, self.n_lanes) / count)
 
     @property
     def n_lanes(self) -> int:
