@@ -36,7 +36,7 @@ run: $(STAMP)
 	$(BIN)/python -m drs_ros.cli.demo --bag bags/sumo_highway --out $(OUT)/risk_live --rate 5 --force
 
 test: $(STAMP)
-	$(BIN)/python -m pytest -q -n auto --dist worksteal test
+	$(BIN)/python -m pytest -q -n auto --dist worksteal --durations=25 test
 
 lint: $(STAMP)
 	$(BIN)/ruff check .

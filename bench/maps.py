@@ -40,9 +40,8 @@ MAPS = {"lanelet2_example": (ROOT / "test" / "fixtures" / "maps" / "lanelet2_exa
         "intersection": (ROOT / "scenarios" / "intersection" / "net.net.xml", None)}
 
 
-def vehicles_on(lane_map: LaneMap, n: int, rng: np.random.Generator) -> tuple[np.ndarray, np.ndarray, np.ndarray,
-                                                                              np.ndarray, np.ndarray]:
-    """n vehicles: lane, arc length, and the position and heading there."""
+def vehicles_on(lane_map: LaneMap, n: int, rng: np.random.Generator) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """n vehicles at random points of random lanes: their positions and the lanes' headings there."""
     lanes = rng.integers(0, lane_map.n_lanes, n)
     s = rng.uniform(0.0, 1.0, n) * lane_map.length[lanes]
     xy, heading = np.zeros((n, 2)), np.zeros(n)
@@ -50,7 +49,7 @@ def vehicles_on(lane_map: LaneMap, n: int, rng: np.random.Generator) -> tuple[np
         sel = lanes == k
         centre, arc = lane_map.centreline(int(k))
         xy[sel], heading[sel] = point_at(centre, arc, s[sel])
-    return lanes, s, xy[:, 0], xy[:, 1], heading
+    return xy[:, 0], xy[:, 1], heading
 
 
 def _ms(fn, repeat: int) -> float:
@@ -63,7 +62,7 @@ def _ms(fn, repeat: int) -> float:
 
 
 def measure(lane_map: LaneMap, n: int, frames: int, rng: np.random.Generator) -> dict[str, float]:
-    lanes, s, x, y, yaw = vehicles_on(lane_map, n, rng)
+    x, y, yaw = vehicles_on(lane_map, n, rng)
     ids = np.arange(n)
     v = rng.uniform(5.0, 15.0, n)
     tracker = MapTracker(lane_map)

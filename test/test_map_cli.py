@@ -59,7 +59,10 @@ def test_convert_keeps_a_map_that_fits_and_refuses_one_that_does_not(example_sce
 
 
 def test_replay_uses_the_bags_map_or_the_one_given_or_none(tmp_path, capsys):
-    tracks = INTERSECTION / "tracks.csv.gz"
+    # The scene's first 60 s.
+    scene = pd.read_csv(INTERSECTION / "tracks.csv.gz")
+    tracks = tmp_path / "tracks.csv"
+    scene[scene.t < 60.0].to_csv(tracks, index=False)
     net = INTERSECTION / "net.net.xml"
     assert drs_bag(["convert", "--format", "scene", str(tracks), "--out", str(tmp_path / "bag"), "--map",
                     str(net)]) == 0
