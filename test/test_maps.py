@@ -55,12 +55,12 @@ def test_lanelet2_example_has_the_wheels_lanes_successors_neighbours_and_conflic
                    if lane_key(c) in passable and lane_key(c) != key}
     ours = {tuple(sorted((example_map.ids[a], example_map.ids[b]))) for a, b in example_map.conflict_lanes}
     assert ours <= graph_pairs
-    # What is left out is said in one line with the count: relations whose lanes a car on either centreline
-    # never touches.
-    dropped = len(graph_pairs) - len(ours)
-    notes = example_map.report
-    assert any(note.startswith(f"{dropped} conflict relation(s) between lanes whose") for note in notes), notes
-    assert len(ours) >= 0.9 * len(graph_pairs)
+    # What is left out is said in one line each with the count: pairs that leave one lanelet (a fork: following,
+    # not a conflict), and relations whose lanes' car corridors never touch.
+    counts = [int(note.split()[0]) for note in example_map.report
+              if "leave one lanelet" in note or "corridors do not overlap" in note]
+    assert len(counts) == 2 and sum(counts) == len(graph_pairs) - len(ours), example_map.report
+    assert len(ours) >= 0.8 * len(graph_pairs)
 
 
 def test_lanelet2_stop_lines_come_from_the_regulatory_elements(example_map):
@@ -96,6 +96,45 @@ def test_sumo_network_lanes_links_and_right_of_way(intersection):
              if c.getState() == "m" and not c.getFromLane().getID().startswith(":")}
     assert {intersection.ids[k] for k in intersection.stop_lane} == minor
     assert np.all(intersection.stop_s == 0.0)
+
+
+def _lane_pairing(a, b) -> list[int]:
+    """For each lane of map a, the lane of map b with the nearest centreline middle that runs the same way."""
+    def middles(m):
+        out = []
+        for k in range(m.n_lanes):
+            centre, _ = m.centreline(k)
+            out.append(np.r_[centre[len(centre) // 2], centre[-1] - centre[0]])
+        return np.array(out)
+
+    ma, mb = middles(a), middles(b)
+    return [int(np.argmin(np.hypot(*(mb[:, :2] - ma[k, :2]).T) + 1e3 * (mb[:, 2:] @ ma[k, 2:] < 0)))
+            for k in range(a.n_lanes)]
+
+
+@pytest.mark.parametrize("scene", ["intersection", "intersection_krauss", "merge_w99"])
+def test_a_lanelet2_map_written_from_a_sumo_network_reads_back_as_the_same_road(scene, tmp_path):
+    from drs_ros.maps.lanelet2_writer import write_lanelet2
+
+    sumo = load_map(ROOT / "scenarios" / scene / "net.net.xml")
+    write_lanelet2(sumo, tmp_path / "map.osm")
+    osm = load_map(tmp_path / "map.osm")              # through the wheel's routing graph
+    pair = _lane_pairing(sumo, osm)
+    assert sorted(pair) == list(range(osm.n_lanes)) and osm.n_lanes == sumo.n_lanes
+    for k in range(sumo.n_lanes):
+        assert {pair[j] for j in sumo.successors(k)} == set(osm.successors(pair[k]).tolist())
+        for side in ("left", "right"):
+            mine, theirs = getattr(sumo, side)[k], getattr(osm, side)[pair[k]]
+            assert theirs == (pair[mine] if mine >= 0 else -1), (sumo.ids[k], side)
+    yields = {}
+    for (x, y), v, s in zip(osm.conflict_lanes, osm.conflict_yields, osm.conflict_s, strict=True):
+        yields[(x, y)], yields[(y, x)] = (tuple(v), s), (tuple(v[::-1]), s[::-1])
+    for (x, y), v, s in zip(sumo.conflict_lanes, sumo.conflict_yields, sumo.conflict_s, strict=True):
+        theirs_v, theirs_s = yields[(pair[x], pair[y])]
+        assert theirs_v == tuple(v)
+        np.testing.assert_allclose(theirs_s, s, atol=1.5)     # bounds snapped at the joints by up to 1 m
+    # Lanelet2 finds a few more areas where two junction lanes' corridors just touch after the snapping.
+    assert sumo.n_conflicts <= osm.n_conflicts <= sumo.n_conflicts + 2
 
 
 def _straight(lane_id: str, start, end, width: float = 4.0, successors=(), **kw) -> LaneSpec:

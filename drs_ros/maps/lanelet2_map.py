@@ -69,7 +69,7 @@ def load_lanelet2(path: str | Path, origin: tuple[float, float] = (0.0, 0.0), fr
     lanes = [_lane(ll, graph, any(c.split(":")[0] != str(ll.id) for c in conflicting[lane_key(ll)]))
              for ll in lanelets]
     successors = {lane_key(ll): [lane_key(f) for f in graph.following(ll)] for ll in lanelets}
-    conflicts = _conflicts(lanelets, conflicting, successors)
+    conflicts = _conflicts(lanelets, conflicting, successors, report)
     return compile_map(lanes, conflicts, _stop_lines(lanelets), source, frame_id, report)
 
 
@@ -122,14 +122,21 @@ def _governed(lanelets: list[Any], successors: dict[str, list[str]]
             [_downstream(s, successors) for s in all_way.values()], _downstream(lights, successors))
 
 
-def _conflicts(lanelets: list[Any], conflicting: dict[str, list[str]], successors: dict[str, list[str]]
-               ) -> list[ConflictSpec]:
+def _conflicts(lanelets: list[Any], conflicting: dict[str, list[str]], successors: dict[str, list[str]],
+               report: list[str]) -> list[ConflictSpec]:
+    """The conflict relations with who yields. Lanelets that leave one lanelet (a fork) overlap where they part,
+    and the routing graph calls them conflicting; a vehicle on one follows one on the other until they part, so
+    they are no conflict area here (counted in ``report``)."""
     rows, all_way, lights = _governed(lanelets, successors)
     # The graph's relation is not always symmetric: a pair either side names is a conflict.
     pairs = sorted({(min(a, b), max(a, b)) for a, others in conflicting.items() for b in others
                     if b in conflicting and b != a})
+    forks = {(min(a, b), max(a, b)) for nxt in successors.values() for a in nxt for b in nxt if a != b}
+    if pairs_forking := [p for p in pairs if p in forks]:
+        report.append(f"{len(pairs_forking)} conflicting pair(s) leave one lanelet (a fork): following, not "
+                      "conflict areas")
     out = []
-    for a, b in pairs:
+    for a, b in (p for p in pairs if p not in forks):
         a_yields = any(a in y and b in r for y, r in rows) or any(a in s and b in s for s in all_way)
         b_yields = any(b in y and a in r for y, r in rows) or any(a in s and b in s for s in all_way)
         out.append(ConflictSpec(a, b, a_yields, b_yields, a in lights or b in lights))

@@ -22,6 +22,8 @@ from drs_ros.maps.errors import MapError
 LINE_TYPES = ("virtual", "dashed", "solid", "edge")
 # What governs the end of a lane into a junction. Traffic lights are a flag: the map knows no signal state.
 STOP_KINDS = ("yield", "stop", "all_way_stop", "traffic_light")
+# Two lanes' bounds whose points all agree to within this (m) are one bound (a line both share).
+SAME_BOUND_M = 0.05
 # Lanes are numbered in a vehicle frame's int16 lane column.
 MAX_LANES = 32767
 # Centrelines are resampled to this spacing (m) so that matching finds a lane from its nearest vertex.
@@ -80,7 +82,9 @@ class LaneMap:
     """A compiled map. Lanes are numbered 0..L-1 (``ids`` holds the map's own ids); centrelines are stored
     resampled and concatenated, lane ``k``'s vertices being ``points[offsets[k]:offsets[k + 1]]``; relations
     are CSR tables (``succ[succ_offsets[k]:succ_offsets[k + 1]]``). Each conflict area is stored once
-    (``conflict_*``) and once per side in ``side_*``, ordered by lane, so that a lane's areas are a slice."""
+    (``conflict_*``) and once per side in ``side_*``, ordered by lane, so that a lane's areas are a slice. Lane
+    bounds are stored once each in ``bounds`` (line type, points in the driving direction of the lane that came
+    first); ``left_bound[k]`` and ``right_bound[k]`` index lane k's."""
 
     source: str
     frame_id: str
@@ -116,6 +120,8 @@ class LaneMap:
     stop_s: np.ndarray
     stop_kind: np.ndarray
     bounds: tuple[tuple[str, np.ndarray], ...]
+    left_bound: np.ndarray
+    right_bound: np.ndarray
     report: tuple[str, ...] = field(default=())
 
     @functools.cached_property
@@ -195,7 +201,7 @@ def compile_map(lanes: Sequence[LaneSpec], conflicts: Sequence[ConflictSpec], st
     notes += _dead_ends(ids, relations["succ_offsets"])
     stop_arrays = _compile_stops(stops, index, centrelines, source)
     return LaneMap(source=source, frame_id=frame_id, ids=ids, **geometry_arrays, **relations, **conflict_arrays,
-                   **stop_arrays, bounds=_unique_bounds(lanes), report=tuple(notes))
+                   **stop_arrays, **_unique_bounds(lanes), report=tuple(notes))
 
 
 def _checked_line(points: np.ndarray, source: str, what: str) -> np.ndarray:
@@ -376,15 +382,24 @@ def _dead_ends(ids: tuple[str, ...], succ_offsets: np.ndarray) -> list[str]:
             f"{', '.join(ids[k] for k in dead[:3])})"]
 
 
-def _unique_bounds(lanes: Sequence[LaneSpec]) -> tuple[tuple[str, np.ndarray], ...]:
-    """Every lane bound once: neighbouring lanes often share one (in either direction)."""
-    seen, out = set(), []
-    for lane in lanes:
-        for kind, pts in ((lane.left_type, lane.left), (lane.right_type, lane.right)):
+def _same_line(a: np.ndarray, b: np.ndarray) -> bool:
+    """Whether two polylines of as many points are one line, in either direction, to within SAME_BOUND_M."""
+    return min(float(np.abs(a - b).max()), float(np.abs(a[::-1] - b).max())) < SAME_BOUND_M
+
+
+def _unique_bounds(lanes: Sequence[LaneSpec]) -> dict:
+    """Every lane bound once (neighbouring lanes often share one, in either direction: the same points to within
+    :data:`SAME_BOUND_M`), and each lane's left and right bound as an index into them."""
+    by_count: dict[int, list[int]] = {}
+    out: list[tuple[str, np.ndarray]] = []
+    index = np.zeros((len(lanes), 2), dtype=np.int32)
+    for k, lane in enumerate(lanes):
+        for side, (kind, pts) in enumerate(((lane.left_type, lane.left), (lane.right_type, lane.right))):
             pts = np.asarray(pts, dtype=np.float64)
-            ends = tuple(sorted([tuple(np.round(pts[0], 2)), tuple(np.round(pts[-1], 2))]))
-            key = (*ends, pts.shape[0])
-            if key not in seen:
-                seen.add(key)
+            same = [b for b in by_count.get(pts.shape[0], []) if _same_line(out[b][1], pts)]
+            if not same:
+                same = [len(out)]
+                by_count.setdefault(pts.shape[0], []).append(len(out))
                 out.append((kind, pts))
-    return tuple(out)
+            index[k, side] = same[0]
+    return {"bounds": tuple(out), "left_bound": index[:, 0].copy(), "right_bound": index[:, 1].copy()}

@@ -69,8 +69,8 @@ def _lane(lane: Any, known: set[str], opposite: bool) -> LaneSpec:
     internal = edge.getFunction() == "internal"
     index, count = lane.getIndex(), len(edge.getLanes())
     siblings = [ln.getID() for ln in edge.getLanes()]
-    left = siblings[index + 1] if index + 1 < count and siblings[index + 1] in known and not internal else None
-    right = siblings[index - 1] if index > 0 and siblings[index - 1] in known and not internal else None
+    left = siblings[index + 1] if index + 1 < count and siblings[index + 1] in known else None
+    right = siblings[index - 1] if index > 0 and siblings[index - 1] in known else None
     outer_left = "solid" if opposite else "edge"
     return LaneSpec(
         id=lane.getID(), centreline=shape,
@@ -80,7 +80,9 @@ def _lane(lane: Any, known: set[str], opposite: bool) -> LaneSpec:
         right_type="virtual" if internal else ("dashed" if right else "edge"),
         internal=internal,
         successors=tuple(dict.fromkeys(s for c in lane.getOutgoing() if (s := _successor(c)) in known)),
-        left_neighbour=left, right_neighbour=right, change_left=left is not None, change_right=right is not None)
+        # Lanes of one junction edge lie side by side, but SUMO changes no lane inside a junction.
+        left_neighbour=left, right_neighbour=right, change_left=left is not None and not internal,
+        change_right=right is not None and not internal)
 
 
 def _links(node: Any, known: set[str]) -> list[tuple[int, Any, list[str]]]:
