@@ -45,7 +45,7 @@ from drs_ros.paths import DEFAULT_DRS_PARAMETERS, shipped
 
 ROOT = Path(__file__).resolve().parents[1]
 SCENES = ("highway_eidm_sl2015", "highway_krauss_dense", "highway_w99", "merge", "merge_w99", "intersection",
-          "intersection_krauss")
+          "intersection_krauss", "intersection_allway")
 
 
 def scene_folder(name: str, work: Path, committed: bool) -> Path:

@@ -180,16 +180,16 @@ _scene(Scene(
     car_model="W99", truck_model="W99", lane_change_model="LC2013", warmup_s=60.0, record_s=180.0, seed=2206))
 
 
-def _junction(major_lanes: int, major_speed: float, through: tuple[float, float], turns: tuple[float, float]
-              ) -> dict:
-    """A four-arm priority junction at the origin, 250 m arms, a major road east-west and a 1-lane 50 km/h minor
-    road north-south: per approach a through flow and two turning flows (veh/h: ``through`` and ``turns`` for
-    (major, minor))."""
+def _junction(major_lanes: int, major_speed: float, through: tuple[float, float], turns: tuple[float, float],
+              junction: str = "priority") -> dict:
+    """A four-arm junction at the origin (SUMO junction type ``junction``: a priority junction, or an all-way
+    stop), 250 m arms, a major road east-west and a 1-lane 50 km/h minor road north-south: per approach a
+    through flow and two turning flows (veh/h: ``through`` and ``turns`` for (major, minor))."""
     major = (("WC", "W", "C"), ("CE", "C", "E"), ("EC", "E", "C"), ("CW", "C", "W"))
     minor = (("NC", "N", "C"), ("CS", "C", "S"), ("SC", "S", "C"), ("CN", "C", "N"))
     movements = (("WC", ("CE", "CN", "CS"), 0), ("EC", ("CW", "CS", "CN"), 0), ("NC", ("CS", "CE", "CW"), 1),
                  ("SC", ("CN", "CW", "CE"), 1))
-    return {"nodes": (("C", 0.0, 0.0, "priority"), ("N", 0.0, 250.0, "priority"), ("S", 0.0, -250.0, "priority"),
+    return {"nodes": (("C", 0.0, 0.0, junction), ("N", 0.0, 250.0, "priority"), ("S", 0.0, -250.0, "priority"),
                       ("E", 250.0, 0.0, "priority"), ("W", -250.0, 0.0, "priority")),
             "edges": (*((e, a, b, major_lanes, major_speed, 2) for e, a, b in major),
                       *((e, a, b, 1, 13.89, 1) for e, a, b in minor)),
@@ -217,6 +217,14 @@ _scene(Scene(
     **_junction(1, 13.89, (380.0, 160.0), (70.0, 60.0)),
     car_model="IDM", truck_model="IDM", lane_change_model="LC2013", warmup_s=60.0, record_s=480.0, seed=2205,
     junction_minor_gap_s=0.6, impatience=1.0))
+
+_scene(Scene(
+    name="intersection_allway", family="intersection_allway",
+    description="Four-arm all-way stop (every approach stops, first come first served), one lane per direction, "
+                "50 km/h; IDM cars, crossing and turning traffic (held out of every fit)",
+    **_junction(1, 13.89, (220.0, 160.0), (60.0, 50.0), junction="allway_stop"),
+    car_model="IDM", truck_model="IDM", lane_change_model="LC2013", warmup_s=60.0, record_s=360.0, seed=2208,
+    junction_minor_gap_s=0.6))
 
 
 # ---------------------------------------------------------------------------------------------------------

@@ -18,7 +18,7 @@ from test.helpers import ROOT
 
 SCENES = ROOT / "scenarios"
 NAMES = sorted(p.parent.name for p in SCENES.glob("*/meta.json"))
-INTERSECTIONS = ("intersection", "intersection_krauss")
+INTERSECTIONS = ("intersection", "intersection_allway", "intersection_krauss")
 
 
 def test_every_generated_scene_is_committed():

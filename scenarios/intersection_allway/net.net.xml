@@ -1,0 +1,114 @@
+<?xml version="1.0" encoding="UTF-8"?>
+
+<net version="1.20" junctionCornerDetail="5" limitTurnSpeed="5.50" xmlns:xsi="http://www.w3.org/2001/XMLSchema-instance" xsi:noNamespaceSchemaLocation="http://sumo.dlr.de/xsd/net_file.xsd">
+
+    <location netOffset="0.00,0.00" convBoundary="-250.00,-250.00,250.00,250.00" origBoundary="-250.00,-250.00,250.00,250.00" projParameter="!"/>
+
+    <edge id=":C_0" function="internal">
+        <lane id=":C_0_0" index="0" speed="6.71" length="9.47" width="3.75" shape="-1.88,7.75 -2.24,5.18 -3.34,3.34 -5.18,2.24 -7.75,1.88"/>
+    </edge>
+    <edge id=":C_1" function="internal">
+        <lane id=":C_1_0" index="0" speed="13.89" length="15.50" width="3.75" shape="-1.88,7.75 -1.88,-7.75"/>
+    </edge>
+    <edge id=":C_2" function="internal">
+        <lane id=":C_2_0" index="0" speed="8.18" length="14.70" width="3.75" shape="-1.88,7.75 -1.01,4.33 1.24,1.24 4.33,-1.01 7.75,-1.88"/>
+    </edge>
+    <edge id=":C_3" function="internal">
+        <lane id=":C_3_0" index="0" speed="6.71" length="9.47" width="3.75" shape="7.75,1.88 5.18,2.24 3.34,3.34 2.24,5.18 1.88,7.75"/>
+    </edge>
+    <edge id=":C_4" function="internal">
+        <lane id=":C_4_0" index="0" speed="13.89" length="15.50" width="3.75" shape="7.75,1.88 -7.75,1.88"/>
+    </edge>
+    <edge id=":C_5" function="internal">
+        <lane id=":C_5_0" index="0" speed="8.18" length="14.70" width="3.75" shape="7.75,1.88 4.33,1.01 1.24,-1.24 -1.01,-4.33 -1.88,-7.75"/>
+    </edge>
+    <edge id=":C_6" function="internal">
+        <lane id=":C_6_0" index="0" speed="6.71" length="9.47" width="3.75" shape="1.88,-7.75 2.24,-5.18 3.34,-3.34 5.18,-2.24 7.75,-1.88"/>
+    </edge>
+    <edge id=":C_7" function="internal">
+        <lane id=":C_7_0" index="0" speed="13.89" length="15.50" width="3.75" shape="1.88,-7.75 1.88,7.75"/>
+    </edge>
+    <edge id=":C_8" function="internal">
+        <lane id=":C_8_0" index="0" speed="8.18" length="14.70" width="3.75" shape="1.88,-7.75 1.01,-4.33 -1.24,-1.24 -4.33,1.01 -7.75,1.88"/>
+    </edge>
+    <edge id=":C_9" function="internal">
+        <lane id=":C_9_0" index="0" speed="6.71" length="9.47" width="3.75" shape="-7.75,-1.88 -5.18,-2.24 -3.34,-3.34 -2.24,-5.18 -1.88,-7.75"/>
+    </edge>
+    <edge id=":C_10" function="internal">
+        <lane id=":C_10_0" index="0" speed="13.89" length="15.50" width="3.75" shape="-7.75,-1.88 7.75,-1.88"/>
+    </edge>
+    <edge id=":C_11" function="internal">
+        <lane id=":C_11_0" index="0" speed="8.18" length="14.70" width="3.75" shape="-7.75,-1.88 -4.33,-1.01 -1.24,1.24 1.01,4.33 1.88,7.75"/>
+    </edge>
+
+    <edge id="CE" from="C" to="E" priority="2">
+        <lane id="CE_0" index="0" speed="13.89" length="242.25" width="3.75" shape="7.75,-1.88 250.00,-1.88"/>
+    </edge>
+    <edge id="CN" from="C" to="N" priority="1">
+        <lane id="CN_0" index="0" speed="13.89" length="242.25" width="3.75" shape="1.88,7.75 1.88,250.00"/>
+    </edge>
+    <edge id="CS" from="C" to="S" priority="1">
+        <lane id="CS_0" index="0" speed="13.89" length="242.25" width="3.75" shape="-1.88,-7.75 -1.88,-250.00"/>
+    </edge>
+    <edge id="CW" from="C" to="W" priority="2">
+        <lane id="CW_0" index="0" speed="13.89" length="242.25" width="3.75" shape="-7.75,1.88 -250.00,1.88"/>
+    </edge>
+    <edge id="EC" from="E" to="C" priority="2">
+        <lane id="EC_0" index="0" speed="13.89" length="242.25" width="3.75" shape="250.00,1.88 7.75,1.88"/>
+    </edge>
+    <edge id="NC" from="N" to="C" priority="1">
+        <lane id="NC_0" index="0" speed="13.89" length="242.25" width="3.75" shape="-1.88,250.00 -1.88,7.75"/>
+    </edge>
+    <edge id="SC" from="S" to="C" priority="1">
+        <lane id="SC_0" index="0" speed="13.89" length="242.25" width="3.75" shape="1.88,-250.00 1.88,-7.75"/>
+    </edge>
+    <edge id="WC" from="W" to="C" priority="2">
+        <lane id="WC_0" index="0" speed="13.89" length="242.25" width="3.75" shape="-250.00,-1.88 -7.75,-1.88"/>
+    </edge>
+
+    <junction id="C" type="allway_stop" x="0.00" y="0.00" incLanes="NC_0 EC_0 SC_0 WC_0" intLanes=":C_0_0 :C_1_0 :C_2_0 :C_3_0 :C_4_0 :C_5_0 :C_6_0 :C_7_0 :C_8_0 :C_9_0 :C_10_0 :C_11_0" shape="-3.75,7.75 3.75,7.75 4.19,5.53 4.75,4.75 5.53,4.19 6.53,3.86 7.75,3.75 7.75,-3.75 5.53,-4.19 4.75,-4.75 4.19,-5.53 3.86,-6.53 3.75,-7.75 -3.75,-7.75 -4.19,-5.53 -4.75,-4.75 -5.53,-4.19 -6.53,-3.86 -7.75,-3.75 -7.75,3.75 -5.53,4.19 -4.75,4.75 -4.19,5.53 -3.86,6.53">
+        <request index="0"  response="000100010000" foes="000100010000" cont="0"/>
+        <request index="1"  response="111100110000" foes="111100110000" cont="0"/>
+        <request index="2"  response="110011110000" foes="110011110000" cont="0"/>
+        <request index="3"  response="100010000000" foes="100010000000" cont="0"/>
+        <request index="4"  response="100110000111" foes="100110000111" cont="0"/>
+        <request index="5"  response="011110000110" foes="011110000110" cont="0"/>
+        <request index="6"  response="010000000100" foes="010000000100" cont="0"/>
+        <request index="7"  response="110000111100" foes="110000111100" cont="0"/>
+        <request index="8"  response="110000110011" foes="110000110011" cont="0"/>
+        <request index="9"  response="000000100010" foes="000000100010" cont="0"/>
+        <request index="10" response="000111100110" foes="000111100110" cont="0"/>
+        <request index="11" response="000110011110" foes="000110011110" cont="0"/>
+    </junction>
+    <junction id="E" type="dead_end" x="250.00" y="0.00" incLanes="CE_0" intLanes="" shape="250.00,0.00 250.00,-3.75 250.00,0.00"/>
+    <junction id="N" type="dead_end" x="0.00" y="250.00" incLanes="CN_0" intLanes="" shape="0.00,250.00 3.75,250.00 0.00,250.00"/>
+    <junction id="S" type="dead_end" x="0.00" y="-250.00" incLanes="CS_0" intLanes="" shape="0.00,-250.00 -3.75,-250.00 0.00,-250.00"/>
+    <junction id="W" type="dead_end" x="-250.00" y="0.00" incLanes="CW_0" intLanes="" shape="-250.00,0.00 -250.00,3.75 -250.00,0.00"/>
+
+    <connection from="EC" to="CN" fromLane="0" toLane="0" via=":C_3_0" dir="r" state="w"/>
+    <connection from="EC" to="CW" fromLane="0" toLane="0" via=":C_4_0" dir="s" state="w"/>
+    <connection from="EC" to="CS" fromLane="0" toLane="0" via=":C_5_0" dir="l" state="w"/>
+    <connection from="NC" to="CW" fromLane="0" toLane="0" via=":C_0_0" dir="r" state="w"/>
+    <connection from="NC" to="CS" fromLane="0" toLane="0" via=":C_1_0" dir="s" state="w"/>
+    <connection from="NC" to="CE" fromLane="0" toLane="0" via=":C_2_0" dir="l" state="w"/>
+    <connection from="SC" to="CE" fromLane="0" toLane="0" via=":C_6_0" dir="r" state="w"/>
+    <connection from="SC" to="CN" fromLane="0" toLane="0" via=":C_7_0" dir="s" state="w"/>
+    <connection from="SC" to="CW" fromLane="0" toLane="0" via=":C_8_0" dir="l" state="w"/>
+    <connection from="WC" to="CS" fromLane="0" toLane="0" via=":C_9_0" dir="r" state="w"/>
+    <connection from="WC" to="CE" fromLane="0" toLane="0" via=":C_10_0" dir="s" state="w"/>
+    <connection from="WC" to="CN" fromLane="0" toLane="0" via=":C_11_0" dir="l" state="w"/>
+
+    <connection from=":C_0" to="CW" fromLane="0" toLane="0" dir="r" state="M"/>
+    <connection from=":C_1" to="CS" fromLane="0" toLane="0" dir="s" state="M"/>
+    <connection from=":C_2" to="CE" fromLane="0" toLane="0" dir="l" state="M"/>
+    <connection from=":C_3" to="CN" fromLane="0" toLane="0" dir="r" state="M"/>
+    <connection from=":C_4" to="CW" fromLane="0" toLane="0" dir="s" state="M"/>
+    <connection from=":C_5" to="CS" fromLane="0" toLane="0" dir="l" state="M"/>
+    <connection from=":C_6" to="CE" fromLane="0" toLane="0" dir="r" state="M"/>
+    <connection from=":C_7" to="CN" fromLane="0" toLane="0" dir="s" state="M"/>
+    <connection from=":C_8" to="CW" fromLane="0" toLane="0" dir="l" state="M"/>
+    <connection from=":C_9" to="CS" fromLane="0" toLane="0" dir="r" state="M"/>
+    <connection from=":C_10" to="CE" fromLane="0" toLane="0" dir="s" state="M"/>
+    <connection from=":C_11" to="CN" fromLane="0" toLane="0" dir="l" state="M"/>
+
+</net>
