@@ -43,7 +43,9 @@ def test_convert_keeps_a_map_that_fits_and_refuses_one_that_does_not(example_sce
         assert source is not None and source.origin == (49.0, 8.4)
     capsys.readouterr()
     assert drs_bag(["info", str(tmp_path / "bag")]) == 0
-    assert "map:       map.osm, origin 49.0,8.4: 388 lanes" in capsys.readouterr().out
+    shown = capsys.readouterr().out
+    assert "map:       map.osm, origin 49.0,8.4: 388 lanes" in shown
+    assert "map note:  19 conflicting pair(s) leave one lanelet (a fork)" in shown
     # 1 km north: every position is off the map; nothing is written.
     from drs_ros.cli.common import run
 

@@ -117,7 +117,8 @@ def _map_info(bag: Any) -> dict[str, Any]:
         return {}
     out: dict[str, Any] = {"map": source.path.name, "map_origin": source.origin_text() or None}
     try:
-        out["map_summary"] = source.load().summary()
+        lane_map = source.load()
+        out["map_summary"], out["map_notes"] = lane_map.summary(), list(lane_map.report)
     except (MapError, MissingExtraError) as exc:
         out["map_summary"] = f"does not load: {exc}"
     return out
@@ -135,6 +136,7 @@ def format_info(info: dict[str, Any]) -> str:
     if info.get("map"):
         origin = f", origin {info['map_origin']}" if info.get("map_origin") else ""
         lines.append(f"map:       {info['map']}{origin}: {info['map_summary']}")
+        lines.extend(f"map note:  {note}" for note in info.get("map_notes", []))
     if info.get("time_offset_s") is not None:
         lines.append(f"source:    {info.get('source') or 'unknown'}, its times + {info['time_offset_s']:g} s "
                      "= the stamps")
