@@ -84,3 +84,17 @@ def test_replay_uses_the_bags_map_or_the_one_given_or_none(tmp_path, capsys):
     lm = load_map(net)
     assert sum(m.ns == "map/centrelines" for m in maps[0].markers) == lm.n_lanes
     assert sum(m.ns == "map/conflicts" for m in maps[0].markers) == 2 * lm.n_conflicts
+
+
+def test_a_shipped_mapping_is_found_by_name_from_any_folder(tmp_path, monkeypatch, capsys):
+    # An INTERACTION-layout file converted from a folder that is not the clone, with the mapping named.
+    monkeypatch.chdir(tmp_path)
+    assert drs_bag(["convert", "--format", "csv", "--mapping", "interaction", str(FIXTURES / "interaction_tracks.csv"),
+                    "--out", "bag"]) == 0
+    assert drs_bag(["convert", "--format", "csv", "--mapping", "config/mappings/interaction.yaml",
+                    str(FIXTURES / "interaction_tracks.csv"), "--out", "bag2"]) == 0
+    from drs_ros.cli.common import run
+
+    status = run("drs_bag", lambda argv: drs_bag(["convert", "--format", "csv", "--mapping", "nonesuch",
+                                                  str(FIXTURES / "interaction_tracks.csv"), "--out", "bag3"]))
+    assert status != 0 and "no shipped mapping of that name (shipped: interaction)" in capsys.readouterr().err

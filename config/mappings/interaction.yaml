@@ -2,7 +2,8 @@
 #   track_id, frame_id, timestamp_ms, agent_type, x, y, vx, vy, psi_rad, length, width
 # Positions are centroids in metres on a map frame with y up; the speed comes from vx/vy (no speed column),
 # the acceleration is estimated from the positions (risk_node's estimator; each track's warm-up dropped).
-# Usage: drs_bag convert --format csv --mapping config/mappings/interaction.yaml vehicle_tracks_000.csv --out BAG
+# Usage (from any folder): drs_bag convert --format csv --mapping interaction vehicle_tracks_000.csv --out BAG
+#   [--map ../../maps/SCENARIO.osm]   (INTERACTION's maps: origin 0,0, the default)
 columns:
   id: track_id
   t: timestamp_ms

@@ -21,7 +21,7 @@ FORMAT_HELP = f"""input formats:
            one another in time (a gap between), or --period N reads one
   csv      generic trajectory CSV; default columns are the paper's layout
            (id, time, x, y, speed, acceleration, length, width, lane); other
-           layouts via --mapping YAML (config/mappings/ has INTERACTION's) or
+           layouts via --mapping YAML or NAME (shipped: interaction) or
            --column field=header; speed/acceleration may be absent (then from
            vx/vy, or estimated from positions); time in s, ms, us or frames
            (--time-unit, --dt); class numbers or names
@@ -38,7 +38,8 @@ def add_input_options(ap: argparse.ArgumentParser) -> None:
     ap.add_argument("inputs", nargs="+", metavar="INPUT", help="input file(s)")
     ap.add_argument("--rate-hz", type=float, default=10.0,
                     help="output frame rate; tracks are interpolated onto t = k / rate (default 10)")
-    ap.add_argument("--mapping", default=None, help="column mapping YAML (--format csv)")
+    ap.add_argument("--mapping", default=None, metavar="YAML|NAME",
+                    help="column mapping YAML, or the name of a shipped one: interaction (--format csv)")
     ap.add_argument("--column", action="append", default=[], metavar="FIELD=HEADER",
                     help="map one field to a CSV header (--format csv), repeatable; FIELD= drops an optional field")
     ap.add_argument("--units", default=None, choices=("m", "ft"), help="length unit of the input (ngsim, csv)")

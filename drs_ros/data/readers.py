@@ -15,7 +15,40 @@ FORMATS = ("highd", "ngsim", "csv", "openacc", "scene", "cam")
 # What drs_pairs writes beside its pair CSVs.
 PAIRS_SUMMARY = "summary.csv"
 PAIRS_SUMMARY_COLUMNS = ("pair", "follower_id", "leader_id", "lane", "t_start", "t_end", "duration", "steps")
-INTERACTION_MAPPING = "config/mappings/interaction.yaml"
+# The shipped column mappings (config/mappings/NAME.yaml), found by name from any folder and in every install.
+MAPPINGS_DIR = "config/mappings"
+INTERACTION_MAPPING = "interaction"
+
+
+def mapping_path(mapping: str | Path) -> Path:
+    """A column mapping given as a file, or by the name of a shipped one (``interaction``, or its path inside
+    the source tree, ``config/mappings/interaction.yaml``, from any folder).
+
+    Raises:
+        DataError: Neither a file nor a shipped mapping (naming the shipped ones).
+    """
+    from drs_ros.paths import shipped
+
+    path = Path(mapping)
+    if path.is_file():
+        return path
+    name = path.name if path.suffix in (".yaml", ".yml") else f"{path.name}.yaml"
+    try:
+        return shipped(f"{MAPPINGS_DIR}/{name}")
+    except FileNotFoundError:
+        names = sorted(p.stem for p in _shipped_mappings())
+        raise DataError(f"{mapping}: no such mapping file, and no shipped mapping of that name (shipped: "
+                        f"{', '.join(names) or 'none'})") from None
+
+
+def _shipped_mappings() -> list[Path]:
+    from drs_ros.paths import share_candidates
+
+    for root in share_candidates():
+        found = sorted((root / MAPPINGS_DIR).glob("*.yaml"))
+        if found:
+            return found
+    return []
 
 
 def layout_signatures() -> tuple[tuple[set[str], str, str], ...]:
@@ -152,7 +185,7 @@ def _load_recording(fmt: str, inputs: Sequence[str | Path], rate_hz: float | Non
         if rate_hz is None:
             return recording
         return recording_from_tracks(resample(recording.to_tracks(), rate_hz), source=recording.source)
-    cmap = ColumnMapping.load(mapping) if mapping else ColumnMapping()
+    cmap = ColumnMapping.load(mapping_path(mapping)) if mapping else ColumnMapping()
     if columns:
         cmap = cmap.with_columns(columns)
     if units is not None:
