@@ -12,8 +12,9 @@ topics NODE (a fully qualified name, ``/drs/risk_node``) publishes and subscribe
 (``TOPIC=N``: N subscribers);
 ``{"lifecycle": TRANSITION}`` asks the (lifecycle) node for a transition (configure, activate, deactivate,
 cleanup, active_shutdown, ...) and prints whether it succeeded; ``{"state": true}`` prints its state;
-``{"spin": S}`` takes messages for S seconds. Every wait ends after
-DRS_CLIENT_TIMEOUT_S (default 30) seconds.
+``{"map": true}`` subscribes to /drs/map now (transient local: a late subscriber still gets what was
+published once) and prints the marker count per namespace; ``{"spin": S}`` takes messages for S seconds.
+Every wait ends after DRS_CLIENT_TIMEOUT_S (default 30) seconds.
 """
 
 from __future__ import annotations
@@ -148,6 +149,22 @@ class Client:
             rclpy.spin_once(self.node, timeout_sec=0.1)
         return {"matched": {t: counts(t) for t in wanted}}
 
+    def wait_map(self) -> dict:
+        """Subscribe to /drs/map as a late joiner (transient local) and wait for the map's markers."""
+        from rclpy.qos import DurabilityPolicy
+        from visualization_msgs.msg import MarkerArray
+
+        got: list[Any] = []
+        qos = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.TRANSIENT_LOCAL)
+        self.node.create_subscription(MarkerArray, "/drs/map", got.append, qos)
+        deadline = time.monotonic() + TIMEOUT_S
+        while not got and time.monotonic() < deadline:
+            rclpy.spin_once(self.node, timeout_sec=0.1)
+        namespaces: dict[str, int] = {}
+        for marker in (got[0].markers if got else []):
+            namespaces[marker.ns] = namespaces.get(marker.ns, 0) + 1
+        return {"map": namespaces, "messages": len(got)}
+
     def wait_risk(self, n: int) -> dict:
         deadline = time.monotonic() + TIMEOUT_S
         while len(self.risk) < n and time.monotonic() < deadline:
@@ -181,6 +198,8 @@ def main() -> None:
             out = client.lifecycle(step["lifecycle"])
         elif "state" in step:
             out = client.state()
+        elif "map" in step:
+            out = client.wait_map()
         elif "spin" in step:
             end = time.monotonic() + float(step["spin"])
             while time.monotonic() < end:

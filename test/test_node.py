@@ -79,6 +79,32 @@ done
 
 
 @requires_netns
+@pytest.mark.parametrize("lifecycle", [False, True], ids=["risk_node", "risk_lifecycle_node"])
+def test_the_lane_map_is_latched_for_a_late_subscriber_and_on_diagnostics(tmp_path, lifecycle):
+    # risk_node with the intersection's SUMO network; the client subscribes to /drs/map only once the node runs
+    # (after its one publication; the lifecycle node's is on activate): transient local durability delivers it.
+    import json
+
+    net = ROOT / "scenarios" / "intersection" / "net.net.xml"
+    node = ("-c 'import sys; from drs_ros.node import lifecycle_cli; lifecycle_cli()'" if lifecycle
+            else "-m drs_ros.node")
+    steps = ([{"lifecycle": "configure"}, {"lifecycle": "activate"}] if lifecycle else []) + \
+        [{"diagnostics": {"frames_received": 0}}, {"map": True}]
+    res = run_in_netns(f"""
+$PY {node} --ros-args -p map_file:={net} > {tmp_path}/node.log 2>&1 &
+NODE=$!
+$PY -m test.ros_client '{json.dumps(steps)}' > {tmp_path}/client.jsonl
+kill -INT $NODE; wait $NODE
+""", timeout=120)
+    assert res.returncode == 0, res.stdout + res.stderr + (tmp_path / "node.log").read_text()
+    *_, diagnostics, latched = (json.loads(line) for line in (tmp_path / "client.jsonl").read_text().splitlines())
+    assert diagnostics["diagnostics"]["map"].startswith("on: 22 lanes (14 in junctions), 30 conflict areas")
+    assert latched["messages"] == 1
+    assert latched["map"]["map/centrelines"] == 22 and latched["map"]["map/conflicts"] == 60
+    assert f"map {net} (22 lanes" in (tmp_path / "node.log").read_text()
+
+
+@requires_netns
 def test_stale_timeout_runs_on_message_time(tmp_path):
     # The bag played at a tenth of its speed with its /clock: 0.1 s of message time between frames is 1 s of
     # wall time, beyond stale_timeout (0.5 s). On message time (sim time) the input is never stale, as the
