@@ -1,7 +1,7 @@
 """A frame on the map: where each vehicle is (lane, position along it), where it may go (its predicted paths),
 whom it follows along them and whose paths it meets in a conflict area. :class:`MapTracker` computes it for
-successive frames of a stream (matching keeps each vehicle's lane from frame to frame); the field and the
-conflict log read the same :class:`MapFrame`.
+successive frames of a stream (matching keeps each vehicle's lane from frame to frame); the conflict log reads
+the :class:`MapFrame` (the DRS field does not use the map yet: docs/maps.md).
 """
 
 from __future__ import annotations
