@@ -98,3 +98,25 @@ def test_a_shipped_mapping_is_found_by_name_from_any_folder(tmp_path, monkeypatc
     status = run("drs_bag", lambda argv: drs_bag(["convert", "--format", "csv", "--mapping", "nonesuch",
                                                   str(FIXTURES / "interaction_tracks.csv"), "--out", "bag3"]))
     assert status != 0 and "no shipped mapping of that name (shipped: interaction)" in capsys.readouterr().err
+
+
+def test_a_batch_replays_every_bag_on_the_map_given_on_dask(tmp_path, capsys):
+    # Two bags of the intersection's first 20 s, one keeping the map and one without: --map gives both the map,
+    # on a Dask worker, as a replay of each alone does.
+    pytest.importorskip("dask.distributed", reason="the batch extra (dask[distributed]) is not installed")
+    scene = pd.read_csv(INTERSECTION / "tracks.csv.gz")
+    tracks = tmp_path / "tracks.csv"
+    scene[scene.t < 20.0].to_csv(tracks, index=False)
+    net = INTERSECTION / "net.net.xml"
+    assert drs_bag(["convert", "--format", "scene", str(tracks), "--out", str(tmp_path / "a"), "--map", str(net)]) == 0
+    assert drs_bag(["convert", "--format", "scene", str(tracks), "--out", str(tmp_path / "b")]) == 0
+    assert drs_bag(["replay", str(tmp_path / "a"), str(tmp_path / "b"), "--out", str(tmp_path / "batch"),
+                    "--map", str(net), "--workers", "1"]) == 0
+    assert drs_bag(["replay", str(tmp_path / "b"), "--out", str(tmp_path / "alone"), "--map", str(net)]) == 0
+    capsys.readouterr()
+    # A map of another place: the replay runs, and says so.
+    assert drs_bag(["replay", str(tmp_path / "b"), "--out", str(tmp_path / "elsewhere"), "--map", str(EXAMPLE),
+                    "--map-origin", ORIGIN]) == 0
+    assert "warning: most vehicle-frames are off the map" in capsys.readouterr().err
+    for name in ("a", "b"):
+        assert (tmp_path / "batch" / name / "risk.csv").read_bytes() == (tmp_path / "alone" / "risk.csv").read_bytes()

@@ -26,6 +26,7 @@ from drs_ros.bag.replay import BATCH_FRAMES, BATCH_OBJECTS
 from drs_ros.cli.common import add_force, parser, progress, refuse_existing, run
 from drs_ros.cli.inputs import FORMAT_HELP, add_input_options, add_map_options, load_input, map_source
 from drs_ros.conflicts import ConflictSettings
+from drs_ros.maps import MAX_OFF_MAP_SHARE
 from msg_adapters.pipeline import INPUT_FORMATS
 from msg_adapters.writers import OBJECT_TYPES
 
@@ -105,6 +106,9 @@ def _replay(args) -> int:
           f"conflicts: {m['conflicts']}\n" + (f"DENMs: {m['denm']}\n" if "denm" in m else "") +
           (f"map: {m['map']}; {m['off_map']} of {m['rows']} vehicle-frames off the map\n" if "map" in m else "") +
           f"speed: {m['frames_per_s']} frames/s ({m['x_realtime']}x real time)")
+    if "map" in m and m["off_map"] > MAX_OFF_MAP_SHARE * m["rows"]:
+        print(f"{PROG}: warning: most vehicle-frames are off the map {m['map']}: is the map origin right, and is it "
+              "a map of this place? (their conflicts were measured without it)", file=sys.stderr)
     return 0
 
 
