@@ -145,6 +145,12 @@ def run_node(prog: str, argv: Sequence[str], node_class: Callable[[], Any], usag
         rclpy.spin(node)
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
+    except Exception:
+        # A SIGINT/SIGTERM that lands while the executor builds its wait set shuts the context down under it,
+        # and rclpy raises "the given context is not valid" instead of ExternalShutdownException (seen once in
+        # the suite): after a shutdown that is the clean stop it was asked for.
+        if rclpy.ok():
+            raise
     finally:
         node.destroy_node()
         rclpy.try_shutdown()
