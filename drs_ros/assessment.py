@@ -23,7 +23,7 @@ import numpy as np
 
 from drs_ros.conflicts import ConflictSettings, ConflictTracker
 from drs_ros.extras import MissingExtraError
-from drs_ros.maps import MAX_OFF_MAP_SHARE, LaneMap, MapError, MapSource, parse_origin
+from drs_ros.maps import LaneMap, MapError, MapSource, misfit, parse_origin
 from drs_ros.maps.frame import MapFrame, MapTracker
 from drs_ros.model import ParameterFile, Road, assess, load_parameters, load_road
 from drs_ros.model.field_map import field_grid
@@ -422,12 +422,12 @@ class RiskAssessment:
         self.last_off_map = off
         if self.counters["frames_assessed"] < MAP_FIT_FRAMES:
             self._fit = [self._fit[0] + off, self._fit[1] + len(frame)]
-            if self.counters["frames_assessed"] == MAP_FIT_FRAMES - 1 and self._fit[0] > MAX_OFF_MAP_SHARE * \
-                    self._fit[1]:
-                self._drop_map(f"{self._fit[0]} of {self._fit[1]} vehicle positions of the first {MAP_FIT_FRAMES} "
-                               f"frames are off the map {self.on_map.map.source} (is map_origin right, and is it "
-                               "a map of this place?)")
-                return None
+            if self.counters["frames_assessed"] == MAP_FIT_FRAMES - 1:
+                reason = misfit(self.on_map.map.source, self._fit[0], self._fit[1],
+                                f"vehicle positions of the first {MAP_FIT_FRAMES} frames")
+                if reason is not None:
+                    self._drop_map(reason)
+                    return None
         return on_map
 
     def _drop_map(self, reason: str) -> None:

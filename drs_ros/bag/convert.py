@@ -106,8 +106,7 @@ def _checked_map(source: MapSource, recording: Recording) -> str:
     """
     lane_map = source.load()
     frames = recording.frames[:FIT_FRAMES]
-    reason = check_fit(lane_map, *(np.concatenate([getattr(f, name) for f in frames]) for name in ("id", "x", "y",
-                                                                                                   "yaw")))
+    reason = check_fit(lane_map, *(np.concatenate([getattr(f, name) for f in frames]) for name in ("x", "y", "yaw")))
     if reason is not None:
         raise BagError(f"{reason}; the map is not kept with the bag")
     return MAP_STEM + map_suffix(source.path)

@@ -130,7 +130,6 @@ class ConflictTracker:
         self.dropped = 0
         self.closed_count = 0
         self._last_t: float | None = None
-        self._now = 0.0
 
     @property
     def open_events(self) -> tuple[Conflict, ...]:
@@ -183,7 +182,6 @@ class ConflictTracker:
             self._met[(a, b)] = t
         if len(self._met) > 4 * max(len(frame), 1):
             self._met = {k: v for k, v in self._met.items() if t - v <= s.pet_memory_s}
-        self._now = t
         return map_pair_measures(frame, self.lane_map, on_map, s.range_m, s.ttc, s.max_partners, s.drac,
                                  s.course_share)
 
@@ -192,7 +190,7 @@ class ConflictTracker:
         if self.lane_map is None:
             return True
         when = self._met.get((first, second), self._met.get((second, first)))
-        return when is not None and self._now - when <= self.settings.pet_memory_s
+        return when is not None and self._last_t is not None and self._last_t - when <= self.settings.pet_memory_s
 
     def reset(self) -> tuple[Conflict, ...]:
         """Close every open event (``track_reset``) and forget the encroachments."""

@@ -34,7 +34,13 @@ from __future__ import annotations
 
 import numpy as np
 
-from drs_ros.conflicts.measures import CROSSING_CLEARANCE_M, PairMeasures, pair_measures
+from drs_ros.conflicts.measures import (
+    CROSSING_CLEARANCE_M,
+    PairMeasures,
+    following_measures,
+    pair_measures,
+    relative_heading,
+)
 from drs_ros.maps import LaneMap
 from drs_ros.maps.frame import MapFrame, offset_in_lane, vehicles_ahead
 from drs_ros.model import VehicleFrame
@@ -64,20 +70,9 @@ def map_pair_measures(frame: VehicleFrame, lane_map: LaneMap, on_map: MapFrame, 
     return _least_per_pair(parts)
 
 
-def _angle(frame: VehicleFrame, e: np.ndarray, f: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    rel = np.angle(np.exp(1j * (frame.yaw[f] - frame.yaw[e])))
-    return np.degrees(np.abs(rel)), rel
-
-
 def _following(gap: np.ndarray, closing: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """TTC and DRAC on a bumper gap at a closing speed (bodies that already overlap: 0 and inf)."""
-    ttc, drac = np.full(gap.shape[0], np.inf), np.zeros(gap.shape[0])
-    ahead = (gap > 0) & (closing > 0)
-    ttc[ahead] = gap[ahead] / closing[ahead]
-    drac[ahead] = closing[ahead] ** 2 / (2.0 * gap[ahead])
-    touching = (gap <= 0) & (closing > 0)
-    ttc[touching], drac[touching] = 0.0, np.inf
-    return ttc, drac
+    return following_measures(gap, closing, (gap > 0) & (closing > 0), (gap <= 0) & (closing > 0))
 
 
 def _rear_end(frame: VehicleFrame, lane_map: LaneMap, on_map: MapFrame, range_m: float, course_share: float
@@ -85,7 +80,7 @@ def _rear_end(frame: VehicleFrame, lane_map: LaneMap, on_map: MapFrame, range_m:
     e, f, along, share, lane = vehicles_ahead(on_map, range_m)
     likely = (share > course_share + 1e-9) & _on_course_sideways(frame, lane_map, on_map, e, f, lane)
     e, f, along = e[likely], f[likely], along[likely]
-    angle, rel = _angle(frame, e, f)
+    angle, rel = relative_heading(frame, e, f)
     gap = along - 0.5 * (frame.length[e] + frame.length[f])
     ttc, drac = _following(gap, frame.v[e] - frame.v[f] * np.cos(rel))
     return PairMeasures(e.astype(np.int64), f.astype(np.int64), angle, ttc, drac)
@@ -134,7 +129,7 @@ def _area_pairs(frame: VehicleFrame, lane_map: LaneMap, on_map: MapFrame, horizo
     drac = np.where(merge, merging[1], crossing[1])
     likely = _likely(on_map, p, q, (ttc <= horizon_s) | (drac >= drac_min), course_share)
     ttc, drac = np.where(likely, ttc, np.inf), np.where(likely, drac, 0.0)
-    angle, _ = _angle(frame, e, f)
+    angle, _ = relative_heading(frame, e, f)
     return PairMeasures(e.astype(np.int64), f.astype(np.int64), angle, ttc, drac)
 
 

@@ -90,11 +90,8 @@ def pair_measures(frame: VehicleFrame, range_m: float = 50.0, horizon_s: float =
     dx, dy = frame.x[f] - frame.x[e], frame.y[f] - frame.y[e]
     c, s = np.cos(frame.yaw[e]), np.sin(frame.yaw[e])
     lon, lat = dx * c + dy * s, -dx * s + dy * c
-    rel = np.angle(np.exp(1j * (frame.yaw[f] - frame.yaw[e])))
-    angle = np.degrees(np.abs(rel))
+    angle, rel = relative_heading(frame, e, f)
     same_way = angle < REAR_END_MAX_DEG
-    ttc = np.full(e.shape[0], np.inf)
-    drac = np.zeros(e.shape[0])
     # Rear-end on the bumper gap, the foe on the ego's path (or the ego starting to cross into its lane).
     gap = lon - 0.5 * (frame.length[e] + frame.length[f])
     closing = frame.v[e] - frame.v[f] * np.cos(rel)
@@ -105,10 +102,8 @@ def pair_measures(frame: VehicleFrame, range_m: float = 50.0, horizon_s: float =
     toward = -np.sign(lat_in_foe) * frame.v[e] * np.sin(-rel)
     on_path = (clearance < 0) | ((clearance < CROSSING_CLEARANCE_M) & (toward > 0))
     ahead = same_way & (gap > 0) & on_path & (closing > 0)
-    ttc[ahead] = gap[ahead] / closing[ahead]
-    drac[ahead] = closing[ahead] ** 2 / (2.0 * gap[ahead])
     touching = same_way & (gap <= 0) & (clearance < 0) & (lon > 0) & (closing > 0)   # bodies already overlap
-    ttc[touching], drac[touching] = 0.0, np.inf
+    ttc, drac = following_measures(gap, closing, ahead, touching)
     # Crossing and lane-change angles on the predicted paths.
     other = np.flatnonzero(~same_way)
     if other.size:
@@ -118,6 +113,23 @@ def pair_measures(frame: VehicleFrame, range_m: float = 50.0, horizon_s: float =
         with np.errstate(divide="ignore"):
             drac[other[hit]] = np.where(t_hit[hit] > 0, frame.v[e[other[hit]]] / (2.0 * t_hit[hit]), np.inf)
     return PairMeasures(e, f, angle, ttc, drac)
+
+
+def relative_heading(frame: VehicleFrame, e: np.ndarray, f: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The angle between the headings of e and f (degrees, 0-180) and f's heading less e's (rad, wrapped)."""
+    rel = np.angle(np.exp(1j * (frame.yaw[f] - frame.yaw[e])))
+    return np.degrees(np.abs(rel)), rel
+
+
+def following_measures(gap: np.ndarray, closing: np.ndarray, ahead: np.ndarray, touching: np.ndarray
+                       ) -> tuple[np.ndarray, np.ndarray]:
+    """Rear-end TTC = gap / closing and DRAC = closing^2 / (2 gap) where ``ahead``; 0 and inf where ``touching``
+    (the bodies overlap already); inf and 0 elsewhere."""
+    ttc, drac = np.full(gap.shape[0], np.inf), np.zeros(gap.shape[0])
+    ttc[ahead] = gap[ahead] / closing[ahead]
+    drac[ahead] = closing[ahead] ** 2 / (2.0 * gap[ahead])
+    ttc[touching], drac[touching] = 0.0, np.inf
+    return ttc, drac
 
 
 def _first_overlap(frame: VehicleFrame, e: np.ndarray, f: np.ndarray, horizon_s: float) -> np.ndarray:

@@ -17,6 +17,7 @@ from drs_ros.maps.paths import (
     PredictedPaths,
     conflicts_along,
     crossing_pairs,
+    group_ranks,
     predict_paths,
     route_table,
 )
@@ -53,9 +54,6 @@ class MapTracker:
         self.routes = route_table(lane_map)
         self.horizon_s, self.min_path_m = horizon_s, min_path_m
 
-    def reset(self) -> None:
-        self.matcher.reset()
-
     def update(self, ids: np.ndarray, x: np.ndarray, y: np.ndarray, yaw: np.ndarray, v: np.ndarray,
                width: np.ndarray) -> MapFrame:
         """The frame's vehicles (centroids ``x``, ``y``, heading, speed, body width) on the map."""
@@ -82,9 +80,10 @@ def shadow_lanes(lane_map: LaneMap, matches: LaneMatches, width: np.ndarray) -> 
     return out
 
 
-def vehicles_ahead(frame: MapFrame, max_distance_m: float, nearest: bool = False) -> tuple[np.ndarray, ...]:
+def vehicles_ahead(frame: MapFrame, max_distance_m: float) -> tuple[np.ndarray, ...]:
     """Per vehicle ``e``, the other vehicles ``f`` ahead on its paths' lanes (on a lane as their matched lane or
-    their shadow) within ``max_distance_m`` between the points (``nearest``: only the nearest on each path):
+    their shadow) within ``max_distance_m`` between the points (all of them, as SUMO's SSM device measures a
+    vehicle against every one ahead on its route):
     ``(e, f, along, share, lane)`` with ``along`` the distance from e's point to f's along the path, each (e, f)
     once at its least distance, sorted by e, then f; ``share`` the share of e's paths on which f is ahead (each
     path equally likely; 1 for a vehicle in the lane e's body reaches into) and ``lane`` the lane f was found on.
@@ -106,7 +105,7 @@ def vehicles_ahead(frame: MapFrame, max_distance_m: float, nearest: bool = False
     owners = np.concatenate([owners, shadowed])
     lo, hi = np.searchsorted(lane_sorted, lanes, "left"), np.searchsorted(lane_sorted, lanes, "right")
     counts = hi - lo
-    k = np.repeat(lo, counts) + (np.arange(int(counts.sum())) - np.repeat(np.cumsum(counts) - counts, counts))
+    k = np.repeat(lo, counts) + group_ranks(counts)
     f = occupant[by_lane[k]]
     e = np.repeat(owners, counts)
     along = np.repeat(starts, counts) + m.s[f]
@@ -116,12 +115,6 @@ def vehicles_ahead(frame: MapFrame, max_distance_m: float, nearest: bool = False
     e, f, along, path, found_on = e[keep], f[keep], along[keep], path[keep], found_on[keep]
     n_paths = np.bincount(frame.paths.vehicle, minlength=m.lane.shape[0])
     weight = np.where(path < 0, 1.0, 1.0 / np.maximum(n_paths[e], 1))
-    if nearest:
-        order = np.lexsort((along, path, e))
-        first = order[np.r_[True, (path[order][1:] != path[order][:-1]) | (e[order][1:] != e[order][:-1])]] \
-            if order.size else order
-        e, f, along, path, weight, found_on = e[first], f[first], along[first], path[first], weight[first], \
-            found_on[first]
     # Each (e, f) once; its share sums the weights of the distinct paths it was found on.
     order = np.lexsort((along, path, f, e))
     distinct = np.r_[True, (e[order][1:] != e[order][:-1]) | (f[order][1:] != f[order][:-1])

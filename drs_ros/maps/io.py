@@ -68,17 +68,21 @@ class MapSource:
         return "" if self.origin is None else f"{self.origin[0]!r},{self.origin[1]!r}"
 
 
-def check_fit(lane_map: LaneMap, ids: np.ndarray, x: np.ndarray, y: np.ndarray, yaw: np.ndarray) -> str | None:
-    """Why the map does not fit these vehicle positions (several frames' worth may be given at once, ids
-    distinct per frame or not: each position is matched afresh), or ``None`` when it does: one line with how
-    many are off the map."""
+def check_fit(lane_map: LaneMap, x: np.ndarray, y: np.ndarray, yaw: np.ndarray) -> str | None:
+    """Why the map does not fit these vehicle positions (several frames' worth may be given at once: each
+    position is matched afresh), or ``None`` when it does (:func:`misfit`)."""
     if not len(x):
         return None
-    off = MapMatcher(lane_map).match(np.arange(len(x)), x, y, yaw).off_map
-    if off <= MAX_OFF_MAP_SHARE * len(x):
+    return misfit(lane_map.source, MapMatcher(lane_map).match(np.arange(len(x)), x, y, yaw).off_map, len(x))
+
+
+def misfit(source: str, off: int, total: int, what: str = "vehicle positions") -> str | None:
+    """One line saying that the map does not fit, where more than MAX_OFF_MAP_SHARE of ``total`` are off it;
+    ``None`` otherwise."""
+    if off <= MAX_OFF_MAP_SHARE * total:
         return None
-    return (f"{lane_map.source}: {off} of {len(x)} vehicle positions are off the map (is the map origin right, "
-            f"and is it a map of this place?)")
+    return (f"{source}: {off} of {total} {what} are off the map (is the map origin right, and is it a map of this "
+            "place?)")
 
 
 def load_map(path: str | Path, origin: tuple[float, float] | None = None, frame_id: str = "map") -> LaneMap:

@@ -82,10 +82,6 @@ class MapMatcher:
         self._ids: np.ndarray = np.empty(0, dtype=np.int64)
         self._lanes: np.ndarray = np.empty(0, dtype=np.int32)
 
-    def reset(self) -> None:
-        """Forget every vehicle's lane (the next frame is matched without hysteresis)."""
-        self._ids, self._lanes = np.empty(0, dtype=np.int64), np.empty(0, dtype=np.int32)
-
     def match(self, ids: np.ndarray, x: np.ndarray, y: np.ndarray, yaw: np.ndarray) -> LaneMatches:
         """Match one frame (vehicle ``ids`` at points ``x``, ``y`` heading ``yaw``) and remember the lanes."""
         n = x.shape[0]

@@ -88,14 +88,14 @@ def predict_paths(lane_map: LaneMap, table: RouteTable, matches: LaneMatches, sp
     lane = matches.lane[vehicles]
     n_routes = table.offsets[lane + 1] - table.offsets[lane]
     vehicle = np.repeat(vehicles, n_routes)
-    rows = np.repeat(table.offsets[lane], n_routes) + _ranks(n_routes)
+    rows = np.repeat(table.offsets[lane], n_routes) + group_ranks(n_routes)
     horizon = np.clip(np.asarray(speed, np.float64)[vehicle] * horizon_s, min_length_m, table.max_length_m)
     start = table.start[rows] - matches.s[vehicle][:, None]
     lanes = np.where(start < horizon[:, None], table.lanes[rows], -1)
     return PredictedPaths(vehicle, lanes, start, horizon)
 
 
-def _ranks(counts: np.ndarray) -> np.ndarray:
+def group_ranks(counts: np.ndarray) -> np.ndarray:
     """0, 1, ..., c-1 for each count c, concatenated."""
     total = int(counts.sum())
     return np.arange(total) - np.repeat(np.cumsum(counts) - counts, counts)
@@ -140,7 +140,7 @@ def conflicts_along(lane_map: LaneMap, paths: PredictedPaths) -> PathConflicts:
     path, depth = np.nonzero(paths.lanes >= 0)
     lane = paths.lanes[path, depth]
     counts = lane_map.side_offsets[lane + 1] - lane_map.side_offsets[lane]
-    side = np.repeat(lane_map.side_offsets[lane], counts) + _ranks(counts)
+    side = np.repeat(lane_map.side_offsets[lane], counts) + group_ranks(counts)
     path, lane = np.repeat(path, counts), np.repeat(lane, counts)
     lane_start = np.repeat(paths.start[np.nonzero(paths.lanes >= 0)], counts)
     enter, leave = lane_start + lane_map.side_s0[side], lane_start + lane_map.side_s1[side]
@@ -160,7 +160,7 @@ def crossing_pairs(found: PathConflicts) -> tuple[np.ndarray, np.ndarray]:
     sizes = np.diff(bounds)
     group_start = np.repeat(bounds[:-1], sizes * sizes)
     size = np.repeat(sizes, sizes * sizes)
-    k = _ranks(sizes * sizes)
+    k = group_ranks(sizes * sizes)
     p, q = order[group_start + k // size], order[group_start + k % size]
     keep = (found.vehicle[p] != found.vehicle[q]) & (found.lane[p] == found.other[q])
     return p[keep], q[keep]
