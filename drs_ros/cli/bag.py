@@ -38,7 +38,7 @@ def _convert(args) -> int:
 
     refuse_existing(args.out, args.force)
     recording = load_input(args)
-    source = map_source(args)
+    source = map_source(args, recording)
     counts = recording_to_bag(recording, args.out, markers=args.markers, frame_id=args.frame_id, overwrite=args.force,
                               time_offset=args.time_offset, objects_type=args.objects_type,
                               progress=lambda it: progress(it, total=len(recording), desc="writing", unit="frame"),
@@ -78,7 +78,6 @@ def _replay_many(args) -> int:
 def _replay(args) -> int:
     from drs_ros.bag.replay import replay_bag
     from drs_ros.model import load_parameters, load_road
-    from drs_ros.paths import DEFAULT_DRS_PARAMETERS, shipped
 
     if len(args.bag) > 1:
         if args.force and args.out.exists():       # a batch folder resumes; --force starts it afresh
@@ -88,7 +87,7 @@ def _replay(args) -> int:
         raise BagError("--workers and --scheduler replay several bags; one bag replays here")
     args.bag = args.bag[0]
     refuse_existing(args.out, args.force)
-    config = load_parameters(args.params or shipped(DEFAULT_DRS_PARAMETERS))
+    config = load_parameters(args.params) if args.params else None       # None: the default for the map in use
     road = load_road(args.road) if args.road else None
     source = map_source(args)
     if source is not None and args.no_map:

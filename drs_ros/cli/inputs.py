@@ -13,6 +13,11 @@ from drs_ros.defaults import CAR_LENGTH_M, CAR_WIDTH_M
 FORMAT_HELP = f"""input formats:
   highd    levelX/highD layout: INPUT is NN_tracks.csv, NN_tracksMeta.csv and
            NN_recordingMeta.csv are found beside it (exiD/AD4CHE-style exports too)
+  ind, round, exid
+           levelX intersection, roundabout and exit datasets: INPUT is
+           NN_tracks.csv (tracksMeta, recordingMeta beside it); with --map the
+           location's Lanelet2 map, placed in the tracks' frame from the
+           recording's UTM origin (no --map-origin needed)
   ngsim    NGSIM trajectories (Vehicle_ID, Frame_ID, Local_X, Local_Y, v_Length,
            v_Width, v_Class, v_Vel, v_Acc, Lane_ID, ...; any case), feet unless
            --units m; also the original releases without a header (18 or 24
@@ -92,18 +97,24 @@ def add_map_options(ap: argparse.ArgumentParser, what: str) -> None:
                          "dataset's maps; a SUMO network is in its own frame)")
 
 
-def map_source(args: argparse.Namespace) -> Any:
-    """The :class:`drs_ros.maps.MapSource` of :func:`add_map_options` (``None`` without ``--map``).
+def map_source(args: argparse.Namespace, recording: Any = None) -> Any:
+    """The :class:`drs_ros.maps.MapSource` of :func:`add_map_options` (``None`` without ``--map``); for a
+    ``recording`` that knows its UTM origin (levelX) and no ``--map-origin``, the origin that puts the Lanelet2
+    map in the tracks' frame.
 
     Raises:
         MapError: An origin without a map, or a malformed origin.
     """
-    from drs_ros.maps import MapError, MapSource, parse_origin
+    from drs_ros.maps import MapError, MapSource, origin_of_utm, parse_origin
 
     if args.map is None:
         if args.map_origin is not None:
             raise MapError("--map-origin needs --map")
         return None
+    if args.map_origin is None and recording is not None and recording.utm_origin is not None \
+            and str(args.map).lower().endswith(".osm"):
+        # A levelX recording: its Lanelet2 map projected about the geodetic point of the tracks' origin.
+        return MapSource(args.map, origin_of_utm(recording.utm_origin))
     return MapSource(args.map, parse_origin(args.map_origin) if args.map_origin else None)
 
 

@@ -11,7 +11,7 @@ from drs_ros.data.tables import header_fields
 from drs_ros.data.tracks import Recording, recording_from_tracks, resample
 from drs_ros.model import Pair
 
-FORMATS = ("highd", "ngsim", "csv", "openacc", "scene", "cam")
+FORMATS = ("highd", "ind", "round", "exid", "ngsim", "csv", "openacc", "scene", "cam")
 # What drs_pairs writes beside its pair CSVs.
 PAIRS_SUMMARY = "summary.csv"
 PAIRS_SUMMARY_COLUMNS = ("pair", "follower_id", "leader_id", "lane", "t_start", "t_end", "duration", "steps")
@@ -64,6 +64,8 @@ def layout_signatures() -> tuple[tuple[set[str], str, str], ...]:
 
     return (
         (lower(("frame", "id", "x", "y", "width", "height", "xVelocity")), "highD/levelX tracks", "--format highd"),
+        (lower(("trackId", "frame", "xCenter", "yCenter", "heading")), "inD/rounD/exiD tracks",
+         "--format ind, round or exid (with --map the location's Lanelet2 map)"),
         (lower(NGSIM_COLUMNS[:4]), "NGSIM trajectories", "--format ngsim"),
         (lower(("Time", "Speed1", "IVS1")), "an OpenACC platoon", "--format openacc"),
         (lower(("track_id", "timestamp_ms", "x", "y", "vx", "vy")), "INTERACTION/levelX track files",
@@ -154,6 +156,8 @@ def _load_recording(fmt: str, inputs: Sequence[str | Path], rate_hz: float | Non
                     time_unit: str | None, dt: float | None, period: int | None) -> Recording:
     from drs_ros.data.generic import LENGTH_UNITS, ColumnMapping, read_generic
     from drs_ros.data.highd import read_highd
+    from drs_ros.data.levelx import DATASETS as LEVELX_DATASETS
+    from drs_ros.data.levelx import read_levelx
     from drs_ros.data.ngsim import read_ngsim
     from drs_ros.data.openacc import read_openacc
     from drs_ros.data.scene import read_scene
@@ -162,7 +166,7 @@ def _load_recording(fmt: str, inputs: Sequence[str | Path], rate_hz: float | Non
         raise DataError(f"unknown format {fmt!r} (choose from {', '.join(FORMATS)})")
     if not inputs:
         raise DataError("no input file given")
-    if fmt in ("highd", "openacc", "scene") and len(inputs) != 1:
+    if fmt in ("highd", "ind", "round", "exid", "openacc", "scene") and len(inputs) != 1:
         raise DataError(f"format {fmt} takes exactly one input file, got {len(inputs)}")
     if (mapping or columns) and fmt != "csv":
         raise DataError("--mapping and --column apply to --format csv only")
@@ -176,6 +180,8 @@ def _load_recording(fmt: str, inputs: Sequence[str | Path], rate_hz: float | Non
         raise DataError("--time-unit and --dt apply to --format csv only")
     if fmt == "highd":
         return read_highd(inputs[0], rate_hz)
+    if fmt in LEVELX_DATASETS:
+        return read_levelx(inputs[0], fmt, rate_hz)
     if fmt == "ngsim":
         return read_ngsim(inputs, units or "ft", rate_hz, location, period)
     if fmt == "openacc":

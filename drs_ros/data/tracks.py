@@ -56,6 +56,17 @@ class TrackTable:
 
 
 @dataclass(frozen=True)
+class UtmOrigin:
+    """A local frame that is UTM less (``easting``, ``northing``) (m), in the UTM zone of the reference point
+    (``lat``, ``lon``, degrees: somewhere in the recorded place)."""
+
+    lat: float
+    lon: float
+    easting: float
+    northing: float
+
+
+@dataclass(frozen=True)
 class Recording:
     """Frames at increasing times, with optional road geometry.
 
@@ -66,6 +77,8 @@ class Recording:
         source: Where the recording came from (free text).
         estimated: Fields estimated from the positions rather than read (``v``, ``a``).
         notes: What the reader did that a user must know (one line each; e.g. where recording periods went).
+        utm_origin: Where the local frame's origin is on the globe, for a dataset whose frame is UTM less an
+            origin (levelX): its Lanelet2 map belongs there (:func:`drs_ros.maps.origin_of_utm`); ``None``.
     """
 
     times: np.ndarray
@@ -74,6 +87,7 @@ class Recording:
     source: str = ""
     estimated: tuple[str, ...] = ()
     notes: tuple[str, ...] = ()
+    utm_origin: UtmOrigin | None = None
 
     def __len__(self) -> int:
         return len(self.frames)

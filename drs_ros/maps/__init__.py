@@ -15,10 +15,11 @@ from drs_ros.maps.io import (
     map_format,
     map_suffix,
     misfit,
+    origin_of_utm,
     parse_origin,
 )
 from drs_ros.maps.lanemap import LINE_TYPES, STOP_KINDS, ConflictSpec, LaneMap, LaneSpec, StopLineSpec, compile_map
 
 __all__ = ["LINE_TYPES", "MAP_FORMATS", "MAX_OFF_MAP_SHARE", "STOP_KINDS", "ConflictSpec", "LaneMap", "LaneSpec",
            "MapError", "MapSource", "StopLineSpec", "check_fit", "compile_map", "load_map", "map_format",
-           "map_suffix", "misfit", "parse_origin"]
+           "map_suffix", "misfit", "origin_of_utm", "parse_origin"]

@@ -4,14 +4,19 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
 
+from drs_ros.extras import require
 from drs_ros.maps.errors import MapError
 from drs_ros.maps.lanelet2_map import load_lanelet2
 from drs_ros.maps.lanemap import LaneMap
 from drs_ros.maps.matching import MapMatcher
 from drs_ros.maps.sumo_map import load_sumo
+
+if TYPE_CHECKING:
+    from drs_ros.data.tracks import UtmOrigin
 
 # extension -> format
 MAP_FORMATS = {".osm": "lanelet2", ".net.xml": "sumo"}
@@ -33,6 +38,22 @@ def parse_origin(text: str) -> tuple[float, float]:
     if not (-90.0 <= lat <= 90.0 and -180.0 <= lon <= 180.0):
         raise MapError(f"a map origin is LAT,LON in degrees (latitude within +-90, longitude +-180), got {text!r}")
     return lat, lon
+
+
+def origin_of_utm(origin: UtmOrigin) -> tuple[float, float]:
+    """The geodetic point (lat, lon, degrees) of a local frame that is UTM less (easting, northing), in the UTM
+    zone of the reference point: a Lanelet2 map projected about it (``UtmProjector`` with its offset) lands in
+    that frame, as levelX's maps onto their tracks.
+
+    Raises: MapError without the ``maps`` extra.
+    """
+    lanelet2 = require("lanelet2", "maps")
+    from lanelet2.core import BasicPoint3d
+    from lanelet2.projection import UtmProjector
+
+    zone = UtmProjector(lanelet2.io.Origin(origin.lat, origin.lon), False, False)
+    point = zone.reverse(BasicPoint3d(origin.easting, origin.northing, 0.0))
+    return float(point.lat), float(point.lon)
 
 
 def map_suffix(path: str | Path) -> str:
