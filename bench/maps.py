@@ -1,10 +1,12 @@
 """Road-model speed: per-frame cost of map matching, path prediction and the conflict areas on the paths, and
-of the conflict measures on the map, at 100 / 1,000 / 5,000 vehicles.
+of the conflict measures on the map, and of the DRS field with the map (its relations, and the assessment with the
+lane-map default against the plain default on the same frame), at 100 / 1,000 / 5,000 vehicles.
 
 Prints one JSON object:
     {"load_s": {"lanelet2_example": .., "intersection": ..},
      "frame_ms": {"<map>": {"<n>": {"matching": .., "paths": .., "conflicts_along": .., "map_frame": ..,
-                                    "map_measures": .., "plain_measures": ..}}},
+                                    "map_measures": .., "plain_measures": .., "field_relations": ..,
+                                    "field_on_map": .., "field_without_map": ..}}},
      "match_plus_paths_ms_1000": {"<map>": ..}}
 
 Vehicles are placed at random on the map's lanes (a random lane, a random point along it, the lane's heading,
@@ -32,12 +34,16 @@ from drs_ros.maps import LaneMap, load_map
 from drs_ros.maps.frame import MapTracker, shadow_lanes
 from drs_ros.maps.geometry import point_at
 from drs_ros.maps.paths import conflicts_along, crossing_pairs, predict_paths
-from drs_ros.model import VehicleFrame
+from drs_ros.maps.relations import road_relations
+from drs_ros.model import VehicleFrame, assess, load_parameters
+from drs_ros.paths import DEFAULT_DRS_PARAMETERS, DEFAULT_MAP_DRS_PARAMETERS
 
 ROOT = Path(__file__).resolve().parents[1]
 MAPS = {"lanelet2_example": (ROOT / "test" / "fixtures" / "maps" / "lanelet2_example" / "mapping_example.osm",
                              (49.0, 8.4)),
         "intersection": (ROOT / "scenarios" / "intersection" / "net.net.xml", None)}
+MAP_FIELD = load_parameters(ROOT / DEFAULT_MAP_DRS_PARAMETERS)
+PLAIN_FIELD = load_parameters(ROOT / DEFAULT_DRS_PARAMETERS)
 
 
 def vehicles_on(lane_map: LaneMap, n: int, rng: np.random.Generator) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -79,6 +85,10 @@ def measure(lane_map: LaneMap, n: int, frames: int, rng: np.random.Generator) ->
     on_map = tracker.update(ids, x, y, yaw, v, frame.width)
     out["map_measures"] = _ms(lambda: map_pair_measures(frame, lane_map, on_map), frames)
     out["plain_measures"] = _ms(lambda: pair_measures(frame), frames)
+    out["field_relations"] = _ms(lambda: road_relations(lane_map, on_map, yaw, v, frame.width), frames)
+    relations = road_relations(lane_map, on_map, yaw, v, frame.width)
+    out["field_on_map"] = _ms(lambda: assess(frame, MAP_FIELD, None, relations), frames)
+    out["field_without_map"] = _ms(lambda: assess(frame, PLAIN_FIELD), frames)
     out["off_map"] = on_map.matches.off_map
     return {k: round(val, 3) if isinstance(val, float) else val for k, val in out.items()}
 

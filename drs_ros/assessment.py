@@ -25,9 +25,10 @@ from drs_ros.conflicts import ConflictSettings, ConflictTracker
 from drs_ros.extras import MissingExtraError
 from drs_ros.maps import LaneMap, MapError, MapSource, misfit, parse_origin
 from drs_ros.maps.frame import MapFrame, MapTracker
+from drs_ros.maps.relations import road_relations
 from drs_ros.model import ParameterFile, Road, assess, load_parameters, load_road
 from drs_ros.model.field_map import field_grid
-from drs_ros.paths import DEFAULT_DRS_PARAMETERS, shipped
+from drs_ros.paths import default_parameters_for, shipped
 from msg_adapters import lane_map_to_markers, risk_to_cloud, risk_to_markers
 from msg_adapters.conflicts import conflicts_to_message
 from msg_adapters.grid import field_to_occupancy_grid
@@ -81,7 +82,8 @@ PARAMETERS: dict[str, tuple[Any, Described]] = {
                                     "(DetectedObjects) or derived_objects (ObjectArray)", read_only=True)),
     "rate_hz": (10.0, _float("assessment rate (Hz): the newest frame is assessed once per tick", 0.1, 100.0)),
     "frame_id": ("map", _text("the only accepted input frame id; outputs keep the input header")),
-    "params_file": ("", _text("DRS parameter YAML; empty: the project's default set (docs/results.md)")),
+    "params_file": ("", _text("DRS parameter YAML; empty: the project's default set, with map_file the lane-map "
+                              "default (docs/maps.md)")),
     "road_file": ("", _text("road YAML with edge/solid/dashed lines; empty: no restriction field")),
     "map_file": ("", _text("lane map: a Lanelet2 .osm or a SUMO .net.xml (the maps extra; docs/maps.md); each "
                            "vehicle's lane in risk, the conflicts on the map, the map on map once; empty: none",
@@ -226,7 +228,7 @@ def _model_config(p: dict[str, Any]) -> ParameterFile:
     Precedence: a node parameter that is set wins; an unset one leaves the parameter file's value
     (so every calibrated file's own interaction range and level thresholds apply by default).
     """
-    pfile = load_parameters(p["params_file"] or shipped(DEFAULT_DRS_PARAMETERS))
+    pfile = load_parameters(p["params_file"] or shipped(default_parameters_for(bool(p["map_file"]))))
     if pfile.model != "drs":
         raise ValueError(f"{p['params_file']}: risk_node needs a DRS parameter file, got '{pfile.model}'")
     guards = pfile.guards.with_overrides(p["interaction_range"], [p[name] for name in LEVEL_PARAMETERS])
@@ -380,14 +382,20 @@ class RiskAssessment:
             return None
         s = self.settings
         t0 = time.perf_counter()
-        risk = assess(item.frame, s.config, s.road)
+        on_map = self._on_map(item.frame)
+        relations = None
+        if on_map is not None and s.config.interaction is not None and s.config.interaction.uses_map:
+            assert self.on_map is not None
+            relations = road_relations(self.on_map.map, on_map, item.frame.yaw, item.frame.v, item.frame.width)
+        risk = assess(item.frame, s.config, s.road, relations)
         keep = settled(item, risk)
         self.last_capped = int(risk.capped.sum())
         self.last_withheld = int((~keep).sum())
         self.counters["vehicles_withheld_estimating"] += self.last_withheld
         self.counters["frames_with_capped_sources"] += int(self.last_capped > 0)
         published, frame = (risk, item.frame) if keep.all() else (risk.take(keep), item.frame.take(keep))
-        on_map = self._on_map(frame)
+        if on_map is not None and not keep.all():
+            on_map = on_map.take(keep)
         out = Outputs(risk_to_cloud(published, item.stamp_ns, s.frame_id, self.types,
                                     None if on_map is None else on_map.matches.lane))
         elapsed_s = time.perf_counter() - t0
@@ -433,6 +441,8 @@ class RiskAssessment:
     def _drop_map(self, reason: str) -> None:
         self.log.error(f"{reason}; running without the map")
         self.on_map, self.map_state = None, f"dropped: {reason}"
+        if not self.values["params_file"]:      # the default with a map gives way to the one without
+            self.settings = replace(self.settings, config=_model_config({**self.values, "map_file": ""}))
         if self.conflicts is not None:
             self.conflicts = ConflictTracker(self.conflicts.settings)
 

@@ -12,10 +12,19 @@ SOURCE_ROOT = Path(__file__).resolve().parents[1]
 # car following and five multi-lane and crossing scenes, chosen by the rule of docs/risk_validation.md
 # ("Multi-lane field variants") from held-out results.
 DEFAULT_DRS_PARAMETERS = "config/drs_clearance_safe_conflict_point_joint.yaml"
+# The default where a lane map is in use (risk_node's map_file, a bag's kept map or drs_bag replay --map): the
+# safe variant with the lane-map interaction (drs_ros/model/interaction/lane_map.py), calibrated as the default
+# was, with the scenes' networks as maps, chosen by the rule of docs/maps.md ("The field on a map").
+DEFAULT_MAP_DRS_PARAMETERS = "config/drs_clearance_safe_lane_map_joint.yaml"
 # The parameter sets the project recommends for use, the default first (the second for car-following
 # simulation, where it has the lower trajectory error): each has the safety properties of
 # drs_ros.model.safety (test/test_safety_properties.py, docs/results.md).
-RECOMMENDED_PARAMETERS = (DEFAULT_DRS_PARAMETERS, "config/drs_clearance_safe_ngsim.yaml")
+RECOMMENDED_PARAMETERS = (DEFAULT_DRS_PARAMETERS, "config/drs_clearance_safe_ngsim.yaml", DEFAULT_MAP_DRS_PARAMETERS)
+
+
+def default_parameters_for(with_map: bool) -> str:
+    """The shipped default parameter file, with a lane map in use or without."""
+    return DEFAULT_MAP_DRS_PARAMETERS if with_map else DEFAULT_DRS_PARAMETERS
 
 
 def share_candidates() -> Iterator[Path]:

@@ -33,6 +33,24 @@ def frame(vehicles: list[dict]) -> VehicleFrame:
     return VehicleFrame.from_arrays(**cols, lane=[veh.get("lane", -1) for veh in vehicles])
 
 
+def frame_of(rows: list[dict], length: float = 4.5, width: float = 1.8) -> VehicleFrame:
+    """A frame of the vehicles ``rows`` (ids 1, 2, ...; each key of a row given or 0, sizes ``length`` x
+    ``width``)."""
+    return frame([{"id": k + 1, "x": 0.0, "y": 0.0, "yaw": 0.0, "v": 0.0, "a": 0.0, "length": length,
+                   "width": width, **row} for k, row in enumerate(rows)])
+
+
+def straight_lane(lane_id: str, start, end, width: float = 4.0, successors=(), **kw):
+    """A straight lane from ``start`` to ``end`` (a :class:`drs_ros.maps.LaneSpec`), bounds ``width`` apart."""
+    from drs_ros.maps import LaneSpec
+
+    a, b = np.asarray(start, float), np.asarray(end, float)
+    d = (b - a) / np.linalg.norm(b - a)
+    n = np.array([-d[1], d[0]]) * width / 2
+    return LaneSpec(lane_id, np.array([a, b]), np.array([a + n, b + n]), np.array([a - n, b - n]),
+                    successors=tuple(successors), **kw)
+
+
 def line_pair(gap_centroid: float, v_f: float, v_l: float, a_l: float, yaw: float = 0.0,
               l_f: float = 4.5, w_f: float = 1.8, l_l: float = 4.8, w_l: float = 1.9,
               origin: tuple[float, float] = (0.0, 0.0)) -> list[dict]:

@@ -136,7 +136,8 @@ def _intersection_bag(tmp_path, seconds: float = 30.0):
 def test_with_a_map_the_lanes_and_conflicts_equal_the_offline_replay(tmp_path):
     lane_map = ROOT / "scenarios" / "intersection" / "net.net.xml"
     bag = _intersection_bag(tmp_path)
-    replay_bag(bag, tmp_path / "offline", default_drs_parameters(), lane_map=load_map(lane_map))
+    # Neither names a parameter file: both take the default with a map, the lane-map field.
+    replay_bag(bag, tmp_path / "offline", None, lane_map=load_map(lane_map))
     offline, _ = risk_outputs(tmp_path / "offline")
     a = RiskAssessment(_values(map_file=str(lane_map), road_file=str(bag / "road.yaml")), rosbags_types(), now_ns=0)
     assert a.map_markers(0) is not None and "map" in a.describe("objects")
@@ -165,6 +166,7 @@ def test_a_map_that_does_not_fit_is_dropped_once_and_the_node_runs_on(tmp_path):
     example = ROOT / "test" / "fixtures" / "maps" / "lanelet2_example" / "mapping_example.osm"
     a = RiskAssessment(_values(map_file=str(example), map_origin="49.0,8.4"), rosbags_types(), now_ns=0,
                        log=Log(error=errors.append))
+    assert a.settings.config.interaction.uses_map        # the default with a map
     with read_bag(_intersection_bag(tmp_path, 5.0)) as reader:
         outs = []
         for _, _, msg in reader.messages([OBJECTS_TOPIC]):
@@ -172,6 +174,7 @@ def test_a_map_that_does_not_fit_is_dropped_once_and_the_node_runs_on(tmp_path):
             outs.append(a.assess(_stamp(msg)))
     assert len(errors) == 1 and "off the map" in errors[0] and "running without the map" in errors[0]
     assert a.on_map is None and a.conflicts is not None and a.conflicts.lane_map is None
+    assert a.settings.config == default_drs_parameters()     # ... gives way to the one without
     assert "lane" in cloud_to_array(outs[0].risk).dtype.names
     assert "lane" not in cloud_to_array(outs[-1].risk).dtype.names
     _, _, values = a.diagnostics(0)

@@ -10,6 +10,7 @@ import pytest
 from drs_ros.bag.io import read_bag
 from drs_ros.cli.bag import main as drs_bag
 from drs_ros.maps import load_map
+from drs_ros.paths import DEFAULT_DRS_PARAMETERS
 from test.helpers import FIXTURES, ROOT
 
 EXAMPLE = FIXTURES / "maps" / "lanelet2_example" / "mapping_example.osm"
@@ -71,11 +72,25 @@ def test_replay_uses_the_bags_map_or_the_one_given_or_none(tmp_path, capsys):
     assert drs_bag(["replay", str(tmp_path / "bag"), "--out", str(tmp_path / "with")]) == 0
     assert "map: " in capsys.readouterr().out
     assert drs_bag(["replay", str(tmp_path / "bag"), "--out", str(tmp_path / "without"), "--no-map"]) == 0
+    plain = ROOT / DEFAULT_DRS_PARAMETERS
+    assert drs_bag(["replay", str(tmp_path / "bag"), "--out", str(tmp_path / "plain"), "--params", str(plain)]) == 0
     with_map = pd.read_csv(tmp_path / "with" / "risk.csv")
     without = pd.read_csv(tmp_path / "without" / "risk.csv")
+    plain_field = pd.read_csv(tmp_path / "plain" / "risk.csv")
     assert "lane" in with_map.columns and "lane" not in without.columns
-    # The map changes where conflicts are found, not the field: the risk columns are the same.
-    pd.testing.assert_frame_equal(with_map.drop(columns="lane"), without)
+    # With a field that does not read the map, the map changes where conflicts are found, not the field.
+    pd.testing.assert_frame_equal(plain_field.drop(columns="lane"), without)
+    # The default with a map is the lane-map field: the advice changes, and queued cars (slower than 1 m/s behind
+    # one standing 2.5 m or more ahead) are no longer pushed forward.
+    assert not np.allclose(with_map.accel, without.accel)
+
+    def queued_pushed(risk):
+        lead = risk.set_index(["t", "id"]).v
+        v_leader = lead.reindex(list(zip(risk.t, risk.leader_id, strict=True))).to_numpy()
+        queued = (risk.v < 1.0) & (v_leader < 0.5) & (risk.gap >= 2.5)
+        return int(queued.sum()), int((queued & (risk.accel > 1.0)).sum())
+
+    assert queued_pushed(with_map)[1] == 0 < queued_pushed(without)[1]
     with read_bag(tmp_path / "with") as bag:
         maps = [msg for _, _, msg in bag.messages(["/drs/map"])]
     assert len(maps) == 1

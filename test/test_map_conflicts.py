@@ -12,27 +12,13 @@ from drs_ros.bag.convert import recording_to_bag
 from drs_ros.conflicts.map_measures import map_pair_measures
 from drs_ros.conflicts.sumo import compare_scene
 from drs_ros.data.scene import read_scene_folder
-from drs_ros.maps import ConflictSpec, LaneSpec, compile_map, load_map
+from drs_ros.maps import ConflictSpec, compile_map, load_map
 from drs_ros.maps.frame import MapTracker
-from drs_ros.model import VehicleFrame
-from test.helpers import ROOT, default_drs_parameters
+from test.helpers import ROOT, default_drs_parameters, frame_of, straight_lane
 
 
-def _straight(lane_id: str, start, end, width: float = 4.0, successors=()) -> LaneSpec:
-    a, b = np.asarray(start, float), np.asarray(end, float)
-    d = (b - a) / np.linalg.norm(b - a)
-    n = np.array([-d[1], d[0]]) * width / 2
-    return LaneSpec(lane_id, np.array([a, b]), np.array([a + n, b + n]), np.array([a - n, b - n]),
-                    successors=tuple(successors))
-
-
-def _frame(rows: list[dict]) -> VehicleFrame:
-    def col(name, default=0.0):
-        return np.array([r.get(name, default) for r in rows], dtype=np.float64)
-
-    return VehicleFrame(id=np.arange(1, len(rows) + 1, dtype=np.uint32), x=col("x"), y=col("y"), yaw=col("yaw"),
-                        v=col("v"), a=col("a"), length=col("length", 4.0), width=col("width", 1.8),
-                        cls=np.ones(len(rows), np.uint8), lane=np.full(len(rows), -1, np.int16))
+def _frame(rows):
+    return frame_of(rows, length=4.0)
 
 
 def _measure(lane_map, frame):
@@ -46,7 +32,7 @@ def test_crossing_ttc_is_ssms_follower_time_to_the_area():
     # 10 m/s, 4 m long. Fronts reach the area at 17.25 m and 12.25 m; backs leave at 22.75 m and 17.75 m:
     # f leads (1.225 s in, 1.775 s out), e follows, in at 1.725 s <= 1.775 s: a collision is predicted and
     # TTC is e's time to the area, 1.725 s, for both orders of the pair.
-    lm = compile_map([_straight("A", (-20, 0), (20, 0)), _straight("B", (0, -20), (0, 20))],
+    lm = compile_map([straight_lane("A", (-20, 0), (20, 0)), straight_lane("B", (0, -20), (0, 20))],
                      [ConflictSpec("A", "B")], [], "cross")
     frame = _frame([{"x": -20.0 + 1e-6, "y": 0.0, "yaw": 0.0, "v": 10.0},
                     {"x": 0.0, "y": -15.0, "yaw": np.pi / 2, "v": 10.0}])
@@ -69,9 +55,9 @@ def test_merging_ttc_is_ssms_at_the_merge_point():
     # point: e arrives at 1.867 s, f at 1.8 s and has passed it (its length) at 2.2 s >= 1.867 s: a collision
     # at the merge, TTC = e's time to it, 1.867 s.
     b_start = np.array([-20.0 * np.cos(np.radians(30)), -20.0 * np.sin(np.radians(30))])
-    lm = compile_map([_straight("A", (-40, 0), (0, 0), successors=("C",)), _straight("B", b_start, (0, 0),
+    lm = compile_map([straight_lane("A", (-40, 0), (0, 0), successors=("C",)), straight_lane("B", b_start, (0, 0),
                                                                                           successors=("C",)),
-                      _straight("C", (0, 0), (50, 0))], [ConflictSpec("A", "B")], [], "merge")
+                      straight_lane("C", (0, 0), (50, 0))], [ConflictSpec("A", "B")], [], "merge")
     assert lm.n_conflicts == 1 and lm.conflict_merge[0]
     frame = _frame([{"x": -30.0, "y": 0.0, "yaw": 0.0, "v": 15.0},
                     {"x": b_start[0] + 1e-6, "y": b_start[1], "yaw": np.radians(30), "v": 10.0}])
@@ -86,9 +72,9 @@ def test_merging_ttc_is_ssms_at_the_merge_point():
 def test_rear_end_foes_follow_the_path_and_skip_one_branch_of_three():
     # A leads into B1, B2 and B3 (a fork). A car on B1 is ahead of a car on A on one branch of three: no foe.
     # A car on A ahead of it, across nothing, is a foe on every path.
-    lanes = [_straight("A", (0, 0), (50, 0), successors=("B1", "B2", "B3")),
-             _straight("B1", (50, 0), (100, 0)), _straight("B2", (50, 0), (90, 30)),
-             _straight("B3", (50, 0), (90, -30))]
+    lanes = [straight_lane("A", (0, 0), (50, 0), successors=("B1", "B2", "B3")),
+             straight_lane("B1", (50, 0), (100, 0)), straight_lane("B2", (50, 0), (90, 30)),
+             straight_lane("B3", (50, 0), (90, -30))]
     lm = compile_map(lanes, [], [], "fork")
     frame = _frame([{"x": 30.0, "v": 15.0}, {"x": 55.0, "v": 5.0}, {"x": 40.0, "v": 5.0}])
     m = _measure(lm, frame)

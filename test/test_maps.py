@@ -12,7 +12,7 @@ from drs_ros.maps import ConflictSpec, LaneSpec, MapError, StopLineSpec, compile
 from drs_ros.maps.lanelet2_map import lane_key
 from drs_ros.maps.matching import CONTINUITY_BONUS, MapMatcher
 from drs_ros.maps.paths import conflicts_along, crossing_pairs, path_points, predict_paths, route_table, stops_ahead
-from test.helpers import FIXTURES, ROOT
+from test.helpers import FIXTURES, ROOT, straight_lane
 from test.sumo_lanes import run_sumo
 
 LANELET2_EXAMPLE = FIXTURES / "maps" / "lanelet2_example" / "mapping_example.osm"
@@ -137,19 +137,11 @@ def test_a_lanelet2_map_written_from_a_sumo_network_reads_back_as_the_same_road(
     assert sumo.n_conflicts <= osm.n_conflicts <= sumo.n_conflicts + 2
 
 
-def _straight(lane_id: str, start, end, width: float = 4.0, successors=(), **kw) -> LaneSpec:
-    a, b = np.asarray(start, float), np.asarray(end, float)
-    d = (b - a) / np.linalg.norm(b - a)
-    n = np.array([-d[1], d[0]]) * width / 2
-    return LaneSpec(lane_id, np.array([a, b]), np.array([a + n, b + n]), np.array([a - n, b - n]),
-                    successors=tuple(successors), **kw)
-
-
 def test_conflict_area_extent_of_two_perpendicular_lanes_is_hand_derived():
     # A along x through the origin, B along y: a car (1.8 m wide) on A's centreline touches the corridor of a
     # car on B's centreline while its point is 0.9 m either side of B's centreline, i.e. at s = 19.1..20.9 m on
     # A (B likewise), sampled every 0.25 m.
-    lm = compile_map([_straight("A", (-20, 0), (20, 0)), _straight("B", (0, -20), (0, 20))],
+    lm = compile_map([straight_lane("A", (-20, 0), (20, 0)), straight_lane("B", (0, -20), (0, 20))],
                      [ConflictSpec("A", "B", a_yields=True)], [StopLineSpec("A", "yield", 15.0)], "synthetic")
     assert lm.n_conflicts == 1
     np.testing.assert_allclose(lm.conflict_s[0], [[19.1, 20.9], [19.1, 20.9]], atol=0.25 + 1e-9)
@@ -163,8 +155,8 @@ def test_conflict_area_extent_of_two_perpendicular_lanes_is_hand_derived():
 def test_matching_hysteresis_at_a_lane_boundary_is_hand_derived():
     # Two parallel 4 m lanes (centres y = 0 and y = 4): a vehicle drifting left leaves lane 0 once its cost
     # there exceeds the other lane's by the continuity bonus: u^2 - (2 - u)^2 > bonus, u = 1 + bonus / 4.
-    lanes = [_straight("R", (0, 0), (100, 0), left_neighbour="L", change_left=True),
-             _straight("L", (0, 4), (100, 4), right_neighbour="R", change_right=True)]
+    lanes = [straight_lane("R", (0, 0), (100, 0), left_neighbour="L", change_left=True),
+             straight_lane("L", (0, 4), (100, 4), right_neighbour="R", change_right=True)]
     lm = compile_map(lanes, [], [], "synthetic")
     matcher = MapMatcher(lm)
     switch_u = 1.0 + CONTINUITY_BONUS / 4.0
@@ -258,19 +250,19 @@ def test_bad_maps_are_refused_in_one_line_naming_the_file(tmp_path):
         load_map(tmp_path / "missing.osm")
     with pytest.raises(MapError, match="own frame"):
         load_map(INTERSECTION, origin=(48.0, 11.0))
-    bad = _straight("A", (0, 0), (10, 0))
+    bad = straight_lane("A", (0, 0), (10, 0))
     with pytest.raises(MapError, match="lane A is not a finite"):
         compile_map([LaneSpec("A", np.array([[0.0, 0.0], [np.nan, 1.0]]), bad.left, bad.right)], [], [], "m.osm")
     with pytest.raises(MapError, match="successor names lane 'Z'"):
-        compile_map([_straight("A", (0, 0), (10, 0), successors=("Z",))], [], [], "m.osm")
+        compile_map([straight_lane("A", (0, 0), (10, 0), successors=("Z",))], [], [], "m.osm")
     with pytest.raises(MissingExtraError, match=r"maps extra: pip install 'drs_ros\[maps\]'"):
         require("no_such_module_lanelet", "maps")
 
 
 def test_partly_invalid_maps_load_and_say_what_is_wrong(tmp_path):
     # Overlapping lanes with no relation, a dead end and a stated conflict of lanes that never meet.
-    lanes = [_straight("A", (0, 0), (50, 0)), _straight("B", (25, -25), (25, 25)),
-             _straight("C", (0, 100), (50, 100)), _straight("D", (0, 200), (50, 200))]
+    lanes = [straight_lane("A", (0, 0), (50, 0)), straight_lane("B", (25, -25), (25, 25)),
+             straight_lane("C", (0, 100), (50, 100)), straight_lane("D", (0, 200), (50, 200))]
     lm = compile_map(lanes, [ConflictSpec("C", "D")], [], "part.osm")
     notes = " | ".join(lm.report)
     assert "1 pair(s) of lanes overlap without a conflict relation (first: A/B)" in notes

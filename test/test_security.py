@@ -180,8 +180,9 @@ def test_tls_uplink(tmp_path, tls_files, case):
     # wiretap on the loopback interface. Delivered: risk frames reach the uplink; in clear: the frame id is on
     # the wire.
     delivered, in_clear = CASES[case]
-    # The uplink waits longer where delivery is expected: a TCP client's connection retries to a server that
-    # started after it took more than 8 s once in a few runs here.
+    # The uplink waits longer where delivery is expected (it waits for the graph, so a long limit costs nothing
+    # when all is well): a TCP client's connection retries to a server that started after it took more than 8 s
+    # once in a few runs here, and the node's parameter services more than 20 s once under a parallel suite.
     node_profile, server_profile = _profiles(tls_files, case)
     (tmp_path / "uplink.xml").write_text(server_profile)
     node_env = ""
@@ -196,7 +197,7 @@ sleep 0.3
 {node_env} $PY -m drs_ros.node --ros-args -p frame_id:={MARKER} > {tmp_path}/node.log 2>&1 &
 NODE=$!
 set +e
-FASTRTPS_DEFAULT_PROFILES_FILE={tmp_path}/uplink.xml DRS_CLIENT_TIMEOUT_S={20 if delivered else 8} \\
+FASTRTPS_DEFAULT_PROFILES_FILE={tmp_path}/uplink.xml DRS_CLIENT_TIMEOUT_S={60 if delivered else 8} \\
   $PY -m test.ros_client '{json.dumps(steps)}' > {tmp_path}/uplink.jsonl
 kill -INT $NODE; wait $NODE; kill $TAP
 """, timeout=180)

@@ -20,7 +20,6 @@ from drs_ros.data import replace_table
 from drs_ros.maps import MapSource
 from drs_ros.model import load_parameters, load_road
 from drs_ros.model.risk_field import LEVEL_NAMES
-from drs_ros.paths import DEFAULT_DRS_PARAMETERS, shipped
 
 TABLE_NAME = "replays.csv"
 
@@ -32,7 +31,7 @@ def replay_item(bag: str, target: str, params: str | None, road: str | None, mar
     done = Path(target) / SUMMARY_NAME
     if done.is_file():
         return dict(yaml.safe_load(done.read_text()))
-    config = load_parameters(params or shipped(DEFAULT_DRS_PARAMETERS))
+    config = load_parameters(params) if params else None        # None: the default for the map in use
     summary = replay_bag(bag, target, config, road=load_road(road) if road else None, markers=markers,
                          input_format=input_format, frame_id=frame_id,
                          lane_map=lane_map.load() if lane_map is not None else None, use_bag_map=use_bag_map)

@@ -32,9 +32,11 @@ from drs_ros.conflicts import KINDS, Conflict, ConflictSettings, ConflictTracker
 from drs_ros.data import Recording, risk_table, write_table
 from drs_ros.extras import require
 from drs_ros.maps import LaneMap
-from drs_ros.maps.frame import MapTracker
-from drs_ros.model import ParameterFile, RiskFrame, Road, assess_frames
+from drs_ros.maps.frame import MapFrame, MapTracker
+from drs_ros.maps.relations import road_relations
+from drs_ros.model import ParameterFile, RiskFrame, Road, assess_frames, load_parameters
 from drs_ros.model.risk_field import LEVEL_NAMES
+from drs_ros.paths import default_parameters_for, shipped
 from msg_adapters import lane_map_to_markers, objects_to_frame, risk_to_array, risk_to_markers, rosbags_types
 from msg_adapters.cdr import encode_pointcloud2
 from msg_adapters.pipeline import (
@@ -132,7 +134,7 @@ BATCH_FRAMES = 64
 BATCH_OBJECTS = 2000
 
 
-def replay_bag(bag_path: str | Path, out: str | Path, config: ParameterFile, road: Road | None = None,
+def replay_bag(bag_path: str | Path, out: str | Path, config: ParameterFile | None, road: Road | None = None,
                markers: bool = False, input_format: str | None = None, frame_id: str = "map",
                progress: Callable[[Iterable, int], Iterable] | None = None,
                batch_frames: int = BATCH_FRAMES, conflicts: ConflictSettings | None = None,
@@ -152,7 +154,8 @@ def replay_bag(bag_path: str | Path, out: str | Path, config: ParameterFile, roa
     Args:
         bag_path: Input bag with ``/drs/objects`` (or ``/drs/objects_markers`` for markers input).
         out: Output directory (must not exist).
-        config: DRS parameter file.
+        config: DRS parameter file; ``None``: the shipped default for the map in use (with a lane map the
+            lane-map field's, :data:`drs_ros.paths.DEFAULT_MAP_DRS_PARAMETERS`).
         road: Road; default the bag's ``road.yaml``.
         markers: Also write ``/drs/markers``.
         input_format: One of :data:`msg_adapters.pipeline.INPUT_FORMATS`; ``markers`` reads
@@ -201,6 +204,8 @@ def replay_bag(bag_path: str | Path, out: str | Path, config: ParameterFile, roa
             road = bag.road()
         if lane_map is None and use_bag_map:
             lane_map = bag.lane_map()
+        if config is None:
+            config = load_parameters(shipped(default_parameters_for(lane_map is not None)))
         with write_bag(out, road=road, overwrite=overwrite) as writer:
             writer.add_topic(RISK_TOPIC)
             if lane_map is not None:
@@ -265,23 +270,32 @@ class _Output:
         self.ids: list[np.ndarray] = []
 
     def assess(self, pending: list[tuple[int, Any, InputFrame]]) -> None:
-        """Assess input frames together and write each one's outputs, in order."""
+        """Assess input frames together (each on the map first, where there is one) and write each one's outputs,
+        in order."""
         if not pending:
             return
-        risks = assess_frames([item.frame for _, _, item in pending], self.config, self.road)
-        for (bag_stamp, msg, item), risk in zip(pending, risks, strict=True):
-            self._write(bag_stamp, msg, item, risk)
+        frames = [item.frame for _, _, item in pending]
+        on_maps: list[MapFrame | None] = [None] * len(frames)
+        relations = None
+        if self.on_map is not None and self.lane_map is not None:
+            matched = [self.on_map.update(f.id, f.x, f.y, f.yaw, f.v, f.width) for f in frames]
+            if self.config.interaction is not None and self.config.interaction.uses_map:
+                relations = [road_relations(self.lane_map, m, f.yaw, f.v, f.width)
+                             for m, f in zip(matched, frames, strict=True)]
+            on_maps = list(matched)
+        risks = assess_frames(frames, self.config, self.road, relations)
+        for (bag_stamp, msg, item), risk, on_map in zip(pending, risks, on_maps, strict=True):
+            self._write(bag_stamp, msg, item, risk, on_map)
 
-    def _write(self, bag_stamp: int, msg: Any, item: InputFrame, risk: RiskFrame) -> None:
+    def _write(self, bag_stamp: int, msg: Any, item: InputFrame, risk: RiskFrame, on_map: MapFrame | None) -> None:
         keep = settled(item, risk)
         frame = item.frame
         if not keep.all():
             self.summary.withheld += int((~keep).sum())
             risk, frame = risk.take(keep), frame.take(keep)
+            on_map = on_map.take(keep) if on_map is not None else None
         header_frame = message_frame_id(msg) or self.frame_id
-        on_map = None
-        if self.on_map is not None:
-            on_map = self.on_map.update(frame.id, frame.x, frame.y, frame.yaw, frame.v, frame.width)
+        if on_map is not None:
             self.map_lanes.append(on_map.matches.lane)
         # The CDR bytes of risk_to_cloud's message, written directly (msg_adapters.cdr).
         lanes = None if on_map is None else on_map.matches.lane

@@ -9,7 +9,7 @@ For every vehicle-frame of the recording (or of its held-out windows) the file's
   most ``PET_CONFLICT_S`` (:mod:`drs_ros.model.encroachment`: headings more than 30 degrees apart at the
   conflict point, or from different lanes or approaches 3 s before it), and the share of them in which the
   second vehicle to reach the conflict point (the one that must give way) was advised at least caution at
-  some time in the ``WARNING_WINDOW_S`` before it got there;
+  some time in the ``WARNING_WINDOW_S`` before it got there, and at least ``LEAD_S`` before;
 - ``queued``: vehicle-frames slower than ``QUEUE_SPEED`` behind a leader that stands (slower than
   ``STOPPED_SPEED``) at a bumper gap at or above the vehicle's standstill gap (SUMO's ``minGap`` of the
   vehicle where the recording's ``vehicles.csv`` gives it, else ``STANDSTILL_GAP``): the share advised
@@ -17,6 +17,11 @@ For every vehicle-frame of the recording (or of its held-out windows) the file's
 - ``parallel``: vehicle-frames with a vehicle travelling the same way in an adjacent lane within
   ``PARALLEL_RANGE`` along the road and no leader closing in its own lane (TTC at least
   ``PARALLEL_TTC_S``, or none): how many are critical (the target is none).
+
+- ``yielding`` (with the recording's lane map): vehicle-frames standing with the front bumper within
+  ``YIELD_LINE_M`` of a stop or yield line while a foe with priority over it is due in a conflict area ahead
+  (at the foe's present speed, within ``YIELD_MARGIN_S`` of when the vehicle would be there starting now at
+  ``START_ACCEL``), and how many of them are advised above ``YIELD_ADVICE_MAX`` (the target is none).
 
 Ground truth is the recording's own: its lanes, speeds, sizes and trajectories; nothing here is fitted.
 """
@@ -34,8 +39,13 @@ import numpy as np
 
 from drs_ros.calibrate.errors import CalibrationError
 from drs_ros.data.tracks import Recording
-from drs_ros.model import ParameterFile, assess_frames
+from drs_ros.maps.frame import MapTracker
+from drs_ros.maps.lanemap import LaneMap
+from drs_ros.maps.paths import stops_ahead
+from drs_ros.maps.relations import road_relations
+from drs_ros.model import ParameterFile, VehicleFrame, assess_frames
 from drs_ros.model.encroachment import post_encroachment_times
+from drs_ros.model.interaction.base import RoadRelations
 from drs_ros.model.risk_field import LEVEL_CAUTION, LEVEL_CRITICAL, LEVEL_WARNING
 
 PET_CONFLICT_S = 2.0        # SUMO's SSM default PET threshold
@@ -46,6 +56,11 @@ STANDSTILL_GAP = 2.5        # m: SUMO's default minGap
 QUEUE_ADVICE = (-1.0, 1.0)  # m/s^2
 PARALLEL_RANGE = 30.0       # m along the road
 PARALLEL_TTC_S = 4.0
+LEAD_S = 1.0                # s: an early warning comes this long before the conflict point at least
+YIELD_LINE_M = 5.0          # m: a front bumper this close to a stop or yield line is at it
+START_ACCEL = 2.0           # m/s^2: a standing vehicle that starts now (a brisk start at a stop line)
+YIELD_MARGIN_S = 1.0        # s: a foe with priority in the area this close to when the subject would be is due
+YIELD_ADVICE_MAX = 0.5      # m/s^2
 SAME_WAY_COS = float(np.cos(np.radians(30.0)))
 
 
@@ -62,12 +77,15 @@ class MultilaneReport:
     field_warning_share: float      # of the warning-or-above vehicle-frames, those still there without the term
     conflicts: int
     conflicts_warned: float          # share of the conflicts with the second vehicle at caution or above
+    conflicts_warned_early: float    # ... at least LEAD_S before it reached the conflict point
     queued: int
     queued_within: float             # share advised within QUEUE_ADVICE
     queued_advice_min: float
     queued_advice_max: float
     parallel: int
     parallel_critical: int
+    yielding: int = 0                 # with a map: standing at a line while a foe with priority is due
+    yielding_pushed: int = 0          # ... of them advised above YIELD_ADVICE_MAX
 
     def row(self) -> dict[str, Any]:
         return dataclasses.asdict(self)
@@ -83,9 +101,11 @@ def standstill_gaps(recording_source: str | Path) -> dict[int, float]:
         return {int(r["id"]): float(r["minGap"]) for r in csv.DictReader(fh) if r.get("minGap")}
 
 
-def _columns(recording: Recording, pfile: ParameterFile) -> dict[str, np.ndarray]:
+def _columns(recording: Recording, pfile: ParameterFile, relations: list[RoadRelations] | None
+             ) -> dict[str, np.ndarray]:
     frames = list(recording.frames)
-    risks = assess_frames(frames, pfile, recording.road)
+    uses_map = pfile.interaction is not None and pfile.interaction.uses_map
+    risks = assess_frames(frames, pfile, recording.road, relations if uses_map else None)
     out = {"t": np.concatenate([np.full(len(f), t) for t, f in zip(recording.times, frames)]),
            **{k: np.concatenate([getattr(f, k) for f in frames]) for k in ("id", "x", "y", "yaw", "v", "lane")},
            **{k: np.concatenate([getattr(r, k) for r in risks]) for k in ("accel", "level", "gap", "ttc", "leader_id")}}
@@ -119,21 +139,53 @@ def _parallel(cols: Mapping[str, np.ndarray]) -> np.ndarray:
     return out
 
 
-def _conflicts_warned(recording: Recording, cols: Mapping[str, np.ndarray]) -> tuple[int, float]:
+def _conflicts_warned(recording: Recording, cols: Mapping[str, np.ndarray]) -> tuple[int, float, float]:
+    """How many crossing or merging conflicts, and the shares warned in the window before the conflict point and
+    at least LEAD_S before it."""
     enc = post_encroachment_times(recording.to_tracks())
     chosen = enc.take(np.flatnonzero((enc.pet <= PET_CONFLICT_S) & ((enc.angle >= 30.0) | enc.merging)))
     if not len(chosen):
-        return 0, float("nan")
-    warned = 0
+        return 0, float("nan"), float("nan")
+    warned = early = 0
     t, ids, level = cols["t"], cols["id"], cols["level"]
     for vid, t_in in zip(chosen.second, chosen.t_in):
         window = (ids == vid) & (t > t_in - WARNING_WINDOW_S - 1e-9) & (t <= t_in + 1e-9)
         warned += bool((level[window] >= LEVEL_CAUTION).any())
-    return len(chosen), warned / len(chosen)
+        early += bool((level[window & (t <= t_in - LEAD_S + 1e-9)] >= LEVEL_CAUTION).any())
+    return len(chosen), warned / len(chosen), early / len(chosen)
+
+
+def _yielding(lane_map: LaneMap, frames: list[VehicleFrame]) -> tuple[list[RoadRelations], np.ndarray]:
+    """The frames' road relations, and which vehicle-frames stand (below STOPPED_SPEED) with the front bumper within
+    YIELD_LINE_M of a stop or yield line ahead while a foe with priority over it is due in a conflict area ahead:
+    in it (at its present speed) within YIELD_MARGIN_S of when the subject would be, starting now at
+    START_ACCEL."""
+    tracker = MapTracker(lane_map)
+    relations, masks = [], []
+    for f in frames:
+        on_map = tracker.update(f.id, f.x, f.y, f.yaw, f.v, f.width)
+        rel = road_relations(lane_map, on_map, f.yaw, f.v, f.width)
+        relations.append(rel)
+        dist, kind = stops_ahead(lane_map, on_map.paths)
+        at_line = np.zeros(len(f), bool)
+        near = on_map.paths.vehicle[(kind >= 0) & (dist - 0.5 * f.length[on_map.paths.vehicle] <= YIELD_LINE_M)]
+        at_line[near] = True
+        i, j = rel.area_i, rel.area_j
+        near_j, far_j = rel.enter_j - 0.5 * f.length[j], rel.leave_j + 0.5 * f.length[j]
+        v_j = np.maximum(f.v[j], 1e-9)
+        in_j, out_j = np.maximum(near_j, 0.0) / v_j, np.maximum(far_j, 0.0) / v_j
+        # When the subject would be in the area if it started now at START_ACCEL.
+        in_i = np.sqrt(2.0 * np.maximum(rel.enter_i - 0.5 * f.length[i], 0.0) / START_ACCEL)
+        out_i = np.sqrt(2.0 * np.maximum(rel.leave_i + 0.5 * f.length[i], 0.0) / START_ACCEL)
+        due = (far_j > 0) & (in_j <= out_i + YIELD_MARGIN_S) & (out_j >= in_i - YIELD_MARGIN_S)
+        waiting = np.zeros(len(f), bool)
+        waiting[rel.area_i[(rel.priority < 0) & due]] = True
+        masks.append(at_line & waiting & (f.v < STOPPED_SPEED))
+    return relations, np.concatenate(masks) if masks else np.zeros(0, bool)
 
 
 def multilane_report(recording: Recording, pfile: ParameterFile, name: str = "",
-                     gaps: Mapping[int, float] | None = None) -> MultilaneReport:
+                     gaps: Mapping[int, float] | None = None, lane_map: LaneMap | None = None) -> MultilaneReport:
     """The checks of ``pfile`` on ``recording`` (module docstring).
 
     Args:
@@ -141,19 +193,22 @@ def multilane_report(recording: Recording, pfile: ParameterFile, name: str = "",
         pfile: A DRS parameter file.
         name: The parameter file's name, for the table.
         gaps: Standstill gap per vehicle id (m); default: ``standstill_gaps`` of the recording's source.
+        lane_map: The recording's lane map: the assessment uses it where the file's variant reads it
+            (``lane_map``), and the vehicles standing at a line while a foe with priority is due are counted.
 
     Raises:
         CalibrationError: If the recording has no vehicle-frame.
     """
     if not recording.n_rows:
         raise CalibrationError(f"{recording.source or 'recording'}: no vehicle-frame")
-    cols = _columns(recording, pfile)
+    relations, yielding = _yielding(lane_map, list(recording.frames)) if lane_map is not None else (None, None)
+    cols = _columns(recording, pfile, relations)
     level = cols["level"]
     n = level.size
     warn = level >= LEVEL_WARNING
     field_share = float("nan")
     if pfile.safety is not None and warn.any():
-        without = _columns(recording, dataclasses.replace(pfile, safety=None))["level"]
+        without = _columns(recording, dataclasses.replace(pfile, safety=None), relations)["level"]
         field_share = float(np.mean(without[warn] >= LEVEL_WARNING))
     gaps = standstill_gaps(recording.source) if gaps is None else gaps
     standstill = np.array([gaps.get(int(i), STANDSTILL_GAP) for i in cols["id"]]) if gaps else STANDSTILL_GAP
@@ -161,10 +216,12 @@ def multilane_report(recording: Recording, pfile: ParameterFile, name: str = "",
               & (cols["gap"] >= standstill))
     q_adv = cols["accel"][queued]
     parallel = _parallel(cols) & (cols["ttc"] >= PARALLEL_TTC_S)
-    n_conf, warned = _conflicts_warned(recording, cols)
+    n_conf, warned, early = _conflicts_warned(recording, cols)
+    waiting = yielding if yielding is not None else np.zeros(n, bool)
     return MultilaneReport(
         recording.source, name, n, float(np.mean(level >= LEVEL_CAUTION)), float(np.mean(warn)),
-        float(np.mean(level >= LEVEL_CRITICAL)), field_share, n_conf, warned, int(queued.sum()),
+        float(np.mean(level >= LEVEL_CRITICAL)), field_share, n_conf, warned, early, int(queued.sum()),
         float(np.mean((q_adv >= QUEUE_ADVICE[0]) & (q_adv <= QUEUE_ADVICE[1]))) if q_adv.size else float("nan"),
         float(q_adv.min()) if q_adv.size else float("nan"), float(q_adv.max()) if q_adv.size else float("nan"),
-        int(parallel.sum()), int((parallel & (level >= LEVEL_CRITICAL)).sum()))
+        int(parallel.sum()), int((parallel & (level >= LEVEL_CRITICAL)).sum()), int(waiting.sum()),
+        int((waiting & (cols["accel"] > YIELD_ADVICE_MAX)).sum()))

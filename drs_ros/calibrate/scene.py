@@ -42,6 +42,8 @@ from drs_ros.calibrate.fit import on_bounds, split_pairs
 from drs_ros.calibrate.objective import INFEASIBLE, Objective, infeasible_or, property_violation
 from drs_ros.calibrate.pso import OptimizationResult, pso
 from drs_ros.data.tracks import Recording
+from drs_ros.maps.lanemap import LaneMap
+from drs_ros.maps.relations import recording_relations
 from drs_ros.model import (
     DRSParameters,
     Guards,
@@ -56,6 +58,7 @@ from drs_ros.model import (
 from drs_ros.model.carfollowing import DRSFollowing
 from drs_ros.model.interaction import REGISTRY as INTERACTIONS
 from drs_ros.model.interaction import InteractionVariant
+from drs_ros.model.interaction.base import RoadRelations
 from drs_ros.model.parameters import StoppingPoint
 from drs_ros.model.risk_field import AssessmentGeometry, assess_prepared, prepare_frames
 
@@ -72,6 +75,7 @@ class SceneSamples:
     a_lat: tuple[np.ndarray, ...]
     road: Road | None
     source: str = ""
+    relations: tuple[RoadRelations, ...] | None = None     # each frame's, where the scene has a lane map
 
     def __len__(self) -> int:
         return len(self.frames)
@@ -81,7 +85,7 @@ class SceneSamples:
         rows = [int(k) for k in index]
         return SceneSamples(self.times[rows], tuple(self.frames[k] for k in rows),
                             tuple(self.a_lon[k] for k in rows), tuple(self.a_lat[k] for k in rows), self.road,
-                            self.source)
+                            self.source, None if self.relations is None else tuple(self.relations[k] for k in rows))
 
 
 def lateral_accelerations(recording: Recording, step_s: float = LATERAL_STEP_S) -> list[np.ndarray]:
@@ -108,12 +112,14 @@ def lateral_accelerations(recording: Recording, step_s: float = LATERAL_STEP_S) 
     return list(np.split(a_lat, np.cumsum(counts)[:-1]))
 
 
-def scene_samples(recording: Recording) -> SceneSamples:
-    """The recording's frames with observed longitudinal and lateral accelerations."""
+def scene_samples(recording: Recording, lane_map: LaneMap | None = None) -> SceneSamples:
+    """The recording's frames with observed longitudinal and lateral accelerations (and what ``lane_map`` says of
+    each frame, where given)."""
     if len(recording) < 3:
         raise CalibrationError(f"{recording.source or 'recording'}: too few frames for a scene calibration")
+    relations = None if lane_map is None else tuple(recording_relations(lane_map, recording.frames))
     return SceneSamples(np.asarray(recording.times), recording.frames, tuple(f.a for f in recording.frames),
-                        tuple(lateral_accelerations(recording)), recording.road, recording.source)
+                        tuple(lateral_accelerations(recording)), recording.road, recording.source, relations)
 
 
 def split_windows(times: np.ndarray, window_s: float, test_fraction: float, seed: int) -> tuple[np.ndarray, np.ndarray]:
@@ -189,7 +195,10 @@ class PreparedScene:
         a_lon = np.concatenate([a for f, a in zip(samples.frames, samples.a_lon) if len(f)])
         a_lat = np.concatenate([a for f, a in zip(samples.frames, samples.a_lat) if len(f)])
         known = np.isfinite(a_lon) & np.isfinite(a_lat)
-        return cls(prepare_frames(frames, guards, distance, samples.road), known, a_lon[known], a_lat[known])
+        relations = (None if samples.relations is None
+                     else [r for f, r in zip(samples.frames, samples.relations) if len(f)])
+        return cls(prepare_frames(frames, guards, distance, samples.road, relations), known, a_lon[known],
+                   a_lat[known])
 
     def errors(self, pfile: ParameterFile) -> SceneErrors:
         if self.geometry is None:

@@ -383,6 +383,30 @@ def _recordings(args) -> list:
     return out
 
 
+def _recording_maps(args, count: int) -> list:
+    """With ``--maps``, the lane map of each recording of :func:`_recordings` (in its order): a bag's kept map, a
+    scene folder's network ``net.net.xml`` or Lanelet2 ``map.osm`` (``None`` where there is none)."""
+    if not getattr(args, "maps", False):
+        return [None] * count
+    from drs_ros.bag.io import read_bag
+    from drs_ros.maps import load_map
+
+    def listed(value) -> list:
+        return value if isinstance(value, list) else [value] if value is not None else []
+
+    out = []
+    for bag in listed(args.bag):
+        with read_bag(bag) as reader:
+            out.append(reader.lane_map())
+    for folder in listed(args.scene):
+        found = next((Path(folder) / name for name in SCENE_MAP_FILES if (Path(folder) / name).is_file()), None)
+        out.append(load_map(found) if found is not None else None)
+    return out + [None] * (count - len(out))
+
+
+SCENE_MAP_FILES = ("net.net.xml", "map.osm")
+
+
 def _recording(args):
     """The one recording of ``--bag``, ``--recording`` or ``--scene``."""
     return _recordings(args)[0]
@@ -408,7 +432,8 @@ def _scene(args) -> int:
         raise CalibrationError("several --interaction variants need --seeds (a batch of fits into the folder --out)")
     if args.seeds is None:
         refuse_existing(args.out, args.force)
-    scenes = [scene.scene_samples(r) for r in _recordings(args)]
+    recordings = _recordings(args)
+    scenes = [scene.scene_samples(r, m) for r, m in zip(recordings, _recording_maps(args, len(recordings)))]
     pairs = _load(args)[0] if args.pairs else []
     if args.seeds is not None:
         return _scene_batch(args, scenes, pairs)
@@ -447,21 +472,24 @@ def _multilane(args) -> int:
 
     refuse_existing(args.out, args.force)
     recordings = _recordings(args)
+    maps = _recording_maps(args, len(recordings))
     if args.split != "all":
         recordings = [_windows(r, args, args.split) for r in recordings]
     rows = []
     for path in args.params:
         pfile = _parameter_file(path, "drs", "--params")
-        for recording in recordings:
-            rows.append(multilane_report(recording, pfile, path.name).row())
+        for recording, lane_map in zip(recordings, maps):
+            rows.append(multilane_report(recording, pfile, path.name, lane_map=lane_map).row())
     print("| parameters | recording | vehicle-frames | caution+ | warning+ | critical | warning+ from the field | "
-          "conflicts (PET <= 2 s) | warned | queued | within +-1 m/s^2 | parallel-lane frames | critical |")
-    print("|---|---|---|---|---|---|---|---|---|---|---|---|---|")
+          "conflicts (PET <= 2 s) | warned | warned >= 1 s before | queued | within +-1 m/s^2 | parallel-lane frames | "
+          "critical | standing at a line, foe with priority due | advised > +0.5 |")
+    print("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|")
     for r in rows:
         print(f"| {r['parameters']} | {r['source']} | {r['vehicle_frames']} | {r['caution_share']:.1%} | "
               f"{r['warning_share']:.1%} | {r['critical_share']:.1%} | {_share(r['field_warning_share'])} | "
-              f"{r['conflicts']} | {_share(r['conflicts_warned'])} | {r['queued']} | {_share(r['queued_within'])} | "
-              f"{r['parallel']} | {r['parallel_critical']} |")
+              f"{r['conflicts']} | {_share(r['conflicts_warned'])} | {_share(r['conflicts_warned_early'])} | "
+              f"{r['queued']} | {_share(r['queued_within'])} | {r['parallel']} | {r['parallel_critical']} | "
+              f"{r['yielding']} | {r['yielding_pushed']} |")
     if args.out is not None:
         write_table({k: np.array([r[k] for r in rows], dtype=object if isinstance(rows[0][k], str) else None)
                      for k in rows[0]}, args.out)
@@ -526,6 +554,8 @@ def _recording_options(p, group=None, several: bool = False) -> None:
                    help="--recording: its road file (restriction lines), replacing what the format has")
 
 
+MAPS_HELP = ("use each recording's lane map (a bag's kept map; a scene folder's net.net.xml or map.osm): the field "
+             "of a variant that reads it (lane_map) and the matching need the 'maps' extra")
 PAIRS_HELP = "pair CSVs, folders, FHWA folders, or the NGSIM pair Parquet"
 
 
@@ -664,6 +694,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     p.add_argument("--split", choices=("test", "train", "all"), default="all",
                    help="'all' (default): every frame; 'test'/'train': the held-out or training windows of each "
                         "recording (the split of 'scene': --window, --test-fraction, --split-seed)")
+    p.add_argument("--maps", action="store_true", help=MAPS_HELP)
     _window_options(p)
     p.add_argument("--out", type=Path, default=None, help="CSV table to write")
     add_force(p)
@@ -701,6 +732,7 @@ def main(argv: Sequence[str] | None = None) -> int:
                        description=scene.__doc__ or "")
     _recording_options(p, several=True)
     _window_options(p)
+    p.add_argument("--maps", action="store_true", help=MAPS_HELP)
     p.add_argument("--model", choices=("drs-clearance-safe", "drs-clearance"), default="drs-clearance-safe",
                    help="the DRS variant: with the stopping-point term (default) or the field alone")
     p.add_argument("--interaction", choices=tuple(INTERACTIONS), nargs="+", default=["paper"], metavar="VARIANT",

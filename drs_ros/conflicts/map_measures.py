@@ -8,9 +8,8 @@ The measures are SSM's; the map knows each vehicle's possible paths, not its rou
   ego's lane),
   - ahead on more than ``course_share`` of the ego's paths (a vehicle on one branch of a fork is no foe of one
     before the fork: the map does not know which branch the ego takes), and
-  - in the ego's way sideways in its lane's frame: the bodies overlap laterally, or the ego moves toward the
-    foe faster than :data:`LANE_CHANGE_SPEED` within ``CROSSING_CLEARANCE_M`` (a vehicle off-centre in the
-    next lane, as sublane models drive, is no foe).
+  - in the ego's way sideways in its lane's frame (:func:`drs_ros.maps.frame.in_the_way_sideways`: a vehicle
+    off-centre in the next lane, as sublane models drive, is no foe).
 
   The gap is measured along the path, ``gap = along - (l_e + l_f) / 2``, ``closing = v_e - v_f cos``,
   ``TTC = gap / closing``, ``DRAC = closing^2 / (2 gap)``, as :mod:`drs_ros.conflicts.measures`.
@@ -35,23 +34,20 @@ from __future__ import annotations
 import numpy as np
 
 from drs_ros.conflicts.measures import (
-    CROSSING_CLEARANCE_M,
     PairMeasures,
     following_measures,
     pair_measures,
     relative_heading,
 )
 from drs_ros.maps import LaneMap
-from drs_ros.maps.frame import MapFrame, offset_in_lane, vehicles_ahead
+from drs_ros.maps.frame import MapFrame, in_the_way_sideways, vehicles_ahead
 from drs_ros.model import VehicleFrame
+from drs_ros.model.ttc import arrival_time
 
 # A pair is on a collision course when it is on more than this share of the combinations of the two vehicles'
 # possible paths, each equally likely (ours: the map knows the branches, not the route each vehicle takes; 0.5:
 # more likely than not).
 MIN_COURSE_SHARE = 0.5
-# Sideways speed (m/s) toward a foe's lane that makes a vehicle's drift a lane change (the field's guard of the
-# same meaning, Guards.lane_change_lateral_speed): a sublane vehicle wandering in its lane is not changing.
-LANE_CHANGE_SPEED = 0.5
 
 
 def map_pair_measures(frame: VehicleFrame, lane_map: LaneMap, on_map: MapFrame, range_m: float = 50.0,
@@ -78,7 +74,7 @@ def _following(gap: np.ndarray, closing: np.ndarray) -> tuple[np.ndarray, np.nda
 def _rear_end(frame: VehicleFrame, lane_map: LaneMap, on_map: MapFrame, range_m: float, course_share: float
               ) -> PairMeasures:
     e, f, along, share, lane = vehicles_ahead(on_map, range_m)
-    likely = (share > course_share + 1e-9) & _on_course_sideways(frame, lane_map, on_map, e, f, lane)
+    likely = (share > course_share + 1e-9) & in_the_way_sideways(lane_map, on_map, frame.width, frame.v, e, f, lane)
     e, f, along = e[likely], f[likely], along[likely]
     angle, rel = relative_heading(frame, e, f)
     gap = along - 0.5 * (frame.length[e] + frame.length[f])
@@ -86,30 +82,10 @@ def _rear_end(frame: VehicleFrame, lane_map: LaneMap, on_map: MapFrame, range_m:
     return PairMeasures(e.astype(np.int64), f.astype(np.int64), angle, ttc, drac)
 
 
-def _on_course_sideways(frame: VehicleFrame, lane_map: LaneMap, on_map: MapFrame, e: np.ndarray, f: np.ndarray,
-                        lane: np.ndarray) -> np.ndarray:
-    """Whether the foe ahead is in the ego's way sideways, in the frame of the lane it was found on: the bodies
-    overlap laterally, or the ego moves toward the foe faster than :data:`LANE_CHANGE_SPEED` and is within
-    ``CROSSING_CLEARANCE_M`` of it (a lane change into its lane)."""
-    lat_f = offset_in_lane(lane_map, on_map, f, lane)
-    lat_e = offset_in_lane(lane_map, on_map, e, lane)
-    clearance = np.abs(lat_f - lat_e) - 0.5 * (frame.width[e] + frame.width[f])
-    toward = np.sign(lat_f - lat_e) * frame.v[e] * np.sin(on_map.matches.heading_error[e]) > LANE_CHANGE_SPEED
-    return (clearance < 0) | ((clearance < CROSSING_CLEARANCE_M) & toward)
-
-
 def _arrival(distance: np.ndarray, v: np.ndarray, a: np.ndarray) -> np.ndarray:
     """Time to cover ``distance`` from speed ``v`` at the deceleration min(0, a) (SUMO's estimated arrival: a
-    braking vehicle arrives later, or never if it stops short; an accelerating one is taken at its speed); 0
-    where the distance is covered already, inf where it is never reached."""
-    b = np.minimum(a, 0.0)
-    d = np.maximum(distance, 0.0)
-    with np.errstate(divide="ignore", invalid="ignore"):
-        reach2 = v * v + 2.0 * b * d
-        braking = (v - np.sqrt(np.maximum(reach2, 0.0))) / np.where(b < 0, -b, 1.0)
-        steady = np.where(v > 0, d / np.where(v > 0, v, 1.0), np.inf)
-    t = np.where(b < 0, np.where(reach2 >= 0, braking, np.inf), steady)
-    return np.where(distance <= 0, 0.0, t)
+    braking vehicle arrives later, or never if it stops short; an accelerating one is taken at its speed)."""
+    return arrival_time(distance, v, np.minimum(a, 0.0))
 
 
 def _constant_speed(distance: np.ndarray, v: np.ndarray) -> np.ndarray:

@@ -32,14 +32,14 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from drs_ros.maps.frame import CUT_IN_CLEARANCE_M
 from drs_ros.model import VehicleFrame
 from drs_ros.model.encroachment import KINDS as KINDS  # re-exported: its one definition
 from drs_ros.model.encroachment import REAR_END_MAX_DEG, kind_of
 
 TTC_STEP_S = 0.05               # sampling of the predicted paths (the 2-D TTC is rounded up to it)
-# A vehicle starts to cross into its neighbour's lane when their bodies are this close sideways (about the
-# clearance when its outer edge reaches the line of 3.5 m lanes: 3.5 - 0.9 - 1.8).
-CROSSING_CLEARANCE_M = 0.8
+# A vehicle starts to cross into its neighbour's lane when their bodies are this close sideways (one definition).
+CROSSING_CLEARANCE_M = CUT_IN_CLEARANCE_M
 # Each vehicle is measured against its nearest others only (a leader, a merging or crossing neighbour is
 # among them), so that a dense frame costs N x MAX_PARTNERS pairs, not N^2.
 MAX_PARTNERS = 12

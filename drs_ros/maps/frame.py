@@ -1,12 +1,12 @@
 """A frame on the map: where each vehicle is (lane, position along it), where it may go (its predicted paths),
 whom it follows along them and whose paths it meets in a conflict area. :class:`MapTracker` computes it for
 successive frames of a stream (matching keeps each vehicle's lane from frame to frame); the conflict log reads
-the :class:`MapFrame` (the DRS field does not use the map yet: docs/maps.md).
+the :class:`MapFrame`, the DRS field its :func:`drs_ros.maps.relations.road_relations`.
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, fields
 
 import numpy as np
 
@@ -25,6 +25,13 @@ from drs_ros.maps.paths import (
 # Paths are predicted this long at each vehicle's present speed, and at least this far (m).
 HORIZON_S = 5.0
 MIN_PATH_M = 30.0
+# Sideways speed (m/s) toward a vehicle's lane that makes a drift a lane change (the field's guard of the same
+# meaning, Guards.lane_change_lateral_speed): a sublane vehicle wandering in its lane is not changing.
+LANE_CHANGE_SPEED = 0.5
+# A vehicle starts to cross into its neighbour's lane when their bodies are this close sideways (m; about the
+# clearance when its outer edge reaches the line of 3.5 m lanes: 3.5 - 0.9 - 1.8). The conflict log uses it
+# without a map too.
+CUT_IN_CLEARANCE_M = 0.8
 
 
 @dataclass(frozen=True)
@@ -43,6 +50,24 @@ class MapFrame:
     @property
     def on_map(self) -> np.ndarray:
         return self.matches.lane >= 0
+
+    def take(self, keep: np.ndarray) -> MapFrame:
+        """The frame of the vehicles where ``keep`` (a boolean mask over the vehicles) holds, rows in their order:
+        the same as matching only those (each vehicle's match, paths and areas are its own)."""
+        index = np.flatnonzero(keep)
+        vehicle_of = np.full(keep.shape[0], -1, dtype=np.int64)
+        vehicle_of[index] = np.arange(index.shape[0])
+        matches = LaneMatches(**{f.name: getattr(self.matches, f.name)[index] for f in fields(self.matches)})
+        p = self.paths
+        rows = np.flatnonzero(keep[p.vehicle])
+        row_of = np.full(len(p), -1, dtype=np.int64)
+        row_of[rows] = np.arange(rows.shape[0])
+        paths = PredictedPaths(vehicle_of[p.vehicle[rows]], p.lanes[rows], p.start[rows], p.horizon[rows])
+        c = self.conflicts
+        on = np.flatnonzero(keep[c.vehicle])
+        found = PathConflicts(row_of[c.path[on]], vehicle_of[c.vehicle[on]], c.conflict[on], c.lane[on], c.other[on],
+                              c.enter[on], c.leave[on], c.yields[on])
+        return MapFrame(matches, self.shadow[index], paths, found, crossing_pairs(found))
 
 
 class MapTracker:
@@ -127,6 +152,18 @@ def vehicles_ahead(frame: MapFrame, max_distance_m: float) -> tuple[np.ndarray, 
     share = np.bincount(pair_of[order[distinct]], weights=weight[order[distinct]], minlength=int(head.sum()))
     first = order_pair[head]
     return e[first], f[first], along[first], np.minimum(share, 1.0), found_on[first]
+
+
+def in_the_way_sideways(lane_map: LaneMap, frame: MapFrame, width: np.ndarray, v: np.ndarray, e: np.ndarray,
+                        f: np.ndarray, lane: np.ndarray) -> np.ndarray:
+    """Whether each vehicle ``f`` ahead of ``e`` (found on ``lane``) is in e's way sideways, in that lane's frame:
+    the bodies overlap laterally, or e moves toward f faster than :data:`LANE_CHANGE_SPEED` and is within
+    :data:`CUT_IN_CLEARANCE_M` of it (a lane change into its lane)."""
+    lat_f = offset_in_lane(lane_map, frame, f, lane)
+    lat_e = offset_in_lane(lane_map, frame, e, lane)
+    clearance = np.abs(lat_f - lat_e) - 0.5 * (width[e] + width[f])
+    toward = np.sign(lat_f - lat_e) * v[e] * np.sin(frame.matches.heading_error[e]) > LANE_CHANGE_SPEED
+    return (clearance < 0) | ((clearance < CUT_IN_CLEARANCE_M) & toward)
 
 
 def offset_in_lane(lane_map: LaneMap, frame: MapFrame, vehicle: np.ndarray, lane: np.ndarray) -> np.ndarray:

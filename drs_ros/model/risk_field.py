@@ -33,7 +33,14 @@ import numpy as np
 
 from drs_ros.model.errors import ParameterError
 from drs_ros.model.frame import FRAME_DTYPES, VehicleFrame
-from drs_ros.model.interaction.base import PairGeometry, VirtualLeaders
+from drs_ros.model.interaction.base import (
+    CREEP_SPEED,
+    STANDING_SPEED,
+    STANDSTILL_CLEARANCE,
+    PairGeometry,
+    RoadRelations,
+    VirtualLeaders,
+)
 from drs_ros.model.neighbours import candidate_pairs
 from drs_ros.model.parameters import Guards, ParameterFile, Restrictions, StoppingPoint
 from drs_ros.model.road import Road, nearest_points
@@ -394,8 +401,9 @@ def _vehicle_fields(geo: AssessmentGeometry, config: ParameterFile, size_l: np.n
     if virtual is not None and virtual.pair.size:
         # The variant's virtual leaders (ours) replace Eq. 5 and 8 of their pairs by the car-following field.
         e_pair, a_pair = e_pair.copy(), a_pair.copy()
-        e_pair[virtual.pair] = 0.0
-        a_pair[virtual.pair] = 0.0
+        replaced = virtual.pair if virtual.subject is None else virtual.pair[virtual.pair >= 0]
+        e_pair[replaced] = 0.0
+        a_pair[replaced] = 0.0
     # a_ji points along k': the unit vector R(yaw_j) (x' s, kappa y') / |(x' s, kappa y')| (unit even
     # where k' is floored, so that Eq. k1 holds there too). k' = 0 needs coincident virtual
     # positions, which the skipped coincident pairs rule out but for underflow.
@@ -408,7 +416,7 @@ def _vehicle_fields(geo: AssessmentGeometry, config: ParameterFile, size_l: np.n
     ay = _sum_over_sources(i, along * (hyj * xs + hxj * y_loc), n)
     if virtual is not None and virtual.pair.size:
         e_v, a_v = _virtual_leader_fields(geo, config, size_l, virtual)
-        subject = i.take(virtual.pair)
+        subject = virtual.subjects(i)
         field += _sum_over_sources(subject, e_v, n)
         a_sum = _sum_over_sources(subject, a_v, n)
         ax, ay = ax + a_sum * geo.hx, ay + a_sum * geo.hy
@@ -432,7 +440,7 @@ def _virtual_leader_fields(geo: AssessmentGeometry, config: ParameterFile, size_
     weighted)."""
     p = cast("DRSParameters", config.parameters)
     g = config.guards
-    i, j = geo.pairs.i.take(virtual.pair), geo.pairs.j.take(virtual.pair)
+    i, j = virtual.subjects(geo.pairs.i), virtual.sources(geo.pairs.j)
     separation = (np.maximum(g.k_min, virtual.gap) if config.distance == "clearance"
                   else np.maximum(0.0, virtual.centre))
     field_log, a_along = leader_field(separation, geo.frame.v.take(i), virtual.v, virtual.a, size_l.take(j), p.w1,
@@ -572,6 +580,7 @@ class AssessmentGeometry:
     sources: _SourceGeometry
     follow: _Following
     road: _RoadGeometry | None
+    relations: RoadRelations | None = None
 
     def __len__(self) -> int:
         return len(self.frame)
@@ -582,18 +591,43 @@ class AssessmentGeometry:
         g, pairs, frame = self.guards, self.pairs, self.frame
         return PairGeometry(pairs.i, pairs.j, pairs.dx, pairs.dy, pairs.hxi, pairs.hyi, pairs.hxj, pairs.hyj,
                             frame.v, frame.length, frame.width, frame.lane, frame.a, g.leader_lateral_tolerance,
-                            math.cos(math.radians(g.leader_heading_tolerance)) - COS_TOLERANCE)
+                            math.cos(math.radians(g.leader_heading_tolerance)) - COS_TOLERANCE, self.relations)
 
 
-def _prepare(frame: VehicleFrame, g: Guards, distance: str, road: Road | None, group: np.ndarray | None
-             ) -> AssessmentGeometry:
-    """The geometry of a non-empty frame; with ``group``, of several frames at once (pairs only within one)."""
+def _prepare(frame: VehicleFrame, g: Guards, distance: str, road: Road | None, group: np.ndarray | None,
+             relations: RoadRelations | None = None) -> AssessmentGeometry:
+    """The geometry of a non-empty frame; with ``group``, of several frames at once (pairs only within one); with
+    a lane map's ``relations``, the leaders of the vehicles on the map are the map's (:func:`_map_leaders`)."""
     hx, hy = np.cos(frame.yaw), np.sin(frame.yaw)
     pairs = _pairs(frame, hx, hy, g, group)
-    follow = _following(frame, hx, hy, *_leaders(frame, pairs, g))
+    leader, lead_lon = _leaders(frame, pairs, g)
+    if relations is not None:
+        leader, lead_lon = _map_leaders(relations, leader, lead_lon)
+    follow = _following(frame, hx, hy, leader, lead_lon)
     road_geo = _road_geometry(frame, hx, hy, g, road) if road is not None and road.lines else None
     return AssessmentGeometry(frame, hx, hy, g, distance, pairs, _source_geometry(frame, pairs, distance, g), follow,
-                              road_geo)
+                              road_geo, relations)
+
+
+# A vehicle ahead on more than this share of a vehicle's predicted paths is its leader (more likely than not).
+LEADER_SHARE = 0.5
+
+
+def _map_leaders(rel: RoadRelations, leader: np.ndarray, lead_lon: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Eq. 12's interaction vehicle from the map: for a vehicle on it, the nearest vehicle ahead along its paths
+    on more than ``LEADER_SHARE`` of them, at the distance along the path; where the map gives none, the plain
+    rule's leader only if that one is off the map (the map does not know it)."""
+    leader, lead_lon = leader.copy(), lead_lon.copy()
+    on = rel.on_map
+    keep = ~on | ((leader >= 0) & ~on[np.maximum(leader, 0)])
+    leader[~keep], lead_lon[~keep] = -1, np.nan
+    rows = np.flatnonzero(rel.ahead_share > LEADER_SHARE + 1e-9)
+    if rows.size:
+        i, j, along = rel.ahead_i.take(rows), rel.ahead_j.take(rows), rel.ahead_along.take(rows)
+        order = np.lexsort((j, along, i))
+        first = order[np.r_[True, i[order][1:] != i[order][:-1]]]
+        leader[i[first]], lead_lon[i[first]] = j[first], along[first]
+    return leader, lead_lon
 
 
 def merge_frames(frames: Sequence[VehicleFrame]) -> tuple[VehicleFrame, np.ndarray]:
@@ -604,8 +638,10 @@ def merge_frames(frames: Sequence[VehicleFrame]) -> tuple[VehicleFrame, np.ndarr
 
 
 def prepare_frames(frames: Sequence[VehicleFrame], guards: Guards, distance: str = "centroid",
-                   road: Road | None = None) -> AssessmentGeometry:
-    """The :class:`AssessmentGeometry` of several frames at once (vehicles interact only within their frame).
+                   road: Road | None = None, relations: Sequence[RoadRelations] | None = None
+                   ) -> AssessmentGeometry:
+    """The :class:`AssessmentGeometry` of several frames at once (vehicles interact only within their frame), with
+    each frame's lane-map ``relations`` where given.
 
     Raises:
         ParameterError: If the frames hold no vehicle.
@@ -613,10 +649,12 @@ def prepare_frames(frames: Sequence[VehicleFrame], guards: Guards, distance: str
     merged, group = merge_frames(frames)
     if not len(merged):
         raise ParameterError("no vehicle to assess")
-    return _prepare(merged, guards, distance, road, group)
+    rel = (RoadRelations.merged(list(relations), [len(f) for f in frames]) if relations is not None else None)
+    return _prepare(merged, guards, distance, road, group, rel)
 
 
-def assess(frame: VehicleFrame, config: ParameterFile, road: Road | None = None) -> RiskFrame:
+def assess(frame: VehicleFrame, config: ParameterFile, road: Road | None = None,
+           relations: RoadRelations | None = None) -> RiskFrame:
     """DRS assessment of every vehicle of one frame: Eq. 1's three surrogates, summed.
 
     Args:
@@ -624,6 +662,7 @@ def assess(frame: VehicleFrame, config: ParameterFile, road: Road | None = None)
         config: A DRS parameter file (``model: drs``), which also gives the
             distance variant, the safety term, restriction strengths and guards.
         road: Restriction lines, or ``None`` for none.
+        relations: What a lane map says of the frame (:func:`drs_ros.maps.road_relations`), or ``None``.
 
     Returns:
         One :class:`RiskFrame` row per vehicle, in the frame's order.
@@ -634,15 +673,15 @@ def assess(frame: VehicleFrame, config: ParameterFile, road: Road | None = None)
     _require_drs(config)
     if not len(frame):
         return _empty_risk()
-    return _evaluate(_prepare(frame, config.guards, config.distance, road, None), config)
+    return _evaluate(_prepare(frame, config.guards, config.distance, road, None, relations), config)
 
 
-def assess_frames(frames: Sequence[VehicleFrame], config: ParameterFile, road: Road | None = None
-                  ) -> list[RiskFrame]:
+def assess_frames(frames: Sequence[VehicleFrame], config: ParameterFile, road: Road | None = None,
+                  relations: Sequence[RoadRelations] | None = None) -> list[RiskFrame]:
     """:func:`assess` of each frame, in one vectorised pass over all their vehicles (offline work: one call
     per frame costs more in per-call overhead than in arithmetic for frames of tens of vehicles).
 
-    The results are bit-identical to ``[assess(f, config, road) for f in frames]``: vehicles interact only
+    The results are bit-identical to ``[assess(f, config, road, r) for f, r in ...]``: vehicles interact only
     within their frame, and every per-vehicle sum runs over its pairs in the same order.
 
     Raises:
@@ -652,7 +691,7 @@ def assess_frames(frames: Sequence[VehicleFrame], config: ParameterFile, road: R
     sizes = np.array([len(f) for f in frames], dtype=np.int64)
     if not sizes.any():
         return [_empty_risk() for _ in frames]
-    risk = _evaluate(prepare_frames(frames, config.guards, config.distance, road), config)
+    risk = _evaluate(prepare_frames(frames, config.guards, config.distance, road, relations), config)
     bounds = np.concatenate([[0], np.cumsum(sizes)])
     return [risk.take(slice(int(a), int(b))) if b > a else _empty_risk() for a, b in itertools.pairwise(bounds)]
 
@@ -692,8 +731,14 @@ def _evaluate(geo: AssessmentGeometry, config: ParameterFile) -> RiskFrame:
     # Speed risk surrogate (Eq. 12-17).
     v_interaction = np.where(has_leader, frame.v[follow.leader], p.v0)
     if virtual is not None and virtual.pair.size:
-        v_interaction = _with_virtual_leader(v_interaction, geo.pairs.i.take(virtual.pair), virtual)
+        v_interaction = _with_virtual_leader(v_interaction, virtual.subjects(geo.pairs.i), virtual)
     v_d = desired_speed(p.v0, p.gamma, v_interaction, g.v_cap)
+    term = config.safety
+    stops = _binding_stops(geo, virtual) if term is not None else None
+    if stops is not None and term is not None:
+        # The queue rule (ours, for a variant with binding leaders): no desired speed from which the vehicle
+        # cannot stop behind what it must stop behind.
+        v_d = np.minimum(v_d, _admissible_speed(geo, stops, term))
     a_speed = speed_acceleration(frame.v, v_d, p.a_max, p.sigma, g.exponent_clip)
     field_speed = speed_field(size_l, frame.v, v_d, p.a_max, p.sigma, g.exponent_clip, g.field_max)
     # Restrictions risk surrogate (Eq. 9-11).
@@ -705,9 +750,11 @@ def _evaluate(geo: AssessmentGeometry, config: ParameterFile) -> RiskFrame:
     ax_total = np.clip(avx + awx + a_speed * hx, -FINITE_MAX, FINITE_MAX)
     ay_total = np.clip(avy + awy + a_speed * hy, -FINITE_MAX, FINITE_MAX)
     accel = ax_total * hx + ay_total * hy
-    if config.safety is not None:     # the safe variant's stopping-point term (ours)
+    if term is not None:     # the safe variant's stopping-point term (ours)
         accel = np.minimum(accel, stopping_point_acceleration(follow.gap, frame.v, follow.v_leader,
-                                                              follow.a_leader, config.safety))
+                                                              follow.a_leader, term))
+    if stops is not None and term is not None:
+        accel = _behind_binding(geo, stops, term, p, accel)
     accel = g.clip_accel(accel)
     leader_id = np.where(has_leader, frame.id[np.where(has_leader, follow.leader, 0)].astype(np.int64), -1)
     return RiskFrame(
@@ -720,6 +767,75 @@ def _evaluate(geo: AssessmentGeometry, config: ParameterFile) -> RiskFrame:
         leader_id=leader_id, gap=follow.gap, ttc=follow.ttc, thw=follow.thw, drac=follow.drac,
         level=risk_level(accel, g.level_thresholds), capped=geo.pairs.capped,
     )
+
+
+@dataclass(frozen=True)
+class _Stops:
+    """What each vehicle must be able to stop behind: its leader and the variant's binding virtual leaders (one
+    row each: subject, bumper gap, the leader's speed and acceleration along the subject's heading)."""
+
+    subject: np.ndarray
+    gap: np.ndarray
+    v: np.ndarray
+    a: np.ndarray
+
+
+def _binding_stops(geo: AssessmentGeometry, virtual: VirtualLeaders | None) -> _Stops | None:
+    """The variant's binding leaders with each vehicle's leader (``None`` for a variant that marks none)."""
+    if virtual is None or virtual.binding is None:
+        return None
+    b = np.flatnonzero(virtual.binding)
+    follow = geo.follow
+    has = np.flatnonzero(follow.leader >= 0)
+    return _Stops(np.concatenate([virtual.subjects(geo.pairs.i).take(b), has]),
+                  np.concatenate([virtual.gap.take(b), follow.gap.take(has)]),
+                  np.concatenate([virtual.v.take(b), follow.v_leader.take(has)]),
+                  np.concatenate([virtual.a.take(b), follow.a_leader.take(has)]))
+
+
+def _behind_binding(geo: AssessmentGeometry, stops: _Stops, term: StoppingPoint, p: DRSParameters,
+                    accel: np.ndarray) -> np.ndarray:
+    """The advice with the stopping-point term behind the binding leaders too, and the queue rule: behind something
+    standing, nothing pushes a vehicle harder than the speed surrogate (Eq. 17) toward its admissible speed, and
+    a creeping one is never braked harder than it needs to stop (ours)."""
+    v = geo.frame.v
+    accel = np.minimum(accel, _least_per_vehicle(len(geo), stops.subject, stopping_point_acceleration(
+        stops.gap, v.take(stops.subject), stops.v, stops.a, term)))
+    v_stand = _admissible_speed(geo, stops, term, standing=True)
+    behind = np.isfinite(v_stand)
+    toward = np.where(behind, speed_acceleration(v, np.where(behind, v_stand, 0.0), p.a_max, p.sigma,
+                                                 geo.guards.exponent_clip), np.inf)
+    return np.maximum(np.minimum(accel, toward), _creeping_floor(geo, stops))
+
+
+def _least_per_vehicle(n: int, subject: np.ndarray, value: np.ndarray) -> np.ndarray:
+    out = np.full(n, np.inf)
+    np.minimum.at(out, subject, value)
+    return out
+
+
+def _admissible_speed(geo: AssessmentGeometry, stops: _Stops, term: StoppingPoint, standing: bool = False
+                      ) -> np.ndarray:
+    """Per vehicle, the highest speed from which a stop at the planning deceleration ends ``margin`` behind the
+    nearest stopping point of :class:`_Stops` (the stopping-point term's v_adm; +inf with none); with
+    ``standing``, of those that stand (at most STANDING_SPEED) only."""
+    room = stops.gap + leader_stopping_distance(stops.v, stops.a, term.deceleration) - term.margin
+    v_adm = np.sqrt(2.0 * term.deceleration * np.maximum(room, 0.0))
+    return _least_per_vehicle(len(geo), stops.subject,
+                              np.where(stops.v <= STANDING_SPEED, v_adm, np.inf) if standing else v_adm)
+
+
+def _creeping_floor(geo: AssessmentGeometry, stops: _Stops) -> np.ndarray:
+    """Per vehicle, the least advice of the queue rule: for a creeping vehicle behind something standing,
+    -v^2 / (2 max(gap - STANDSTILL_CLEARANCE, gap / 2)), the constant deceleration that stops it that short (0 for
+    one standing: it cannot brake); -inf for the others."""
+    v = geo.frame.v.take(stops.subject)
+    standing = (stops.v <= STANDING_SPEED) & (v <= CREEP_SPEED)
+    # Where less room is left than the clearance, half of what is left.
+    floor = -v * v / (2.0 * np.maximum(np.maximum(stops.gap - STANDSTILL_CLEARANCE, 0.5 * stops.gap), MIN_ROOM))
+    per = _least_per_vehicle(len(geo), stops.subject, np.where(standing, floor, np.inf))
+    # The tightest standing stop decides; a vehicle with none keeps its advice.
+    return np.where(np.isfinite(per), per, -np.inf)
 
 
 def _restriction_fields(frame: VehicleFrame, road: _RoadGeometry, p: DRSParameters, restrictions: Restrictions,

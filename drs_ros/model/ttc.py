@@ -64,3 +64,19 @@ def deceleration_to_avoid_crash(gap: np.ndarray, closing_speed: np.ndarray) -> n
     with np.errstate(over="ignore"):
         drac = np.where(ok, closing * closing / (2.0 * np.where(ok, gap, 1.0)), 0.0)
     return np.where(touching, np.inf, drac)
+
+
+def arrival_time(distance: ArrayLike, v: ArrayLike, a: ArrayLike) -> np.ndarray:
+    """Time (s) to cover ``distance`` (m) from speed ``v`` (m/s) at the constant acceleration ``a`` (m/s^2): the
+    root of d = v t + a t^2 / 2 (d / v at a = 0); 0 where the distance is covered already, +inf where it is never
+    reached (standing without accelerating, or braking to a stop short of it)."""
+    a = np.asarray(a, dtype=np.float64)
+    v = np.asarray(v, dtype=np.float64)
+    distance = np.asarray(distance, dtype=np.float64)
+    d = np.maximum(distance, 0.0)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        reach2 = v * v + 2.0 * a * d
+        by_accel = (np.sqrt(np.maximum(reach2, 0.0)) - v) / np.where(a != 0, a, 1.0)
+        steady = np.where(v > 0, d / np.where(v > 0, v, 1.0), np.inf)
+    t = np.where(a != 0, np.where(reach2 >= 0, by_accel, np.inf), steady)
+    return np.where(distance <= 0, 0.0, t)

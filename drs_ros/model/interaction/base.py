@@ -24,6 +24,7 @@ themselves in :data:`REGISTRY` by ``name``; a parameter file selects one with
 
 from __future__ import annotations
 
+import dataclasses
 import functools
 from abc import ABC
 from collections.abc import Mapping
@@ -36,6 +37,63 @@ from drs_ros.model.carfollowing.base import ParameterSet
 from drs_ros.model.errors import ParameterError
 
 REGISTRY: dict[str, type[InteractionVariant]] = {}
+
+# The queue rule (ours; drs_ros.model.risk_field applies it behind a variant's binding leaders): a vehicle at most
+# CREEP_SPEED fast creeps; a leader at most STANDING_SPEED fast stands; a creeping vehicle behind one that stands
+# is never braked harder than the constant deceleration that stops it STANDSTILL_CLEARANCE short of it.
+CREEP_SPEED = 2.0            # m/s
+STANDING_SPEED = 0.5         # m/s
+STANDSTILL_CLEARANCE = 0.5   # m
+
+
+@dataclass(frozen=True)
+class RoadRelations:
+    """What a lane map says about one frame's vehicles (indices into the frame), for a variant that uses the map
+    (:mod:`drs_ros.model.interaction.lane_map`); built by :func:`drs_ros.maps.relations.road_relations`.
+
+    - ``on_map``: (N,) whether each vehicle is matched to a lane;
+    - vehicles ahead on the paths, one row per (follower, vehicle ahead): ``ahead_i``, ``ahead_j``, ``ahead_along``
+      (m between the two points along the follower's path), ``ahead_share`` (the share of the follower's paths
+      it is on, in (0, 1]), ``ahead_cos`` (cosine of the heading difference);
+    - conflict areas on the paths, one row per (subject i, source j, area): ``area_i``, ``area_j``, the
+      distances of each point ahead along its path to where the area starts and ends (``enter_i``, ``leave_i``,
+      ``enter_j``, ``leave_j``), ``priority`` (+1 i has right of way over j there, -1 i yields to j, 0 neither
+      or both, as at an all-way stop), ``area_share`` (how likely the source's paths meet the subject's),
+      ``area_cos``, ``hold_i`` and ``hold_j`` (the distances to where each waits for the area: the stop or
+      yield line before it, else the area's start);
+    """
+
+    on_map: np.ndarray
+    ahead_i: np.ndarray
+    ahead_j: np.ndarray
+    ahead_along: np.ndarray
+    ahead_share: np.ndarray
+    ahead_cos: np.ndarray
+    area_i: np.ndarray
+    area_j: np.ndarray
+    enter_i: np.ndarray
+    leave_i: np.ndarray
+    enter_j: np.ndarray
+    leave_j: np.ndarray
+    priority: np.ndarray
+    area_share: np.ndarray
+    area_cos: np.ndarray
+    hold_i: np.ndarray
+    hold_j: np.ndarray
+
+    @classmethod
+    def merged(cls, parts: list[RoadRelations], sizes: list[int]) -> RoadRelations:
+        """The relations of several frames as one, their vehicles in order (as
+        :func:`drs_ros.model.risk_field.merge_frames` merges the frames)."""
+        offsets = np.concatenate([[0], np.cumsum(sizes)[:-1]]).astype(np.int64)
+        index_fields = {"ahead_i", "ahead_j", "area_i", "area_j"}
+        values = {}
+        for f in dataclasses.fields(cls):
+            arrays = [getattr(p, f.name) for p in parts]
+            if f.name in index_fields:
+                arrays = [a.astype(np.int64) + o for a, o in zip(arrays, offsets, strict=True)]
+            values[f.name] = np.concatenate(arrays) if arrays else np.zeros(0)
+        return cls(**values)
 
 
 @dataclass(frozen=True)
@@ -61,6 +119,7 @@ class PairGeometry:
     accel: np.ndarray        # (N,) longitudinal accelerations
     lateral_tolerance: float         # m: same lane where lanes are unknown (the guards' leader rule)
     same_way_cos: float              # cos of the guards' leader_heading_tolerance: travelling the same way
+    relations: RoadRelations | None = None   # what a lane map says of the frame (None: no map)
 
     @functools.cached_property
     def lateral_offset(self) -> np.ndarray:
@@ -98,14 +157,40 @@ class PairGeometry:
 
 @dataclass(frozen=True)
 class VirtualLeaders:
-    """Sources a variant maps onto their subjects' paths as leaders (arrays over the chosen pairs)."""
+    """Sources a variant maps onto their subjects' paths as leaders (arrays over the chosen leaders).
 
-    pair: np.ndarray          # indices into the pair arrays
+    ``pair`` is the field pair the leader replaces (-1: none); ``subject`` and ``source`` (vehicle indices)
+    default to the pair's i and j. ``binding`` marks the leaders the subject must be able to stop behind (the
+    stopping-point term and the queue rule apply to them); ``None`` for none.
+    """
+
+    pair: np.ndarray          # indices into the pair arrays, -1 none
     gap: np.ndarray           # m: from the subject's front bumper to where the source occupies its path
     centre: np.ndarray        # m: from the subject's centroid to the point on its path (the centroid variant)
     v: np.ndarray             # m/s: the source's speed along the subject's heading (>= 0)
     a: np.ndarray             # m/s^2: its acceleration along the subject's heading
     weight: np.ndarray        # in [0, 1]
+    subject: np.ndarray | None = None
+    source: np.ndarray | None = None
+    binding: np.ndarray | None = None
+
+    def subjects(self, pairs_i: np.ndarray) -> np.ndarray:
+        return self.subject if self.subject is not None else pairs_i.take(self.pair)
+
+    def sources(self, pairs_j: np.ndarray) -> np.ndarray:
+        return self.source if self.source is not None else pairs_j.take(self.pair)
+
+    @classmethod
+    def concatenate(cls, parts: list[VirtualLeaders], pairs_i: np.ndarray, pairs_j: np.ndarray) -> VirtualLeaders:
+        """Several sets as one (subjects and sources made explicit where any part has them)."""
+        explicit = any(p.subject is not None or p.binding is not None for p in parts)
+        cat = {f: np.concatenate([getattr(p, f) for p in parts]) for f in ("pair", "gap", "centre", "v", "a", "weight")}
+        if not explicit:
+            return cls(**cat)
+        return cls(**cat, subject=np.concatenate([p.subjects(pairs_i) for p in parts]),
+                   source=np.concatenate([p.sources(pairs_j) for p in parts]),
+                   binding=np.concatenate([p.binding if p.binding is not None else np.zeros(p.pair.shape[0], bool)
+                                           for p in parts]))
 
 
 class InteractionVariant(ABC):
@@ -166,6 +251,12 @@ class InteractionVariant(ABC):
     def virtual_leaders(self, pairs: PairGeometry) -> VirtualLeaders | None:
         """The pairs whose source acts as a leader on the subject's path; ``None`` for none (the paper's)."""
         return None
+
+    @property
+    def uses_map(self) -> bool:
+        """Whether the variant reads a lane map's :class:`RoadRelations` (then the leaders of Eq. 12 come from the
+        map where one is given)."""
+        return False
 
     def __eq__(self, other: object) -> bool:
         return type(other) is type(self) and other.parameters == self.parameters
