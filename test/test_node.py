@@ -149,12 +149,13 @@ echo "node_rc=$NODE_RC stop_ms=$(( ($(date +%s%N) - T0) / 1000000 ))"
 
 @pytest.fixture(scope="module")
 def offline(tmp_path_factory):
-    """Offline replays of the sample bags with the node's default parameters, keyed by bag name."""
+    """Offline replays of the sample bags with the node's default parameters, keyed by bag name (the risk only:
+    the conflict events, most of a replay's time, do not change it)."""
     config = default_drs_parameters()
     out = {}
     for name in ("sumo_highway", "openacc_platoon"):
         target = tmp_path_factory.mktemp("offline") / name
-        replay_bag(BAGS / name, target, config)
+        replay_bag(BAGS / name, target, config, with_conflicts=False)
         out[name] = risk_outputs(target)[0]
     return out
 

@@ -160,10 +160,12 @@ def test_the_wheel_installs_into_a_fresh_venv_and_every_command_runs(tmp_path):
     bin_ = venv / "bin"
     elsewhere = tmp_path / "elsewhere"          # not the source tree: the installed package must do
     elsewhere.mkdir()
-    for script in SCRIPTS:
-        res = subprocess.run([str(bin_ / script), "--help"], capture_output=True, text=True, timeout=120,
-                             cwd=elsewhere)
-        assert res.returncode == 0 and "usage:" in res.stdout, (script, res.stdout[-500:], res.stderr[-2000:])
+    # Every script at once (each start-up is mostly imports).
+    helps = {script: subprocess.Popen([str(bin_ / script), "--help"], stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                                      text=True, cwd=elsewhere) for script in SCRIPTS}
+    for script, proc in helps.items():
+        out, err = proc.communicate(timeout=120)
+        assert proc.returncode == 0 and "usage:" in out, (script, out[-500:], err[-2000:])
     res = subprocess.run([str(bin_ / "drs_assess"), str(ROOT / "test" / "fixtures" / "scene_small.csv")],
                          capture_output=True, text=True, timeout=120, cwd=elsewhere)
     assert res.returncode == 0 and res.stdout.startswith("t,t_source,id,"), res.stderr

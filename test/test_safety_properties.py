@@ -40,15 +40,15 @@ def test_default_is_recommended_first():
 
 
 @pytest.mark.parametrize("path", RECOMMENDED, ids=lambda p: p.name)
-@settings(max_examples=15)
-@given(cases=st.lists(braking, min_size=20, max_size=20))
+@settings(max_examples=3)
+@given(cases=st.lists(braking, min_size=100, max_size=100))
 def test_stops_behind_a_leader_braking_to_a_stop(path, cases):
     assert not _failures(path, cases)
 
 
 @pytest.mark.parametrize("path", RECOMMENDED, ids=lambda p: p.name)
-@settings(max_examples=15)
-@given(cases=st.lists(standing, min_size=20, max_size=20))
+@settings(max_examples=3)
+@given(cases=st.lists(standing, min_size=100, max_size=100))
 def test_stops_behind_a_standing_vehicle(path, cases):
     assert not _failures(path, cases)
 
