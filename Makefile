@@ -35,8 +35,10 @@ venv: $(STAMP)
 run: $(STAMP)
 	$(BIN)/python -m drs_ros.cli.demo --bag bags/sumo_highway --out $(OUT)/risk_live --rate 5 --force
 
+# Three workers on this 2-core machine: a third of the suite waits on real-time playback and process starts, so
+# a third worker fills the cores (7:44 against 9:41 with two, docs/development.md).
 test: $(STAMP)
-	$(BIN)/python -m pytest -q -n auto --dist worksteal --durations=25 test
+	$(BIN)/python -m pytest -q -n 3 --dist worksteal --durations=25 test
 
 lint: $(STAMP)
 	$(BIN)/ruff check .

@@ -123,14 +123,20 @@ def test_etsi_units_round_and_clamp():
 @settings(max_examples=60, deadline=None)
 @given(x=st.floats(-2000, 2000), y=st.floats(-2000, 2000), yaw=st.floats(-math.pi, math.pi),
        v=st.floats(0, 60), a=st.floats(-9, 4), length=st.integers(20, 180), width=st.integers(12, 26))
-def test_cam_to_objects_keeps_positions_within_a_centimetre(x, y, yaw, v, a, length, width):
-    # Lengths in whole decimetres: the centroid is half the CAM's (0.1 m) length behind its front.
+def test_cam_to_objects_keeps_positions_within_their_quantisation(x, y, yaw, v, a, length, width):
+    # Lengths in whole decimetres: the centroid is half the CAM's (0.1 m) length behind its front. The position
+    # error is what the CAM's units leave: latitude and longitude in 1e-7 degrees (half a step is at most 0.56 cm
+    # north and 0.56 cm cos(lat) east, with an earth radius of at most 6,400 km), and the front-to-centroid offset
+    # L/2 turned by up to half a heading step (0.05 degrees): 1.0 cm for a 4.5 m car, 1.6 cm for an 18 m truck
+    # (hypothesis found 1.18 cm at 15.1 m, over the centimetre this test asked before).
     state = VehicleState(42, T0, x, y, yaw, v, a, length / 10, width / 10)
     receiver = CamReceiver(SITE)
     assert receiver.receive(encode_cam(state, SITE), T0 + 20) == "accepted"
     frame = receiver.frame(T0)
     assert len(frame) == 1 and int(frame.id[0]) == 42
-    assert math.hypot(frame.x[0] - x, frame.y[0] - y) < 0.01
+    half_step = 0.5e-7 * math.pi / 180 * 6.4e6
+    bound = math.hypot(half_step, half_step) + (length / 20) * math.radians(0.05) + 1e-4
+    assert math.hypot(frame.x[0] - x, frame.y[0] - y) <= bound
     assert abs(frame.v[0] - v) <= 0.005 + 1e-9 and abs(frame.a[0] - a) <= 0.05 + 1e-9
     assert abs(math.remainder(frame.yaw[0] - yaw, 2 * math.pi)) <= math.radians(0.05) + 1e-9
     assert frame.length[0] == pytest.approx(length / 10) and frame.width[0] == pytest.approx(width / 10)
