@@ -180,9 +180,10 @@ def test_tls_uplink(tmp_path, tls_files, case):
     # wiretap on the loopback interface. Delivered: risk frames reach the uplink; in clear: the frame id is on
     # the wire.
     delivered, in_clear = CASES[case]
-    # The uplink waits longer where delivery is expected (it waits for the graph, so a long limit costs nothing
-    # when all is well): a TCP client's connection retries to a server that started after it took more than 8 s
-    # once in a few runs here, and the node's parameter services more than 20 s once under a parallel suite.
+    # The uplink (the TCP server) starts first and risk_node (its client) once the server's port listens: a TCP
+    # client that connects before the server is up retries with a growing back-off, and under a parallel suite
+    # the graph was not up within 20 s, and once not within 60 s. The uplink waits longer where delivery is
+    # expected (it waits for the graph, so a long limit costs nothing when all is well).
     node_profile, server_profile = _profiles(tls_files, case)
     (tmp_path / "uplink.xml").write_text(server_profile)
     node_env = ""
@@ -193,14 +194,18 @@ def test_tls_uplink(tmp_path, tls_files, case):
     res = run_in_netns(f"""
 $PY -m test.wiretap {tmp_path}/wire &
 TAP=$!
-sleep 0.3
-{node_env} $PY -m drs_ros.node --ros-args -p frame_id:={MARKER} > {tmp_path}/node.log 2>&1 &
-NODE=$!
+for i in $(seq 300); do [ -e {tmp_path}/wire ] && break; sleep 0.05; done
 set +e
 FASTRTPS_DEFAULT_PROFILES_FILE={tmp_path}/uplink.xml DRS_CLIENT_TIMEOUT_S={60 if delivered else 8} \\
-  $PY -m test.ros_client '{json.dumps(steps)}' > {tmp_path}/uplink.jsonl
+  $PY -m test.ros_client '{json.dumps(steps)}' > {tmp_path}/uplink.jsonl &
+UPLINK=$!
+# 5100 = 0x13EC, state 0A = LISTEN (/proc/net/tcp of this network namespace).
+for i in $(seq 600); do awk '$2 ~ /:13EC$/ && $4 == "0A"' /proc/net/tcp | grep -q . && break; sleep 0.05; done
+{node_env} $PY -m drs_ros.node --ros-args -p frame_id:={MARKER} > {tmp_path}/node.log 2>&1 &
+NODE=$!
+wait $UPLINK
 kill -INT $NODE; wait $NODE; kill $TAP
-""", timeout=180)
+""", timeout=240)
     assert res.returncode == 0, res.stdout + res.stderr
     lines = (tmp_path / "uplink.jsonl").read_text().splitlines()
     got = json.loads(lines[-1]).get("risk", []) if lines else []
