@@ -1,0 +1,12 @@
+source: scenarios/merge_w99/tracks.csv.gz
+samples: 62582
+vehicle_hours: 1.7384
+drs_parameters: config/drs_clearance_safe_lane_map_joint.yaml
+idm_parameters: config/idm_ngsim.yaml
+level_thresholds:
+- -6.05
+- -8.95
+- -9.0
+split: all
+units: 1801
+dt_s: 0.1

@@ -1,0 +1,12 @@
+source: ../shared/data/ngsim_i80/i80_pairs.parquet
+samples: 14159
+vehicle_hours: 0.3933
+drs_parameters: config/drs_clearance_safe_lane_map_joint.yaml
+idm_parameters: config/idm_ngsim.yaml
+level_thresholds:
+- -6.05
+- -8.95
+- -9.0
+split: test
+units: 28
+dt_s: 0.1

@@ -1,0 +1,12 @@
+source: bags/openacc_platoon
+samples: 99200
+vehicle_hours: 2.7556
+drs_parameters: config/drs_clearance_safe_lane_map_joint.yaml
+idm_parameters: config/idm_ngsim.yaml
+level_thresholds:
+- -6.05
+- -8.95
+- -9.0
+split: all
+units: 19840
+dt_s: 0.1
