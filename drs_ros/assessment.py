@@ -384,7 +384,7 @@ class RiskAssessment:
         t0 = time.perf_counter()
         on_map = self._on_map(item.frame)
         relations = None
-        if on_map is not None and s.config.interaction is not None and s.config.interaction.uses_map:
+        if on_map is not None and s.config.uses_map:
             assert self.on_map is not None
             relations = road_relations(self.on_map.map, on_map, item.frame.yaw, item.frame.v, item.frame.width)
         risk = assess(item.frame, s.config, s.road, relations)

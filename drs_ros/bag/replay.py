@@ -279,7 +279,7 @@ class _Output:
         relations = None
         if self.on_map is not None and self.lane_map is not None:
             matched = [self.on_map.update(f.id, f.x, f.y, f.yaw, f.v, f.width) for f in frames]
-            if self.config.interaction is not None and self.config.interaction.uses_map:
+            if self.config.uses_map:
                 relations = [road_relations(self.lane_map, m, f.yaw, f.v, f.width)
                              for m, f in zip(matched, frames, strict=True)]
             on_maps = list(matched)

@@ -39,10 +39,9 @@ import numpy as np
 
 from drs_ros.calibrate.errors import CalibrationError
 from drs_ros.data.tracks import Recording
-from drs_ros.maps.frame import MapTracker
 from drs_ros.maps.lanemap import LaneMap
 from drs_ros.maps.paths import stops_ahead
-from drs_ros.maps.relations import road_relations
+from drs_ros.maps.relations import frames_on_map
 from drs_ros.model import ParameterFile, VehicleFrame, assess_frames
 from drs_ros.model.encroachment import post_encroachment_times
 from drs_ros.model.interaction.base import RoadRelations
@@ -104,8 +103,7 @@ def standstill_gaps(recording_source: str | Path) -> dict[int, float]:
 def _columns(recording: Recording, pfile: ParameterFile, relations: list[RoadRelations] | None
              ) -> dict[str, np.ndarray]:
     frames = list(recording.frames)
-    uses_map = pfile.interaction is not None and pfile.interaction.uses_map
-    risks = assess_frames(frames, pfile, recording.road, relations if uses_map else None)
+    risks = assess_frames(frames, pfile, recording.road, relations if pfile.uses_map else None)
     out = {"t": np.concatenate([np.full(len(f), t) for t, f in zip(recording.times, frames)]),
            **{k: np.concatenate([getattr(f, k) for f in frames]) for k in ("id", "x", "y", "yaw", "v", "lane")},
            **{k: np.concatenate([getattr(r, k) for r in risks]) for k in ("accel", "level", "gap", "ttc", "leader_id")}}
@@ -160,11 +158,8 @@ def _yielding(lane_map: LaneMap, frames: list[VehicleFrame]) -> tuple[list[RoadR
     YIELD_LINE_M of a stop or yield line ahead while a foe with priority over it is due in a conflict area ahead:
     in it (at its present speed) within YIELD_MARGIN_S of when the subject would be, starting now at
     START_ACCEL."""
-    tracker = MapTracker(lane_map)
     relations, masks = [], []
-    for f in frames:
-        on_map = tracker.update(f.id, f.x, f.y, f.yaw, f.v, f.width)
-        rel = road_relations(lane_map, on_map, f.yaw, f.v, f.width)
+    for f, (on_map, rel) in zip(frames, frames_on_map(lane_map, frames), strict=True):
         relations.append(rel)
         dist, kind = stops_ahead(lane_map, on_map.paths)
         at_line = np.zeros(len(f), bool)

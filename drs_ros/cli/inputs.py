@@ -105,14 +105,14 @@ def map_source(args: argparse.Namespace, recording: Any = None) -> Any:
     Raises:
         MapError: An origin without a map, or a malformed origin.
     """
-    from drs_ros.maps import MapError, MapSource, origin_of_utm, parse_origin
+    from drs_ros.maps import MapError, MapSource, map_format, origin_of_utm, parse_origin
 
     if args.map is None:
         if args.map_origin is not None:
             raise MapError("--map-origin needs --map")
         return None
     if args.map_origin is None and recording is not None and recording.utm_origin is not None \
-            and str(args.map).lower().endswith(".osm"):
+            and map_format(args.map) == "lanelet2":
         # A levelX recording: its Lanelet2 map projected about the geodetic point of the tracks' origin.
         return MapSource(args.map, origin_of_utm(recording.utm_origin))
     return MapSource(args.map, parse_origin(args.map_origin) if args.map_origin else None)

@@ -42,12 +42,13 @@ from drs_ros.conflicts.measures import (
 from drs_ros.maps import LaneMap
 from drs_ros.maps.frame import MapFrame, in_the_way_sideways, vehicles_ahead
 from drs_ros.model import VehicleFrame
+from drs_ros.model.interaction.base import LIKELY_SHARE
 from drs_ros.model.ttc import arrival_time
 
 # A pair is on a collision course when it is on more than this share of the combinations of the two vehicles'
-# possible paths, each equally likely (ours: the map knows the branches, not the route each vehicle takes; 0.5:
-# more likely than not).
-MIN_COURSE_SHARE = 0.5
+# possible paths, each equally likely (ours: the map knows the branches, not the route each vehicle takes; more
+# likely than not, the field's rule too).
+MIN_COURSE_SHARE = LIKELY_SHARE
 
 
 def map_pair_measures(frame: VehicleFrame, lane_map: LaneMap, on_map: MapFrame, range_m: float = 50.0,

@@ -26,7 +26,7 @@ from pathlib import Path
 import numpy as np
 
 from drs_ros.data.errors import DataError
-from drs_ros.data.tables import check_text_file, read_numeric_csv
+from drs_ros.data.tables import read_csv_table, read_numeric_csv
 from drs_ros.data.tracks import Recording, TrackTable, check_plausible, recording_from_tracks, resample
 from drs_ros.model import Road, RoadLine
 from drs_ros.model.frame import CLASS_CAR, CLASS_MOTORCYCLE, CLASS_TRUCK, CLASS_UNKNOWN, heading_from_velocity
@@ -61,17 +61,6 @@ def highd_paths(tracks_csv: str | Path) -> tuple[Path, Path, Path]:
             raise DataError(f"{path}: no such file (a highD recording needs tracks, tracksMeta and "
                             f"recordingMeta side by side)")
     return tracks_csv, meta, rec
-
-
-def _meta_table(path: Path) -> dict[str, np.ndarray]:
-    import pandas as pd
-
-    check_text_file(path)
-    try:
-        df = pd.read_csv(path)
-    except (pd.errors.EmptyDataError, pd.errors.ParserError, UnicodeDecodeError) as exc:
-        raise DataError(f"{path}: not a readable CSV table ({str(exc).strip()})") from None
-    return {str(c).strip(): df[c].to_numpy() for c in df.columns}
 
 
 def _markings(rec_meta: dict[str, np.ndarray], key: str, path: Path) -> np.ndarray:
@@ -122,13 +111,13 @@ def read_highd_tracks(tracks_csv: str | Path) -> HighDTracks:
         DataError: Missing file or column, malformed values, unknown track ids.
     """
     tracks_path, meta_path, rec_path = highd_paths(tracks_csv)
-    rec_meta = _meta_table(rec_path)
+    rec_meta = read_csv_table(rec_path)
     if "frameRate" not in rec_meta:
         raise DataError(f"{rec_path}: missing column 'frameRate'")
     frame_rate = float(rec_meta["frameRate"][0])
     if not frame_rate > 0:
         raise DataError(f"{rec_path}: line 2, column 'frameRate': must be > 0")
-    meta = _meta_table(meta_path)
+    meta = read_csv_table(meta_path)
     for col in ("id", "class", "drivingDirection"):
         if col not in meta:
             raise DataError(f"{meta_path}: missing column '{col}'")

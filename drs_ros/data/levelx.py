@@ -25,7 +25,7 @@ from pathlib import Path
 import numpy as np
 
 from drs_ros.data.errors import DataError
-from drs_ros.data.tables import check_text_file, read_numeric_csv
+from drs_ros.data.tables import read_csv_table, read_numeric_csv
 from drs_ros.data.tracks import Recording, TrackTable, UtmOrigin, check_plausible, recording_from_tracks, resample
 from drs_ros.model.frame import CLASS_CAR, CLASS_MOTORCYCLE, CLASS_TRUCK, CLASS_UNKNOWN
 
@@ -61,18 +61,11 @@ def levelx_paths(tracks_csv: str | Path) -> tuple[Path, Path, Path]:
 
 
 def _table(path: Path, required: tuple[str, ...]) -> dict[str, np.ndarray]:
-    import pandas as pd
-
-    check_text_file(path)
-    try:
-        df = pd.read_csv(path)
-    except (pd.errors.EmptyDataError, pd.errors.ParserError, UnicodeDecodeError) as exc:
-        raise DataError(f"{path}: not a readable CSV table ({str(exc).strip()})") from None
-    table = {str(c).strip(): df[c].to_numpy() for c in df.columns}
+    table = read_csv_table(path)
     missing = [c for c in required if c not in table]
     if missing:
         raise DataError(f"{path}: missing column{'s' if len(missing) > 1 else ''} {', '.join(missing)}")
-    if not len(df):
+    if not len(table[required[0]]):
         raise DataError(f"{path}: no rows")
     return table
 

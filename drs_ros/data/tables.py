@@ -59,6 +59,22 @@ def _check_blocks(path: Path, max_line_bytes: int, max_columns: int) -> None:
     _check_lines(path, carry, line, max_line_bytes)
 
 
+def read_csv_table(path: str | Path) -> dict[str, np.ndarray]:
+    """A small CSV table (a dataset's meta file) as ``{header, stripped: column}``.
+
+    Raises:
+        DataError: If the file is not a readable CSV table.
+    """
+    import pandas as pd
+
+    check_text_file(path)
+    try:
+        df = pd.read_csv(path)
+    except (pd.errors.EmptyDataError, pd.errors.ParserError, UnicodeDecodeError) as exc:
+        raise DataError(f"{path}: not a readable CSV table ({str(exc).strip()})") from None
+    return {str(c).strip(): df[c].to_numpy() for c in df.columns}
+
+
 def require_file(path: str | Path, what: str = "file") -> Path:
     """``path``, if it is a file; a folder or a missing path is refused in words that say which.
 

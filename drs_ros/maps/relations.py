@@ -6,8 +6,8 @@ where its paths meet another vehicle's in a conflict area, with who has right of
   (:func:`drs_ros.maps.frame.vehicles_ahead`, :func:`drs_ros.maps.frame.in_the_way_sideways`: the conflict log's
   rear-end foes), with the share of its paths each is on.
 - **Conflict areas**: each (subject, source, area) once where the two vehicles' paths meet there from its two
-  sides, with the distances of both points to the area's start and end along their paths, the share of the
-  combinations of their paths that meet there (each path equally likely), and the right of way: +1 where the
+  sides, with the distances of both points to the area's start and end along their paths, how likely the
+  source's paths meet the subject's (:func:`_meeting_share`), and the right of way: +1 where the
   subject's lane has it over the source's, -1 where it yields to it, 0 where neither or both yield (no rule,
   an all-way stop), and where each of the two waits for the area (the stop or yield line before it on its path, else
   the area's start). A traffic light is a flag only: the map knows no signal state, so its areas keep the rule
@@ -16,7 +16,7 @@ where its paths meet another vehicle's in a conflict area, with who has right of
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Iterator, Sequence
 
 import numpy as np
 
@@ -60,10 +60,13 @@ def _areas(lane_map: LaneMap, frame: MapFrame) -> tuple[np.ndarray, ...]:
     priority = np.where(yields_i == yields_j, 0, np.where(yields_j, 1, -1)).astype(np.int8)
     # Where the subject waits for the area: the stop or yield line before it on its path, else the area's start.
     line, _ = stops_ahead(lane_map, paths)
-    hold_i = np.where(line[found.path[pf]] <= found.enter[pf], line[found.path[pf]], found.enter[pf])
-    hold_j = np.where(line[found.path[qf]] <= found.enter[qf], line[found.path[qf]], found.enter[qf])
+
+    def hold(rows: np.ndarray) -> np.ndarray:
+        ahead = line[found.path[rows]]
+        return np.where(ahead <= found.enter[rows], ahead, found.enter[rows])
+
     return (i[first], j[first], found.enter[pf], found.leave[pf], found.enter[qf], found.leave[qf], priority, share,
-            hold_i, hold_j)
+            hold(pf), hold(qf))
 
 
 def _meeting_share(frame: MapFrame, p: np.ndarray, q: np.ndarray) -> np.ndarray:
@@ -87,12 +90,15 @@ def _meeting_share(frame: MapFrame, p: np.ndarray, q: np.ndarray) -> np.ndarray:
     return np.minimum(best[pair_of], 1.0)
 
 
-def recording_relations(lane_map: LaneMap, frames: Sequence[VehicleFrame]) -> list[RoadRelations]:
-    """:func:`road_relations` of successive frames of one stream (matched in order: the matching's hysteresis
-    carries from frame to frame)."""
+def frames_on_map(lane_map: LaneMap, frames: Sequence[VehicleFrame]) -> Iterator[tuple[MapFrame, RoadRelations]]:
+    """Each of successive frames of one stream on the map, and its :func:`road_relations` (matched in order: the
+    matching's hysteresis carries from frame to frame)."""
     tracker = MapTracker(lane_map)
-    out = []
     for f in frames:
         on_map = tracker.update(f.id, f.x, f.y, f.yaw, f.v, f.width)
-        out.append(road_relations(lane_map, on_map, f.yaw, f.v, f.width))
-    return out
+        yield on_map, road_relations(lane_map, on_map, f.yaw, f.v, f.width)
+
+
+def recording_relations(lane_map: LaneMap, frames: Sequence[VehicleFrame]) -> list[RoadRelations]:
+    """:func:`road_relations` of successive frames of one stream (:func:`frames_on_map`)."""
+    return [relations for _, relations in frames_on_map(lane_map, frames)]

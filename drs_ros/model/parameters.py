@@ -290,6 +290,11 @@ class ParameterFile:
     interaction: InteractionVariant | None = None
 
     @property
+    def uses_map(self) -> bool:
+        """Whether the file's interaction variant reads a lane map (then the map's relations are worth computing)."""
+        return self.interaction is not None and self.interaction.uses_map
+
+    @property
     def label(self) -> str:
         """Model name as used in result tables: ``drs-centroid``, ``drs-clearance[-safe]``, ``idm``, ``drpfm``;
         a DRS file with an interaction variant of ours adds it (``drs-clearance-safe+path_overlap``)."""

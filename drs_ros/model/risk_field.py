@@ -35,6 +35,7 @@ from drs_ros.model.errors import ParameterError
 from drs_ros.model.frame import FRAME_DTYPES, VehicleFrame
 from drs_ros.model.interaction.base import (
     CREEP_SPEED,
+    LIKELY_SHARE,
     STANDING_SPEED,
     STANDSTILL_CLEARANCE,
     PairGeometry,
@@ -609,19 +610,15 @@ def _prepare(frame: VehicleFrame, g: Guards, distance: str, road: Road | None, g
                               road_geo, relations)
 
 
-# A vehicle ahead on more than this share of a vehicle's predicted paths is its leader (more likely than not).
-LEADER_SHARE = 0.5
-
-
 def _map_leaders(rel: RoadRelations, leader: np.ndarray, lead_lon: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """Eq. 12's interaction vehicle from the map: for a vehicle on it, the nearest vehicle ahead along its paths
-    on more than ``LEADER_SHARE`` of them, at the distance along the path; where the map gives none, the plain
+    on more than ``LIKELY_SHARE`` of them, at the distance along the path; where the map gives none, the plain
     rule's leader only if that one is off the map (the map does not know it)."""
     leader, lead_lon = leader.copy(), lead_lon.copy()
     on = rel.on_map
     keep = ~on | ((leader >= 0) & ~on[np.maximum(leader, 0)])
     leader[~keep], lead_lon[~keep] = -1, np.nan
-    rows = np.flatnonzero(rel.ahead_share > LEADER_SHARE + 1e-9)
+    rows = np.flatnonzero(rel.ahead_share > LIKELY_SHARE + 1e-9)
     if rows.size:
         i, j, along = rel.ahead_i.take(rows), rel.ahead_j.take(rows), rel.ahead_along.take(rows)
         order = np.lexsort((j, along, i))

@@ -38,6 +38,10 @@ from drs_ros.model.errors import ParameterError
 
 REGISTRY: dict[str, type[InteractionVariant]] = {}
 
+# On a lane map: a vehicle on more than this share of another's predicted paths (each path equally likely) is
+# more likely than not on its way: its leader, a binding one, a conflict-log foe.
+LIKELY_SHARE = 0.5
+
 # The queue rule (ours; drs_ros.model.risk_field applies it behind a variant's binding leaders): a vehicle at most
 # CREEP_SPEED fast creeps; a leader at most STANDING_SPEED fast stands; a creeping vehicle behind one that stands
 # is never braked harder than the constant deceleration that stops it STANDSTILL_CLEARANCE short of it.
@@ -174,6 +178,12 @@ class VirtualLeaders:
     source: np.ndarray | None = None
     binding: np.ndarray | None = None
 
+    ARRAYS: ClassVar[tuple[str, ...]] = ("pair", "gap", "centre", "v", "a", "weight")
+
+    def take(self, index: np.ndarray) -> VirtualLeaders:
+        """The leaders at ``index`` (a set without explicit subjects, sources or binding)."""
+        return VirtualLeaders(*(getattr(self, f).take(index) for f in self.ARRAYS))
+
     def subjects(self, pairs_i: np.ndarray) -> np.ndarray:
         return self.subject if self.subject is not None else pairs_i.take(self.pair)
 
@@ -184,7 +194,7 @@ class VirtualLeaders:
     def concatenate(cls, parts: list[VirtualLeaders], pairs_i: np.ndarray, pairs_j: np.ndarray) -> VirtualLeaders:
         """Several sets as one (subjects and sources made explicit where any part has them)."""
         explicit = any(p.subject is not None or p.binding is not None for p in parts)
-        cat = {f: np.concatenate([getattr(p, f) for p in parts]) for f in ("pair", "gap", "centre", "v", "a", "weight")}
+        cat = {f: np.concatenate([getattr(p, f) for p in parts]) for f in cls.ARRAYS}
         if not explicit:
             return cls(**cat)
         return cls(**cat, subject=np.concatenate([p.subjects(pairs_i) for p in parts]),

@@ -124,8 +124,7 @@ class ConflictPointInteraction(InteractionVariant):
     def virtual_leaders(self, pairs: PairGeometry) -> VirtualLeaders:
         ahead = self._ahead_on_path(pairs)
         crossing = self._crossing(pairs)
-        return VirtualLeaders(*(np.concatenate([getattr(ahead, f), getattr(crossing, f)])
-                                for f in ("pair", "gap", "centre", "v", "a", "weight")))
+        return VirtualLeaders.concatenate([ahead, crossing], pairs.i, pairs.j)
 
     def _ahead_on_path(self, pairs: PairGeometry) -> VirtualLeaders:
         """Same-way sources ahead of the subject, weighted by the gate (the leader, and a vehicle cutting in)."""

@@ -49,7 +49,7 @@ import numpy as np
 
 from drs_ros.model.carfollowing.base import parameter
 from drs_ros.model.errors import ParameterError
-from drs_ros.model.interaction.base import CREEP_SPEED, PairGeometry, RoadRelations, VirtualLeaders
+from drs_ros.model.interaction.base import CREEP_SPEED, LIKELY_SHARE, PairGeometry, RoadRelations, VirtualLeaders
 from drs_ros.model.interaction.conflict_point import (
     _CROSSING_SIN,
     ConflictPointInteraction,
@@ -58,8 +58,6 @@ from drs_ros.model.interaction.conflict_point import (
 from drs_ros.model.parameters import StoppingPoint
 from drs_ros.model.ttc import arrival_time
 
-# A leader on more than this share of the subject's paths (or path combinations) binds it.
-BINDING_SHARE = 0.5
 # s: a predicted PET this short binds (a PET under 1 s is a serious conflict in the surrogate-safety literature,
 # e.g. SSAM's reports; a gap that close is not one to take).
 BINDING_PET_S = 1.0
@@ -112,7 +110,7 @@ class LaneMapInteraction(ConflictPointInteraction):
         if rel is None:
             return plain
         keep = np.flatnonzero(~_both_on_map(rel, pairs).take(plain.pair))
-        plain = VirtualLeaders(*(getattr(plain, f).take(keep) for f in ("pair", "gap", "centre", "v", "a", "weight")))
+        plain = plain.take(keep)
         return VirtualLeaders.concatenate([plain, self._ahead(pairs, rel), self._areas(pairs, rel)], pairs.i, pairs.j)
 
     def _ahead(self, pairs: PairGeometry, rel: RoadRelations) -> VirtualLeaders:
@@ -122,13 +120,14 @@ class LaneMapInteraction(ConflictPointInteraction):
         a_l = np.where(v_l > 0, pairs.accel.take(j) * rel.ahead_cos, 0.0)
         gap = rel.ahead_along - 0.5 * (pairs.length.take(i) + pairs.length.take(j))
         return VirtualLeaders(_no_pair(i), gap, rel.ahead_along, v_l, a_l, rel.ahead_share, i, j,
-                              rel.ahead_share > BINDING_SHARE + 1e-9)
+                              rel.ahead_share > LIKELY_SHARE + 1e-9)
 
     def _areas(self, pairs: PairGeometry, rel: RoadRelations) -> VirtualLeaders:
         """Sources met in a conflict area, with the map's right of way."""
         i, j = rel.area_i, rel.area_j
         length, v, a = pairs.length, pairs.v, pairs.accel
-        near_i, far_i = rel.enter_i - 0.5 * length.take(i), rel.leave_i + 0.5 * length.take(i)
+        half_i = 0.5 * length.take(i)
+        near_i, far_i = rel.enter_i - half_i, rel.leave_i + half_i
         near_j, far_j = rel.enter_j - 0.5 * length.take(j), rel.leave_j + 0.5 * length.take(j)
         v_i, v_j, a_i, a_j = v.take(i), v.take(j), a.take(i), a.take(j)
         a_sub = np.where(v_i <= CREEP_SPEED, np.maximum(a_i, float(self.parameters.a_go)), np.maximum(a_i, 0.0))  # type: ignore[attr-defined]
@@ -157,11 +156,11 @@ class LaneMapInteraction(ConflictPointInteraction):
         # A subject that yields must wait for a foe with priority that may come (whatever its route); others are
         # bound by a source more likely than not on a path that meets theirs.
         binding = (ppet.take(keep) <= BINDING_PET_S) \
-            & (yields.take(keep) | (rel.area_share.take(keep) > BINDING_SHARE + 1e-9))
+            & (yields.take(keep) | (rel.area_share.take(keep) > LIKELY_SHARE + 1e-9))
         # A subject that yields waits at its line (where it has one before the area and its front has not passed it).
-        wait = yields & (rel.hold_i - 0.5 * length.take(rel.area_i) > 0)
+        wait = yields & (rel.hold_i - half_i > 0)
         hold = np.where(wait, rel.hold_i, rel.enter_i).take(keep)
-        return VirtualLeaders(_no_pair(i), hold - 0.5 * length.take(i), hold, v_l, a_l, weight.take(keep), i, j,
+        return VirtualLeaders(_no_pair(i), hold - half_i.take(keep), hold, v_l, a_l, weight.take(keep), i, j,
                               binding)
 
 
