@@ -50,7 +50,7 @@ bench: $(STAMP)
 
 KEYSTORE ?= keystore
 keystore: $(STAMP)
-	$(BIN)/python -m drs_ros.security keystore --out $(KEYSTORE)
+	$(BIN)/python -m drs_ros.cli.security keystore --out $(KEYSTORE)
 
 clean:
 	rm -rf $(VENV) build install log $(OUT) *.egg-info

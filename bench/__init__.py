@@ -30,7 +30,7 @@ def start_node_bench(name: str, node_args: list[str] | None = None) -> tuple[Any
     from rclpy.qos import QoSProfile, ReliabilityPolicy
     from sensor_msgs.msg import PointCloud2
 
-    node_proc = subprocess.Popen([sys.executable, "-m", "drs_ros.node", *(node_args or [])], cwd=ROOT,
+    node_proc = subprocess.Popen([sys.executable, "-m", "drs_ros.ros.node", *(node_args or [])], cwd=ROOT,
                                  stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
     rclpy.init()
     node = Node(name)

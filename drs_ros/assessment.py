@@ -1,7 +1,7 @@
 """risk_node's assessment pipeline, without ROS: parameters, input, pacing, assessment, outputs, diagnostics.
 
 :class:`RiskAssessment` is everything ``risk_node`` and ``risk_lifecycle_node`` do with a message except
-sending and receiving it (:mod:`drs_ros.node` is the thin rclpy shell around it): it validates the node
+sending and receiving it (:mod:`drs_ros.ros.node` is the thin rclpy shell around it): it validates the node
 parameters (:class:`Settings`), runs each input message through decoding, validation and the per-track
 estimator (:class:`msg_adapters.pipeline.ObjectPipeline`), paces the assessment (at most ``rate_hz`` frames
 per second of message time, :class:`msg_adapters.pacing.RateSlots`), assesses the newest frame once, builds
@@ -28,6 +28,7 @@ from drs_ros.maps.frame import MapFrame, MapTracker
 from drs_ros.maps.relations import road_relations
 from drs_ros.model import ParameterFile, Road, assess, load_parameters, load_road
 from drs_ros.model.field_map import field_grid
+from drs_ros.node_parameters import UNSET, ParameterTable, number, text
 from drs_ros.paths import default_parameters_for, shipped
 from msg_adapters import lane_map_to_markers, risk_to_cloud, risk_to_markers
 from msg_adapters.conflicts import conflicts_to_message
@@ -45,87 +46,63 @@ MAP_FIT_FRAMES = 20
 OK, WARN = 0, 1
 
 
-@dataclass(frozen=True)
-class Described:
-    """What a parameter is: its description, its range (numbers) and whether it can change live."""
-
-    description: str
-    lo: float | None = None
-    hi: float | None = None
-    read_only: bool = False
-
-
-def _float(description: str, lo: float, hi: float) -> Described:
-    return Described(description, lo, hi)
-
-
-def _int(description: str, lo: int, hi: int) -> Described:
-    return Described(description, lo, hi)
-
-
-def _text(description: str, read_only: bool = False) -> Described:
-    if read_only:
-        description += " (read-only: takes effect at start)"
-    return Described(description, read_only=read_only)
-
-
 # The parameter file's value, unless the node parameter is set (a float parameter declared without a default).
-FROM_PARAMETER_FILE = None
+FROM_PARAMETER_FILE = UNSET
 # The node parameters that replace the parameter file's guards.level_thresholds when set.
 LEVEL_PARAMETERS = ("level_caution", "level_warning", "level_critical")
 
 CONFLICT_DEFAULTS = ConflictSettings()
 # name: (default, descriptor). Declared up front; all but the read-only ones can change live.
-PARAMETERS: dict[str, tuple[Any, Described]] = {
-    "input_format": ("cloud", _text("what arrives on objects: cloud (PointCloud2, one point per object), markers "
+PARAMETERS: ParameterTable = {
+    "input_format": ("cloud", text("what arrives on objects: cloud (PointCloud2, one point per object), markers "
                                     "(MarkerArray of CUBEs), autoware_tracked (TrackedObjects), autoware_detected "
                                     "(DetectedObjects) or derived_objects (ObjectArray)", read_only=True)),
-    "rate_hz": (10.0, _float("assessment rate (Hz): the newest frame is assessed once per tick", 0.1, 100.0)),
-    "frame_id": ("map", _text("the only accepted input frame id; outputs keep the input header")),
-    "params_file": ("", _text("DRS parameter YAML; empty: the project's default set, with map_file the lane-map "
+    "rate_hz": (10.0, number("assessment rate (Hz): the newest frame is assessed once per tick", 0.1, 100.0)),
+    "frame_id": ("map", text("the only accepted input frame id; outputs keep the input header")),
+    "params_file": ("", text("DRS parameter YAML; empty: the project's default set, with map_file the lane-map "
                               "default (docs/maps.md)")),
-    "road_file": ("", _text("road YAML with edge/solid/dashed lines; empty: no restriction field")),
-    "map_file": ("", _text("lane map: a Lanelet2 .osm or a SUMO .net.xml (the maps extra; docs/maps.md); each "
+    "road_file": ("", text("road YAML with edge/solid/dashed lines; empty: no restriction field")),
+    "map_file": ("", text("lane map: a Lanelet2 .osm or a SUMO .net.xml (the maps extra; docs/maps.md); each "
                            "vehicle's lane in risk, the conflicts on the map, the map on map once; empty: none",
                            read_only=True)),
-    "map_origin": ("", _text("LAT,LON (degrees) a Lanelet2 map is projected about; empty: 0,0", read_only=True)),
-    "interaction_range": (FROM_PARAMETER_FILE, _float("vehicle-vehicle interaction range (m); unset: the "
+    "map_origin": ("", text("LAT,LON (degrees) a Lanelet2 map is projected about; empty: 0,0", read_only=True)),
+    "interaction_range": (FROM_PARAMETER_FILE, number("vehicle-vehicle interaction range (m); unset: the "
                                                       "parameter file's guards.interaction_range", 1.0, 1000.0)),
-    "stale_timeout": (0.5, _float("seconds without input after which nothing is published and "
+    "stale_timeout": (0.5, number("seconds without input after which nothing is published and "
                                   "/diagnostics warns", 0.01, 60.0)),
-    "track_timeout": (1.0, _float("seconds after which an unseen track is forgotten by the estimator", 0.05, 60.0)),
-    "max_objects": (5000, _int("messages with more objects are dropped", 1, 100000)),
-    "publish_markers": (False, _text("also publish risk boxes on markers")),
-    "publish_mirror": (False, _text("Autoware input: also publish on risk_objects the input objects behind the "
+    "track_timeout": (1.0, number("seconds after which an unseen track is forgotten by the estimator", 0.05, 60.0)),
+    "max_objects": (5000, number("messages with more objects are dropped", 1, 100000)),
+    "publish_markers": (False, text("also publish risk boxes on markers")),
+    "publish_mirror": (False, text("Autoware input: also publish on risk_objects the input objects behind the "
                                     "risk rows (same message type; objects[k] is the k-th risk row at or above "
                                     "mirror_min_level)")),
-    "mirror_min_level": (0, _int("lowest level (0 none .. 3 critical) whose objects risk_objects carries", 0, 3)),
-    "min_existence_probability": (0.0, _float("Autoware input: objects less likely to exist are dropped (counted)",
+    "mirror_min_level": (0, number("lowest level (0 none .. 3 critical) whose objects risk_objects carries", 0, 3)),
+    "min_existence_probability": (0.0, number("Autoware input: objects less likely to exist are dropped (counted)",
                                               0.0, 1.0)),
-    "publish_field_map": (False, _text("also publish the vehicles' field over a grid on field_map "
+    "publish_field_map": (False, text("also publish the vehicles' field over a grid on field_map "
                                        "(nav_msgs/OccupancyGrid: 0-100 on a log scale of the field strength)")),
-    "field_map_rate_hz": (1.0, _float("at most this many field maps per second of message time", 0.01, 1.0)),
-    "field_map_resolution": (2.0, _float("field map cell side (m)", 0.1, 50.0)),
-    "field_map_size": (200.0, _float("field map side (m), a square centred on the assessed vehicles", 10.0, 5000.0)),
-    "field_map_low": (0.01, _float("field strength shown as 0 (and below)", 1e-12, 1e12)),
-    "field_map_high": (100.0, _float("field strength shown as 100 (and above)", 1e-12, 1e12)),
-    "publish_conflicts": (True, _text("publish the conflict events on conflicts (drs_msgs/ConflictArray)")),
-    "conflict_ttc": (CONFLICT_DEFAULTS.ttc, _float("a pair is in conflict at a TTC at or below this (s)", 0.1, 60.0)),
-    "conflict_drac": (CONFLICT_DEFAULTS.drac, _float("... or a DRAC at or above this (m/s^2)", 0.1, 100.0)),
-    "conflict_pet": (CONFLICT_DEFAULTS.pet, _float("... or a PET where paths cross at or below this (s)", 0.1, 60.0)),
-    "conflict_hold": (CONFLICT_DEFAULTS.hold_s, _float("a conflict ends this long after its last frame in "
+    "field_map_rate_hz": (1.0, number("at most this many field maps per second of message time", 0.01, 1.0)),
+    "field_map_resolution": (2.0, number("field map cell side (m)", 0.1, 50.0)),
+    "field_map_size": (200.0, number("field map side (m), a square centred on the assessed vehicles", 10.0, 5000.0)),
+    "field_map_low": (0.01, number("field strength shown as 0 (and below)", 1e-12, 1e12)),
+    "field_map_high": (100.0, number("field strength shown as 100 (and above)", 1e-12, 1e12)),
+    "publish_conflicts": (True, text("publish the conflict events on conflicts (drs_msgs/ConflictArray)")),
+    "conflict_ttc": (CONFLICT_DEFAULTS.ttc, number("a pair is in conflict at a TTC at or below this (s)", 0.1, 60.0)),
+    "conflict_drac": (CONFLICT_DEFAULTS.drac, number("... or a DRAC at or above this (m/s^2)", 0.1, 100.0)),
+    "conflict_pet": (CONFLICT_DEFAULTS.pet, number("... or a PET where paths cross at or below this (s)", 0.1, 60.0)),
+    "conflict_hold": (CONFLICT_DEFAULTS.hold_s, number("a conflict ends this long after its last frame in "
                                                        "conflict (s)", 0.0, 60.0)),
-    "conflict_range": (CONFLICT_DEFAULTS.range_m, _float("pairs farther apart are not measured (m)", 1.0, 1000.0)),
-    "max_open_conflicts": (CONFLICT_DEFAULTS.max_open, _int("open conflicts at most; more are counted in "
+    "conflict_range": (CONFLICT_DEFAULTS.range_m, number("pairs farther apart are not measured (m)", 1.0, 1000.0)),
+    "max_open_conflicts": (CONFLICT_DEFAULTS.max_open, number("open conflicts at most; more are counted in "
                                                             "/diagnostics (conflicts_dropped)", 1, 1000000)),
-    "max_conflict_objects": (1000, _int("frames with more objects get no conflict extraction (counted in "
+    "max_conflict_objects": (1000, number("frames with more objects get no conflict extraction (counted in "
                                         "/diagnostics: conflict_frames_skipped; its cost grows with the objects)",
                                         2, 100000)),
-    "level_caution": (FROM_PARAMETER_FILE, _float("advised acceleration (m/s^2) at or below which level is 1; "
+    "level_caution": (FROM_PARAMETER_FILE, number("advised acceleration (m/s^2) at or below which level is 1; "
                                                   "unset: the parameter file's guards.level_thresholds", -50.0, 0.0)),
-    "level_warning": (FROM_PARAMETER_FILE, _float("advised acceleration (m/s^2) at or below which level is 2; "
+    "level_warning": (FROM_PARAMETER_FILE, number("advised acceleration (m/s^2) at or below which level is 2; "
                                                   "unset: the parameter file's", -50.0, 0.0)),
-    "level_critical": (FROM_PARAMETER_FILE, _float("advised acceleration (m/s^2) at or below which level is 3; "
+    "level_critical": (FROM_PARAMETER_FILE, number("advised acceleration (m/s^2) at or below which level is 3; "
                                                    "unset: the parameter file's", -50.0, 0.0)),
 }
 
@@ -362,6 +339,22 @@ class RiskAssessment:
     def drop_pending(self) -> None:
         """Forget the frame waiting for assessment (an inactive lifecycle node)."""
         self._pending = self._pending_message = None
+
+    def resume(self, now_ns: int) -> None:
+        """Start taking input again (an activated lifecycle node): the stale timeout counts from ``now_ns``."""
+        self.last_input_ns = now_ns
+
+    def messages_lost(self, count: int) -> None:
+        """The middleware reports ``count`` more input messages lost before they reached the node."""
+        self.counters["messages_lost"] += count
+
+    def lost_not_reported(self) -> None:
+        """The middleware cannot report lost messages (``/diagnostics`` then says so instead of a count)."""
+        self.lost_supported = False
+
+    def failed(self) -> None:
+        """A callback of the node failed on one message or tick (logged there); counted, the node runs on."""
+        self.counters["internal_errors"] += 1
 
     def stale(self, now_ns: int) -> bool:
         """No valid input for longer than ``stale_timeout`` of node time."""

@@ -6,13 +6,15 @@ from __future__ import annotations
 import importlib
 from types import ModuleType
 
+from drs_ros.errors import DrsRosError
+
 # extra -> what it is for; setup.py's extras_require has the packages.
 EXTRAS = {"science": "figures (matplotlib)", "batch": "batch work on Dask (dask[distributed])",
           "maps": "lane maps (lanelet2 for Lanelet2 .osm, sumolib for SUMO .net.xml)",
           "v2x": "ETSI CAM/DENM (asn1tools, pymap3d)"}
 
 
-class MissingExtraError(RuntimeError):
+class MissingExtraError(DrsRosError, RuntimeError):
     """A feature of an extra that is not installed; the message says which and how to install it."""
 
 

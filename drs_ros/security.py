@@ -1,8 +1,5 @@
-"""Security set-up files for roadside networks, made with openssl (SECURITY.md).
-
-    python -m drs_ros.security keystore --out keystore [--enclave /drs/risk_node] [--domain 0] [--days 365]
-    python -m drs_ros.security tls-client --ca CA.pem --uplink HOST:PORT --out profile.xml
-    python -m drs_ros.security tls-server --cert CERT.pem --key KEY.pem --dh DH.pem --listen HOST:PORT --out FILE
+"""Security set-up files for roadside networks, made with openssl (SECURITY.md). The command that writes them is
+:mod:`drs_ros.cli.security`.
 
 keystore: an SROS2 keystore for risk_node's enclave (``make keystore``); layout as
 ``ros2 security create_keystore`` + ``create_enclave`` make it, which rcl and
@@ -32,13 +29,11 @@ from __future__ import annotations
 import datetime as dt
 import os
 import subprocess
-import sys
 from collections.abc import Sequence
 from pathlib import Path
 
-from drs_ros.cli.common import parser
+from drs_ros.errors import DrsRosError
 
-PROG = "drs_ros.security"
 DEFAULT_ENCLAVE = "/drs/risk_node"
 CURVE = "prime256v1"
 NODE = "drs/risk_node"      # the node's fully qualified name (default namespace /drs), without the leading /
@@ -50,7 +45,7 @@ PUBLISHED = ("rt/drs/risk", "rt/drs/markers", "rt/drs/risk_objects", "rt/drs/fie
 SUBSCRIBED = ("rt/drs/objects", "rt/clock", f"rq/{NODE}/*Request")
 
 
-class KeystoreError(RuntimeError):
+class KeystoreError(DrsRosError, RuntimeError):
     """A security file cannot be made (it exists, a value is malformed, or openssl failed)."""
 
 
@@ -231,58 +226,3 @@ def tls_server_profile(cert: Path, key: Path, dh: Path, host: str, port: int) ->
            "VERIFY_NONE</verify></verify_mode>\n        <handshake_role>SERVER</handshake_role>")
     return _tcp_profile("drs_tls_server", tls, f"<builtin><metatrafficUnicastLocatorList>{_locator(host, port)}"
                                                "</metatrafficUnicastLocatorList></builtin>", listen=port)
-
-
-def _address(text: str) -> tuple[str, int]:
-    host, _, port = text.rpartition(":")
-    if not host or not port.isdigit():
-        raise KeystoreError(f"expected HOST:PORT, got {text!r}")
-    return host, int(port)
-
-
-def _write_new(path: Path, text: str) -> None:
-    if path.exists():
-        raise KeystoreError(f"{path} exists; refusing to overwrite")
-    path.write_text(text)
-
-
-def main(argv: Sequence[str] | None = None) -> int:
-    ap = parser(PROG, __doc__ or "")
-    sub = ap.add_subparsers(dest="command", required=True, metavar="COMMAND")
-    p = sub.add_parser("keystore", help="SROS2 keystore for risk_node's enclave")
-    p.add_argument("--out", type=Path, required=True, help="keystore directory to create (must not exist)")
-    p.add_argument("--enclave", default=DEFAULT_ENCLAVE, help=f"the node's enclave (default {DEFAULT_ENCLAVE})")
-    p.add_argument("--domain", type=int, default=0, help="ROS_DOMAIN_ID the documents allow (default 0)")
-    p.add_argument("--days", type=int, default=365, help="validity of certificates and permissions (default 365)")
-    p = sub.add_parser("tls-client", help="Fast DDS profile: the roadside node as TLS client of the uplink")
-    p.add_argument("--ca", type=Path, required=True, help="CA certificate that signed the uplink's certificate")
-    p.add_argument("--uplink", required=True, help="the uplink's HOST:PORT")
-    p.add_argument("--out", type=Path, required=True, help="profile file to create")
-    p = sub.add_parser("tls-server", help="Fast DDS profile: the uplink's listening side")
-    p.add_argument("--cert", type=Path, required=True, help="the uplink's certificate chain (PEM)")
-    p.add_argument("--key", type=Path, required=True, help="its private key (PEM)")
-    p.add_argument("--dh", type=Path, required=True, help="Diffie-Hellman parameters (PEM; openssl genpkey "
-                   "-genparam -algorithm DH -pkeyopt group:ffdhe2048)")
-    p.add_argument("--listen", required=True, help="HOST:PORT to listen on")
-    p.add_argument("--out", type=Path, required=True, help="profile file to create")
-    args = ap.parse_args(argv)
-    try:
-        if args.command == "keystore":
-            directory = make_keystore(args.out, args.enclave, args.domain, args.days)
-            print(f"{PROG}: keystore {args.out}, enclave {args.enclave} in {directory}\n"
-                  f"use: ROS_SECURITY_KEYSTORE={args.out} ROS_SECURITY_ENABLE=true ROS_SECURITY_STRATEGY=Enforce "
-                  f"ros2 run drs_ros risk_node --ros-args --enclave {args.enclave}")
-        elif args.command == "tls-client":
-            _write_new(args.out, tls_client_profile(args.ca, *_address(args.uplink)))
-            print(f"{PROG}: {args.out}; use: FASTRTPS_DEFAULT_PROFILES_FILE={args.out} ros2 run drs_ros risk_node")
-        else:
-            _write_new(args.out, tls_server_profile(args.cert, args.key, args.dh, *_address(args.listen)))
-            print(f"{PROG}: {args.out}")
-    except (KeystoreError, OSError) as exc:
-        print(f"{PROG}: error: {exc}", file=sys.stderr)
-        return 1
-    return 0
-
-
-if __name__ == "__main__":
-    sys.exit(main())

@@ -2,8 +2,10 @@
 
 from __future__ import annotations
 
+from drs_ros.errors import DrsRosError
 
-class AdapterError(Exception):
+
+class AdapterError(DrsRosError):
     """A message cannot be converted (unsupported layout, missing or mistyped field).
 
     ``reason`` names the kind of problem in one word (``overlap``, ``data_length``, ...): risk_node counts

@@ -37,6 +37,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from drs_ros.errors import DrsRosError
 from drs_ros.model import VehicleFrame
 from drs_ros.model.frame import heading_from_velocity
 
@@ -46,7 +47,7 @@ GAMMA = 0.3
 WARM_UP = 10
 
 
-class LateFrameError(ValueError):
+class LateFrameError(DrsRosError, ValueError):
     """A frame stamped at or before the last accepted one, by less than the track timeout."""
 
 

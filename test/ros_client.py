@@ -14,7 +14,8 @@ topics NODE (a fully qualified name, ``/drs/risk_node``) publishes and subscribe
 cleanup, active_shutdown, ...) and prints whether it succeeded; ``{"state": true}`` prints its state;
 ``{"map": true}`` subscribes to /drs/map now (transient local: a late subscriber still gets what was
 published once) and prints the marker count per namespace; ``{"spin": S}`` takes messages for S seconds.
-Every wait ends after DRS_CLIENT_TIMEOUT_S (default 30) seconds.
+Every wait ends after DRS_CLIENT_TIMEOUT_S (default 30) seconds. Parameters are those of the node
+DRS_CLIENT_NODE names (default risk_node, ``/drs/risk_node``).
 """
 
 from __future__ import annotations
@@ -41,6 +42,7 @@ from msg_adapters import array_to_cloud, frame_to_objects, rclpy_types
 
 TIMEOUT_S = float(os.environ.get("DRS_CLIENT_TIMEOUT_S", "30"))
 RISK_NODE = "/drs/risk_node"      # risk_node's fully qualified name in its default namespace
+PARAMETER_NODE = os.environ.get("DRS_CLIENT_NODE", RISK_NODE)
 
 
 def _frame(kind: str, n: int) -> VehicleFrame:
@@ -53,7 +55,7 @@ def _frame(kind: str, n: int) -> VehicleFrame:
 class Client:
     def __init__(self, node: Node) -> None:
         self.node = node
-        self.params = AsyncParameterClient(node, RISK_NODE)
+        self.params = AsyncParameterClient(node, PARAMETER_NODE)
         self.diagnostics: list[dict[str, str]] = []
         self.risk: list[int] = []
         self.risk_stamps: list[int] = []
@@ -76,8 +78,13 @@ class Client:
         return {"set": values, "results": [{"ok": r.successful, "reason": r.reason} for r in result.results]}
 
     def get(self, names: list[str]) -> dict:
-        result = self._wait(self.params.get_parameters(names))
-        return {"get": dict(zip(names, (parameter_value_to_python(v) for v in result.values)))}
+        """The values, one request each: rclpy answers a request that holds a parameter declared without a value
+        (risk_node's level_caution, unset) with no values at all; such a parameter reads as None."""
+        values = {}
+        for name in names:
+            result = self._wait(self.params.get_parameters([name]))
+            values[name] = parameter_value_to_python(result.values[0]) if result.values else None
+        return {"get": values}
 
     def publish(self, kind: str, objects: int, count: int, rate_hz: float, frame_id: str = "map") -> dict:
         deadline = time.monotonic() + TIMEOUT_S
@@ -178,7 +185,7 @@ def main() -> None:
     node = Node("drs_test_client")
     client = Client(node)
     if not client.params.wait_for_services(TIMEOUT_S):
-        print(json.dumps({"error": "risk_node parameter services not found"}), flush=True)
+        print(json.dumps({"error": f"{PARAMETER_NODE} parameter services not found"}), flush=True)
         sys.exit(2)
     for step in steps:
         if "set" in step:

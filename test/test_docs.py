@@ -16,7 +16,8 @@ ROOT = Path(__file__).resolve().parents[1]
 PAGES = ["README.md", "SECURITY.md", *sorted(str(p.relative_to(ROOT)) for p in (ROOT / "docs").glob("*.md"))]
 MODULES = {"drs_bag": "drs_ros.cli.bag", "drs_assess": "drs_ros.cli.assess", "drs_simulate": "drs_ros.cli.simulate",
            "drs_pairs": "drs_ros.cli.pairs", "drs_calibrate": "drs_ros.cli.calibrate", "drs_demo": "drs_ros.cli.demo",
-           "risk_node": "drs_ros.node", "risk_lifecycle_node": "drs_ros.node", "v2x_bridge": "drs_ros.v2x_bridge"}
+           "risk_node": "drs_ros.ros.node", "risk_lifecycle_node": "drs_ros.ros.node",
+           "v2x_bridge": "drs_ros.ros.v2x_bridge"}
 NODES = ("risk_node", "risk_lifecycle_node", "v2x_bridge")
 
 

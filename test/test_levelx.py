@@ -15,8 +15,7 @@ from drs_ros.cli.bag import main as drs_bag
 from drs_ros.cli.common import run
 from drs_ros.data.errors import DataError
 from drs_ros.data.levelx import read_levelx
-from drs_ros.data.tracks import UtmOrigin
-from drs_ros.maps import load_map, origin_of_utm
+from drs_ros.maps import UtmOrigin, load_map, origin_of_utm
 from drs_ros.maps.geometry import point_at
 from test.helpers import FIXTURES
 

@@ -65,7 +65,7 @@ def test_guards_come_from_the_parameter_file_unless_a_node_parameter_is_set(tmp_
                                                  interaction_range=80.0)), custom)
     res = run_in_netns(f"""
 for ARGS in "" "-p level_warning:=-2.5 -p interaction_range:=90.0"; do
-  $PY -m drs_ros.node --ros-args -p params_file:={custom} $ARGS > {tmp_path}/node.log 2>&1 &
+  $PY -m drs_ros.ros.node --ros-args -p params_file:={custom} $ARGS > {tmp_path}/node.log 2>&1 &
   NODE=$!
   for i in $(seq 1 100); do grep -q "level thresholds" {tmp_path}/node.log && break; sleep 0.1; done
   kill -INT $NODE; wait $NODE
@@ -86,8 +86,8 @@ def test_the_lane_map_is_latched_for_a_late_subscriber_and_on_diagnostics(tmp_pa
     import json
 
     net = ROOT / "scenarios" / "intersection" / "net.net.xml"
-    node = ("-c 'import sys; from drs_ros.node import lifecycle_cli; lifecycle_cli()'" if lifecycle
-            else "-m drs_ros.node")
+    node = ("-c 'import sys; from drs_ros.ros.node import lifecycle_cli; lifecycle_cli()'" if lifecycle
+            else "-m drs_ros.ros.node")
     steps = ([{"lifecycle": "configure"}, {"lifecycle": "activate"}] if lifecycle else []) + \
         [{"diagnostics": {"frames_received": 0}}, {"map": True}]
     res = run_in_netns(f"""
@@ -127,7 +127,7 @@ def _chain(bag, out, rate, node_args="", play_args="", diagnostics=True, settle=
     if conflicts:
         topics, types = f"{topics} /drs/conflicts", f"{types} --type /drs/conflicts=drs_msgs/msg/ConflictArray"
     return run_in_netns(f"""
-$PY -m drs_ros.node --ros-args --params-file config/risk_node.yaml {node_args} > {out}.node.log 2>&1 &
+$PY -m drs_ros.ros.node --ros-args --params-file config/risk_node.yaml {node_args} > {out}.node.log 2>&1 &
 NODE=$!
 $PY -m drs_ros.cli.bag record --topics {topics} --out {out} {types} --ready-file {out}.ready &
 REC=$!
@@ -281,8 +281,9 @@ def test_field_map_is_the_field_grid_of_the_assessed_frame(tmp_path):
     out = tmp_path / "map"
     params = ROOT / "config" / "drs_clearance_ngsim.yaml"
     res = run_in_netns(f"""
-$PY -m drs_ros.node --ros-args --params-file config/risk_node.yaml -p use_sim_time:=true -p publish_field_map:=true \
-    -p field_map_resolution:=4.0 -p field_map_size:=600.0 -p params_file:={params} > {out}.node.log 2>&1 &
+$PY -m drs_ros.ros.node --ros-args --params-file config/risk_node.yaml -p use_sim_time:=true \
+    -p publish_field_map:=true -p field_map_resolution:=4.0 -p field_map_size:=600.0 \
+    -p params_file:={params} > {out}.node.log 2>&1 &
 NODE=$!
 $PY -m drs_ros.cli.bag record --topics /drs/field_map --out {out} --type /drs/field_map=nav_msgs/msg/OccupancyGrid \
     --idle-timeout 5 &

@@ -45,7 +45,7 @@ def _common(got: dict, want: dict) -> tuple[dict, dict]:
 
 def _run(bag, out, node_args, topics="/drs/risk", types=""):
     return run_in_netns(f"""
-$PY -m drs_ros.node --ros-args {node_args} > {out}.node.log 2>&1 &
+$PY -m drs_ros.ros.node --ros-args {node_args} > {out}.node.log 2>&1 &
 NODE=$!
 $PY -m drs_ros.cli.bag record --topics {topics} --out {out} {types} --ready-file {out}.ready &
 REC=$!
@@ -115,7 +115,7 @@ def test_lifecycle_node_publishes_only_when_active(tmp_path, bags):
              {"spin": 2.0}, {"risk": 0}, {"lifecycle": "activate"}, {"state": True}, {"risk": 5},
              {"lifecycle": "deactivate"}, {"lifecycle": "cleanup"}, {"state": True}]
     res = run_in_netns(f"""
-$PY -c 'import sys; from drs_ros.node import lifecycle_cli; sys.argv[0] = "risk_lifecycle_node"; lifecycle_cli()' \\
+$PY -c 'import sys; from drs_ros.ros.node import lifecycle_cli; sys.argv[0] = "risk_lifecycle_node"; lifecycle_cli()' \\
     --ros-args -p rate_hz:=10.0 > {out}.node.log 2>&1 &
 NODE=$!
 $PY -m drs_ros.cli.bag play {bags["cloud"]} --rate 1 --loop > /dev/null 2>&1 &
@@ -140,7 +140,7 @@ echo "node_rc=$?"
 def test_lifecycle_configure_failure_says_why_and_stays_unconfigured(tmp_path):
     steps = [{"lifecycle": "configure"}, {"state": True}]
     res = run_in_netns(f"""
-$PY -c 'import sys; from drs_ros.node import lifecycle_cli; lifecycle_cli()' --ros-args \\
+$PY -c 'import sys; from drs_ros.ros.node import lifecycle_cli; lifecycle_cli()' --ros-args \\
     -p road_file:={tmp_path}/missing_road.yaml > {tmp_path}/node.log 2>&1 &
 NODE=$!
 $PY -m test.ros_client '{json.dumps(steps)}' > {tmp_path}/client.jsonl

@@ -86,7 +86,7 @@ cat {tmp_path}/node.log
 
 @requires_netns
 def test_bad_node_parameter_is_one_clear_line(tmp_path):
-    res = run_in_netns(f"set +e; $PY -m drs_ros.node --ros-args -p input_format:=lidar 2> {tmp_path}/err.log; "
+    res = run_in_netns(f"set +e; $PY -m drs_ros.ros.node --ros-args -p input_format:=lidar 2> {tmp_path}/err.log; "
                        f"echo rc=$?; cat {tmp_path}/err.log", timeout=60)
     assert "rc=1" in res.stdout and "input_format must be one of cloud | markers | autoware_tracked" in res.stdout
     assert "Traceback" not in res.stdout
@@ -255,7 +255,7 @@ def test_colcon_skips_interface_packages_an_underlay_already_has(tmp_path):
         assert not list((tmp_path / "install" / package).glob("lib/*.so"))
 
 
-LAUNCH_NODES = {"risk_node": "drs_ros.node", "v2x_bridge": "drs_ros.v2x_bridge"}
+LAUNCH_NODES = {"risk_node": "drs_ros.ros.node", "v2x_bridge": "drs_ros.ros.v2x_bridge"}
 
 
 @pytest.mark.parametrize("launch", sorted((ROOT / "launch").glob("*.launch.xml")), ids=lambda p: p.name)

@@ -19,8 +19,8 @@ from hypothesis import strategies as st
 from drs_ros.bag import BagError, bag_info, format_info, read_bag, write_bag
 from drs_ros.bag.recover import recover_bag
 from drs_ros.data import DataError, tables
-from drs_ros.data.atomic import atomic_path, partial_owner, stale_partials
 from drs_ros.data.tables import MAX_COLUMNS, MAX_LINE_BYTES
+from drs_ros.files import atomic_path, partial_owner, stale_partials
 from drs_ros.model import ModelError, VehicleFrame, assess, load_parameters
 from drs_ros.model.yamlio import MAX_YAML_BYTES
 from msg_adapters import OBJECT_DTYPE, array_to_cloud, frame_to_objects, rosbags_types
@@ -195,7 +195,7 @@ def _node_with_client(tmp_path, steps, node_args="", after=""):
     """risk_node and test.ros_client in one namespace; returns (client's JSON lines, node log, script output)."""
     log = tmp_path / "node.log"
     res = run_in_netns(f"""
-$PY -m drs_ros.node --ros-args {node_args} > {log} 2>&1 &
+$PY -m drs_ros.ros.node --ros-args {node_args} > {log} 2>&1 &
 NODE=$!
 $PY -m test.ros_client '{json.dumps(steps)}' > {tmp_path}/client.jsonl
 {after}
@@ -240,8 +240,8 @@ def test_live_parameter_changes_apply_or_are_refused_with_a_reason(tmp_path):
 @requires_netns
 def test_unknown_parameters_and_missing_files_are_refused_at_start_in_one_line(tmp_path):
     res = run_in_netns(f"""
-$PY -m drs_ros.node --ros-args -p rate_Hz:=50.0 2> {tmp_path}/a.err && exit 9 || true
-$PY -m drs_ros.node --ros-args --params-file {tmp_path}/none.yaml 2> {tmp_path}/b.err && exit 9 || true
+$PY -m drs_ros.ros.node --ros-args -p rate_Hz:=50.0 2> {tmp_path}/a.err && exit 9 || true
+$PY -m drs_ros.ros.node --ros-args --params-file {tmp_path}/none.yaml 2> {tmp_path}/b.err && exit 9 || true
 """, timeout=120)
     assert res.returncode == 0, res.stdout + res.stderr
     a = (tmp_path / "a.err").read_text().strip().splitlines()

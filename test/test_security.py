@@ -77,7 +77,7 @@ def test_permissions_grant_exactly_the_topics_the_node_uses(tmp_path):
     # /clock), as the live graph shows it.
     lane_map = ROOT / "scenarios" / "intersection" / "net.net.xml"
     res = run_in_netns(f"""
-$PY -m drs_ros.node --ros-args -p publish_markers:=true -p use_sim_time:=true -p input_format:=autoware_tracked \
+$PY -m drs_ros.ros.node --ros-args -p publish_markers:=true -p use_sim_time:=true -p input_format:=autoware_tracked \
     -p publish_mirror:=true -p publish_field_map:=true -p publish_conflicts:=true -p map_file:={lane_map} \
     > {tmp_path}/node.log 2>&1 &
 NODE=$!
@@ -111,7 +111,7 @@ def test_the_node_refuses_to_start_unsecured_when_enforce_is_asked(tmp_path, key
     res = run_in_netns(f"""
 export {env} ROS_SECURITY_ENABLE=true ROS_SECURITY_STRATEGY=Enforce
 set +e
-$PY -m drs_ros.node --ros-args --enclave {enclave} 2> {tmp_path}/err
+$PY -m drs_ros.ros.node --ros-args --enclave {enclave} 2> {tmp_path}/err
 echo "rc=$?"
 """, timeout=120)
     assert res.returncode == 0, res.stdout + res.stderr
@@ -180,10 +180,13 @@ def test_tls_uplink(tmp_path, tls_files, case):
     # wiretap on the loopback interface. Delivered: risk frames reach the uplink; in clear: the frame id is on
     # the wire.
     delivered, in_clear = CASES[case]
-    # The uplink (the TCP server) starts first and risk_node (its client) once the server's port listens: a TCP
-    # client that connects before the server is up retries with a growing back-off, and under a parallel suite
-    # the graph was not up within 20 s, and once not within 60 s. The uplink waits longer where delivery is
-    # expected (it waits for the graph, so a long limit costs nothing when all is well).
+    # risk_node (the TCP client) starts first and the uplink (the TCP server) once the node is up. The other order
+    # loses, now and then under load, a race in Fast DDS 2.14's TCP transport: when the client's first announcement
+    # adds the server's logical port while the connection's bind response is being handled, the port is never
+    # requested (no OPEN_LOGICAL_PORT on the wire, captured) and the two never discover each other (SECURITY.md).
+    # In this order the port is pending before the server listens, and the client's next announcement (3 s at most)
+    # connects. The uplink waits longer where delivery is expected (it waits for the graph: a long limit costs
+    # nothing when all is well).
     node_profile, server_profile = _profiles(tls_files, case)
     (tmp_path / "uplink.xml").write_text(server_profile)
     node_env = ""
@@ -196,13 +199,12 @@ $PY -m test.wiretap {tmp_path}/wire &
 TAP=$!
 for i in $(seq 300); do [ -e {tmp_path}/wire ] && break; sleep 0.05; done
 set +e
+{node_env} $PY -m drs_ros.ros.node --ros-args -p frame_id:={MARKER} > {tmp_path}/node.log 2>&1 &
+NODE=$!
+for i in $(seq 600); do grep -q 'risk_node:' {tmp_path}/node.log && break; sleep 0.05; done
 FASTRTPS_DEFAULT_PROFILES_FILE={tmp_path}/uplink.xml DRS_CLIENT_TIMEOUT_S={60 if delivered else 8} \\
   $PY -m test.ros_client '{json.dumps(steps)}' > {tmp_path}/uplink.jsonl &
 UPLINK=$!
-# 5100 = 0x13EC, state 0A = LISTEN (/proc/net/tcp of this network namespace).
-for i in $(seq 600); do awk '$2 ~ /:13EC$/ && $4 == "0A"' /proc/net/tcp | grep -q . && break; sleep 0.05; done
-{node_env} $PY -m drs_ros.node --ros-args -p frame_id:={MARKER} > {tmp_path}/node.log 2>&1 &
-NODE=$!
 wait $UPLINK
 kill -INT $NODE; wait $NODE; kill $TAP
 """, timeout=240)

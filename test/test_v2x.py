@@ -349,9 +349,9 @@ def test_live_bridge_cams_in_denm_out_equal_to_the_offline_replay(tmp_path):
     denms, objects = tmp_path / "denms.txt", tmp_path / "objects"
     cam_port, denm_port = _free_udp_ports(2)       # free here too where no namespace is made (test/netns.py)
     res = run_in_netns(f"""
-$PY -m drs_ros.node --ros-args --params-file config/risk_node.yaml > {tmp_path}/node.log 2>&1 &
+$PY -m drs_ros.ros.node --ros-args --params-file config/risk_node.yaml > {tmp_path}/node.log 2>&1 &
 NODE=$!
-$PY -m drs_ros.v2x_bridge --ros-args -p origin_lat:={SITE.lat} -p origin_lon:={SITE.lon} -p cam_port:={cam_port} \
+$PY -m drs_ros.ros.v2x_bridge --ros-args -p origin_lat:={SITE.lat} -p origin_lon:={SITE.lon} -p cam_port:={cam_port} \
   -p denm_destination:=127.0.0.1:{denm_port} > {tmp_path}/bridge.log 2>&1 &
 BRIDGE=$!
 $PY -m drs_ros.cli.bag record --topics /drs/objects --out {objects} --type /drs/objects=sensor_msgs/msg/PointCloud2 \
@@ -396,14 +396,122 @@ def test_a_warning_without_a_known_position_says_unavailable():
 def test_the_bridge_refuses_a_missing_origin_an_unknown_parameter_and_a_taken_port_in_one_line(tmp_path):
     free, taken = _free_udp_ports(2)
     res = run_in_netns(f"""
-$PY -m drs_ros.v2x_bridge --ros-args -p cam_port:={free} || echo "rc=$?"
-$PY -m drs_ros.v2x_bridge --ros-args -p origin_lat:=48.0 -p origin_lon:=11.0 -p cam_prot:=1 || echo "rc=$?"
+$PY -m drs_ros.ros.v2x_bridge --ros-args -p cam_port:={free} || echo "rc=$?"
+$PY -m drs_ros.ros.v2x_bridge --ros-args -p origin_lat:=48.0 -p origin_lon:=11.0 -p cam_prot:=1 || echo "rc=$?"
 $PY -c "import socket, time; s = socket.socket(socket.AF_INET, socket.SOCK_DGRAM); s.bind(('127.0.0.1', {taken})); \
 open('{tmp_path}/bound', 'w').close(); time.sleep(60)" &
 while [ ! -f {tmp_path}/bound ]; do sleep 0.05; done
-$PY -m drs_ros.v2x_bridge --ros-args -p origin_lat:=48.0 -p origin_lon:=11.0 -p cam_port:={taken} || echo "rc=$?"
+$PY -m drs_ros.ros.v2x_bridge --ros-args -p origin_lat:=48.0 -p origin_lon:=11.0 -p cam_port:={taken} || echo "rc=$?"
 """, timeout=120)
     lines = [line for line in res.stderr.splitlines() if line.startswith("v2x_bridge: error:")]
     assert res.stdout.count("rc=1") == 3, res.stdout + res.stderr
     assert "origin_lat and origin_lon" in lines[0] and "cam_prot" in lines[1] and "in use" in lines[2], lines
     assert "Traceback" not in res.stderr
+
+
+def _bridge_values(**changes):
+    from drs_ros.v2x.bridge import PARAMETERS
+
+    return {**{name: default for name, (default, _) in PARAMETERS.items()}, "origin_lat": SITE.lat,
+            "origin_lon": SITE.lon, **changes}
+
+
+def test_a_live_change_of_the_bridge_takes_effect_or_is_refused_whole():
+    from drs_ros.v2x.bridge import DenmBridge
+
+    bridge = DenmBridge(_bridge_values())
+    bridge.change({"denm_destination": "10.0.0.7:4000", "denm_min_level": 1, "transmission_interval": 0.5,
+                   "cam_timeout": 0.25, "btp_header": True, "max_stations": 3, "frame_id": "site"})
+    assert bridge.destination == ("10.0.0.7", 4000) and bridge.frame_id == "site"
+    assert (bridge.denms.settings.min_level, bridge.denms.settings.transmission_interval) == (1, 0.5)
+    assert (bridge.receiver.timeout_ms, bridge.receiver.btp_header, bridge.receiver.max_stations) == (250, True, 3)
+    # A datagram leaves behind the BTP-B header now: 4 bytes more than the DENM.
+    new, = bridge.denms.update(1797600000.0, [_conflict(3)], [], {})
+    assert len(bridge.datagram(new)) == len(new.uper) + 4
+    # One bad value refuses the whole change: the good one beside it is not applied either.
+    for bad in ({"relevance_distance": "far"}, {"denm_destination": "nowhere"}):
+        with pytest.raises(V2XError):
+            bridge.change({"denm_min_level": 2, **bad})
+        assert bridge.denms.settings.min_level == 1 and bridge.destination == ("10.0.0.7", 4000)
+    with pytest.raises(V2XError, match="origin_lat and origin_lon"):
+        DenmBridge(_bridge_values(origin_lat=None))
+
+
+def _set_each(values: dict) -> str:
+    """ros_client steps: each parameter set on its own, then all read back."""
+    return json.dumps([*({"set": {k: v}} for k, v in values.items()), {"get": list(values)}])
+
+
+def _check_each(lines: list[str], values: dict, refused: set[str]) -> None:
+    """Each set is applied (and read back) or refused with a reason (and the old value kept)."""
+    results = [json.loads(line) for line in lines]
+    got = results[-1]["get"]
+    for out in results[:-1]:
+        (name, value), = out["set"].items()
+        (result,) = out["results"]
+        if name in refused:
+            assert not result["ok"] and result["reason"] and got[name] != value, (name, result, got[name])
+        else:
+            assert result["ok"] and got[name] == value, (name, result, got[name])
+
+
+# v2x_bridge: a valid new value of every parameter (read-only ones are refused, by rclpy, with its reason) and a
+# few that the bridge itself refuses.
+BRIDGE_LIVE = {"origin_lat": 48.5, "origin_lon": 11.5, "station_id": 7, "cam_port": 37011, "bind_address": "0.0.0.0",
+               "denm_destination": "127.0.0.1:37099", "btp_header": True, "denm_min_level": 2,
+               "transmission_interval": 0.5, "relevance_distance": "lessThan50m", "cam_timeout": 2.0, "rate_hz": 5.0,
+               "frame_id": "site", "max_stations": 10}
+BRIDGE_READ_ONLY = {"origin_lat", "origin_lon", "station_id", "cam_port", "bind_address", "rate_hz"}
+BRIDGE_BAD = {"relevance_distance": "far", "denm_destination": "nowhere", "denm_min_level": 7, "cam_timeout": -1.0}
+
+
+def _risk_node_live() -> tuple[dict, set[str]]:
+    """A new value of every risk_node parameter of its own type (in range), and the read-only ones."""
+    from drs_ros.assessment import PARAMETERS
+
+    values, read_only = {}, set()
+    for name, (default, described) in PARAMETERS.items():
+        if isinstance(default, bool):
+            values[name] = not default
+        elif described.lo is not None and described.hi is not None:
+            value = described.lo + 0.25 * (described.hi - described.lo)
+            values[name] = int(value) if isinstance(default, int) else float(value)
+        else:
+            values[name] = {"params_file": "config/drs_paper.yaml", "road_file": "bags/sumo_highway/road.yaml",
+                            "frame_id": "world"}.get(name, "x")
+        if described.read_only:
+            read_only.add(name)
+    return values, read_only
+
+
+@requires_netns
+def test_every_parameter_of_both_nodes_is_applied_or_refused_live(tmp_path):
+    """ros2 param set on each parameter: applied (and read back) or refused with the reason, for risk_node and
+    v2x_bridge alike."""
+    cam_port, = _free_udp_ports(1)
+    node_values, node_read_only = _risk_node_live()
+    res = run_in_netns(f"""
+$PY -m drs_ros.ros.node > {tmp_path}/node.log 2>&1 &
+NODE=$!
+$PY -m drs_ros.ros.v2x_bridge --ros-args -p origin_lat:=48 -p origin_lon:={SITE.lon} -p cam_port:={cam_port} \
+  > {tmp_path}/bridge.log 2>&1 &
+BRIDGE=$!
+$PY -m test.ros_client '{_set_each(node_values)}' > {tmp_path}/node.jsonl
+DRS_CLIENT_NODE=/drs/v2x_bridge $PY -m test.ros_client '{_set_each(BRIDGE_LIVE)}' > {tmp_path}/bridge.jsonl
+DRS_CLIENT_NODE=/drs/v2x_bridge $PY -m test.ros_client '{_set_each(BRIDGE_BAD)}' > {tmp_path}/bad.jsonl
+kill -INT $BRIDGE; wait $BRIDGE
+kill -INT $NODE; wait $NODE
+""", timeout=240)
+    assert res.returncode == 0, res.stdout + res.stderr + (tmp_path / "bridge.log").read_text()
+    lines = {name: (tmp_path / f"{name}.jsonl").read_text().splitlines() for name in ("node", "bridge", "bad")}
+    assert len(lines["node"]) == len(node_values) + 1, lines["node"] + [(tmp_path / "node.log").read_text()]
+    # risk_node: a value that its settings refuse (a level against the parameter file's others) is refused too,
+    # with the reason; every result is one or the other, as read back.
+    node_results = [json.loads(line) for line in lines["node"][:-1]]
+    node_refused = node_read_only | {next(iter(out["set"])) for out in node_results if not out["results"][0]["ok"]}
+    assert node_read_only <= node_refused and len(node_refused) < len(node_values) // 2, node_refused
+    _check_each(lines["node"], node_values, node_refused)
+    _check_each(lines["bridge"], BRIDGE_LIVE, BRIDGE_READ_ONLY)
+    _check_each(lines["bad"], BRIDGE_BAD, set(BRIDGE_BAD))
+    reasons = [json.loads(line)["results"][0]["reason"] for line in lines["bad"][:-1]]
+    assert "far" in reasons[0] and "nowhere" in reasons[1], reasons

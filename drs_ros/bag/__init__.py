@@ -1,5 +1,5 @@
-"""Bag tools: dataset -> rosbag2 MCAP conversion, info, offline replay (rosbags, no rclpy),
-and play / record (rclpy, imported only when used).
+"""Bag tools without rclpy (rosbags): dataset -> rosbag2 MCAP conversion, info, offline replay. The live side
+of ``drs_bag play`` and ``record`` is in :mod:`drs_ros.ros`.
 
 Public API: :func:`recording_to_bag`, :func:`bag_info`, :func:`replay_bag`,
 :func:`read_bag_recording`, :func:`read_bag`, :func:`write_bag`, and

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from drs_ros.errors import DrsRosError
 
-class BagError(Exception):
+
+class BagError(DrsRosError):
     """A bag cannot be read, written or used (missing, malformed, wrong topic type, exists)."""

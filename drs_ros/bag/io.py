@@ -13,7 +13,7 @@ from typing import Any
 
 from drs_ros.bag.errors import BagError
 from drs_ros.bag.layout import MAP_FILE_KEY, MAP_ORIGIN_KEY, RECORDING_MARKER, ROAD_FILE, TIME_OFFSET_KEY, TOPIC_TYPES
-from drs_ros.data.atomic import atomic_path, process_alive
+from drs_ros.files import atomic_path, process_alive
 from drs_ros.maps import LaneMap, MapError, MapSource, parse_origin
 from drs_ros.model import Road, RoadError, load_road, save_road
 from msg_adapters.cdr import decode_pointcloud2

@@ -20,7 +20,7 @@ from pathlib import Path
 from drs_ros.bag.errors import BagError
 from drs_ros.bag.io import BagWriter, custom_data, read_bag, recording_pid, write_bag
 from drs_ros.bag.layout import NS_PER_S, RECORDING_MARKER
-from drs_ros.data.atomic import PARTIAL_SUFFIX, process_alive
+from drs_ros.files import PARTIAL_SUFFIX, process_alive
 
 
 @dataclass

@@ -23,8 +23,9 @@ from typing import Any
 
 import yaml
 
-from drs_ros.data.atomic import atomic_path
+from drs_ros.errors import DrsRosError
 from drs_ros.extras import require
+from drs_ros.files import atomic_path
 from drs_ros.heap import keep_heap
 
 ITEMS_DIR = "items"
@@ -40,7 +41,7 @@ def item_key(name: str) -> str:
     return re.sub(f"[^{KEY_CHARS}]", "_", name)
 
 
-class BatchError(Exception):
+class BatchError(DrsRosError):
     """A batch cannot run (bad options, no scheduler at the address, an item key unusable as a file name)."""
 
 

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from drs_ros.errors import DrsRosError
 
-class CalibrationError(Exception):
+
+class CalibrationError(DrsRosError):
     """Calibration cannot run: bad bounds, invalid pairs, inconsistent parameter files."""

@@ -19,11 +19,11 @@ from pathlib import Path
 
 import numpy as np
 
-from drs_ros.calibrate.figures import pyplot
-from drs_ros.data.atomic import atomic_path
 from drs_ros.defaults import CAR_LENGTH_M, CAR_WIDTH_M
+from drs_ros.files import atomic_path
 from drs_ros.model import ParameterFile, VehicleFrame, assess_frames
 from drs_ros.model.field_map import field_at
+from drs_ros.plotting import pyplot
 
 LANE = 3.75
 SPEED = 25.0

@@ -24,15 +24,14 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from pathlib import Path
-from typing import Any, cast
+from typing import cast
 
 import numpy as np
 
 from drs_ros.calibrate.errors import CalibrationError
-from drs_ros.data.atomic import atomic_path
 from drs_ros.data.scene import write_table
 from drs_ros.defaults import CAR_LENGTH_M, CAR_WIDTH_M
-from drs_ros.extras import require
+from drs_ros.files import atomic_path
 from drs_ros.model import (
     DRSParameters,
     FollowerState,
@@ -47,6 +46,7 @@ from drs_ros.model import (
     time_to_collision,
 )
 from drs_ros.model import risk_field as drs_core
+from drs_ros.plotting import pyplot
 
 ONSET_ACCEL = 0.5       # m/s^2
 ONSET_QUIET = 1.0       # s
@@ -56,15 +56,6 @@ CUT_SPEED = 17.0        # m/s, the speed-surrogate cuts
 CAR_LENGTH, CAR_WIDTH = CAR_LENGTH_M, CAR_WIDTH_M
 # One colour per result label, in the registry's order.
 PALETTE = ("#d62728", "#9467bd", "#8c564b", "#1f77b4", "#e6a800", "#2a9d3c", "#17becf", "#7f7f7f", "#bcbd22")
-
-
-def pyplot() -> Any:
-    """matplotlib.pyplot on the Agg backend (imported lazily: the model core needs no matplotlib).
-
-    Raises: MissingExtraError where the science extra is not installed.
-    """
-    require("matplotlib", "science").use("Agg")
-    return require("matplotlib.pyplot", "science")
 
 
 def _label(pfile: ParameterFile) -> str:

@@ -15,7 +15,8 @@ from drs_ros.calibrate.objective import INFEASIBLE, Objective, check_properties
 from drs_ros.calibrate.pso import CONVERGENCE_RULE, OptimizationResult, differential_evolution, pso
 from drs_ros.calibrate.refine import refine
 from drs_ros.calibrate.validate import PairIssue
-from drs_ros.data import atomic_path, replace_table
+from drs_ros.data import replace_table
+from drs_ros.files import atomic_path
 from drs_ros.model import Guards, Pair, ParameterFile, save_parameters
 from drs_ros.model import safety as safety_properties
 

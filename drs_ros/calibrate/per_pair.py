@@ -27,7 +27,7 @@ from drs_ros.calibrate.bounds import load_bounds, model_for
 from drs_ros.calibrate.errors import CalibrationError
 from drs_ros.calibrate.fit import fit
 from drs_ros.data import replace_table
-from drs_ros.data.atomic import atomic_path
+from drs_ros.files import atomic_path
 from drs_ros.model.simulate import Pair
 
 TABLE_FILE = "per_pair.csv"
@@ -118,7 +118,7 @@ def _write_summary(results: Sequence[dict], settings: PerPairSettings, path: Pat
 
 
 def _write_figure(results: Sequence[dict], settings: PerPairSettings, path: Path) -> None:
-    from drs_ros.calibrate.figures import pyplot
+    from drs_ros.plotting import pyplot
 
     plt = pyplot()
     names = _parameter_names(results)

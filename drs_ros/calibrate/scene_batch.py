@@ -19,7 +19,8 @@ import numpy as np
 from drs_ros.batch import BatchReport, Item, claim_folder, run_items
 from drs_ros.calibrate.errors import CalibrationError
 from drs_ros.calibrate.scene import SceneSamples, fit_scene
-from drs_ros.data import atomic_path, replace_table
+from drs_ros.data import replace_table
+from drs_ros.files import atomic_path
 from drs_ros.model import save_parameters
 from drs_ros.model.simulate import Pair
 

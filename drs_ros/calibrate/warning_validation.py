@@ -474,7 +474,8 @@ def write_validation(validation: Validation, out_dir: str | Path, meta: Mapping[
     """
     import yaml
 
-    from drs_ros.data import atomic_path, write_table
+    from drs_ros.data import write_table
+    from drs_ros.files import atomic_path
 
     out_dir = Path(out_dir)
     written = []
@@ -493,7 +494,7 @@ def write_validation(validation: Validation, out_dir: str | Path, meta: Mapping[
 
 def roc_figure(validation: Validation, event: str, path: Path) -> None:
     """ROC curves of every predictor for one event, one panel per horizon, AUC in the legend."""
-    from drs_ros.calibrate.figures import pyplot
+    from drs_ros.plotting import pyplot
 
     plt = pyplot()
     horizons = sorted(h for e, h in validation.curves if e == event)

@@ -9,7 +9,8 @@ from pathlib import Path
 import numpy as np
 
 from drs_ros.cli.common import add_force, parser, progress, run
-from drs_ros.data import RISK_COLUMNS, SCENE_COLUMNS, atomic_path, read_scene, risk_table, write_table
+from drs_ros.data import RISK_COLUMNS, SCENE_COLUMNS, read_scene, risk_table, write_table
+from drs_ros.files import atomic_path
 from drs_ros.model import assess, load_parameters, load_road
 from drs_ros.paths import DEFAULT_DRS_PARAMETERS, shipped
 

@@ -129,7 +129,7 @@ def _denm_service(args) -> object:
 
 
 def _play(args) -> int:
-    from drs_ros.bag.play import play
+    from drs_ros.ros.play import play
 
     counts = play(args.bag, rate=args.rate, loop=args.loop, clock=args.clock, topics=args.topics or None,
                   wait_for_subscribers=args.wait_for_subscribers, subscribers=args.subscribers,
@@ -141,7 +141,7 @@ def _play(args) -> int:
 
 
 def _record(args) -> int:
-    from drs_ros.bag.record import record
+    from drs_ros.ros.record import record
 
     types = {}
     for item in args.type:
@@ -165,7 +165,7 @@ def _recover(args) -> int:
 
 def _clean(args) -> int:
     from drs_ros.bag.io import unfinished_reason
-    from drs_ros.data.atomic import remove_stale_partials, stale_partials
+    from drs_ros.files import remove_stale_partials, stale_partials
 
     if not args.directory.is_dir():
         raise BagError(f"{args.directory}: no such directory")

@@ -61,8 +61,9 @@ from drs_ros.calibrate.fit import SPLIT_SEED, TRAIN_FRACTION, save_fit
 from drs_ros.calibrate.select import AGREE_TOLERANCE, select_fits
 from drs_ros.calibrate.validate import MIN_STEPS, require_usable
 from drs_ros.cli.common import add_force, parser, progress, refuse_existing, run
-from drs_ros.data import Recording, atomic_path, write_table
+from drs_ros.data import Recording, write_table
 from drs_ros.data.readers import load_pairs
+from drs_ros.files import atomic_path
 from drs_ros.model import load_parameters, result_labels, save_parameters
 from drs_ros.model.interaction import REGISTRY as INTERACTIONS
 

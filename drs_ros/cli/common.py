@@ -10,18 +10,9 @@ from collections.abc import Callable, Iterable, Sequence
 from pathlib import Path
 from typing import Any
 
-from drs_ros.bag.errors import BagError
-from drs_ros.batch import KEPT_ATTRIBUTE, BatchError
-from drs_ros.calibrate.errors import CalibrationError
-from drs_ros.conflicts.errors import ConflictError
-from drs_ros.data.errors import DataError
-from drs_ros.extras import MissingExtraError
+from drs_ros.batch import KEPT_ATTRIBUTE
+from drs_ros.errors import DrsRosError
 from drs_ros.heap import keep_heap
-from drs_ros.maps.errors import MapError
-from drs_ros.model.errors import ModelError
-from drs_ros.ros_util import MessageTypeError, RosArgumentError
-from drs_ros.v2x.errors import V2XError
-from msg_adapters.errors import AdapterError
 
 EXIT_INPUT_ERROR = 1
 EXIT_INTERRUPTED = 130
@@ -48,8 +39,7 @@ def run(prog: str, main: Callable[[Sequence[str] | None], int], argv: Sequence[s
     previous = signal.signal(signal.SIGTERM, _raise_terminated) if in_main_thread else None
     try:
         return main(argv)
-    except (DataError, ModelError, BagError, AdapterError, CalibrationError, ConflictError, MessageTypeError,
-            RosArgumentError, BatchError, V2XError, MissingExtraError, MapError, FileExistsError) as exc:
+    except (DrsRosError, FileExistsError) as exc:
         print(f"{prog}: error: {exc}", file=sys.stderr)
         return EXIT_INPUT_ERROR
     except OSError as exc:

@@ -67,7 +67,7 @@ def chain_script(bag: Path, out: Path, rate: float, params_file: Path, road: Pat
     return f"""
 set -u
 rm -f {shlex.quote(str(ready))}
-{py} -m drs_ros.node {" ".join(shlex.quote(a) for a in node_args)} &
+{py} -m drs_ros.ros.node {" ".join(shlex.quote(a) for a in node_args)} &
 NODE=$!
 {py} -m drs_ros.cli.bag record --topics /drs/risk /drs/conflicts --out {shlex.quote(str(out))} --idle-timeout 3 \
     --type /drs/conflicts=drs_msgs/msg/ConflictArray --ready-file {shlex.quote(str(ready))} &

@@ -15,9 +15,10 @@ import numpy as np
 from drs_ros.calibrate.validate import MIN_STEPS, issue_counts, require_usable, validate_pairs
 from drs_ros.cli.common import add_force, parser, refuse_existing, run
 from drs_ros.cli.inputs import FORMAT_HELP, add_input_options, load_input
-from drs_ros.data import PAIR_COLUMNS, DataError, atomic_path, read_pair_csv, write_pair_csv, write_table
+from drs_ros.data import PAIR_COLUMNS, DataError, read_pair_csv, write_pair_csv, write_table
 from drs_ros.data.pairs import MIN_DURATION, MIN_LANE_EPISODE, PairSegment, extract_pairs
 from drs_ros.data.readers import PAIRS_SUMMARY, PAIRS_SUMMARY_COLUMNS
+from drs_ros.files import atomic_path
 
 PROG = "drs_pairs"
 

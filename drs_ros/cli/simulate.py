@@ -7,7 +7,8 @@ from collections.abc import Sequence
 from pathlib import Path
 
 from drs_ros.cli.common import add_force, parser, run
-from drs_ros.data import PAIR_COLUMNS, atomic_path, read_pair_csv, write_table
+from drs_ros.data import PAIR_COLUMNS, read_pair_csv, write_table
+from drs_ros.files import atomic_path
 from drs_ros.model import PairBatch, load_parameters, model_from_parameters, simulate
 from drs_ros.model.carfollowing import models
 from drs_ros.model.errors import ParameterError

@@ -1,5 +1,7 @@
 """The conflict subsystem's one exception class."""
 
+from drs_ros.errors import DrsRosError
 
-class ConflictError(ValueError):
+
+class ConflictError(DrsRosError, ValueError):
     """Invalid conflict settings or an unreadable conflict log (SUMO SSM XML)."""

@@ -13,9 +13,9 @@ from pathlib import Path
 
 import numpy as np
 
-from drs_ros.calibrate.figures import pyplot
 from drs_ros.conflicts.measures import KINDS
-from drs_ros.data.atomic import atomic_path
+from drs_ros.files import atomic_path
+from drs_ros.plotting import pyplot
 
 MAX_LANES = 4
 KIND_COLORS = {"rear_end": "tab:red", "lane_change": "tab:orange", "crossing": "tab:purple"}

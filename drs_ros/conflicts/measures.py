@@ -36,6 +36,7 @@ from drs_ros.maps.frame import CUT_IN_CLEARANCE_M
 from drs_ros.model import VehicleFrame
 from drs_ros.model.encroachment import KINDS as KINDS  # re-exported: its one definition
 from drs_ros.model.encroachment import REAR_END_MAX_DEG, kind_of
+from drs_ros.model.neighbours import candidate_pairs
 
 TTC_STEP_S = 0.05               # sampling of the predicted paths (the 2-D TTC is rounded up to it)
 # A vehicle starts to cross into its neighbour's lane when their bodies are this close sideways (one definition).
@@ -65,21 +66,12 @@ class PairMeasures:
 
 
 def _pairs_within(frame: VehicleFrame, range_m: float, partners: int) -> tuple[np.ndarray, np.ndarray]:
-    """(ego, foe) for each vehicle and its ``partners`` nearest others at most ``range_m`` away (centroids),
-    sorted by ego then foe: the cost of a frame grows with its vehicles, not with their square."""
-    if len(frame) < 2:
-        empty = np.zeros(0, np.int64)
-        return empty, empty
-    from scipy.spatial import cKDTree
-
-    k = min(partners + 1, len(frame))
-    dist, nearest = cKDTree(np.column_stack([frame.x, frame.y])).query(
-        np.column_stack([frame.x, frame.y]), k=k, distance_upper_bound=range_m)
-    ego = np.repeat(np.arange(len(frame)), k).reshape(len(frame), k)
-    keep = np.isfinite(dist) & (nearest != ego)
-    e, f = ego[keep].astype(np.int64), nearest[keep].astype(np.int64)
-    order = np.lexsort((f, e))
-    return e[order], f[order]
+    """(ego, foe) for each vehicle and its ``partners`` nearest others at most ``range_m`` away (centroids; the
+    model's neighbour search), sorted by ego then foe: the cost of a frame grows with its vehicles, not with
+    their square."""
+    pairs = candidate_pairs(frame.x, frame.y, range_m, max_neighbours=partners)
+    order = np.lexsort((pairs.j, pairs.i))
+    return pairs.i.take(order).astype(np.int64), pairs.j.take(order).astype(np.int64)
 
 
 def pair_measures(frame: VehicleFrame, range_m: float = 50.0, horizon_s: float = 3.0,

@@ -1,11 +1,10 @@
 """Dataset readers, scene and pair tables, car-following pair extraction.
 
 Public API: :func:`read_scene`, :class:`Recording`, :func:`read_pair_csv`,
-:func:`write_pair_csv`, :func:`read_numeric_csv`, :func:`atomic_path`, and
+:func:`write_pair_csv`, :func:`read_numeric_csv`, and
 :class:`DataError`, the one exception class of this subsystem.
 """
 
-from drs_ros.data.atomic import atomic_path
 from drs_ros.data.errors import DataError
 from drs_ros.data.pair_csv import PAIR_COLUMNS, read_pair_csv, write_pair_csv
 from drs_ros.data.scene import (
@@ -28,7 +27,6 @@ __all__ = [
     "DataError",
     "Recording",
     "TrackTable",
-    "atomic_path",
     "check_increasing",
     "read_numeric_csv",
     "read_pair_csv",

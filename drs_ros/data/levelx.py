@@ -26,7 +26,8 @@ import numpy as np
 
 from drs_ros.data.errors import DataError
 from drs_ros.data.tables import read_csv_table, read_numeric_csv
-from drs_ros.data.tracks import Recording, TrackTable, UtmOrigin, check_plausible, recording_from_tracks, resample
+from drs_ros.data.tracks import Recording, TrackTable, check_plausible, recording_from_tracks, resample
+from drs_ros.maps import UtmOrigin
 from drs_ros.model.frame import CLASS_CAR, CLASS_MOTORCYCLE, CLASS_TRUCK, CLASS_UNKNOWN
 
 DATASETS = ("ind", "round", "exid")

@@ -113,7 +113,7 @@ def load_recording(fmt: str, inputs: Sequence[str | Path], rate_hz: float | None
 
 
 def _load_cam_log(fmt: str, inputs: Sequence[str | Path], rate_hz: float | None, origin: str | None) -> Recording:
-    """A recorded CAM log (``drs_ros.v2x.log``); it needs the ``v2x`` extra and the site origin."""
+    """A recorded CAM log (:mod:`drs_ros.data.cam_log`); it needs the ``v2x`` extra and the site origin."""
     if fmt != "cam":
         raise DataError("--v2x-origin applies to --format cam only")
     if origin is None:
@@ -121,9 +121,9 @@ def _load_cam_log(fmt: str, inputs: Sequence[str | Path], rate_hz: float | None,
                         "around (the map frame's origin)")
     if len(inputs) != 1:
         raise DataError(f"format cam takes exactly one input file, got {len(inputs)}")
+    from drs_ros.data.cam_log import read_cam_log
     from drs_ros.v2x import SiteFrame, V2XError
     from drs_ros.v2x.codec import require_v2x
-    from drs_ros.v2x.log import read_cam_log
 
     require_v2x()
     try:

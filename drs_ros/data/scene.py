@@ -8,10 +8,10 @@ from typing import TextIO
 
 import numpy as np
 
-from drs_ros.data.atomic import atomic_path
 from drs_ros.data.errors import DataError
 from drs_ros.data.tables import check_increasing, read_numeric_csv
 from drs_ros.data.tracks import Recording, TrackTable, check_plausible, recording_from_tracks
+from drs_ros.files import atomic_path
 from drs_ros.model import RiskFrame
 from drs_ros.model.risk_field import RISK_SCHEMA
 

@@ -14,6 +14,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from drs_ros.data.errors import DataError
+from drs_ros.maps import UtmOrigin
 from drs_ros.model import Road, VehicleFrame
 from drs_ros.model.frame import (
     ACCEL_LIMIT,
@@ -53,17 +54,6 @@ class TrackTable:
     def select(self, rows: np.ndarray) -> TrackTable:
         """The rows selected by an index or mask."""
         return TrackTable({k: v[rows] for k, v in self.columns.items()})
-
-
-@dataclass(frozen=True)
-class UtmOrigin:
-    """A local frame that is UTM less (``easting``, ``northing``) (m), in the UTM zone of the reference point
-    (``lat``, ``lon``, degrees: somewhere in the recorded place)."""
-
-    lat: float
-    lon: float
-    easting: float
-    northing: float
 
 
 @dataclass(frozen=True)

@@ -10,6 +10,7 @@ from drs_ros.maps.io import (
     MAP_FORMATS,
     MAX_OFF_MAP_SHARE,
     MapSource,
+    UtmOrigin,
     check_fit,
     load_map,
     map_format,
@@ -21,5 +22,5 @@ from drs_ros.maps.io import (
 from drs_ros.maps.lanemap import LINE_TYPES, STOP_KINDS, ConflictSpec, LaneMap, LaneSpec, StopLineSpec, compile_map
 
 __all__ = ["LINE_TYPES", "MAP_FORMATS", "MAX_OFF_MAP_SHARE", "STOP_KINDS", "ConflictSpec", "LaneMap", "LaneSpec",
-           "MapError", "MapSource", "StopLineSpec", "check_fit", "compile_map", "load_map", "map_format",
+           "MapError", "MapSource", "StopLineSpec", "UtmOrigin", "check_fit", "compile_map", "load_map", "map_format",
            "map_suffix", "misfit", "origin_of_utm", "parse_origin"]

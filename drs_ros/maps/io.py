@@ -4,7 +4,6 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 from pathlib import Path
-from typing import TYPE_CHECKING
 
 import numpy as np
 
@@ -14,9 +13,6 @@ from drs_ros.maps.lanelet2_map import load_lanelet2
 from drs_ros.maps.lanemap import LaneMap
 from drs_ros.maps.matching import MapMatcher
 from drs_ros.maps.sumo_map import load_sumo
-
-if TYPE_CHECKING:
-    from drs_ros.data.tracks import UtmOrigin
 
 # extension -> format
 MAP_FORMATS = {".osm": "lanelet2", ".net.xml": "sumo"}
@@ -38,6 +34,17 @@ def parse_origin(text: str) -> tuple[float, float]:
     if not (-90.0 <= lat <= 90.0 and -180.0 <= lon <= 180.0):
         raise MapError(f"a map origin is LAT,LON in degrees (latitude within +-90, longitude +-180), got {text!r}")
     return lat, lon
+
+
+@dataclass(frozen=True)
+class UtmOrigin:
+    """A local frame that is UTM less (``easting``, ``northing``) (m), in the UTM zone of the reference point
+    (``lat``, ``lon``, degrees: somewhere in the recorded place)."""
+
+    lat: float
+    lon: float
+    easting: float
+    northing: float
 
 
 def origin_of_utm(origin: UtmOrigin) -> tuple[float, float]:

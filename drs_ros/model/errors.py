@@ -2,8 +2,10 @@
 
 from __future__ import annotations
 
+from drs_ros.errors import DrsRosError
 
-class ModelError(Exception):
+
+class ModelError(DrsRosError):
     """Base class of every error raised by :mod:`drs_ros.model`."""
 
 

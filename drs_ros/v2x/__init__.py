@@ -1,6 +1,6 @@
 """V2X at the roadside: ETSI CAMs in, DENM collision-risk warnings out (docs/v2x.md).
 
-Needs the ``v2x`` extra (asn1tools, pymap3d). ``v2x_bridge`` (:mod:`drs_ros.v2x_bridge`) is the live node;
+Needs the ``v2x`` extra (asn1tools, pymap3d). ``v2x_bridge`` (:mod:`drs_ros.ros.v2x_bridge`) is the live node;
 ``drs_bag convert --format cam`` and ``drs_bag replay --v2x-origin`` are the offline paths.
 """
 

@@ -58,7 +58,8 @@ class DenmSettings:
         if not 0.001 <= self.transmission_interval <= 10.0:
             raise V2XError(f"transmission_interval must be in 0.001..10 s, got {self.transmission_interval}")
         if self.relevance_distance not in RELEVANCE_DISTANCES:
-            raise V2XError(f"relevance distance must be one of {', '.join(RELEVANCE_DISTANCES)}")
+            raise V2XError(f"relevance_distance must be one of {', '.join(RELEVANCE_DISTANCES)}, got "
+                           f"{self.relevance_distance!r}")
 
     @property
     def validity_s(self) -> int:

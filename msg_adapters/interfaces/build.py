@@ -23,13 +23,14 @@ import time
 from collections.abc import Sequence
 from pathlib import Path
 
+from drs_ros.errors import DrsRosError
 from msg_adapters.interfaces import INTERFACES_DIR, PACKAGES, msg_files
 
 STAMP_NAME = "drs_ros_sources.sha256"     # in PREFIX/share/<package>/: what was built there
 LOG_TAIL_LINES = 40
 
 
-class InterfaceBuildError(Exception):
+class InterfaceBuildError(DrsRosError):
     """An interface package cannot be built or installed (the message says which step and where the log is)."""
 
 

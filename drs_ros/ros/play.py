@@ -12,7 +12,7 @@ from typing import Any
 from drs_ros.bag.errors import BagError
 from drs_ros.bag.io import read_bag
 from drs_ros.bag.layout import CLOCK, CLOCK_TOPIC, NS_PER_S
-from drs_ros.ros_util import message_class, qos, ros_session
+from drs_ros.ros.util import message_class, qos, ros_session
 
 
 def play(bag_path: str | Path, rate: float = 1.0, loop: bool = False, clock: bool = False,

@@ -10,7 +10,7 @@ from pathlib import Path
 from drs_ros.bag.errors import BagError
 from drs_ros.bag.io import record_bag
 from drs_ros.bag.layout import TOPIC_TYPES
-from drs_ros.ros_util import message_class, qos, ros_session
+from drs_ros.ros.util import message_class, qos, ros_session
 
 # Seconds between flushes of the open chunk to disk: a crash loses at most this much of the recording.
 FLUSH_PERIOD_S = 0.5

@@ -39,12 +39,10 @@ from collections.abc import Callable, Sequence
 from typing import Any
 
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
-from rcl_interfaces.msg import FloatingPointRange, IntegerRange, ParameterDescriptor, SetParametersResult
 from rclpy.clock import Clock, ClockType
 from rclpy.event_handler import SubscriptionEventCallbacks, UnsupportedEventTypeError
 from rclpy.lifecycle import LifecycleNode, LifecycleState, TransitionCallbackReturn
 from rclpy.node import Node
-from rclpy.parameter import Parameter
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy, qos_profile_sensor_data
 from sensor_msgs.msg import PointCloud2
 from visualization_msgs.msg import MarkerArray
@@ -54,14 +52,19 @@ from drs_ros.assessment import (
     LEVEL_PARAMETERS,
     NODE_NAME,
     PARAMETERS,
-    Described,
     Log,
     Outputs,
     RiskAssessment,
     Settings,
 )
 from drs_ros.heap import keep_heap
-from drs_ros.ros_util import rcl_message, refuse_unknown_parameters, run_node
+from drs_ros.ros.util import (
+    declare_parameters,
+    rcl_message,
+    refuse_unknown_parameters,
+    run_node,
+    watch_parameters,
+)
 from msg_adapters import rclpy_types
 from msg_adapters.conflicts import CONFLICT_ARRAY
 from msg_adapters.errors import AdapterError
@@ -88,18 +91,6 @@ MAP_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1, reliability=Relia
                      durability=DurabilityPolicy.TRANSIENT_LOCAL)
 
 
-def descriptor(default: Any, described: Described) -> ParameterDescriptor:
-    """The rcl descriptor of one of :data:`PARAMETERS`: its range (floats, integers) and read-only flag."""
-    out = ParameterDescriptor(description=described.description, read_only=described.read_only)
-    if described.lo is not None and described.hi is not None:
-        if isinstance(default, int) and not isinstance(default, bool):
-            out.integer_range = [IntegerRange(from_value=int(described.lo), to_value=int(described.hi), step=1)]
-        else:
-            out.floating_point_range = [FloatingPointRange(from_value=float(described.lo),
-                                                           to_value=float(described.hi), step=0.0)]
-    return out
-
-
 def refuse_replaced_and_unknown_parameters(given: dict[str, Any]) -> None:
     """Raises: ValueError for a parameter override that remapping replaced, or one this node does not have."""
     removed = sorted(name for name in given if name in REMOVED_PARAMETERS)
@@ -119,24 +110,13 @@ class _Wiring:
                  destroy_publisher: Callable[[Any], Any]) -> None:
         self.node = node
         self.create_publisher, self.destroy_publisher = create_publisher, destroy_publisher
-        # The node declared every override (automatically_declare_parameters_from_overrides: rclpy's public way to
-        # see them); unknown names are refused, ours declared again with their descriptors (ranges, read-only),
-        # which takes the override's value once more.
-        given = list(node.list_parameters([], 0).names)
-        refuse_replaced_and_unknown_parameters({name: node.get_parameter(name).value for name in given})
-        for name in given:
-            if name in PARAMETERS:
-                node.undeclare_parameter(name)
-        # The declared values (None for a parameter declared without a default and not set).
-        self.values = {name: node.declare_parameter(name, Parameter.Type.DOUBLE if default is FROM_PARAMETER_FILE
-                                                    else default, descriptor(default, described)).value
-                       for name, (default, described) in PARAMETERS.items()}
+        self.values = declare_parameters(node, PARAMETERS, refuse_replaced_and_unknown_parameters)
         self.active = False
         self.assessment: RiskAssessment | None = None
         self.subscription: Any = None
         self.timers: list[Any] = []
         self.publishers: dict[str, Any] = {}
-        node.add_on_set_parameters_callback(self._on_set_parameters)
+        watch_parameters(node, PARAMETERS, self._apply)
 
     def _log(self) -> Log:
         logger = self.node.get_logger()
@@ -209,29 +189,18 @@ class _Wiring:
             self.destroy_publisher(pub)
         self.subscription, self.timers, self.publishers, self.assessment = None, [], {}, None
 
-    def _on_set_parameters(self, params: list[Parameter]) -> SetParametersResult:
-        """Apply a live change of our parameters, all or nothing; refuse with the reason otherwise.
-
-        rclpy has already refused the read-only ones and values outside their declared ranges. Before
+    def _apply(self, changes: dict[str, Any]) -> None:
+        """A live change of our parameters, all or nothing (:func:`drs_ros.ros.util.watch_parameters`). Before
         :meth:`start` (an unconfigured lifecycle node) the values are checked and kept for the start.
+
+        Raises: ValueError, ModelError or OSError naming what is wrong.
         """
-        changes = {p.name: p.value for p in params if p.name in PARAMETERS}
-        if not changes:
-            return SetParametersResult(successful=True)
-        try:
-            if self.assessment is None:
-                Settings.from_parameters({**self.values, **changes})
-            else:
-                self.assessment.change(changes)
-                self._outputs()
-        except Exception as exc:  # noqa: BLE001  (any invalid value: refused, the node runs on)
-            reason = f"refused {', '.join(sorted(changes))}: {exc}"
-            self.node.get_logger().warn(reason)
-            return SetParametersResult(successful=False, reason=reason)
+        if self.assessment is None:
+            Settings.from_parameters({**self.values, **changes})
+        else:
+            self.assessment.change(changes)
+            self._outputs()
         self.values.update(changes)
-        self.node.get_logger().info("parameters changed: " + ", ".join(f"{k}={v!r}"
-                                                                      for k, v in sorted(changes.items())))
-        return SetParametersResult(successful=True)
 
     def _subscribe(self, msg_type: Any) -> None:
         """The input subscription, counting the messages the middleware reports lost where it can."""
@@ -239,7 +208,7 @@ class _Wiring:
         assessment = self.assessment
 
         def lost(info: Any) -> None:
-            assessment.counters["messages_lost"] += int(info.total_count_change)
+            assessment.messages_lost(int(info.total_count_change))
 
         try:
             self.subscription = self.node.create_subscription(
@@ -248,7 +217,7 @@ class _Wiring:
         except UnsupportedEventTypeError:
             self.subscription = self.node.create_subscription(msg_type, OBJECTS_TOPIC, self._on_objects,
                                                               qos_profile_sensor_data)
-            assessment.lost_supported = False
+            assessment.lost_not_reported()
 
     def now_ns(self) -> int:
         return int(self.node.get_clock().now().nanoseconds)
@@ -260,7 +229,7 @@ class _Wiring:
             if self.assessment.take(msg, self.now_ns()):
                 self._publish(self.assessment.assess(self.now_ns()))
         except Exception as exc:  # noqa: BLE001  (nothing the input does may stop the node)
-            self.assessment.counters["internal_errors"] += 1
+            self.assessment.failed()
             self.node.get_logger().error(f"input callback failed: {type(exc).__name__}: {exc}",
                                          throttle_duration_sec=LOG_THROTTLE_S)
 
@@ -271,7 +240,7 @@ class _Wiring:
             if self.assessment.due(self.now_ns()):
                 self._publish(self.assessment.assess(self.now_ns()))
         except Exception as exc:  # noqa: BLE001  (a failure on one frame must not stop the node)
-            self.assessment.counters["internal_errors"] += 1
+            self.assessment.failed()
             self.node.get_logger().error(f"assessment failed: {type(exc).__name__}: {exc}",
                                          throttle_duration_sec=LOG_THROTTLE_S)
 
@@ -329,7 +298,7 @@ class RiskLifecycleNode(LifecycleNode):
 
     def on_activate(self, state: LifecycleState) -> TransitionCallbackReturn:
         if self.wiring.assessment is not None:
-            self.wiring.assessment.last_input_ns = self.wiring.now_ns()    # the stale timeout counts from here
+            self.wiring.assessment.resume(self.wiring.now_ns())
         result = super().on_activate(state)        # activates the lifecycle publishers
         self.wiring.activate()
         return result
@@ -375,7 +344,7 @@ def usage(prog: str = NODE_NAME) -> str:
 
 
 def main(args: Sequence[str] | None = None, node_class: Callable[[], Node] = RiskNode, prog: str = NODE_NAME) -> int:
-    """Run the node until SIGINT/SIGTERM (:func:`drs_ros.ros_util.run_node`); 0 on a clean stop, 1 on a start-up
+    """Run the node until SIGINT/SIGTERM (:func:`drs_ros.ros.util.run_node`); 0 on a clean stop, 1 on a start-up
     error."""
     keep_heap()     # a tick's pair arrays come back from the heap, not as page faults (drs_ros.heap)
     return run_node(prog, sys.argv if args is None else args, node_class, lambda: usage(prog))

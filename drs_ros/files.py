@@ -1,4 +1,4 @@
-"""Outputs that appear whole or not at all.
+"""Outputs that appear whole or not at all (every subsystem writes its files through :func:`atomic_path`).
 
 While an output is written it lives beside its target in a hidden folder
 ``.NAME.PID.XXXXXXXX.partial`` (PID: the writing process). An exception,

@@ -12,16 +12,10 @@ import threading
 from collections.abc import Callable, Iterable, Iterator, Sequence
 from typing import Any
 
+from drs_ros.node_parameters import UNSET, Described, ParameterTable
+from drs_ros.ros.errors import MessageTypeError, RosArgumentError
 from msg_adapters.errors import AdapterError
 from msg_adapters.types import rclpy_class
-
-
-class MessageTypeError(LookupError):
-    """A message type is not installed in this ROS environment."""
-
-
-class RosArgumentError(ValueError):
-    """The ROS arguments (``--ros-args ...``) cannot be used: rcl refused them, or a file they name is missing."""
 
 
 def rcl_message(exc: BaseException) -> str:
@@ -114,6 +108,77 @@ def refuse_unknown_parameters(prog: str, given: Iterable[str], ours: Sequence[st
                      and not name.startswith(ROS_PARAMETER_PREFIXES))
     if unknown:
         raise ValueError(f"unknown parameter(s) {', '.join(unknown)}; {prog} has {', '.join(ours)}")
+
+
+def descriptor(default: Any, described: Described) -> Any:
+    """The rcl ``ParameterDescriptor`` of a table's parameter: its description, range (numbers) and read-only
+    flag."""
+    from rcl_interfaces.msg import FloatingPointRange, IntegerRange, ParameterDescriptor
+
+    out = ParameterDescriptor(description=described.description, read_only=described.read_only)
+    if described.lo is not None and described.hi is not None:
+        if isinstance(default, int) and not isinstance(default, bool):
+            out.integer_range = [IntegerRange(from_value=int(described.lo), to_value=int(described.hi), step=1)]
+        else:
+            out.floating_point_range = [FloatingPointRange(from_value=float(described.lo),
+                                                           to_value=float(described.hi), step=0.0)]
+    return out
+
+
+def _typed(name: str, value: Any, default: Any) -> Any:
+    """An override as the parameter's type: an integer for a float parameter is that float (a launch file's
+    ``48`` for a latitude); any other type is refused."""
+    want = float if default is UNSET else type(default)
+    if want is float and isinstance(value, int) and not isinstance(value, bool):
+        return float(value)
+    if type(value) is not want:
+        raise ValueError(f"parameter {name} must be a {'double' if want is float else want.__name__}, got {value!r}")
+    return value
+
+
+def declare_parameters(node: Any, table: ParameterTable, refuse: Callable[[dict[str, Any]], None]) -> dict[str, Any]:
+    """Declare ``table``'s parameters with their descriptors on a node made with
+    ``automatically_declare_parameters_from_overrides`` (rclpy's public way to see every override: ``-p``,
+    ``--params-file``), after ``refuse`` has seen the overrides (it raises for names the node does not have).
+
+    Returns: the values, the override's where one was given, else the default (``None``: :data:`UNSET`, not set).
+    Raises: ValueError for an override of the wrong type; rclpy's exception for one outside its range.
+    """
+    from rclpy.parameter import Parameter
+
+    given = {name: node.get_parameter(name).value for name in node.list_parameters([], 0).names}
+    refuse(given)
+    values = {}
+    for name, (default, described) in table.items():
+        if name in given:
+            node.undeclare_parameter(name)
+            value = _typed(name, given[name], default)
+        else:
+            value = Parameter.Type.DOUBLE if default is UNSET else default
+        values[name] = node.declare_parameter(name, value, descriptor(default, described), ignore_override=True).value
+    return values
+
+
+def watch_parameters(node: Any, table: ParameterTable, apply: Callable[[dict[str, Any]], None]) -> None:
+    """Live changes of ``table``'s parameters (``ros2 param set``): ``apply`` takes them all or raises, and then
+    they are refused with its reason. rclpy has already refused the read-only ones and values outside their
+    ranges; other parameters (``use_sim_time``) pass untouched."""
+    from rcl_interfaces.msg import SetParametersResult
+
+    def on_set(params: list[Any]) -> Any:
+        changes = {p.name: p.value for p in params if p.name in table}
+        if not changes:
+            return SetParametersResult(successful=True)
+        try:
+            apply(changes)
+        except Exception as exc:  # noqa: BLE001  (any invalid value: refused, the node runs on)
+            reason = f"refused {', '.join(sorted(changes))}: {exc}"
+            node.get_logger().warn(reason)
+            return SetParametersResult(successful=False, reason=reason)
+        node.get_logger().info("parameters changed: " + ", ".join(f"{k}={v!r}" for k, v in sorted(changes.items())))
+        return SetParametersResult(successful=True)
+
+    node.add_on_set_parameters_callback(on_set)
 
 
 def run_node(prog: str, argv: Sequence[str], node_class: Callable[[], Any], usage: Callable[[], str]) -> int:

@@ -1,0 +1,64 @@
+"""Recorded CAMs (``t``, ``uper`` hex per JSON line) -> a recording, through the live CAM receiver
+(:class:`drs_ros.v2x.CamReceiver`); needs the ``v2x`` extra."""
+
+from __future__ import annotations
+
+import json
+import math
+from collections.abc import Iterable
+from pathlib import Path
+
+import numpy as np
+
+from drs_ros.data.errors import DataError
+from drs_ros.data.tables import require_file
+from drs_ros.data.tracks import Recording
+from drs_ros.v2x import CamReceiver, SiteFrame, units
+
+
+def read_cam_log(path: str | Path, site: SiteFrame, rate_hz: float | None = 10.0,
+                 cam_timeout: float = 1.0) -> Recording:
+    """A recorded CAM log as frames at ``rate_hz`` on the grid of ``1 / rate_hz`` (reception times ``t``, s):
+    at each grid time, the frame of :class:`CamReceiver` after every CAM received up to it, as ``v2x_bridge``
+    publishes it live.
+
+    Raises:
+        DataError: On a missing file, a line that is not ``{"t": seconds, "uper": "hex"}``, or no frames.
+    """
+    path = require_file(path)
+    received = list(_cam_lines(path))
+    if not received:
+        raise DataError(f"{path}: no CAM lines")
+    dt = 1.0 / (rate_hz or 10.0)
+    receiver = CamReceiver(site, cam_timeout)
+    times, frames = [], []
+    k = 0
+    grid = math.ceil(received[0][0] / dt - 1e-9)
+    while k < len(received):
+        t = round(grid * dt, 9)
+        while k < len(received) and received[k][0] <= t + 1e-9:
+            receiver.receive(received[k][1], units.timestamp_its(received[k][0]))
+            k += 1
+        frame = receiver.frame(units.timestamp_its(t))
+        if len(frame):
+            times.append(t)
+            frames.append(frame)
+        grid += 1
+    if not frames:
+        raise DataError(f"{path}: none of its {len(received)} CAMs gave a vehicle ({dict(receiver.counts)})")
+    counts = ", ".join(f"{k}: {v}" for k, v in sorted(receiver.counts.items()))
+    return Recording(np.array(times), tuple(frames), source=str(path),
+                     notes=(f"CAM log: site origin {site}; {len(received)} CAMs ({counts})",))
+
+
+def _cam_lines(path: Path) -> Iterable[tuple[float, bytes]]:
+    with open(path, encoding="utf-8") as f:
+        for number, line in enumerate(f, 1):
+            if not line.strip():
+                continue
+            try:
+                row = json.loads(line)
+                yield float(row["t"]), bytes.fromhex(row["uper"])
+            except (ValueError, KeyError, TypeError):
+                raise DataError(f"{path}:{number}: a CAM line is {{\"t\": seconds, \"uper\": \"hex\"}}, got "
+                                f"{line.strip()[:80]!r}") from None
