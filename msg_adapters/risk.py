@@ -8,7 +8,7 @@ from typing import Any
 import numpy as np
 
 from drs_ros.model import RiskFrame, VehicleFrame
-from drs_ros.model.risk_field import RISK_SCHEMA
+from drs_ros.model.risk import RISK_SCHEMA
 from msg_adapters.pointcloud import array_to_cloud, packed_dtype
 from msg_adapters.types import BOX_HEIGHT_M, MessageTypes
 

@@ -9,7 +9,7 @@ import pytest
 
 from drs_ros.model import (
     IDM,
-    REGISTRY,
+    MODELS,
     DRPFMReconstructed,
     DRSFollowing,
     FollowerState,
@@ -34,7 +34,7 @@ def _states(x_f, v_f, x_l, v_l, a_l, l_f=4.5, l_l=4.5, cls_f=1, cls_l=1):
 
 
 def test_registry_has_one_model_per_file():
-    assert {"drs", "idm", "drpfm"} <= set(REGISTRY)
+    assert {"drs", "idm", "drpfm"} <= set(MODELS)
     assert DRPFMReconstructed.label == "DRPFM (reconstructed)"
 
 

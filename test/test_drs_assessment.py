@@ -12,9 +12,10 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from drs_ros.model import Road, RoadLine, assess
-from drs_ros.model import risk_field as drs_core
+from drs_ros.model import field as drs_field
 from drs_ros.model.carfollowing import DRSFollowing, FollowerState, LeaderState
 from drs_ros.model.parameters import StoppingPoint
+from drs_ros.model.risk import risk_level
 from test.helpers import MILD, PAPER, drs_file, frame, line_pair, random_scene
 from test.reference import reference_assess
 
@@ -216,7 +217,7 @@ def test_eq_dv2_acceleration_decreases_with_speed_difference(h, g, v_f1, v_f2, v
 @given(st.floats(0.01, 3.0), st.floats(0.1, 3.0), st.floats(0, 50), st.floats(0, 50), st.floats(0, 50))
 def test_eq_vd1_speed_acceleration_decreases_with_speed(sigma, a_max, v_d, v1, v2):
     lo, hi = sorted((v1, v2))
-    a_lo, a_hi = drs_core.speed_acceleration(np.array([lo, hi]), v_d, a_max, sigma, 700.0)
+    a_lo, a_hi = drs_field.speed_acceleration(np.array([lo, hi]), v_d, a_max, sigma, 700.0)
     assert a_hi <= a_lo
 
 
@@ -290,7 +291,7 @@ def test_huge_scene_is_finite():
 
 
 def test_levels_follow_thresholds():
-    levels = drs_core.risk_level(np.array([0.0, -1.5, -2.9, -3.0, -5.9, -6.0, -50.0]), (-1.5, -3.0, -6.0))
+    levels = risk_level(np.array([0.0, -1.5, -2.9, -3.0, -5.9, -6.0, -50.0]), (-1.5, -3.0, -6.0))
     np.testing.assert_array_equal(levels, [0, 1, 1, 2, 2, 3, 3])
 
 

@@ -13,7 +13,7 @@ import yaml
 
 from drs_ros.model import Guards, ParameterError, assess, parse_parameters
 from drs_ros.model.carfollowing import DRSFollowing, FollowerState, LeaderState
-from drs_ros.model.interaction import REGISTRY, interaction_from_mapping
+from drs_ros.model.interaction import INTERACTION_VARIANTS, interaction_from_mapping
 from drs_ros.model.interaction.conflict_point import _time_to_cover
 from drs_ros.model.interaction.path_overlap import closest_lateral_approach, overlap_gate
 from test.helpers import MILD, drs_file, frame, line_pair, random_scene
@@ -30,7 +30,7 @@ VARIANTS = {
 
 
 def with_variant(name: str, params: dict, distance: str = "clearance", guards: Guards = ALL_HEADINGS):
-    return replace(drs_file(MILD, distance, guards=guards), interaction=REGISTRY[name].from_values(params))
+    return replace(drs_file(MILD, distance, guards=guards), interaction=INTERACTION_VARIANTS[name].from_values(params))
 
 
 def car(vid: int, x: float, y: float, yaw_deg: float = 0.0, v: float = 25.0, a: float = 0.0, lane: int = -1,
@@ -203,7 +203,7 @@ def test_bad_interaction_is_refused_naming_the_key(values, key):
 
 def test_absent_interaction_is_the_papers_and_every_variant_bounds_its_parameters():
     assert interaction_from_mapping(None).name == "paper"
-    for cls in REGISTRY.values():
+    for cls in INTERACTION_VARIANTS.values():
         assert set(cls.bounds) == set(cls.Parameters.names())
         for lo, hi in cls.bounds.values():
             assert lo < hi

@@ -1,5 +1,5 @@
-"""A new car-following model is one new file: a constant-time-gap model defined here, and nowhere else,
-works through drs_simulate, drs_calibrate fit and drs_calibrate evaluate."""
+"""A new car-following model is one new file: a constant-time-gap model defined here, and nowhere else, registered
+with @register_model, works through drs_simulate, drs_calibrate fit and drs_calibrate evaluate."""
 
 from __future__ import annotations
 
@@ -14,7 +14,7 @@ import yaml
 
 from drs_ros.cli import calibrate as calibrate_cli
 from drs_ros.cli import simulate as simulate_cli
-from drs_ros.model import REGISTRY, load_parameters, result_labels
+from drs_ros.model import MODELS, load_parameters, register_model, result_labels
 from drs_ros.model.carfollowing import (
     Budget,
     CarFollowingModel,
@@ -43,6 +43,7 @@ class ConstantTimeGapParameters(ParameterSet):
             require(getattr(self, name) > 0, f"{where}.{name}", "must be > 0")
 
 
+@register_model
 class ConstantTimeGap(CarFollowingModel):
     """a = k1 (s - s0 - T v) + k2 (v_L - v)."""
 
@@ -63,8 +64,8 @@ class ConstantTimeGap(CarFollowingModel):
 PAIR = FIXTURES / "pairs" / "fhwa_HV_run-1-veh-68-pair-32.csv"
 
 
-def test_the_model_registers_itself():
-    assert REGISTRY["ctg"] is ConstantTimeGap and "ctg" in result_labels()
+def test_the_model_is_registered():
+    assert MODELS["ctg"] is ConstantTimeGap and "ctg" in result_labels()
     assert ConstantTimeGap.parameter_names == ("s0", "T", "k1", "k2")
     assert ConstantTimeGapParameters.units()["k1"] == "1/s^2"
 

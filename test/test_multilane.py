@@ -14,7 +14,7 @@ from drs_ros.calibrate.multilane import STANDSTILL_GAP, multilane_report, stands
 from drs_ros.data.scene import read_scene_folder
 from drs_ros.data.tracks import Recording
 from drs_ros.model import Guards, VehicleFrame
-from drs_ros.model.interaction import REGISTRY
+from drs_ros.model.interaction import INTERACTION_VARIANTS
 from test.helpers import MILD, ROOT, drs_file
 
 SCENES = ROOT / "scenarios"
@@ -37,7 +37,7 @@ def test_parallel_traffic_is_counted_and_a_gated_field_flags_none_of_it():
     rec = _recording(frames)
     pfile = replace(drs_file(MILD, "clearance", guards=Guards(max_heading_difference=180.0,
                                                              level_thresholds=(-0.001, -0.002, -0.003))),
-                    interaction=REGISTRY["path_overlap"].from_values({"tau": 3.0, "delta": 0.5}))
+                    interaction=INTERACTION_VARIANTS["path_overlap"].from_values({"tau": 3.0, "delta": 0.5}))
     report = multilane_report(rec, pfile)
     assert report.parallel == 90 and report.parallel_critical == 0
     # The paper's field brakes the ones behind: with critical at -0.003 m/s^2 they are flagged.
@@ -82,7 +82,7 @@ def test_a_joint_scene_fit_frees_the_variants_parameters_and_records_them():
     assert pfile.safety is None and pfile.guards.max_heading_difference == 180.0
     names = fit.parameters.fit["on_bounds"].keys() | {f"interaction.{n}" for n in ("tau", "delta", "t_p")}
     assert {"interaction.tau", "interaction.delta", "interaction.t_p"} <= names
-    lo, hi = REGISTRY["conflict_point"].bounds["t_p"]
+    lo, hi = INTERACTION_VARIANTS["conflict_point"].bounds["t_p"]
     assert lo <= pfile.interaction.parameters.t_p <= hi
     assert [s["source"] for s in pfile.fit["scenes"]] == [s.source for s in scenes]
     assert pfile.label == "drs-clearance+conflict_point"

@@ -97,7 +97,7 @@ def test_the_stopping_point_term_makes_even_the_previous_default_collision_free(
 
 
 def test_stopping_point_bound_hand_values():
-    from drs_ros.model.risk_field import stopping_point_acceleration
+    from drs_ros.model.field import stopping_point_acceleration
 
     term = StoppingPoint(deceleration=3.4, margin=2.0, relaxation_time=0.5)
     # Standing leader 52 m ahead at 20 m/s: D = 50 m, v_adm = sqrt(2 * 3.4 * 50) = 18.44 m/s.

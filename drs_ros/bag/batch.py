@@ -19,7 +19,7 @@ from drs_ros.batch import BatchReport, Item, item_key, run_items
 from drs_ros.data import replace_table
 from drs_ros.maps import MapSource
 from drs_ros.model import load_parameters, load_road
-from drs_ros.model.risk_field import LEVEL_NAMES
+from drs_ros.model.risk import LEVEL_NAMES
 
 TABLE_NAME = "replays.csv"
 

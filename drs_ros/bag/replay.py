@@ -35,7 +35,7 @@ from drs_ros.maps import LaneMap
 from drs_ros.maps.frame import MapFrame, MapTracker
 from drs_ros.maps.relations import road_relations
 from drs_ros.model import ParameterFile, RiskFrame, Road, assess_frames, load_parameters
-from drs_ros.model.risk_field import LEVEL_NAMES
+from drs_ros.model.risk import LEVEL_NAMES
 from drs_ros.paths import default_parameters_for, shipped
 from msg_adapters import lane_map_to_markers, objects_to_frame, risk_to_array, risk_to_markers, rosbags_types
 from msg_adapters.cdr import encode_pointcloud2

@@ -45,7 +45,7 @@ from drs_ros.model import (
     simulate,
     time_to_collision,
 )
-from drs_ros.model import risk_field as drs_core
+from drs_ros.model import field as drs_core
 from drs_ros.plotting import pyplot
 
 ONSET_ACCEL = 0.5       # m/s^2

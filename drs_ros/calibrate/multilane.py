@@ -45,7 +45,7 @@ from drs_ros.maps.relations import frames_on_map
 from drs_ros.model import ParameterFile, VehicleFrame, assess_frames
 from drs_ros.model.encroachment import post_encroachment_times
 from drs_ros.model.interaction.base import RoadRelations
-from drs_ros.model.risk_field import LEVEL_CAUTION, LEVEL_CRITICAL, LEVEL_WARNING
+from drs_ros.model.risk import LEVEL_CAUTION, LEVEL_CRITICAL, LEVEL_WARNING
 
 PET_CONFLICT_S = 2.0        # SUMO's SSM default PET threshold
 WARNING_WINDOW_S = 3.0

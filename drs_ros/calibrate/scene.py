@@ -56,7 +56,7 @@ from drs_ros.model import (
     safety,
 )
 from drs_ros.model.carfollowing import DRSFollowing
-from drs_ros.model.interaction import REGISTRY as INTERACTIONS
+from drs_ros.model.interaction import INTERACTION_VARIANTS as INTERACTIONS
 from drs_ros.model.interaction import InteractionVariant
 from drs_ros.model.interaction.base import RoadRelations
 from drs_ros.model.parameters import StoppingPoint

@@ -65,7 +65,7 @@ from drs_ros.data import Recording, write_table
 from drs_ros.data.readers import load_pairs
 from drs_ros.files import atomic_path
 from drs_ros.model import load_parameters, result_labels, save_parameters
-from drs_ros.model.interaction import REGISTRY as INTERACTIONS
+from drs_ros.model.interaction import INTERACTION_VARIANTS as INTERACTIONS
 
 PROG = "drs_calibrate"
 # Default targets of `levels`, per rule (caution, warning, critical).

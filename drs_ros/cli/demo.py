@@ -139,7 +139,7 @@ def drivers_comparison(bag: Path, thresholds: tuple[float, float, float]) -> str
     """What the drivers of the played bag did: the share of vehicle-frames whose recorded acceleration is at
     or below each level threshold (levels that track danger should be of that order)."""
     from drs_ros.bag import read_bag_recording
-    from drs_ros.model.risk_field import LEVEL_NAMES
+    from drs_ros.model.risk import LEVEL_NAMES
 
     accel = np.concatenate([f.a for f in read_bag_recording(bag).frames])
     shares = ", ".join(f"<= {t:g} m/s^2 (level {name} or above): {np.mean(accel <= t):.1%}"
@@ -151,7 +151,7 @@ def summarize(out: Path) -> str:
     """Per-level counts of a recorded /drs/risk bag."""
     from drs_ros.bag import read_bag
     from drs_ros.bag.layout import RISK_TOPIC
-    from drs_ros.model.risk_field import LEVEL_NAMES
+    from drs_ros.model.risk import LEVEL_NAMES
     from msg_adapters import cloud_to_array
 
     levels = np.zeros(4, dtype=np.int64)

@@ -13,7 +13,7 @@ from drs_ros.data.tables import check_increasing, read_numeric_csv
 from drs_ros.data.tracks import Recording, TrackTable, check_plausible, recording_from_tracks
 from drs_ros.files import atomic_path
 from drs_ros.model import RiskFrame
-from drs_ros.model.risk_field import RISK_SCHEMA
+from drs_ros.model.risk import RISK_SCHEMA
 
 SCENE_COLUMNS = ("t", "id", "x", "y", "yaw", "v", "a", "length", "width")
 SCENE_OPTIONAL = ("lane", "cls")

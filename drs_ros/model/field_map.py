@@ -20,9 +20,7 @@ from typing import cast
 import numpy as np
 
 from drs_ros.model.carfollowing.drs import DRSParameters
-from drs_ros.model.frame import VehicleFrame
-from drs_ros.model.parameters import ParameterFile
-from drs_ros.model.risk_field import (
+from drs_ros.model.field import (
     COINCIDENT,
     doppler_stretch_log,
     half_extent,
@@ -31,6 +29,8 @@ from drs_ros.model.risk_field import (
     vehicle_field_log,
     virtual_offset,
 )
+from drs_ros.model.frame import VehicleFrame
+from drs_ros.model.parameters import ParameterFile
 
 # Points x sources handled at once (bounds the memory of a large map of a dense frame).
 CHUNK_ELEMENTS = 1 << 20

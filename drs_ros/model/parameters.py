@@ -29,11 +29,10 @@ import numpy as np
 import yaml
 
 from drs_ros.model.errors import ParameterError
-from drs_ros.model.registry import REGISTRY, model_class, models
+from drs_ros.model.registry import MODELS, model_class, models
 from drs_ros.model.yamlio import load_yaml
 
 if TYPE_CHECKING:
-    from drs_ros.model.carfollowing.base import ParameterSet
     from drs_ros.model.interaction.base import InteractionVariant
 
 
@@ -55,6 +54,78 @@ def require(condition: bool, key: str, message: str) -> None:
     """Raise ``ParameterError("'key' message")`` unless ``condition``."""
     if not condition:
         raise ParameterError(f"'{key}' {message}", key)
+
+
+# A parameter's value: one number, or one per parameter set / pair, broadcasting with the states.
+ParameterValue = np.ndarray | float
+SetT = TypeVar("SetT", bound="ParameterSet")
+
+
+def parameter(unit: str, symbol: str, meaning: str) -> Any:
+    """A parameter-set field: its unit, the paper's symbol and what it means (``dataclasses.field`` metadata)."""
+    return field(metadata={"unit": unit, "symbol": symbol, "meaning": meaning})
+
+
+class ParameterSet:
+    """A model's parameters, keyed in files by the paper's symbols (subclasses are frozen dataclasses)."""
+
+    # Field names that are not the YAML key (a Python keyword).
+    YAML_KEYS: ClassVar[dict[str, str]] = {"lambda_": "lambda"}
+
+    @classmethod
+    def names(cls) -> tuple[str, ...]:
+        """The YAML keys (the paper's symbols), in Table 1 order."""
+        return tuple(cls.YAML_KEYS.get(f.name, f.name) for f in fields(cast(Any, cls)))
+
+    @classmethod
+    def units(cls) -> dict[str, str]:
+        """``{symbol: unit}``."""
+        return {cls.YAML_KEYS.get(f.name, f.name): f.metadata.get("unit", "") for f in fields(cast(Any, cls))}
+
+    @classmethod
+    def from_mapping(cls, values: Mapping[str, Any], where: str = "parameters", model: str = "") -> Any:
+        """Build and validate a parameter set (an instance of the subclass).
+
+        Args:
+            values: Mapping of the paper's symbols to numbers.
+            where: Dotted prefix used to name keys in error messages.
+            model: The model's name, for messages.
+
+        Raises:
+            ParameterError: On an unknown, missing, non-numeric or wrongly signed key.
+        """
+        if not isinstance(values, Mapping):
+            raise ParameterError(f"'{where}' must be a mapping of symbol: value", where)
+        names = cls.names()
+        for key in values:
+            if key not in names:
+                raise ParameterError(f"unknown key '{where}.{key}' for model '{model}' (expected: {', '.join(names)})",
+                                     f"{where}.{key}")
+        missing = [key for key in names if key not in values]
+        if missing:
+            raise ParameterError(f"missing key '{where}.{missing[0]}'", f"{where}.{missing[0]}")
+        by_field = {f.name: cls.YAML_KEYS.get(f.name, f.name) for f in fields(cast(Any, cls))}
+        obj = cls(**{name: number(values[key], f"{where}.{key}") for name, key in by_field.items()})
+        obj.validate(where)
+        return obj
+
+    @classmethod
+    def view(cls: type[SetT], values: Mapping[str, ParameterValue]) -> SetT:
+        """The typed parameters of values by symbol, unvalidated: each value is a number or one per parameter set
+        (arrays that broadcast with the states, as the simulator passes them), read by field name."""
+        return cls(**{f.name: values[cls.YAML_KEYS.get(f.name, f.name)] for f in fields(cast(Any, cls))})
+
+    def to_mapping(self) -> dict[str, float]:
+        """The parameter set as ``{symbol: value}``."""
+        return {self.YAML_KEYS.get(k, k): float(v) for k, v in asdict(cast(Any, self)).items()}
+
+    def validate(self, where: str = "parameters") -> None:
+        """Check the model's sign conditions (each parameter set defines them).
+
+        Raises:
+            ParameterError: naming the key that violates a condition.
+        """
+        raise NotImplementedError
 
 
 T = TypeVar("T")
@@ -177,7 +248,7 @@ class StoppingPoint:
     """The stopping-point term of the ``safe`` DRS variant (ours, not the paper's).
 
     The advice never exceeds what keeps the follower able to stop ``margin`` behind the
-    leader's stopping point at ``deceleration`` (see :func:`drs_ros.model.risk_field.stopping_point_acceleration`).
+    leader's stopping point at ``deceleration`` (see :func:`drs_ros.model.field.stopping_point_acceleration`).
 
     Attributes:
         deceleration: Planning deceleration b (m/s^2); 3.4 m/s^2 is the design deceleration of
@@ -338,16 +409,16 @@ def parse_parameters(data: Any, source: str = "<parameters>") -> ParameterFile:
         raise ParameterError(f"{source}: a parameter file must be a YAML mapping")
     try:
         model = data.get("model")
-        if model not in REGISTRY:
+        if model not in MODELS:
             raise ParameterError(f"'model' must be one of {', '.join(m.name for m in models())}, got {model!r}",
                                  "model")
-        cls = REGISTRY[model]
-        every = {*COMMON_KEYS, *(k for m in REGISTRY.values() for k in m.file_keys)}
+        cls = MODELS[model]
+        every = {*COMMON_KEYS, *(k for m in MODELS.values() for k in m.file_keys)}
         for key in data:
             if key not in every:
                 raise ParameterError(f"unknown key '{key}' (expected: {', '.join(sorted(every))})", key)
             if key not in COMMON_KEYS and key not in cls.file_keys:
-                owners = ", ".join(m.name for m in REGISTRY.values() if key in m.file_keys)
+                owners = ", ".join(m.name for m in MODELS.values() if key in m.file_keys)
                 raise ParameterError(f"'{key}' applies to model {owners} only", key)
         if "parameters" not in data:
             raise ParameterError("missing key 'parameters'", "parameters")

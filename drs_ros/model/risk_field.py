@@ -1,37 +1,40 @@
-r"""The Driving Risk Surrogate (paper Eq. 1-17, as fixed by docs/design.md, The assessment).
-
-Two layers:
-
-- field primitives (``doppler_stretch_log``, ``vehicle_acceleration``, ...),
-  broadcasting over any array shape so that the car-following model and the
-  multi-vehicle assessment compute the same numbers;
-- :func:`assess`, the multi-vehicle assessment of one frame.
-
-Numerics: with the paper's alpha = 5.425 the virtual energy alone spans
-exp(+-alpha v) (beyond float64 at 60 m/s) while the products that matter stay
-moderate, so exponents are combined before exponentiating and clipped to
-+-``exponent_clip``.
-
-Equation numbers: the code cites the paper's LaTeX labels ("Eq. 9" is ``\label{EQ_9}``,
-"Eq. k2" is ``\label{EQ_k2}``). The printed paper numbers its equations in order of
-appearance, so the labels map onto the printed numbers as: Eq. 1-8 -> (1)-(8); Eq. k1, k2
--> (9), (10); Eq. dv1-dv3 -> (11)-(13); Eq. 9-11 -> (14)-(16); Eq. w1, w2 -> (17), (18);
-Eq. 12-17 -> (19)-(24); Eq. vd1-vd3 -> (25)-(27); Eq. 18 -> (28).
+r"""The multi-vehicle DRS assessment of a frame (paper Eq. 1-17, as fixed by docs/design.md, The assessment):
+:func:`assess` for one frame, :func:`assess_frames` for many at once. The field's formulas are
+:mod:`drs_ros.model.field`, its outputs :mod:`drs_ros.model.risk`; equation numbers as there.
 """
 
 from __future__ import annotations
 
-import dataclasses
 import functools
 import itertools
 import math
 from collections.abc import Sequence
-from dataclasses import dataclass, fields
-from typing import TYPE_CHECKING, cast
+from dataclasses import dataclass
+from typing import cast
 
 import numpy as np
 
 from drs_ros.model.errors import ParameterError
+from drs_ros.model.field import (
+    COINCIDENT,
+    FINITE_MAX,
+    MIN_ROOM,
+    DRSParameters,
+    clipped_exp,
+    desired_speed,
+    doppler_stretch_log,
+    half_extent,
+    leader_field,
+    leader_stopping_distance,
+    size_log,
+    source_terms,
+    speed_acceleration,
+    speed_field,
+    stopping_point_acceleration,
+    vehicle_acceleration_log,
+    vehicle_field_log,
+    virtual_offset,
+)
 from drs_ros.model.frame import FRAME_DTYPES, VehicleFrame
 from drs_ros.model.interaction.base import (
     CREEP_SPEED,
@@ -44,270 +47,15 @@ from drs_ros.model.interaction.base import (
 )
 from drs_ros.model.neighbours import candidate_pairs
 from drs_ros.model.parameters import Guards, ParameterFile, Restrictions, StoppingPoint
+from drs_ros.model.risk import RiskFrame, empty_risk, risk_level
 from drs_ros.model.road import Road, nearest_points
 from drs_ros.model.ttc import bumper_gap_between, deceleration_to_avoid_crash, time_headway, time_to_collision
 
-if TYPE_CHECKING:
-    from drs_ros.model.carfollowing.drs import DRSParameters
-
-ArrayLike = np.ndarray | float
-
-LEVEL_NONE, LEVEL_CAUTION, LEVEL_WARNING, LEVEL_CRITICAL = 0, 1, 2, 3
-LEVEL_NAMES = ("none", "caution", "warning", "critical")
-# Centroids closer than this (m) are coincident: the pair has no direction and is skipped,
-# as docs/design.md (The assessment) says (below it, 1/dist overflows for subnormal distances).
-COINCIDENT = 1e-9
 # Heading cosines within this of a threshold count as at it (a 90-degree tolerance keeps exactly
 # perpendicular headings although cos(pi/2) rounds to 6e-17).
 COS_TOLERANCE = 1e-12
-# Room (m) below which the stopping-point term treats the follower as at its stopping point.
-MIN_ROOM = 1e-3
-# Sums of clipped exponentials stay below this, so that no output is infinite.
-FINITE_MAX = 1e300
 
 
-# ---------------------------------------------------------------------------
-# Field primitives (broadcasting)
-# ---------------------------------------------------------------------------
-
-def _exp(log_value: np.ndarray, clip: float) -> np.ndarray:
-    return np.exp(np.clip(log_value, -clip, clip))
-
-
-def doppler_stretch_log(v: ArrayLike, w1: ArrayLike, w2: ArrayLike) -> np.ndarray:
-    """log of the Doppler stretch s = exp(w1 v) / (1 + w2 v) of Eq. 4."""
-    return np.asarray(w1 * v - np.log1p(w2 * np.asarray(v)))
-
-
-def virtual_offset(x_stretched: ArrayLike, y_local: ArrayLike) -> np.ndarray:
-    """|(x' s, y')|: the virtual distance of Eq. 4 before its floor.
-
-    The square root of the squares costs a quarter of ``np.hypot``, which is only needed where a square
-    overflows (a stretch above about 1e150, possible with ``exponent_clip`` above 345).
-    """
-    norm = np.sqrt(x_stretched * x_stretched + y_local * y_local)
-    return norm if np.isfinite(np.max(norm, initial=0.0)) else np.hypot(x_stretched, y_local)
-
-
-def virtual_distance(x_local: ArrayLike, y_local: ArrayLike, stretch: ArrayLike,
-                     k_min: float) -> np.ndarray:
-    """Virtual distance k' of Eq. 4: sqrt((x' s)^2 + y'^2), floored at ``k_min``."""
-    return np.maximum(k_min, virtual_offset(np.asarray(x_local) * stretch, y_local))
-
-
-def size_log(length: ArrayLike, width: ArrayLike, s_l: ArrayLike, s_w: ArrayLike) -> np.ndarray:
-    """log of the size attribute L^s_l W^s_w (Eq. 2, also the virtual mass of Eq. 8)."""
-    return np.asarray(s_l * np.log(length) + s_w * np.log(width))
-
-
-def source_terms(size_log_j: ArrayLike, v_j: ArrayLike, a_j: ArrayLike, p_alpha: ArrayLike,
-                 p_beta: ArrayLike, p_lambda: ArrayLike) -> tuple[np.ndarray, np.ndarray]:
-    """The parts of log |E_ji| that depend on the source vehicle j only.
-
-    Returns:
-        ``(base, slope)`` with log |E_ji| = base + slope cos phi_ji - beta2 log k', where
-        base = log |lambda| + log(L_j^s_l W_j^s_w) and slope = alpha v_j + beta a_j
-        (Eq. 2: Q_j = L_j^s_l W_j^s_w exp(alpha v_j cos phi); Eq. 5: exp(beta a_j cos phi)).
-    """
-    return (np.asarray(np.log(np.abs(p_lambda)) + size_log_j),
-            np.asarray(p_alpha * v_j + p_beta * a_j))
-
-
-def vehicle_field_log(base_j: ArrayLike, slope_j: ArrayLike, cos_ji: ArrayLike, log_k: ArrayLike,
-                      p_beta2: ArrayLike) -> np.ndarray:
-    """log |E_ji| of Eq. 5 with Q_j of Eq. 2.
-
-    |E_ji| = |lambda| L_j^s_l W_j^s_w exp(alpha v_j cos phi_ji) exp(beta a_j cos phi_ji) / k'^beta2.
-    """
-    return np.asarray(base_j + slope_j * cos_ji - p_beta2 * log_k)
-
-
-def vehicle_acceleration_log(field_log: ArrayLike, v_i: ArrayLike, cos_ij: ArrayLike,
-                             p_alpha: ArrayLike) -> np.ndarray:
-    """log of the modulus of a_ji (Eq. 8): a_ji = E_ji Q_i / (L_i^s_l W_i^s_w) = E_ji exp(alpha v_i cos phi_ij).
-
-    With Eq. 5 this is lambda L_j^s_l W_j^s_w exp(alpha (v_j cos phi_ji + v_i cos phi_ij)
-    + beta a_j cos phi_ji) / k'^beta2: the exponents are combined before exp.
-    """
-    return np.asarray(field_log + p_alpha * v_i * cos_ij)
-
-
-def leader_field(separation: ArrayLike, v_follower: ArrayLike, v_leader: ArrayLike, a_leader: ArrayLike,
-                 size_log_leader: ArrayLike, p_w1: ArrayLike, p_w2: ArrayLike, p_alpha: ArrayLike, p_beta: ArrayLike,
-                 p_lambda: ArrayLike, p_beta2: ArrayLike, k_min: float, clip: float) -> tuple[np.ndarray, np.ndarray]:
-    """The field of a leader straight ahead on the follower's path, and the follower's acceleration along its own
-    heading (Eq. 4, 5, 8 with cos phi_LF = -1 and cos phi_FL = +1, the follower at x' = -separation in the
-    leader's frame):
-
-        a = -sign(lambda) |lambda| L_L^s_l W_L^s_w exp(alpha (v_F - v_L) - beta a_L) / k'^beta2,
-        k' = max(k_min, separation s_L)                   (docs/design.md, "the paper's field": car following)
-
-    Returns:
-        ``(log |E_LF|, a)``; ``a`` is 0 where the separation or the stretch is 0 (no direction).
-    """
-    stretch = _exp(doppler_stretch_log(v_leader, p_w1, p_w2), clip)
-    k_virtual = virtual_distance(separation, 0.0, stretch, k_min)
-    base, slope = source_terms(size_log_leader, v_leader, a_leader, p_alpha, p_beta, p_lambda)
-    field_log = vehicle_field_log(base, slope, -1.0, np.log(k_virtual), p_beta2)
-    a_mod = np.sign(p_lambda) * _exp(vehicle_acceleration_log(field_log, v_follower, 1.0, p_alpha), clip)
-    # The field points from L back to F: u_LF . h_F = -1 (0 for coincident centroids).
-    return field_log, -a_mod * (np.asarray(separation) * stretch > 0)
-
-
-def desired_speed(v0: ArrayLike, gamma: ArrayLike, v_leader: ArrayLike, v_cap: float) -> np.ndarray:
-    """Desired velocity of Eq. 12, v_d = gamma v0 + (1 - gamma) v_l, clamped to [0, v_cap].
-
-    The clamp is ours: the paper's gamma = 14 takes v_d outside the physical range.
-    """
-    return np.clip(gamma * v0 + (1.0 - gamma) * np.asarray(v_leader), 0.0, v_cap)
-
-
-def speed_acceleration(v_i: ArrayLike, v_d: ArrayLike, a_max: ArrayLike, sigma: ArrayLike,
-                       clip: float) -> np.ndarray:
-    """Speed-surrogate acceleration of Eq. 17: sign(dv) a_max |dv|^sigma, dv = v_d - v_i."""
-    dv = np.asarray(v_d - v_i)
-    mag = np.abs(dv)
-    log_mod = np.log(a_max) + sigma * np.log(np.where(mag > 0, mag, 1.0))
-    return np.where(mag > 0, np.sign(dv) * _exp(log_mod, clip), 0.0)
-
-
-def speed_field(size_log_i: ArrayLike, v_i: ArrayLike, v_d: ArrayLike, a_max: ArrayLike,
-                sigma: ArrayLike, clip: float, field_max: float) -> np.ndarray:
-    """|E_s| of Eq. 13 with E_max = a_max v_d^sigma' / sigma' (sigma' = sigma + 1).
-
-    |E_s| = L^s_l W^s_w a_max |dv|^(sigma+1) / |sigma+1|.
-    """
-    mag = np.abs(np.asarray(v_d - v_i))
-    sp = sigma + 1.0
-    log_e = size_log_i + np.log(a_max) - np.log(np.abs(sp)) + sp * np.log(np.where(mag > 0, mag, 1.0))
-    value = np.minimum(_exp(log_e, clip), field_max)
-    # |dv| = 0: the field is 0 for sigma' > 0 and unbounded (capped) for sigma' < 0.
-    return np.where(mag > 0, value, np.where(sp > 0, 0.0, field_max))
-
-
-def half_extent(length: ArrayLike, width: ArrayLike, cos_u: ArrayLike, sin_u: ArrayLike) -> np.ndarray:
-    """Distance from a rectangle's centroid to its edge along a body-frame unit direction.
-
-    This is k_dim of Eq. 9 (and the body extent of the ``clearance`` distance variant).
-    """
-    ac, as_ = np.abs(cos_u), np.abs(sin_u)
-    # A near-zero component overflows to +inf, which the minimum then discards.
-    with np.errstate(over="ignore", divide="ignore"):
-        along = np.where(ac > 0, 0.5 * length / np.where(ac > 0, ac, 1.0), np.inf)
-        across = np.where(as_ > 0, 0.5 * width / np.where(as_ > 0, as_, 1.0), np.inf)
-    return np.minimum(along, across)
-
-
-def leader_stopping_distance(v_leader: ArrayLike, a_leader: ArrayLike, deceleration: ArrayLike) -> np.ndarray:
-    """Distance the leader needs to stop, v_l^2 / (2 max(b, -a_l)) (ours).
-
-    The leader is assumed to brake at least at the planning deceleration b (Krauss's assumption
-    of equal decelerations) and harder when it is seen braking harder.
-    """
-    v = np.asarray(v_leader, dtype=np.float64)
-    return v * v / (2.0 * np.maximum(deceleration, -np.asarray(a_leader, dtype=np.float64)))
-
-
-def stopping_point_acceleration(gap: ArrayLike, v_follower: ArrayLike, v_leader: ArrayLike, a_leader: ArrayLike,
-                                term: StoppingPoint) -> np.ndarray:
-    """The stopping-point bound of the ``safe`` variant (ours, not the paper's), m/s^2.
-
-    With D = gap + leader stopping distance - margin (the room before the point ``margin``
-    behind where the leader will stop) and v_adm = sqrt(2 b D) (the highest speed from which a
-    stop at the planning deceleration b ends there):
-
-        a_stop = -v^2 / (2 D) - (v - v_adm) / tau
-
-    At v = v_adm this is -b, so the speed profile v_adm is invariant; above it the follower
-    brakes harder than the constant deceleration v^2 / (2 D) that stops it at that point,
-    below it it may accelerate, relaxing towards v_adm in tau. The advice is min(DRS, a_stop):
-    a follower that starts able to stop there stays able to, and stops ``margin`` behind the
-    leader at the latest. +inf (no bound) where there is no leader.
-    """
-    gap, v = np.broadcast_arrays(np.asarray(gap, dtype=np.float64), np.asarray(v_follower, dtype=np.float64))
-    finite = np.isfinite(gap)
-    room = np.where(finite, gap, 0.0) + leader_stopping_distance(v_leader, a_leader, term.deceleration) - term.margin
-    v_admissible = np.sqrt(2.0 * term.deceleration * np.maximum(room, 0.0))
-    a_stop = -v * v / (2.0 * np.maximum(room, MIN_ROOM)) - (v - v_admissible) / term.relaxation_time
-    return np.where(finite, a_stop, np.inf)
-
-
-# ---------------------------------------------------------------------------
-# Multi-vehicle assessment
-# ---------------------------------------------------------------------------
-
-def _wire(dtype: str) -> dict[str, np.dtype]:
-    """Field metadata: the type of a published RiskFrame field on the wire."""
-    return {"wire": np.dtype(dtype)}
-
-
-@dataclass(frozen=True)
-class RiskFrame:
-    """Per-vehicle outputs of :func:`assess` (docs/design.md, The assessment).
-
-    ``field`` is the sum of the moduli of all field parts; ``accel``/``accel_lat``
-    are the advised longitudinal/lateral accelerations, within the guards'
-    physical limits. The ``accel_*`` parts are the longitudinal components of the
-    three sources before the limits, for research use. ``gap``, ``ttc`` and ``thw``
-    may be +inf (no leader, not closing, standing still); ``drac`` is +inf only
-    for touching bodies that still close; nothing is NaN.
-    """
-
-    # The published fields carry their wire type (``/drs/risk``); RISK_SCHEMA derives from them.
-    id: np.ndarray = dataclasses.field(metadata=_wire("<u4"))
-    x: np.ndarray = dataclasses.field(metadata=_wire("<f8"))
-    y: np.ndarray = dataclasses.field(metadata=_wire("<f8"))
-    field: np.ndarray = dataclasses.field(metadata=_wire("<f8"))
-    field_vehicle: np.ndarray = dataclasses.field(metadata=_wire("<f8"))
-    field_restriction: np.ndarray = dataclasses.field(metadata=_wire("<f8"))
-    field_speed: np.ndarray = dataclasses.field(metadata=_wire("<f8"))
-    accel: np.ndarray = dataclasses.field(metadata=_wire("<f4"))
-    accel_lat: np.ndarray = dataclasses.field(metadata=_wire("<f4"))
-    accel_vehicle: np.ndarray
-    accel_restriction: np.ndarray
-    accel_speed: np.ndarray
-    leader_id: np.ndarray = dataclasses.field(metadata=_wire("<i4"))
-    gap: np.ndarray = dataclasses.field(metadata=_wire("<f4"))
-    ttc: np.ndarray = dataclasses.field(metadata=_wire("<f4"))
-    thw: np.ndarray = dataclasses.field(metadata=_wire("<f4"))
-    drac: np.ndarray = dataclasses.field(metadata=_wire("<f4"))
-    level: np.ndarray = dataclasses.field(metadata=_wire("u1"))
-    # More than guards.max_field_sources vehicles within range: only the nearest acted (node diagnostics).
-    capped: np.ndarray
-
-    def __len__(self) -> int:
-        return int(self.id.shape[0])
-
-    def take(self, index: np.ndarray | slice) -> RiskFrame:
-        """Subset or permutation of the vehicles (a slice gives views)."""
-        return RiskFrame(**{name: getattr(self, name)[index] for name in RISK_FIELDS})
-
-
-# RiskFrame's fields, in order (dataclasses.fields() costs more than the take of a small frame).
-RISK_FIELDS: tuple[str, ...] = tuple(f.name for f in fields(RiskFrame))
-# The one output schema of a RiskFrame: the published fields and their wire types, in order. The
-# ``/drs/risk`` PointCloud2 and the risk.csv / risk.parquet / drs_assess tables (after ``t``) use it.
-RISK_SCHEMA: tuple[tuple[str, np.dtype], ...] = tuple(
-    (f.name, f.metadata["wire"]) for f in fields(RiskFrame) if "wire" in f.metadata)
-
-
-def risk_level(accel: np.ndarray, thresholds: tuple[float, float, float]) -> np.ndarray:
-    """Level 0-3 from the advised acceleration (caution, warning, critical thresholds)."""
-    caution, warning, critical = thresholds
-    level = np.zeros(accel.shape, dtype=np.uint8)
-    level[accel <= caution] = LEVEL_CAUTION
-    level[accel <= warning] = LEVEL_WARNING
-    level[accel <= critical] = LEVEL_CRITICAL
-    return level
-
-
-def _empty_risk() -> RiskFrame:
-    f = np.empty(0)
-    return RiskFrame(id=np.empty(0, np.uint32), x=f, y=f, field=f, field_vehicle=f,
-                     field_restriction=f, field_speed=f, accel=f, accel_lat=f,
-                     accel_vehicle=f, accel_restriction=f, accel_speed=f,
-                     leader_id=np.empty(0, np.int64), gap=f, ttc=f, thw=f, drac=f,
-                     level=np.empty(0, np.uint8), capped=np.empty(0, bool))
 
 
 @dataclass(frozen=True)
@@ -374,7 +122,7 @@ def _vehicle_fields(geo: AssessmentGeometry, config: ParameterFile, size_l: np.n
     file's interaction variant (``drs_ros/model/interaction/``: a lateral scale of the virtual distance, a
     weight per pair, and ``virtual`` leaders whose car-following field replaces their pair's; the paper's has
     none of them)."""
-    p = cast("DRSParameters", config.parameters)
+    p = cast(DRSParameters, config.parameters)
     g = config.guards
     clip = g.exponent_clip
     frame, pairs, src = geo.frame, geo.pairs, geo.sources
@@ -386,14 +134,14 @@ def _vehicle_fields(geo: AssessmentGeometry, config: ParameterFile, size_l: np.n
     if variant is not None and variant.lateral_scale != 1.0:
         y_loc = y_loc * variant.lateral_scale          # kappa y' (the anisotropic variant, ours)
     # Per-source terms, gathered per pair: the Doppler stretch of Eq. 4 and Eq. 2/5's exponents.
-    stretch = _exp(doppler_stretch_log(frame.v, p.w1, p.w2), clip).take(j)
+    stretch = clipped_exp(doppler_stretch_log(frame.v, p.w1, p.w2), clip).take(j)
     base, slope = source_terms(size_l, frame.v, frame.a, p.alpha, p.beta, p.lambda_)
     xs = x_loc * stretch
     norm = virtual_offset(xs, y_loc)
     log_k = np.log(np.maximum(g.k_min, norm))                                   # Eq. 4: log k'
     e_log = vehicle_field_log(base.take(j), slope.take(j), src.cos_ji, log_k, p.beta2)    # Eq. 5
     e_pair = np.exp(np.minimum(e_log, min(clip, math.log(g.field_max))))
-    a_pair = _exp(vehicle_acceleration_log(e_log, frame.v.take(i), src.cos_ij, p.alpha), clip)    # Eq. 8
+    a_pair = clipped_exp(vehicle_acceleration_log(e_log, frame.v.take(i), src.cos_ij, p.alpha), clip)    # Eq. 8
     if p.lambda_ < 0:      # sign(lambda) a_ji (lambda is not 0: Eq. k2)
         a_pair = -a_pair
     weights = variant.weights(geo.subject_frame) if variant is not None else None
@@ -439,7 +187,7 @@ def _virtual_leader_fields(geo: AssessmentGeometry, config: ParameterFile, size_
                            virtual: VirtualLeaders) -> tuple[np.ndarray, np.ndarray]:
     """|E| and the acceleration along the subject's heading of each virtual leader (the car-following field,
     weighted)."""
-    p = cast("DRSParameters", config.parameters)
+    p = cast(DRSParameters, config.parameters)
     g = config.guards
     i, j = virtual.subjects(geo.pairs.i), virtual.sources(geo.pairs.j)
     separation = (np.maximum(g.k_min, virtual.gap) if config.distance == "clearance"
@@ -669,7 +417,7 @@ def assess(frame: VehicleFrame, config: ParameterFile, road: Road | None = None,
     """
     _require_drs(config)
     if not len(frame):
-        return _empty_risk()
+        return empty_risk()
     return _evaluate(_prepare(frame, config.guards, config.distance, road, None, relations), config)
 
 
@@ -687,10 +435,10 @@ def assess_frames(frames: Sequence[VehicleFrame], config: ParameterFile, road: R
     _require_drs(config)
     sizes = np.array([len(f) for f in frames], dtype=np.int64)
     if not sizes.any():
-        return [_empty_risk() for _ in frames]
+        return [empty_risk() for _ in frames]
     risk = _evaluate(prepare_frames(frames, config.guards, config.distance, road, relations), config)
     bounds = np.concatenate([[0], np.cumsum(sizes)])
-    return [risk.take(slice(int(a), int(b))) if b > a else _empty_risk() for a, b in itertools.pairwise(bounds)]
+    return [risk.take(slice(int(a), int(b))) if b > a else empty_risk() for a, b in itertools.pairwise(bounds)]
 
 
 def assess_prepared(geometry: AssessmentGeometry, config: ParameterFile) -> RiskFrame:
@@ -714,7 +462,7 @@ def _require_drs(config: ParameterFile) -> None:
 
 def _evaluate(geo: AssessmentGeometry, config: ParameterFile) -> RiskFrame:
     """The assessment of prepared frames: the parts of Eq. 1 that depend on the parameters."""
-    p = cast("DRSParameters", config.parameters)
+    p = cast(DRSParameters, config.parameters)
     g: Guards = config.guards
     frame, hx, hy, follow = geo.frame, geo.hx, geo.hy, geo.follow
     n = len(frame)
@@ -844,7 +592,7 @@ def _restriction_fields(frame: VehicleFrame, road: _RoadGeometry, p: DRSParamete
     strength = np.array([restrictions.strength(kind) for kind in road.kinds])[:, None]
     t_w = np.where(road.lane_changing, 0.0, strength)
     e_w = np.where(road.within, np.minimum(t_w / road.clearance2, g.field_max), 0.0)   # Eq. 9
-    a_w = e_w * _exp(-p.alpha * frame.v * road.cos_wi, g.exponent_clip)          # Eq. 11
+    a_w = e_w * clipped_exp(-p.alpha * frame.v * road.cos_wi, g.exponent_clip)          # Eq. 11
     return (e_w.sum(axis=0),
             np.clip((a_w * road.ux).sum(axis=0), -FINITE_MAX, FINITE_MAX),
             np.clip((a_w * road.uy).sum(axis=0), -FINITE_MAX, FINITE_MAX))

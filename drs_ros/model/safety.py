@@ -32,7 +32,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from drs_ros.defaults import CAR_LENGTH_M, CAR_WIDTH_M
-from drs_ros.model.carfollowing.base import CarFollowingModel, FollowerState, LeaderState, ParameterValue
+from drs_ros.model.carfollowing.base import CarFollowingModel, FollowerState, LeaderState
+from drs_ros.model.parameters import ParameterValue
 from drs_ros.model.simulate import Pair, PairBatch, simulate
 
 SPEED_MAX = 40.0            # m/s, the properties' speed range [0, SPEED_MAX]

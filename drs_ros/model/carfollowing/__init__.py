@@ -1,35 +1,23 @@
 """Car-following models behind one interface: a new model is one new file in this package.
 
-Every module here is imported below, so that its model registers itself (``drs_ros.model.registry``);
-parameter files, the commands' model choices, calibration bounds and figures all come from
-the registry through the functions of this module.
+The models of this package are registered below, the one place (``drs_ros.model.registry``); parameter
+files, the commands' model choices, calibration bounds and figures all come from the registry through the
+functions of this module.
 """
 
 from __future__ import annotations
 
-import importlib
-import pkgutil
-
-from drs_ros.model.carfollowing.base import (
-    REGISTRY,
-    Budget,
-    CarFollowingModel,
-    FollowerState,
-    LeaderState,
-    ParameterSet,
-    ParameterValue,
-    bumper_gap,
-    parameter,
-)
+from drs_ros.model.carfollowing.base import Budget, CarFollowingModel, FollowerState, LeaderState, bumper_gap
 from drs_ros.model.carfollowing.drpfm import DRPFMParameters, DRPFMReconstructed, virtual_mass
-from drs_ros.model.carfollowing.drs import DRSFollowing, DRSParameters
+from drs_ros.model.carfollowing.drs import DRSFollowing
 from drs_ros.model.carfollowing.idm import IDM, IDMParameters
 from drs_ros.model.errors import ModelError
-from drs_ros.model.parameters import Guards, ParameterFile
-from drs_ros.model.registry import model_class, models
+from drs_ros.model.field import DRSParameters
+from drs_ros.model.parameters import Guards, ParameterFile, ParameterSet, ParameterValue, parameter
+from drs_ros.model.registry import MODELS, model_class, models, register_model
 
-for _module in pkgutil.iter_modules(__path__):
-    importlib.import_module(f"{__name__}.{_module.name}")
+for _model in (DRSFollowing, IDM, DRPFMReconstructed):
+    register_model(_model)
 
 
 def result_labels() -> tuple[str, ...]:
@@ -56,7 +44,7 @@ def model_from_parameters(pfile: ParameterFile) -> tuple[CarFollowingModel, dict
 
 __all__ = [
     "IDM",
-    "REGISTRY",
+    "MODELS",
     "Budget",
     "CarFollowingModel",
     "DRPFMParameters",
@@ -74,6 +62,7 @@ __all__ = [
     "model_from_parameters",
     "models",
     "parameter",
+    "register_model",
     "result_labels",
     "virtual_mass",
 ]

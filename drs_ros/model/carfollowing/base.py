@@ -9,10 +9,10 @@ A model is one file in this package (as in SUMO's ``src/microsim/cfmodels/``), d
   calibration bounds and budget with their sources, its result labels (``labels``; a model
   with variants, like DRS, has several) and its display names.
 
-``carfollowing/__init__`` imports every module of this package, and every subclass registers
-itself in :data:`drs_ros.model.registry.REGISTRY` by ``name``; parameter loading, the commands' choices, calibration,
-bounds and figures all derive from the registry. A model defined anywhere else registers when
-its module is imported.
+``carfollowing/__init__`` registers the models of this package in :data:`drs_ros.model.registry.MODELS` by
+``name`` (:func:`drs_ros.model.registry.register_model`, the one place); parameter loading, the commands' choices,
+calibration, bounds and figures all derive from the registry. A model defined anywhere else registers with
+``@register_model``.
 
 Every model computes the follower's acceleration from array states and parameter arrays that
 broadcast together, so one call covers many parameter sets x many pairs.
@@ -22,86 +22,12 @@ from __future__ import annotations
 
 from abc import ABC, abstractmethod
 from collections.abc import Mapping
-from dataclasses import asdict, field, fields
-from typing import Any, ClassVar, NamedTuple, TypeVar, cast
+from typing import Any, ClassVar, NamedTuple
 
 import numpy as np
 
-from drs_ros.model.errors import ParameterError
-from drs_ros.model.parameters import Guards, ParameterFile, number
-from drs_ros.model.registry import REGISTRY
+from drs_ros.model.parameters import Guards, ParameterFile, ParameterSet, ParameterValue
 from drs_ros.model.ttc import bumper_gap_between
-
-# A parameter's value: one number, or one per parameter set / pair, broadcasting with the states.
-ParameterValue = np.ndarray | float
-SetT = TypeVar("SetT", bound="ParameterSet")
-
-
-def parameter(unit: str, symbol: str, meaning: str) -> Any:
-    """A parameter-set field: its unit, the paper's symbol and what it means (``dataclasses.field`` metadata)."""
-    return field(metadata={"unit": unit, "symbol": symbol, "meaning": meaning})
-
-
-class ParameterSet:
-    """A model's parameters, keyed in files by the paper's symbols (subclasses are frozen dataclasses)."""
-
-    # Field names that are not the YAML key (a Python keyword).
-    YAML_KEYS: ClassVar[dict[str, str]] = {"lambda_": "lambda"}
-
-    @classmethod
-    def names(cls) -> tuple[str, ...]:
-        """The YAML keys (the paper's symbols), in Table 1 order."""
-        return tuple(cls.YAML_KEYS.get(f.name, f.name) for f in fields(cast(Any, cls)))
-
-    @classmethod
-    def units(cls) -> dict[str, str]:
-        """``{symbol: unit}``."""
-        return {cls.YAML_KEYS.get(f.name, f.name): f.metadata.get("unit", "") for f in fields(cast(Any, cls))}
-
-    @classmethod
-    def from_mapping(cls, values: Mapping[str, Any], where: str = "parameters", model: str = "") -> Any:
-        """Build and validate a parameter set (an instance of the subclass).
-
-        Args:
-            values: Mapping of the paper's symbols to numbers.
-            where: Dotted prefix used to name keys in error messages.
-            model: The model's name, for messages.
-
-        Raises:
-            ParameterError: On an unknown, missing, non-numeric or wrongly signed key.
-        """
-        if not isinstance(values, Mapping):
-            raise ParameterError(f"'{where}' must be a mapping of symbol: value", where)
-        names = cls.names()
-        for key in values:
-            if key not in names:
-                raise ParameterError(f"unknown key '{where}.{key}' for model '{model}' (expected: {', '.join(names)})",
-                                     f"{where}.{key}")
-        missing = [key for key in names if key not in values]
-        if missing:
-            raise ParameterError(f"missing key '{where}.{missing[0]}'", f"{where}.{missing[0]}")
-        by_field = {f.name: cls.YAML_KEYS.get(f.name, f.name) for f in fields(cast(Any, cls))}
-        obj = cls(**{name: number(values[key], f"{where}.{key}") for name, key in by_field.items()})
-        obj.validate(where)
-        return obj
-
-    @classmethod
-    def view(cls: type[SetT], values: Mapping[str, ParameterValue]) -> SetT:
-        """The typed parameters of values by symbol, unvalidated: each value is a number or one per parameter set
-        (arrays that broadcast with the states, as the simulator passes them), read by field name."""
-        return cls(**{f.name: values[cls.YAML_KEYS.get(f.name, f.name)] for f in fields(cast(Any, cls))})
-
-    def to_mapping(self) -> dict[str, float]:
-        """The parameter set as ``{symbol: value}``."""
-        return {self.YAML_KEYS.get(k, k): float(v) for k, v in asdict(cast(Any, self)).items()}
-
-    def validate(self, where: str = "parameters") -> None:
-        """Check the model's sign conditions (each parameter set defines them).
-
-        Raises:
-            ParameterError: naming the key that violates a condition.
-        """
-        raise NotImplementedError
 
 
 class FollowerState(NamedTuple):
@@ -170,7 +96,6 @@ class CarFollowingModel(ABC):
         missing = [n for n in cls.parameter_names if n not in cls.bounds]
         if missing or set(cls.bounds) - set(cls.parameter_names):
             raise TypeError(f"model {cls.name}: bounds must cover exactly {', '.join(cls.parameter_names)}")
-        REGISTRY[cls.name] = cls
 
     def __init__(self, guards: Guards | None = None) -> None:
         self.guards = guards or Guards()

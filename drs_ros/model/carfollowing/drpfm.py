@@ -14,18 +14,9 @@ from typing import ClassVar
 
 import numpy as np
 
-from drs_ros.model.carfollowing.base import (
-    Budget,
-    CarFollowingModel,
-    FollowerState,
-    LeaderState,
-    ParameterSet,
-    ParameterValue,
-    bumper_gap,
-    parameter,
-)
+from drs_ros.model.carfollowing.base import Budget, CarFollowingModel, FollowerState, LeaderState, bumper_gap
 from drs_ros.model.frame import CLASS_MOTORCYCLE, CLASS_TRUCK
-from drs_ros.model.parameters import require
+from drs_ros.model.parameters import ParameterSet, ParameterValue, parameter, require
 
 # Virtual mass per vehicle class (car and unknown 1.0).
 MASS_CAR, MASS_TRUCK, MASS_MOTORCYCLE = 1.0, 3.0, 0.3

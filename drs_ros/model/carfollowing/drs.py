@@ -9,72 +9,24 @@ docs/design.md, The assessment), each optionally ``-safe`` with the stopping-poi
 from __future__ import annotations
 
 from collections.abc import Mapping
-from dataclasses import dataclass
 from typing import Any, ClassVar
 
 import numpy as np
 
-from drs_ros.model import risk_field
-from drs_ros.model.carfollowing.base import (
-    Budget,
-    CarFollowingModel,
-    FollowerState,
-    LeaderState,
-    ParameterSet,
-    ParameterValue,
-    bumper_gap,
-    parameter,
-)
+from drs_ros.model import field
+from drs_ros.model.carfollowing.base import Budget, CarFollowingModel, FollowerState, LeaderState, bumper_gap
 from drs_ros.model.errors import ParameterError
+from drs_ros.model.field import DISTANCE_VARIANTS, DRSParameters
 from drs_ros.model.interaction import interaction_from_mapping
 from drs_ros.model.parameters import (
     Guards,
     ParameterFile,
+    ParameterValue,
     Restrictions,
     StoppingPoint,
-    require,
     safety_from_mapping,
     strengths_from_mapping,
 )
-
-DISTANCE_VARIANTS = ("centroid", "clearance")
-
-
-@dataclass(frozen=True)
-class DRSParameters(ParameterSet):
-    """DRS parameters (paper Table 1), ``lambda`` stored as ``lambda_``."""
-
-    v0: float = parameter("m/s", "v_0", "flow speed (Eq. 12)")
-    alpha: float = parameter("s/m", "alpha", "speed weight of the virtual energy (Eq. 2)")
-    beta: float = parameter("s^2/m", "beta", "acceleration weight of the field (Eq. 5)")
-    lambda_: float = parameter("m^beta2 m/s^2", "lambda", "field strength (Eq. 5)")
-    gamma: float = parameter("1", "gamma", "flow-speed weight of the desired speed (Eq. 12)")
-    sigma: float = parameter("1", "sigma", "speed-surrogate exponent (Eq. 17)")
-    a_max: float = parameter("m/s^2 (m/s)^-sigma", "a_max", "speed-surrogate acceleration (Eq. 17)")
-    beta2: float = parameter("1", "beta_2", "decay exponent of the field with the virtual distance (Eq. 5)")
-    s_l: float = parameter("1", "s_l", "length exponent of the size attribute (Eq. 2)")
-    s_w: float = parameter("1", "s_w", "width exponent of the size attribute (Eq. 2)")
-    w1: float = parameter("s/m", "w_1", "Doppler stretch, exponential speed term (Eq. 4)")
-    w2: float = parameter("s/m", "w_2", "Doppler stretch, rational speed term (Eq. 4)")
-
-    def validate(self, where: str = "parameters") -> None:
-        """Check the paper's calibration conditions.
-
-        Raises:
-            ParameterError: naming the key that violates a condition.
-        """
-        require(self.v0 > 0, f"{where}.v0", "must be > 0 (flow speed)")
-        require(self.a_max > 0, f"{where}.a_max", "must be > 0 (Eq. 17)")
-        # Eq. k2: lambda * beta2 > 0; Eq. dv3: lambda * alpha > 0.
-        require(self.lambda_ != 0, f"{where}.lambda", "must be non-zero (Eq. k2)")
-        require(self.lambda_ * self.beta2 > 0, f"{where}.beta2",
-                "must have the sign of lambda (Eq. k2: lambda*beta2 > 0)")
-        require(self.lambda_ * self.alpha > 0, f"{where}.alpha",
-                "must have the sign of lambda (Eq. dv3: lambda*alpha > 0)")
-        # Eq. vd3: sigma' (sigma' - 1) > 0 with sigma = sigma' - 1.
-        require(self.sigma > 0 or self.sigma < -1, f"{where}.sigma", "must be > 0 or < -1 (Eq. vd3)")
-        # The Doppler stretch exp(w1 v)/(1 + w2 v) must stay positive for every v >= 0.
-        require(self.w2 >= 0, f"{where}.w2", "must be >= 0 (Doppler stretch, Eq. 4)")
 
 
 def drs_label(distance: str, safe: bool) -> str:
@@ -187,13 +139,13 @@ class DRSFollowing(CarFollowingModel):
             separation = np.maximum(g.k_min, bumper_gap(follower, leader))
         else:
             separation = np.maximum(0.0, leader.x - follower.x)
-        size_l = risk_field.size_log(leader.length, leader.width, p.s_l, p.s_w)
-        _, a_vehicle = risk_field.leader_field(separation, follower.v, leader.v, leader.a, size_l, p.w1, p.w2,
+        size_l = field.size_log(leader.length, leader.width, p.s_l, p.s_w)
+        _, a_vehicle = field.leader_field(separation, follower.v, leader.v, leader.a, size_l, p.w1, p.w2,
                                                p.alpha, p.beta, p.lambda_, p.beta2, g.k_min, g.exponent_clip)
-        v_d = risk_field.desired_speed(p.v0, p.gamma, leader.v, g.v_cap)
-        accel = a_vehicle + risk_field.speed_acceleration(follower.v, v_d, p.a_max, p.sigma, g.exponent_clip)
+        v_d = field.desired_speed(p.v0, p.gamma, leader.v, g.v_cap)
+        accel = a_vehicle + field.speed_acceleration(follower.v, v_d, p.a_max, p.sigma, g.exponent_clip)
         if self.safety is not None:
-            accel = np.minimum(accel, risk_field.stopping_point_acceleration(bumper_gap(follower, leader),
+            accel = np.minimum(accel, field.stopping_point_acceleration(bumper_gap(follower, leader),
                                                                              follower.v, leader.v, leader.a,
                                                                              self.safety))
         return accel

@@ -8,17 +8,8 @@ from typing import ClassVar
 
 import numpy as np
 
-from drs_ros.model.carfollowing.base import (
-    Budget,
-    CarFollowingModel,
-    FollowerState,
-    LeaderState,
-    ParameterSet,
-    ParameterValue,
-    bumper_gap,
-    parameter,
-)
-from drs_ros.model.parameters import require
+from drs_ros.model.carfollowing.base import Budget, CarFollowingModel, FollowerState, LeaderState, bumper_gap
+from drs_ros.model.parameters import ParameterSet, ParameterValue, parameter, require
 
 # Below this gap (m) the interaction term is evaluated at this gap: a collision
 # is detected by the simulator, the acceleration only has to stay finite.

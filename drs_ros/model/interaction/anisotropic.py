@@ -19,9 +19,9 @@ from collections.abc import Mapping
 from dataclasses import dataclass
 from typing import ClassVar
 
-from drs_ros.model.carfollowing.base import ParameterSet, parameter
 from drs_ros.model.errors import ParameterError
 from drs_ros.model.interaction.base import InteractionVariant
+from drs_ros.model.parameters import ParameterSet, parameter
 
 
 @dataclass(frozen=True)
@@ -36,7 +36,7 @@ class AnisotropicParameters(ParameterSet):
             raise ParameterError(f"'{where}.kappa' must be >= 1, got {self.kappa:g}", f"{where}.kappa")
 
 
-class AnisotropicInteraction(InteractionVariant):
+class AnisotropicInteraction(InteractionVariant[AnisotropicParameters]):
     """The paper's field with the lateral offset of the virtual distance stretched by kappa."""
 
     name = "anisotropic"
@@ -49,4 +49,4 @@ class AnisotropicInteraction(InteractionVariant):
 
     @property
     def lateral_scale(self) -> float:
-        return float(self.parameters.kappa)      # type: ignore[attr-defined]
+        return float(self.parameters.kappa)

@@ -9,17 +9,17 @@ both marked in :func:`drs_ros.model.risk_field.assess`:
 
 and it may map a source onto the subject's path as a virtual leader (none in the paper): that pair's field
 is then the paper's car-following field of a leader at the given separation ahead, with the given speed and
-acceleration along the subject's heading (:func:`drs_ros.model.risk_field.leader_field`), times its weight, in
+acceleration along the subject's heading (:func:`drs_ros.model.field.leader_field`), times its weight, in
 place of Eq. 5 and 8 for the pair.
 
 In single-lane car following (the leader straight ahead, y' = 0, on the subject's path) every variant's
 kappa has no effect and every weight is 1, so that each variant's car following is exactly the paper's.
 
-A variant is one module of this package: a :class:`InteractionVariant` subclass that names its parameter
-set (a :class:`~drs_ros.model.carfollowing.base.ParameterSet` of its own symbols, units and meanings),
-its calibration bounds with their sources, and its equations in its docstring. Subclasses register
-themselves in :data:`REGISTRY` by ``name``; a parameter file selects one with
-``interaction: {variant: NAME, <parameters>}``.
+A variant is one module of this package: a :class:`InteractionVariant` subclass, generic over its parameter
+set (a :class:`~drs_ros.model.parameters.ParameterSet` of its own symbols, units and meanings), with its
+calibration bounds and their sources, and its equations in its docstring. The package's ``__init__`` registers
+the variants in :data:`INTERACTION_VARIANTS` by ``name`` (:func:`register_variant`, the one place); a parameter
+file selects one with ``interaction: {variant: NAME, <parameters>}``.
 """
 
 from __future__ import annotations
@@ -29,14 +29,15 @@ import functools
 from abc import ABC
 from collections.abc import Mapping
 from dataclasses import dataclass
-from typing import Any, ClassVar
+from typing import Any, ClassVar, Generic, TypeVar, cast
 
 import numpy as np
 
-from drs_ros.model.carfollowing.base import ParameterSet
 from drs_ros.model.errors import ParameterError
+from drs_ros.model.parameters import ParameterSet
 
-REGISTRY: dict[str, type[InteractionVariant]] = {}
+INTERACTION_VARIANTS: dict[str, type[InteractionVariant[Any]]] = {}
+P = TypeVar("P", bound=ParameterSet)
 
 # On a lane map: a vehicle on more than this share of another's predicted paths (each path equally likely) is
 # more likely than not on its way: its leader, a binding one, a conflict-log foe.
@@ -203,7 +204,7 @@ class VirtualLeaders:
                                            for p in parts]))
 
 
-class InteractionVariant(ABC):
+class InteractionVariant(ABC, Generic[P]):
     """Base class of the variants of the interactive-vehicle field.
 
     Class attributes each variant defines:
@@ -231,13 +232,12 @@ class InteractionVariant(ABC):
         if set(cls.bounds) != set(names):
             raise TypeError(f"interaction variant {cls.name}: bounds must cover exactly "
                             f"{', '.join(names) or 'nothing'}")
-        REGISTRY[cls.name] = cls
 
-    def __init__(self, parameters: ParameterSet | None = None) -> None:
-        self.parameters = parameters if parameters is not None else self.Parameters()
+    def __init__(self, parameters: P | None = None) -> None:
+        self.parameters: P = parameters if parameters is not None else cast(P, self.Parameters())
 
     @classmethod
-    def from_values(cls, values: Mapping[str, float]) -> InteractionVariant:
+    def from_values(cls, values: Mapping[str, float]) -> InteractionVariant[Any]:
         """The variant with ``{symbol: value}`` parameters (validated).
 
         Raises:
@@ -278,18 +278,27 @@ class InteractionVariant(ABC):
         return f"{type(self).__name__}({self.parameters!r})"
 
 
-def interaction_from_mapping(values: Any, where: str = "interaction") -> InteractionVariant:
+VariantT = TypeVar("VariantT", bound="type[InteractionVariant[Any]]")
+
+
+def register_variant(cls: VariantT) -> VariantT:
+    """Make an interaction variant known by its ``name`` (usable as a class decorator)."""
+    INTERACTION_VARIANTS[cls.name] = cls
+    return cls
+
+
+def interaction_from_mapping(values: Any, where: str = "interaction") -> InteractionVariant[Any]:
     """The ``interaction`` of a DRS parameter file: ``{variant: NAME, <its parameters>}``; absent: the paper's.
 
     Raises:
         ParameterError: naming the key (an unknown variant with the registered ones).
     """
     if values is None:
-        return REGISTRY["paper"]()
-    if not isinstance(values, Mapping) or values.get("variant") not in REGISTRY:
+        return INTERACTION_VARIANTS["paper"]()
+    if not isinstance(values, Mapping) or values.get("variant") not in INTERACTION_VARIANTS:
         variant = values.get("variant") if isinstance(values, Mapping) else values
-        raise ParameterError(f"'{where}.variant' must be one of {', '.join(REGISTRY)}, got {variant!r}",
+        raise ParameterError(f"'{where}.variant' must be one of {', '.join(INTERACTION_VARIANTS)}, got {variant!r}",
                              f"{where}.variant")
-    cls = REGISTRY[values["variant"]]
+    cls = INTERACTION_VARIANTS[values["variant"]]
     return cls(cls.Parameters.from_mapping({k: v for k, v in values.items() if k != "variant"}, where=where,
                                            model=f"interaction variant {cls.name}"))

@@ -29,7 +29,7 @@ left (t_out,j > 0) and i has not reached the area (s_i - L_i/2 - c_i > 0), j is 
     w_ji     = 1 if PPET <= 0, else max(0, 1 - PPET / t_p)^2
 
 A leader's field is the paper's car-following field (Eq. 4, 5, 8 with the leader straight ahead:
-:func:`drs_ros.model.risk_field.leader_field`) times its weight, in place of Eq. 5 and 8 for the pair; and the
+:func:`drs_ros.model.field.leader_field`) times its weight, in place of Eq. 5 and 8 for the pair; and the
 nearest leader of the largest weight is Eq. 12's interaction vehicle: the speed surrogate's leader speed
 becomes w v_l + (1 - w) v_leader (v0 without a leader), so that a vehicle approaching a crossing one
 slows as it would behind a vehicle standing there. Sources behind or oncoming keep the paper's field,
@@ -45,14 +45,14 @@ from __future__ import annotations
 import math
 from collections.abc import Mapping
 from dataclasses import dataclass
-from typing import ClassVar
+from typing import ClassVar, TypeVar
 
 import numpy as np
 
-from drs_ros.model.carfollowing.base import ParameterSet, parameter
 from drs_ros.model.errors import ParameterError
 from drs_ros.model.interaction.base import InteractionVariant, PairGeometry, VirtualLeaders
 from drs_ros.model.interaction.path_overlap import closest_lateral_approach, overlap_gate
+from drs_ros.model.parameters import ParameterSet, parameter
 
 # Headings further apart than this are crossing (SSAM's rear-end / lane-change boundary).
 CROSSING_MIN_DEG = 30.0
@@ -96,7 +96,11 @@ def _entry_exit(s: np.ndarray, half: np.ndarray, v: np.ndarray, a: np.ndarray) -
     return t_in, t_out
 
 
-class ConflictPointInteraction(InteractionVariant):
+# The parameter set of the conflict-point variant or of one that extends it (the lane-map variant).
+CP = TypeVar("CP", bound=ConflictPointParameters)
+
+
+class ConflictPointInteraction(InteractionVariant[CP]):
     """Sources predicted on the subject's path act as leaders there: ahead on it (the path-overlap gate), or where
     a crossing path meets it (the conflict point)."""
 
@@ -113,8 +117,8 @@ class ConflictPointInteraction(InteractionVariant):
 
     def _gate(self, pairs: PairGeometry) -> np.ndarray:
         p = self.parameters
-        y_min = closest_lateral_approach(pairs.lateral_offset, pairs.lateral_speed, float(p.tau))  # type: ignore[attr-defined]
-        return overlap_gate(np.maximum(0.0, y_min - pairs.lateral_half_extent), float(p.delta))  # type: ignore[attr-defined]
+        y_min = closest_lateral_approach(pairs.lateral_offset, pairs.lateral_speed, float(p.tau))
+        return overlap_gate(np.maximum(0.0, y_min - pairs.lateral_half_extent), float(p.delta))
 
     def weights(self, pairs: PairGeometry) -> np.ndarray:
         # Same-way sources ahead and crossing ones are leaders (their weight is the leaders'); the rest, behind or
@@ -157,7 +161,7 @@ class ConflictPointInteraction(InteractionVariant):
         acts = (in_j <= in_i) & (out_j > 0) & (gap > 0)
         with np.errstate(invalid="ignore"):          # inf - inf where both stand: no predicted PET
             ppet = np.where(np.isfinite(in_i), in_i - out_j, np.inf)
-        late = np.clip(np.nan_to_num(ppet / float(self.parameters.t_p), nan=1.0, posinf=1.0), 0.0, 1.0)  # type: ignore[attr-defined]
+        late = np.clip(np.nan_to_num(ppet / float(self.parameters.t_p), nan=1.0, posinf=1.0), 0.0, 1.0)
         weight = np.where(ppet <= 0, 1.0, np.square(1.0 - late))
         keep = np.flatnonzero(acts & (weight > 0))
         cos_d = (hxi * hxj + hyi * hyj).take(keep)

@@ -47,7 +47,6 @@ from typing import ClassVar
 
 import numpy as np
 
-from drs_ros.model.carfollowing.base import parameter
 from drs_ros.model.errors import ParameterError
 from drs_ros.model.interaction.base import CREEP_SPEED, LIKELY_SHARE, PairGeometry, RoadRelations, VirtualLeaders
 from drs_ros.model.interaction.conflict_point import (
@@ -55,7 +54,7 @@ from drs_ros.model.interaction.conflict_point import (
     ConflictPointInteraction,
     ConflictPointParameters,
 )
-from drs_ros.model.parameters import StoppingPoint
+from drs_ros.model.parameters import StoppingPoint, parameter
 from drs_ros.model.ttc import arrival_time
 
 # s: a predicted PET this short binds (a PET under 1 s is a serious conflict in the surrogate-safety literature,
@@ -79,7 +78,7 @@ class LaneMapParameters(ConflictPointParameters):
             raise ParameterError(f"'{where}.a_go' must be > 0, got {self.a_go:g}", f"{where}.a_go")
 
 
-class LaneMapInteraction(ConflictPointInteraction):
+class LaneMapInteraction(ConflictPointInteraction[LaneMapParameters]):
     """The conflict-point variant where a lane map is given: leaders along the map's paths, sources met in its
     conflict areas with its right of way (module docstring)."""
 
@@ -130,7 +129,7 @@ class LaneMapInteraction(ConflictPointInteraction):
         near_i, far_i = rel.enter_i - half_i, rel.leave_i + half_i
         near_j, far_j = rel.enter_j - 0.5 * length.take(j), rel.leave_j + 0.5 * length.take(j)
         v_i, v_j, a_i, a_j = v.take(i), v.take(j), a.take(i), a.take(j)
-        a_sub = np.where(v_i <= CREEP_SPEED, np.maximum(a_i, float(self.parameters.a_go)), np.maximum(a_i, 0.0))  # type: ignore[attr-defined]
+        a_sub = np.where(v_i <= CREEP_SPEED, np.maximum(a_i, float(self.parameters.a_go)), np.maximum(a_i, 0.0))
         a_src = np.where(rel.priority > 0, np.minimum(a_j, 0.0), np.maximum(a_j, 0.0))
         in_i, out_i = arrival_time(near_i, v_i, a_sub), arrival_time(far_i, v_i, a_sub)
         in_j, out_j = arrival_time(near_j, v_j, a_src), arrival_time(far_j, v_j, a_src)
@@ -144,7 +143,7 @@ class LaneMapInteraction(ConflictPointInteraction):
         committed = (rel.priority <= 0) | (to_line <= 0) | (v_j * v_j > 2.0 * COMFORTABLE_DECELERATION * to_line)
         acts = (yields | (in_j <= in_i)) & committed & np.isfinite(in_j) & (far_j > 0) & (near_i > 0)
         with np.errstate(over="ignore"):
-            late = np.clip(ppet / float(self.parameters.t_p), 0.0, 1.0)  # type: ignore[attr-defined]
+            late = np.clip(ppet / float(self.parameters.t_p), 0.0, 1.0)
         weight = np.where(ppet <= 0, 1.0, np.square(1.0 - late)) * rel.area_share
         keep = np.flatnonzero(acts & (weight > 0))
         # One leader per (subject, source): the area where the source weighs most (the nearest of those).

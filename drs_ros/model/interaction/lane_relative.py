@@ -23,9 +23,9 @@ from typing import ClassVar
 
 import numpy as np
 
-from drs_ros.model.carfollowing.base import ParameterSet, parameter
 from drs_ros.model.errors import ParameterError
 from drs_ros.model.interaction.base import InteractionVariant, PairGeometry
+from drs_ros.model.parameters import ParameterSet, parameter
 
 
 @dataclass(frozen=True)
@@ -43,7 +43,7 @@ class LaneRelativeParameters(ParameterSet):
             raise ParameterError(f"'{where}.v_c' must be > 0, got {self.v_c:g}", f"{where}.v_c")
 
 
-class LaneRelativeInteraction(InteractionVariant):
+class LaneRelativeInteraction(InteractionVariant[LaneRelativeParameters]):
     """The paper's field, weighted by the source's lane relative to the subject's."""
 
     name = "lane_relative"
@@ -62,6 +62,6 @@ class LaneRelativeInteraction(InteractionVariant):
         known = (lane_i >= 0) & (lane_j >= 0) & pairs.same_way
         same = np.where(known, lane_i == lane_j, np.abs(pairs.lateral_offset) < pairs.lateral_tolerance)
         adjacent = np.where(known, np.abs(lane_i.astype(np.int64) - lane_j) == 1, True)
-        toward = np.clip(pairs.approach_speed / float(p.v_c), 0.0, 1.0)     # type: ignore[attr-defined]
-        w_a = float(p.w_a)                                                   # type: ignore[attr-defined]
+        toward = np.clip(pairs.approach_speed / float(p.v_c), 0.0, 1.0)
+        w_a = float(p.w_a)
         return np.where(same, 1.0, np.where(adjacent, w_a + (1.0 - w_a) * toward, 0.0))

@@ -17,8 +17,8 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from drs_ros.model.carfollowing.base import ParameterSet
 from drs_ros.model.interaction.base import InteractionVariant
+from drs_ros.model.parameters import ParameterSet
 
 
 @dataclass(frozen=True)
@@ -29,7 +29,7 @@ class PaperParameters(ParameterSet):
         """Nothing to check."""
 
 
-class PaperInteraction(InteractionVariant):
+class PaperInteraction(InteractionVariant[PaperParameters]):
     """The paper's field (Eq. 2-8): kappa = 1, every weight 1."""
 
     name = "paper"

@@ -28,9 +28,9 @@ from typing import ClassVar
 
 import numpy as np
 
-from drs_ros.model.carfollowing.base import ParameterSet, parameter
 from drs_ros.model.errors import ParameterError
 from drs_ros.model.interaction.base import InteractionVariant, PairGeometry
+from drs_ros.model.parameters import ParameterSet, parameter
 
 
 @dataclass(frozen=True)
@@ -59,7 +59,7 @@ def overlap_gate(clearance: np.ndarray, delta: float) -> np.ndarray:
     return np.square(np.maximum(0.0, 1.0 - clearance / delta))
 
 
-class PathOverlapInteraction(InteractionVariant):
+class PathOverlapInteraction(InteractionVariant[PathOverlapParameters]):
     """The paper's field, gated by the predicted lateral overlap of the two bodies."""
 
     name = "path_overlap"
@@ -75,5 +75,5 @@ class PathOverlapInteraction(InteractionVariant):
 
     def weights(self, pairs: PairGeometry) -> np.ndarray:
         p = self.parameters
-        y_min = closest_lateral_approach(pairs.lateral_offset, pairs.lateral_speed, float(p.tau))  # type: ignore[attr-defined]
-        return overlap_gate(np.maximum(0.0, y_min - pairs.lateral_half_extent), float(p.delta))  # type: ignore[attr-defined]
+        y_min = closest_lateral_approach(pairs.lateral_offset, pairs.lateral_speed, float(p.tau))
+        return overlap_gate(np.maximum(0.0, y_min - pairs.lateral_half_extent), float(p.delta))
