@@ -61,7 +61,8 @@ PARAMETERS: ParameterTable = {
     "frame_id": ("map", text("the only accepted input frame id; outputs keep the input header")),
     "params_file": ("", text("DRS parameter YAML; empty: the project's default set, with map_file the lane-map "
                               "default (docs/maps.md)")),
-    "road_file": ("", text("road YAML with edge/solid/dashed lines; empty: no restriction field")),
+    "road_file": ("", text("road YAML with edge/solid/dashed lines; empty: the lane map's marked lines with "
+                           "map_file, else no restriction field")),
     "map_file": ("", text("lane map: a Lanelet2 .osm or a SUMO .net.xml (the maps extra; docs/maps.md); each "
                            "vehicle's lane in risk, the conflicts on the map, the map on map once; empty: none",
                            read_only=True)),
@@ -137,8 +138,9 @@ class Settings:
         if p["publish_mirror"] and p["input_format"] not in MIRRORED_FORMATS:
             raise ValueError(f"publish_mirror needs Autoware input ({' or '.join(MIRRORED_FORMATS)}), "
                              f"input_format is {p['input_format']}")
-        return cls(config=_model_config(p), road=load_road(p["road_file"]) if p["road_file"] else None,
-                   lane_map=_lane_map(str(p["map_file"]), str(p["map_origin"])), frame_id=str(p["frame_id"]),
+        lane_map = _lane_map(str(p["map_file"]), str(p["map_origin"]))
+        return cls(config=_model_config(p), road=_road(str(p["road_file"]), lane_map, str(p["frame_id"])),
+                   lane_map=lane_map, frame_id=str(p["frame_id"]),
                    rate_hz=float(p["rate_hz"]),
                    stale_timeout=float(p["stale_timeout"]), track_timeout=float(p["track_timeout"]),
                    max_objects=int(p["max_objects"]), publish_markers=bool(p["publish_markers"]),
@@ -146,6 +148,13 @@ class Settings:
                    min_existence_probability=float(p["min_existence_probability"]), field_map=field_map,
                    conflicts=_conflict_settings(p) if p["publish_conflicts"] else None,
                    max_conflict_objects=int(p["max_conflict_objects"]))
+
+
+def _road(road_file: str, lane_map: LaneMap | None, frame_id: str) -> Road | None:
+    """The restriction lines: ``road_file``'s where given, else the lane map's line types, else none."""
+    if road_file:
+        return load_road(road_file)
+    return lane_map.road(frame_id) if lane_map is not None else None
 
 
 @functools.lru_cache(maxsize=4)
@@ -436,6 +445,8 @@ class RiskAssessment:
         self.on_map, self.map_state = None, f"dropped: {reason}"
         if not self.values["params_file"]:      # the default with a map gives way to the one without
             self.settings = replace(self.settings, config=_model_config({**self.values, "map_file": ""}))
+        if not self.values["road_file"]:        # and so do its restriction lines
+            self.settings = replace(self.settings, road=None)
         if self.conflicts is not None:
             self.conflicts = ConflictTracker(self.conflicts.settings)
 

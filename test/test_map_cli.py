@@ -71,7 +71,10 @@ def test_replay_uses_the_bags_map_or_the_one_given_or_none(tmp_path, capsys):
                     str(net)]) == 0
     assert drs_bag(["replay", str(tmp_path / "bag"), "--out", str(tmp_path / "with")]) == 0
     assert "map: " in capsys.readouterr().out
-    assert drs_bag(["replay", str(tmp_path / "bag"), "--out", str(tmp_path / "without"), "--no-map"]) == 0
+    # Without the map, the scene's road.yaml (the network's lines, scenarios/generate.py) is the road; with it, the
+    # map's marked bounds are: the same lines.
+    assert drs_bag(["replay", str(tmp_path / "bag"), "--out", str(tmp_path / "without"), "--no-map", "--road",
+                    str(INTERSECTION / "road.yaml")]) == 0
     plain = ROOT / DEFAULT_DRS_PARAMETERS
     assert drs_bag(["replay", str(tmp_path / "bag"), "--out", str(tmp_path / "plain"), "--params", str(plain)]) == 0
     with_map = pd.read_csv(tmp_path / "with" / "risk.csv")
@@ -135,3 +138,35 @@ def test_a_batch_replays_every_bag_on_the_map_given_on_dask(tmp_path, capsys):
     assert "warning: most vehicle-frames are off the map" in capsys.readouterr().err
     for name in ("a", "b"):
         assert (tmp_path / "batch" / name / "risk.csv").read_bytes() == (tmp_path / "alone" / "risk.csv").read_bytes()
+
+
+def test_where_a_map_is_in_use_its_marked_lines_are_the_restriction_lines(example_scene, tmp_path):
+    # The example map's line types (Lanelet2 line_thin/line_thick, curbstone) as the road: cars in its lanes feel
+    # a restriction field that they do not without the map (the scene has no road) or with a road given.
+    assert drs_bag(["convert", "--format", "scene", str(example_scene), "--out", str(tmp_path / "bag"),
+                    "--map", str(EXAMPLE), "--map-origin", ORIGIN]) == 0
+    (tmp_path / "empty.yaml").write_text("frame_id: map\nlines: []\n")
+    for name, extra in (("map", []), ("no_map", ["--no-map"]), ("road", ["--road", str(tmp_path / "empty.yaml")])):
+        assert drs_bag(["replay", str(tmp_path / "bag"), "--out", str(tmp_path / name), "--no-conflicts",
+                        *extra]) == 0
+    field = {name: pd.read_csv(tmp_path / name / "risk.csv").field_restriction for name in ("map", "no_map", "road")}
+    assert (field["map"] > 0).mean() > 0.5
+    assert (field["no_map"] == 0).all() and (field["road"] == 0).all()
+    lm = load_map(EXAMPLE, (49.0, 8.4))
+    kinds = {line.kind for line in lm.road().lines}
+    assert kinds <= {"edge", "solid", "dashed"} and len(lm.road().lines) == len(lm.restriction_lines()) > 0
+
+
+@pytest.mark.parametrize("scene", ["intersection", "intersection_allway", "merge_w99", "highway_w99"])
+def test_a_sumo_networks_lines_as_a_map_are_the_scenes_road(scene):
+    # scenarios/generate.py writes road.yaml from the network with sumolib on its own (road_lines): the map's
+    # marked bounds are the same lines, of the same kinds, to the centimetre.
+    from drs_ros.model import load_road
+
+    ours = load_map(ROOT / "scenarios" / scene / "net.net.xml").road()
+    theirs = load_road(ROOT / "scenarios" / scene / "road.yaml")
+    assert len(ours.lines) == len(theirs.lines)
+    for line in ours.lines:
+        assert any(other.kind == line.kind and other.points.shape == line.points.shape
+                   and min(np.abs(other.points - pts).max() for pts in (line.points, line.points[::-1])) < 0.01
+                   for other in theirs.lines), (line.kind, line.points)

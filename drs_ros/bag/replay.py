@@ -183,14 +183,7 @@ def replay_bag(bag_path: str | Path, out: str | Path, config: ParameterFile | No
         BagError: Missing bag or topic, wrong topic type, ``out`` exists (without ``overwrite``),
             ``batch_frames`` < 1.
     """
-    if batch_frames < 1:
-        raise BagError(f"batch_frames must be >= 1, got {batch_frames}")
-    if not with_conflicts and (ssam or figures):
-        raise BagError("--ssam and --figures need the conflict events (drop --no-conflicts)")
-    if figures:
-        require("matplotlib", "science")        # before the work, not after it
-    if not with_conflicts and denm is not None:
-        raise BagError("--v2x-origin (the DENMs of the conflicts) needs the conflict events (drop --no-conflicts)")
+    _check_options(batch_frames, with_conflicts, ssam, figures, denm is not None)
     summary = ReplaySummary(str(bag_path))
     with read_bag(bag_path) as bag:
         input_format = input_format or _objects_format(bag)
@@ -200,10 +193,10 @@ def replay_bag(bag_path: str | Path, out: str | Path, config: ParameterFile | No
             raise BagError(f"input format must be one of {', '.join(INPUT_MSGTYPES)}, got {input_format!r}")
         pipeline = ObjectPipeline(frame_id=frame_id, input_format=input_format, max_objects=2**31)
         info = bag.require(topic, msgtype)
-        if road is None:
-            road = bag.road()
         if lane_map is None and use_bag_map:
             lane_map = bag.lane_map()
+        if road is None:        # the map is the road model where one is in use: its lines, not road.yaml's
+            road = lane_map.road(frame_id) if lane_map is not None else bag.road()
         if config is None:
             config = load_parameters(shipped(default_parameters_for(lane_map is not None)))
         with write_bag(out, road=road, overwrite=overwrite) as writer:
@@ -219,11 +212,7 @@ def replay_bag(bag_path: str | Path, out: str | Path, config: ParameterFile | No
             if progress is not None:
                 messages = progress(messages, info.count)
             start = time.perf_counter()
-            for chunk in _batched(messages, batch_frames, lambda m: object_count(m[2])):
-                items = pipeline.process_many([msg for _, _, msg in chunk])
-                summary.frames_skipped += sum(item is None for item in items)
-                output.assess([(bag_stamp, msg, item) for (_, bag_stamp, msg), item in zip(chunk, items, strict=True)
-                               if item is not None])
+            summary.frames_skipped = _assess_all(messages, pipeline, output, batch_frames)
             summary.wall_s = time.perf_counter() - start
             if not output.risks:
                 raise BagError(f"{bag_path}: no valid frame on {topic}")
@@ -232,6 +221,30 @@ def replay_bag(bag_path: str | Path, out: str | Path, config: ParameterFile | No
             summary.rejected = dict(pipeline.rejected)
             output.finish()
     return summary
+
+
+def _check_options(batch_frames: int, with_conflicts: bool, ssam: bool, figures: bool, denm: bool) -> None:
+    """Raises: BagError for options that cannot go together, before any work is done."""
+    if batch_frames < 1:
+        raise BagError(f"batch_frames must be >= 1, got {batch_frames}")
+    if not with_conflicts and (ssam or figures):
+        raise BagError("--ssam and --figures need the conflict events (drop --no-conflicts)")
+    if figures:
+        require("matplotlib", "science")        # before the work, not after it
+    if not with_conflicts and denm:
+        raise BagError("--v2x-origin (the DENMs of the conflicts) needs the conflict events (drop --no-conflicts)")
+
+
+def _assess_all(messages: Iterable, pipeline: ObjectPipeline, output: _Output, batch_frames: int) -> int:
+    """Every input message through the pipeline, and its valid frames assessed in batches of at most
+    ``batch_frames``; returns how many messages gave no frame."""
+    skipped = 0
+    for chunk in _batched(messages, batch_frames, lambda m: object_count(m[2])):
+        items = pipeline.process_many([msg for _, _, msg in chunk])
+        skipped += sum(item is None for item in items)
+        output.assess([(bag_stamp, msg, item) for (_, bag_stamp, msg), item in zip(chunk, items, strict=True)
+                       if item is not None])
+    return skipped
 
 
 def _batched(items: Iterable[Any], size: int, weight: Callable[[Any], int]) -> Iterator[list[Any]]:

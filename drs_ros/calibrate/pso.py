@@ -73,6 +73,39 @@ def has_converged(trace: list[float], window: int = CONVERGENCE_WINDOW, tol: flo
     return len(trace) > window and trace[-window - 1] - trace[-1] < tol and trace[-1] < infeasible_at
 
 
+@dataclass
+class _Swarm:
+    """The particles' positions, velocities, personal bests and iterations since their last gain (arrays changed
+    in place)."""
+
+    x: np.ndarray
+    v: np.ndarray
+    pbest: np.ndarray
+    pbest_f: np.ndarray
+    since_gain: np.ndarray
+
+
+def _swap_with_standby(swarm: _Swarm, pool_x: np.ndarray, pool_f: np.ndarray, candidates: np.ndarray,
+                       rng: np.random.Generator, vmax: np.ndarray) -> int:
+    """The standby pool: stalled or infeasible particles (``candidates``) give way to better standby particles,
+    worst first; the particle holding the global best is never swapped out. Returns how many were swapped."""
+    candidates[int(np.argmin(swarm.pbest_f))] = False
+    out = np.flatnonzero(candidates)
+    if not out.size:
+        return 0
+    out = out[np.argsort(-swarm.pbest_f[out], kind="stable")][: pool_f.shape[0]]     # worst first
+    best_pool = np.argsort(pool_f, kind="stable")[: out.size]
+    better = pool_f[best_pool] < swarm.pbest_f[out]
+    out, best_pool = out[better], best_pool[better]
+    swarm.since_gain[np.flatnonzero(candidates)] = 0
+    old_x, old_f = swarm.pbest[out].copy(), swarm.pbest_f[out].copy()
+    swarm.x[out] = pool_x[best_pool]
+    swarm.pbest[out], swarm.pbest_f[out] = pool_x[best_pool], pool_f[best_pool]
+    swarm.v[out] = rng.uniform(-1.0, 1.0, (out.size, swarm.x.shape[1])) * vmax
+    pool_x[best_pool], pool_f[best_pool] = old_x, old_f
+    return int(out.size)
+
+
 def pso(f: Objective, lower: np.ndarray, upper: np.ndarray, n_particles: int = 40, iterations: int = 150,
         seed: int = 0, stall: int = 10, n_standby: int | None = None, inertia: tuple[float, float] = (0.9, 0.4),
         c1: float = 2.0, c2: float = 2.0, window: int = CONVERGENCE_WINDOW, tol: float = CONVERGENCE_TOL,
@@ -137,24 +170,10 @@ def pso(f: Objective, lower: np.ndarray, upper: np.ndarray, n_particles: int = 4
         pbest[gain], pbest_f[gain] = x[gain], fx[gain]
         since_gain = np.where(gain, 0, since_gain + 1)
 
-        # Standby pool: stalled or infeasible particles give way to better standby particles.
-        # The particle holding the global best is never swapped out.
-        g = int(np.argmin(pbest_f))
         candidates = (since_gain >= stall) | (fx >= infeasible_at)
-        candidates[g] = False
-        out = np.flatnonzero(candidates)
-        if out.size and n_standby:
-            out = out[np.argsort(-pbest_f[out], kind="stable")][: n_standby]     # worst first
-            best_pool = np.argsort(pool_f, kind="stable")[: out.size]
-            better = pool_f[best_pool] < pbest_f[out]
-            out, best_pool = out[better], best_pool[better]
-            since_gain[np.flatnonzero(candidates)] = 0
-            old_x, old_f = pbest[out].copy(), pbest_f[out].copy()
-            x[out] = pool_x[best_pool]
-            pbest[out], pbest_f[out] = pool_x[best_pool], pool_f[best_pool]
-            v[out] = rng.uniform(-1.0, 1.0, (out.size, dim)) * vmax
-            pool_x[best_pool], pool_f[best_pool] = old_x, old_f
-            result.swaps += int(out.size)
+        if n_standby:
+            result.swaps += _swap_with_standby(_Swarm(x, v, pbest, pbest_f, since_gain), pool_x, pool_f, candidates,
+                                               rng, vmax)
 
         g = int(np.argmin(pbest_f))
         if pbest_f[g] < gbest_f:

@@ -14,6 +14,7 @@ them too. convert/info/replay need no ROS installation.
 
 from __future__ import annotations
 
+import argparse
 import json
 import shutil
 import sys
@@ -23,7 +24,7 @@ from pathlib import Path
 from drs_ros.bag.errors import BagError
 from drs_ros.bag.layout import ESTIMATED_NOTE
 from drs_ros.bag.replay import BATCH_FRAMES, BATCH_OBJECTS
-from drs_ros.cli.common import add_force, parser, progress, refuse_existing, run
+from drs_ros.cli.common import add_force, dispatch, progress, refuse_existing, run
 from drs_ros.cli.inputs import FORMAT_HELP, add_input_options, add_map_options, load_input, map_source
 from drs_ros.conflicts import ConflictSettings
 from drs_ros.maps import MAX_OFF_MAP_SHARE
@@ -181,11 +182,8 @@ def _clean(args) -> int:
     return 0
 
 
-def main(argv: Sequence[str] | None = None) -> int:
-    """Entry point; returns the exit status."""
-    ap = parser(PROG, __doc__)
-    sub = ap.add_subparsers(dest="command", required=True, metavar="COMMAND")
-
+def _add_convert(sub: argparse._SubParsersAction[argparse.ArgumentParser], ap: argparse.ArgumentParser) -> None:
+    """The ``convert`` subcommand."""
     p = sub.add_parser("convert", help="dataset -> bag", description="Convert a trajectory dataset into a "
                        "rosbag2 MCAP bag (/drs/objects, /clock, road.yaml). Written under a temporary name and "
                        "renamed when complete; an existing BAGDIR is never overwritten.",
@@ -204,6 +202,9 @@ def main(argv: Sequence[str] | None = None) -> int:
     add_force(p)
     p.set_defaults(func=_convert)
 
+
+def _add_info(sub: argparse._SubParsersAction[argparse.ArgumentParser], ap: argparse.ArgumentParser) -> None:
+    """The ``info`` subcommand."""
     p = sub.add_parser("info", help="what a bag holds", description="Topics, types, message counts and duration "
                        "(counted from the messages, with a warning where metadata.yaml disagrees), the nominal "
                        "frame rate (median interval) and the gaps, objects per frame, and tracks seen in one "
@@ -212,6 +213,9 @@ def main(argv: Sequence[str] | None = None) -> int:
     p.add_argument("--json", action="store_true", help="print JSON")
     p.set_defaults(func=_info)
 
+
+def _add_replay(sub: argparse._SubParsersAction[argparse.ArgumentParser], ap: argparse.ArgumentParser) -> None:
+    """The ``replay`` subcommand."""
     p = sub.add_parser("replay", help="offline assessment of a bag", description="Run the DRS assessment over "
                        "every /drs/objects frame of a bag without DDS. OUTDIR is a bag with /drs/risk (and "
                        "/drs/markers with --markers) plus risk.parquet, risk.csv, conflicts.csv (conflict events, "
@@ -224,7 +228,8 @@ def main(argv: Sequence[str] | None = None) -> int:
                         "replay per bag and replays.csv, resumed when it holds an earlier run)")
     p.add_argument("--params", type=Path, default=None,
                    help="DRS parameter YAML (default: the project's default set, docs/results.md)")
-    p.add_argument("--road", type=Path, default=None, help="road YAML (default: the bag's road.yaml)")
+    p.add_argument("--road", type=Path, default=None, help="road YAML (default: the lane map's marked lines where "
+                   "a map is in use, else the bag's road.yaml)")
     add_map_options(p, "default: the map kept with the bag, if any; lanes in risk.csv, conflicts on the map")
     p.add_argument("--no-map", action="store_true", help="ignore the map kept with the bag")
     p.add_argument("--markers", action="store_true", help="also write /drs/markers")
@@ -263,6 +268,9 @@ def main(argv: Sequence[str] | None = None) -> int:
     add_force(p, "several bags: starts the batch folder afresh")
     p.set_defaults(func=_replay)
 
+
+def _add_play(sub: argparse._SubParsersAction[argparse.ArgumentParser], ap: argparse.ArgumentParser) -> None:
+    """The ``play`` subcommand."""
     p = sub.add_parser("play", help="publish a bag (rclpy)", description="Publish the recorded messages as "
                        "pre-serialized bytes with the recorded timing. Stops at the end (or loops) or on Ctrl-C.")
     p.add_argument("bag", type=Path, help="bag directory")
@@ -288,6 +296,9 @@ def main(argv: Sequence[str] | None = None) -> int:
                    help="play only S seconds of bag time")
     p.set_defaults(func=_play)
 
+
+def _add_record(sub: argparse._SubParsersAction[argparse.ArgumentParser], ap: argparse.ArgumentParser) -> None:
+    """The ``record`` subcommand."""
     p = sub.add_parser("record", help="record topics (rclpy)", description="Record topics into a bag until "
                        "Ctrl-C/SIGTERM, --duration, --max-messages or --idle-timeout. The bag is written under "
                        "its final name and flushed to disk twice a second; it is complete when recording ends. "
@@ -308,6 +319,9 @@ def main(argv: Sequence[str] | None = None) -> int:
     add_force(p, "the old bag is removed when recording starts")
     p.set_defaults(func=_record)
 
+
+def _add_recover(sub: argparse._SubParsersAction[argparse.ArgumentParser], ap: argparse.ArgumentParser) -> None:
+    """The ``recover`` subcommand."""
     p = sub.add_parser("recover", help="rebuild a killed recording", description="Rebuild a bag whose "
                        "recording was killed, or whose MCAP file was cut short, from the complete chunks of its "
                        "MCAP file: writes a complete MCAP file and metadata.yaml in place and reports what was "
@@ -317,6 +331,9 @@ def main(argv: Sequence[str] | None = None) -> int:
                    help="rebuild a bag that opens too (one whose metadata.yaml disagrees with its data)")
     p.set_defaults(func=_recover)
 
+
+def _add_clean(sub: argparse._SubParsersAction[argparse.ArgumentParser], ap: argparse.ArgumentParser) -> None:
+    """The ``clean`` subcommand."""
     p = sub.add_parser("clean", help="remove leftovers of killed runs", description="Remove the hidden "
                        ".NAME.PID.XXXXXXXX.partial folders that convert, replay, recover and the other commands "
                        "write into and that a killed run (SIGKILL, OOM) could not remove, when their process "
@@ -326,8 +343,11 @@ def main(argv: Sequence[str] | None = None) -> int:
     p.add_argument("--dry-run", action="store_true", help="only list what would be removed")
     p.set_defaults(func=_clean)
 
-    args = ap.parse_args(argv)
-    return args.func(args)
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Entry point; returns the exit status."""
+    return dispatch(PROG, __doc__ or "", (_add_convert, _add_info, _add_replay, _add_play, _add_record, _add_recover,
+                                          _add_clean), argv)
 
 
 def cli() -> None:

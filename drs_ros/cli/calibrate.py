@@ -60,7 +60,7 @@ from drs_ros.calibrate import (
 from drs_ros.calibrate.fit import SPLIT_SEED, TRAIN_FRACTION, save_fit
 from drs_ros.calibrate.select import AGREE_TOLERANCE, select_fits
 from drs_ros.calibrate.validate import MIN_STEPS, require_usable
-from drs_ros.cli.common import add_force, parser, progress, refuse_existing, run
+from drs_ros.cli.common import add_force, dispatch, progress, refuse_existing, run
 from drs_ros.data import Recording, write_table
 from drs_ros.data.readers import load_pairs
 from drs_ros.files import atomic_path
@@ -578,10 +578,8 @@ def _pairs_options(p) -> None:
     _pair_validation_options(p)
 
 
-def main(argv: Sequence[str] | None = None) -> int:
-    """Entry point; returns the exit status."""
-    ap = parser(PROG, __doc__)
-    sub = ap.add_subparsers(dest="command", required=True, metavar="COMMAND")
+def _add_fit(sub: argparse._SubParsersAction[argparse.ArgumentParser], ap: argparse.ArgumentParser) -> None:
+    """The ``fit`` subcommand."""
     p = sub.add_parser("fit", help="fit one model", description="Fit one model on a seeded training split. The "
                        "objective is the mean over training pairs of the follower-position RMSE (paper Eq. 18) "
                        "over collision-free parameter sets only: a set that collides on a training pair or in "
@@ -614,6 +612,9 @@ def main(argv: Sequence[str] | None = None) -> int:
     _dask_options(p, "--per-pair / --seeds")
     p.set_defaults(func=_fit)
 
+
+def _add_evaluate(sub: argparse._SubParsersAction[argparse.ArgumentParser], ap: argparse.ArgumentParser) -> None:
+    """The ``evaluate`` subcommand."""
     p = sub.add_parser("evaluate", help="RMSE tables and boxplot", description="Per-pair RMSE of position, "
                        "spacing and speed for each parameter file on its held-out (test) and training pairs. "
                        "Writes DIR/per_pair.csv, DIR/summary.csv, DIR/excluded.csv and DIR/rmse_boxplot.png. "
@@ -629,6 +630,9 @@ def main(argv: Sequence[str] | None = None) -> int:
     add_force(p, "not with --per-set: a batch resumes")
     p.set_defaults(func=_evaluate)
 
+
+def _add_select(sub: argparse._SubParsersAction[argparse.ArgumentParser], ap: argparse.ArgumentParser) -> None:
+    """The ``select`` subcommand."""
     p = sub.add_parser("select", help="choose the reported fit per model", description="Group fitted "
                        "parameter files by model and keep, per model, the converged run with the lowest training "
                        "objective (held-out pairs play no part); runs within --agree-tol of it agree. Writes "
@@ -641,6 +645,9 @@ def main(argv: Sequence[str] | None = None) -> int:
     add_force(p)
     p.set_defaults(func=_select)
 
+
+def _add_figures(sub: argparse._SubParsersAction[argparse.ArgumentParser], ap: argparse.ArgumentParser) -> None:
+    """The ``figures`` subcommand."""
     p = sub.add_parser("figures", help="the paper's figures", description="Risk-reflection maps, speed-surrogate "
                        "maps and cuts, trajectory-estimation and four-panel case plots, response-time table.")
     _pairs_options(p)
@@ -650,6 +657,9 @@ def main(argv: Sequence[str] | None = None) -> int:
     add_force(p)
     p.set_defaults(func=_figures)
 
+
+def _add_field_figure(sub: argparse._SubParsersAction[argparse.ArgumentParser], ap: argparse.ArgumentParser) -> None:
+    """The ``field-figure`` subcommand."""
     p = sub.add_parser("field-figure", help="the field and the advice around a car in three-lane traffic",
                        formatter_class=argparse.RawDescriptionHelpFormatter,
                        description=field_figure.__doc__ or "")
@@ -659,6 +669,9 @@ def main(argv: Sequence[str] | None = None) -> int:
     add_force(p)
     p.set_defaults(func=_field_figure)
 
+
+def _add_properties(sub: argparse._SubParsersAction[argparse.ArgumentParser], ap: argparse.ArgumentParser) -> None:
+    """The ``properties`` subcommand."""
     p = sub.add_parser("properties", help="safety properties of parameter files",
                        description="Runs the safety scenarios of drs_ros.model.safety (a leader braking to a stop "
                        "at 0.5-8 m/s^2 from 5-40 m/s, the follower starting at its equilibrium gap and 50 m "
@@ -668,6 +681,9 @@ def main(argv: Sequence[str] | None = None) -> int:
     p.add_argument("--params", nargs="+", required=True, type=Path, help="parameter YAMLs")
     p.set_defaults(func=_properties)
 
+
+def _add_warnings(sub: argparse._SubParsersAction[argparse.ArgumentParser], ap: argparse.ArgumentParser) -> None:
+    """The ``warnings`` subcommand."""
     p = sub.add_parser("warnings", help="warning validation", formatter_class=argparse.RawDescriptionHelpFormatter,
                        description=(warning_validation.__doc__ or "").split("\n\n", 1)[1]
                        + "\nWrites DIR/auc.csv, DIR/alarms.csv, DIR/summary.yaml and DIR/roc_<event>.png.")
@@ -686,6 +702,9 @@ def main(argv: Sequence[str] | None = None) -> int:
     add_force(p)
     p.set_defaults(func=_warnings)
 
+
+def _add_multilane(sub: argparse._SubParsersAction[argparse.ArgumentParser], ap: argparse.ArgumentParser) -> None:
+    """The ``multilane`` subcommand."""
     p = sub.add_parser("multilane", help="multi-lane and crossing checks of DRS parameter files",
                        formatter_class=argparse.RawDescriptionHelpFormatter,
                        description=(multilane.__doc__ or "") + "\nPrints a Markdown table; --out also writes it as "
@@ -701,6 +720,9 @@ def main(argv: Sequence[str] | None = None) -> int:
     add_force(p)
     p.set_defaults(func=_multilane)
 
+
+def _add_levels(sub: argparse._SubParsersAction[argparse.ArgumentParser], ap: argparse.ArgumentParser) -> None:
+    """The ``levels`` subcommand."""
     p = sub.add_parser("levels", help="choose level thresholds from data",
                        description="Chooses caution/warning/critical thresholds of the DRS advice on car-following "
                        "pairs: per level, the threshold closest to 0 whose alarms reach the level's target: a "
@@ -728,6 +750,9 @@ def main(argv: Sequence[str] | None = None) -> int:
     add_force(p)
     p.set_defaults(func=_levels)
 
+
+def _add_scene(sub: argparse._SubParsersAction[argparse.ArgumentParser], ap: argparse.ArgumentParser) -> None:
+    """The ``scene`` subcommand."""
     p = sub.add_parser("scene", help="scene calibration on multi-lane recordings",
                        formatter_class=argparse.RawDescriptionHelpFormatter,
                        description=scene.__doc__ or "")
@@ -758,8 +783,12 @@ def main(argv: Sequence[str] | None = None) -> int:
     add_force(p, "not with --seeds: a batch resumes")
     p.set_defaults(func=_scene)
 
-    args = ap.parse_args(argv)
-    return args.func(args)
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Entry point; returns the exit status."""
+    return dispatch(PROG, __doc__ or "", (_add_fit, _add_evaluate, _add_select, _add_figures, _add_field_figure,
+                                          _add_properties, _add_warnings, _add_multilane, _add_levels, _add_scene),
+                    argv)
 
 
 def cli() -> None:

@@ -77,6 +77,20 @@ def parser(prog: str, description: str, epilog: str | None = None) -> argparse.A
                                    formatter_class=argparse.RawDescriptionHelpFormatter)
 
 
+Builder = Callable[[Any, argparse.ArgumentParser], None]
+
+
+def dispatch(prog: str, description: str, builders: Sequence[Builder], argv: Sequence[str] | None) -> int:
+    """A command of subcommands: each builder adds one (``builder(subparsers, parser)``; it sets ``func``), and the
+    one the arguments name runs. Returns its exit status."""
+    ap = parser(prog, description)
+    sub = ap.add_subparsers(dest="command", required=True, metavar="COMMAND")
+    for build in builders:
+        build(sub, ap)
+    args = ap.parse_args(argv)
+    return int(args.func(args))
+
+
 def progress(iterable: Iterable[Any], total: int | None = None, desc: str = "", unit: str = "it") -> Any:
     """A tqdm progress bar on stderr, shown only on a terminal."""
     from tqdm import tqdm

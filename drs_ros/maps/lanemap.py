@@ -16,6 +16,7 @@ import numpy as np
 from drs_ros.defaults import CAR_WIDTH_M
 from drs_ros.maps import geometry
 from drs_ros.maps.errors import MapError
+from drs_ros.model.road import Road, RoadLine
 
 # Line types of lane bounds, as codes: "virtual" is no marking (inside junctions, a map's open sides); "edge"
 # is a kerb, barrier, wall or road border.
@@ -161,6 +162,12 @@ class LaneMap:
         """The bounds that are marked (not virtual), each once, as (kind, points): the restriction lines of the
         field (Eq. 9-11), ``kind`` one of edge, solid, dashed."""
         return tuple((kind, pts) for kind, pts in self.bounds if kind != "virtual")
+
+    def road(self, frame_id: str = "map") -> Road:
+        """The map's marked bounds as the road of the restriction field: where a map is in use and no road is
+        given, its line types are the restriction lines (an ``edge`` at a kerb, ``solid`` and ``dashed``
+        markings; a bound inside a junction is virtual and none)."""
+        return Road(tuple(RoadLine(kind, pts) for kind, pts in self.restriction_lines()), frame_id)
 
     def summary(self) -> str:
         """One line: what the map holds."""
