@@ -136,10 +136,12 @@ def _intersection_bag(tmp_path, seconds: float = 30.0):
 def test_with_a_map_the_lanes_and_conflicts_equal_the_offline_replay(tmp_path):
     lane_map = ROOT / "scenarios" / "intersection" / "net.net.xml"
     bag = _intersection_bag(tmp_path)
-    # Neither names a parameter file: both take the default with a map, the lane-map field.
+    # Neither names a parameter file or a road: both take the default with a map, the lane-map field, and the
+    # map's marked lines as the road.
     replay_bag(bag, tmp_path / "offline", None, lane_map=load_map(lane_map))
     offline, _ = risk_outputs(tmp_path / "offline")
-    a = RiskAssessment(_values(map_file=str(lane_map), road_file=str(bag / "road.yaml")), rosbags_types(), now_ns=0)
+    a = RiskAssessment(_values(map_file=str(lane_map)), rosbags_types(), now_ns=0)
+    assert a.settings.road is not None and len(a.settings.road.lines) == 12
     assert a.map_markers(0) is not None and "map" in a.describe("objects")
     closed, last_open = [], []
     with read_bag(bag) as reader:

@@ -173,4 +173,5 @@ def test_replay_rows_join_back_to_the_source_through_the_recorded_time_offset(tm
         order = np.argsort(frame.id)
         np.testing.assert_array_equal(rows.id, frame.id[order])
         np.testing.assert_allclose(rows[["x", "y"]].to_numpy(), np.c_[frame.x, frame.y][order], atol=1e-9)
-        np.testing.assert_allclose(rows.v, frame.v[order], rtol=1e-6)   # /drs/objects carries float32 speeds
+        # /drs/objects carries float32 speeds, and risk.csv writes them to the mm/s (drs_ros/precision.py).
+        np.testing.assert_allclose(rows.v, frame.v[order], atol=5e-4 + 1e-5)

@@ -48,13 +48,16 @@ def test_assess_small_scene_matches_library(tmp_path):
     pfile = default_drs_parameters()
     first = assess(recording.frames[0], pfile)
     rows = table[table.t == 0.0]
-    np.testing.assert_allclose(rows.accel, first.accel, rtol=1e-12)
-    np.testing.assert_allclose(rows.field, first.field, rtol=1e-12)
+    # The table writes accelerations and durations to a thousandth, field strengths to six significant digits
+    # (drs_ros/precision.py).
+    np.testing.assert_allclose(rows.accel, first.accel, atol=5e-4 + 1e-12)
+    np.testing.assert_allclose(rows.field, first.field, rtol=5e-6)
     # Vehicle 1 follows vehicle 2 in lane 1: bumper gap 30 - 2.25 - 2.4, closing at 2 m/s.
     row = rows[rows.id == 1].iloc[0]
-    assert row.leader_id == 2 and row.gap == pytest.approx(25.35) and row.ttc == pytest.approx(25.35 / 2)
+    assert row.leader_id == 2 and row.gap == pytest.approx(25.35) and row.ttc == pytest.approx(25.35 / 2, abs=5e-4)
     # THW = gap / v_F; DRAC = closing^2 / (2 gap) (hand-derived).
-    assert row.thw == pytest.approx(25.35 / 20.0) and row.drac == pytest.approx(2.0 ** 2 / (2 * 25.35))
+    assert row.thw == pytest.approx(25.35 / 20.0, abs=5e-4) and row.drac == pytest.approx(2.0 ** 2 / (2 * 25.35),
+                                                                                         abs=5e-4)
     assert (row.x, row.y) == (0.0, 0.0)
     assert math.isinf(rows[rows.id == 2].iloc[0].gap)
 
@@ -71,7 +74,7 @@ def test_assess_with_road_and_refusal_to_overwrite(tmp_path):
     recording = read_scene(scene)
     risk = assess(recording.frames[50], default_drs_parameters(), load_road(road))
     rows = table[np.isclose(table.t, recording.times[50])]
-    np.testing.assert_allclose(rows.field_restriction, risk.field_restriction, rtol=1e-12)
+    np.testing.assert_allclose(rows.field_restriction, risk.field_restriction, rtol=5e-6)   # six digits
 
 
 def _broken(tmp_path: Path, source: Path, transform) -> Path:

@@ -13,7 +13,9 @@ import pytest
 
 from drs_ros.bag import read_bag, read_bag_recording, replay_bag
 from drs_ros.bag.layout import OBJECTS_TOPIC
+from drs_ros.conflicts import conflict_table
 from drs_ros.model import assess, load_parameters
+from drs_ros.precision import tidy_table
 from msg_adapters import (
     array_to_cloud,
     frame_to_markers,
@@ -259,7 +261,8 @@ def test_live_conflicts_equal_the_offline_conflict_log(tmp_path):
         ev = message_to_conflict(c)
         ev.end_reason = "end_of_input"        # what the offline replay says of an event open at the end
         live.append(ev)
-    live_rows = pd.DataFrame([ev.to_row() for ev in live]).sort_values(["t_begin", "ego_id", "foe_id"])
+    # conflicts.csv writes each value at its precision (drs_ros/precision.py): the live events too, to compare.
+    live_rows = pd.DataFrame(tidy_table(conflict_table(live))).sort_values(["t_begin", "ego_id", "foe_id"])
     offline = offline.sort_values(["t_begin", "ego_id", "foe_id"]).reset_index(drop=True)
     live_rows = live_rows.reset_index(drop=True)
     assert list(live_rows.columns) == list(offline.columns)

@@ -64,7 +64,8 @@ def replay_many(bags: Sequence[Path], out: Path, params: Path | None = None, roa
         **{key: np.array([r[key] for r in rows]) for key in ("frames", "frames_skipped", "vehicles", "rows",
                                                               "withheld_estimating")},
         **{f"level_{name}": np.array([r["levels"].get(name, 0) for r in rows]) for name in LEVEL_NAMES},
-        "min_ttc_s": np.array([np.nan if r["min_ttc_s"] is None else r["min_ttc_s"] for r in rows]),
+        **{key: np.array([np.nan if r[key] is None else r[key] for r in rows])
+           for key in ("min_leader_ttc_s", "min_conflict_ttc_s")},
         "conflicts": np.array([r["conflicts"]["events"] for r in rows]),
     }
     replace_table(columns, out / TABLE_NAME)

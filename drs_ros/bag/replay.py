@@ -37,6 +37,7 @@ from drs_ros.maps.relations import road_relations
 from drs_ros.model import ParameterFile, RiskFrame, Road, assess_frames, load_parameters
 from drs_ros.model.risk import LEVEL_NAMES
 from drs_ros.paths import default_parameters_for, shipped
+from drs_ros.precision import tidy_table, tidy_value
 from msg_adapters import lane_map_to_markers, objects_to_frame, risk_to_array, risk_to_markers, rosbags_types
 from msg_adapters.cdr import encode_pointcloud2
 from msg_adapters.pipeline import (
@@ -85,7 +86,8 @@ class ReplaySummary:
     vehicles: int = 0
     rows: int = 0
     level_counts: dict[str, int] = field(default_factory=dict)
-    min_ttc_s: float = float("inf")
+    min_leader_ttc_s: float = float("inf")       # the least TTC to a leader in any risk row
+    min_conflict_ttc_s: float = float("inf")     # the least TTC of the conflict events (any pair, any type)
     rejected: dict[str, int] = field(default_factory=dict)
     withheld: int = 0           # vehicle rows not written: advice resting on estimator warm-up transients
     conflicts: dict[str, int] = field(default_factory=dict)   # events by type, and those dropped (max_open)
@@ -108,7 +110,8 @@ class ReplaySummary:
         return {
             "bag": self.bag, "frames": self.frames, "frames_skipped": self.frames_skipped,
             "vehicles": self.vehicles, "rows": self.rows, "levels": self.level_counts,
-            "min_ttc_s": None if not np.isfinite(self.min_ttc_s) else round(float(self.min_ttc_s), 3),
+            "min_leader_ttc_s": _finite_or_none(self.min_leader_ttc_s),
+            "min_conflict_ttc_s": _finite_or_none(self.min_conflict_ttc_s),
             "rejected": self.rejected, "withheld_estimating": self.withheld, "conflicts": self.conflicts,
             **({"denm": self.denm} if self.denm else {}),
             **({"map": self.map, "off_map": self.off_map} if self.map is not None else {}),
@@ -116,6 +119,11 @@ class ReplaySummary:
             "wall_s": round(self.wall_s, 3), "frames_per_s": round(self.frames_per_s, 1),
             "x_realtime": round(self.x_realtime, 1),
         }
+
+
+def _finite_or_none(value: float) -> float | None:
+    """A TTC as written in the summary: at its precision, or ``None`` where there was none (+inf)."""
+    return tidy_value(float(value), "duration") if np.isfinite(value) else None
 
 
 def _objects_format(bag: BagReader) -> str:
@@ -344,13 +352,13 @@ class _Output:
             table["lane"] = ids[np.where(lanes >= 0, lanes, len(self.lane_map.ids))]
             summary.map, summary.off_map = self.lane_map.source, int(np.count_nonzero(lanes < 0))
         write_table(table, path / TABLE_NAME)
-        write_table(table, path / CSV_NAME)
+        write_table(tidy_table(table), path / CSV_NAME)
         summary.frames = len(self.risks)
         summary.rows = int(table["id"].shape[0])
         summary.vehicles = int(np.unique(np.concatenate(self.ids)).shape[0])
         counts = np.bincount(table["level"].astype(np.int64), minlength=4)
         summary.level_counts = {name: int(c) for name, c in zip(LEVEL_NAMES, counts)}
-        summary.min_ttc_s = float(np.min(table["ttc"])) if summary.rows else float("inf")
+        summary.min_leader_ttc_s = float(np.min(table["ttc"])) if summary.rows else float("inf")
         if self.tracker is not None:
             self._finish_conflicts(path)
         (path / SUMMARY_NAME).write_text(yaml.safe_dump(summary.to_mapping(), sort_keys=False))
@@ -367,9 +375,10 @@ class _Output:
             write_denm_log(self.denms, path / DENM_LOG_NAME)
             summary.denm = dict(self.denm.sent)
         conflicts = conflict_table(self.events)
-        write_table(conflicts, path / CONFLICTS_NAME)
+        write_table(tidy_table(conflicts), path / CONFLICTS_NAME)
         if self.ssam:
-            write_table(ssam_table(conflicts, Path(summary.bag).name), path / SSAM_NAME)
+            write_table(tidy_table(ssam_table(conflicts, Path(summary.bag).name)), path / SSAM_NAME)
+        summary.min_conflict_ttc_s = float(np.min(conflicts["min_ttc"], initial=np.inf))
         kinds = Counter(str(k) for k in conflicts["type"])
         summary.conflicts = {"events": len(self.events), **{k: kinds.get(k, 0) for k in KINDS},
                              "dropped": self.tracker.dropped}

@@ -13,6 +13,7 @@ from drs_ros.data import RISK_COLUMNS, SCENE_COLUMNS, read_scene, risk_table, wr
 from drs_ros.files import atomic_path
 from drs_ros.model import assess, load_parameters, load_road
 from drs_ros.paths import DEFAULT_DRS_PARAMETERS, shipped
+from drs_ros.precision import tidy_table
 
 PROG = "drs_assess"
 
@@ -47,10 +48,10 @@ OUT columns: {",".join(RISK_COLUMNS)}
              progress(recording, total=len(recording), desc="assessing", unit="frame")]
     table = risk_table(recording.times, risks, [frame.v for frame in recording.frames])
     if args.out is None:
-        write_table(table, sys.stdout)
+        write_table(tidy_table(table), sys.stdout)
     else:
         with atomic_path(args.out, overwrite=args.force) as tmp:
-            write_table(table, tmp)
+            write_table(table if args.out.suffix == ".parquet" else tidy_table(table), tmp)
         levels = np.bincount(table["level"].astype(np.int64), minlength=4)
         print(f"{PROG}: {len(recording)} frames, {table['id'].shape[0]} vehicle rows -> {args.out}; "
               f"levels none/caution/warning/critical = {'/'.join(str(c) for c in levels)}", file=sys.stderr)

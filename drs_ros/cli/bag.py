@@ -102,7 +102,8 @@ def _replay(args) -> int:
                          with_conflicts=not args.no_conflicts, denm=_denm_service(args), overwrite=args.force)
     m = summary.to_mapping()
     print(f"{PROG}: {m['frames']} frames ({m['frames_skipped']} skipped), {m['vehicles']} vehicles, "
-          f"{m['rows']} rows -> {args.out}\nlevels: {m['levels']}\nmin TTC: {m['min_ttc_s']} s\n"
+          f"{m['rows']} rows -> {args.out}\nlevels: {m['levels']}\nleast TTC: {m['min_leader_ttc_s']} s to a leader, "
+          f"{m['min_conflict_ttc_s']} s in a conflict\n"
           f"conflicts: {m['conflicts']}\n" + (f"DENMs: {m['denm']}\n" if "denm" in m else "") +
           (f"map: {m['map']}; {m['off_map']} of {m['rows']} vehicle-frames off the map\n" if "map" in m else "") +
           f"speed: {m['frames_per_s']} frames/s ({m['x_realtime']}x real time)")

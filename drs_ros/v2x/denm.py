@@ -27,6 +27,7 @@ from dataclasses import dataclass
 from typing import Any
 
 from drs_ros.conflicts import Conflict
+from drs_ros.precision import tidy_value
 from drs_ros.v2x import codec, units
 from drs_ros.v2x.errors import V2XError
 from drs_ros.v2x.site import SiteFrame
@@ -80,8 +81,8 @@ class Denm:
 
     def to_row(self) -> dict[str, Any]:
         """One line of ``denm.jsonl``."""
-        return {"t": self.t, "action": self.action, "sequence": self.sequence, "ego_id": self.ego_id,
-                "foe_id": self.foe_id, "uper": self.uper.hex()}
+        return {"t": tidy_value(self.t, "time"), "action": self.action, "sequence": self.sequence,
+                "ego_id": self.ego_id, "foe_id": self.foe_id, "uper": self.uper.hex()}
 
 
 @dataclass
