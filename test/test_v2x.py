@@ -497,6 +497,7 @@ $PY -m drs_ros.ros.v2x_bridge --ros-args -p origin_lat:=48 -p origin_lon:={SITE.
   > {tmp_path}/bridge.log 2>&1 &
 BRIDGE=$!
 $PY -m test.ros_client '{_set_each(node_values)}' > {tmp_path}/node.jsonl
+$PY -m test.ros_client '{_set_each({"rate_Hz": 5.0})}' > {tmp_path}/typo.jsonl
 DRS_CLIENT_NODE=/drs/v2x_bridge $PY -m test.ros_client '{_set_each(BRIDGE_LIVE)}' > {tmp_path}/bridge.jsonl
 DRS_CLIENT_NODE=/drs/v2x_bridge $PY -m test.ros_client '{_set_each(BRIDGE_BAD)}' > {tmp_path}/bad.jsonl
 kill -INT $BRIDGE; wait $BRIDGE
@@ -515,3 +516,7 @@ kill -INT $NODE; wait $NODE
     _check_each(lines["bad"], BRIDGE_BAD, set(BRIDGE_BAD))
     reasons = [json.loads(line)["results"][0]["reason"] for line in lines["bad"][:-1]]
     assert "far" in reasons[0] and "nowhere" in reasons[1], reasons
+    # A name the node does not have is refused by name (rclpy's own refusal says "undeclared parameter(s): []").
+    typo = (tmp_path / "typo.jsonl").read_text().splitlines()
+    _check_each(typo, {"rate_Hz": 5.0}, {"rate_Hz"})
+    assert "unknown parameter(s) rate_Hz; risk_node has input_format" in json.loads(typo[0])["results"][0]["reason"]

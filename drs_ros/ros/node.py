@@ -271,7 +271,8 @@ class RiskNode(Node):
 
     def __init__(self, **kwargs: Any) -> None:
         kwargs.setdefault("namespace", NAMESPACE)
-        super().__init__(NODE_NAME, automatically_declare_parameters_from_overrides=True, **kwargs)
+        super().__init__(NODE_NAME, automatically_declare_parameters_from_overrides=True,
+                         allow_undeclared_parameters=True, **kwargs)
         self.wiring = _Wiring(self, self.create_publisher, self.destroy_publisher)
         self.wiring.start()
         self.wiring.activate()
@@ -284,7 +285,8 @@ class RiskLifecycleNode(LifecycleNode):
 
     def __init__(self, **kwargs: Any) -> None:
         kwargs.setdefault("namespace", NAMESPACE)
-        super().__init__(NODE_NAME, automatically_declare_parameters_from_overrides=True, **kwargs)
+        super().__init__(NODE_NAME, automatically_declare_parameters_from_overrides=True,
+                         allow_undeclared_parameters=True, **kwargs)
         self.wiring = _Wiring(self, self.create_lifecycle_publisher, self.destroy_lifecycle_publisher)
 
     def on_configure(self, state: LifecycleState) -> TransitionCallbackReturn:

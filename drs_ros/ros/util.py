@@ -162,10 +162,18 @@ def declare_parameters(node: Any, table: ParameterTable, refuse: Callable[[dict[
 def watch_parameters(node: Any, table: ParameterTable, apply: Callable[[dict[str, Any]], None]) -> None:
     """Live changes of ``table``'s parameters (``ros2 param set``): ``apply`` takes them all or raises, and then
     they are refused with its reason. rclpy has already refused the read-only ones and values outside their
-    ranges; other parameters (``use_sim_time``) pass untouched."""
+    ranges; a name the node does not have is refused by name (the node is made with
+    ``allow_undeclared_parameters``); rclpy's own parameters (``use_sim_time``) pass untouched."""
     from rcl_interfaces.msg import SetParametersResult
 
     def on_set(params: list[Any]) -> Any:
+        # The nodes allow undeclared names through rclpy so that this refusal names them (rclpy's own says
+        # "undeclared parameter(s): []").
+        unknown = sorted(p.name for p in params if p.name not in table and not node.has_parameter(p.name))
+        if unknown:
+            reason = f"unknown parameter(s) {', '.join(unknown)}; {node.get_name()} has {', '.join(table)}"
+            node.get_logger().warn(reason)
+            return SetParametersResult(successful=False, reason=reason)
         changes = {p.name: p.value for p in params if p.name in table}
         if not changes:
             return SetParametersResult(successful=True)

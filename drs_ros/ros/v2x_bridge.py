@@ -66,7 +66,8 @@ class V2XBridge(Node):
 
     def __init__(self, **kwargs: Any) -> None:
         kwargs.setdefault("namespace", NAMESPACE)
-        super().__init__(NODE_NAME, automatically_declare_parameters_from_overrides=True, **kwargs)
+        super().__init__(NODE_NAME, automatically_declare_parameters_from_overrides=True,
+                         allow_undeclared_parameters=True, **kwargs)
         codec.require_v2x()
         p = declare_parameters(self, PARAMETERS, lambda given: refuse_unknown_parameters(NODE_NAME, given,
                                                                                          list(PARAMETERS)))
