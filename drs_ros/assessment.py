@@ -55,17 +55,17 @@ CONFLICT_DEFAULTS = ConflictSettings()
 # name: (default, descriptor). Declared up front; all but the read-only ones can change live.
 PARAMETERS: ParameterTable = {
     "input_format": ("cloud", text("what arrives on objects: cloud (PointCloud2, one point per object), markers "
-                                    "(MarkerArray of CUBEs), autoware_tracked (TrackedObjects), autoware_detected "
-                                    "(DetectedObjects) or derived_objects (ObjectArray)", read_only=True)),
+                                   "(MarkerArray of CUBEs), autoware_tracked (TrackedObjects), autoware_detected "
+                                   "(DetectedObjects) or derived_objects (ObjectArray)", read_only=True)),
     "rate_hz": (10.0, number("assessment rate (Hz): the newest frame is assessed once per tick", 0.1, 100.0)),
     "frame_id": ("map", text("the only accepted input frame id; outputs keep the input header")),
     "params_file": ("", text("DRS parameter YAML; empty: the project's default set, with map_file the lane-map "
-                              "default (docs/maps.md)")),
+                             "default (docs/maps.md)")),
     "road_file": ("", text("road YAML with edge/solid/dashed lines; empty: the lane map's marked lines with "
                            "map_file, else no restriction field")),
     "map_file": ("", text("lane map: a Lanelet2 .osm or a SUMO .net.xml (the maps extra; docs/maps.md); each "
-                           "vehicle's lane in risk, the conflicts on the map, the map on map once; empty: none",
-                           read_only=True)),
+                          "vehicle's lane in risk, the conflicts on the map, the map on map once; empty: none",
+                          read_only=True)),
     "map_origin": ("", text("LAT,LON (degrees) a Lanelet2 map is projected about; empty: 0,0", read_only=True)),
     "interaction_range": (FROM_PARAMETER_FILE, number("vehicle-vehicle interaction range (m); unset: the "
                                                       "parameter file's guards.interaction_range", 1.0, 1000.0)),
@@ -75,13 +75,13 @@ PARAMETERS: ParameterTable = {
     "max_objects": (5000, number("messages with more objects are dropped", 1, 100000)),
     "publish_markers": (False, text("also publish risk boxes on markers")),
     "publish_mirror": (False, text("Autoware input: also publish on risk_objects the input objects behind the "
-                                    "risk rows (same message type; objects[k] is the k-th risk row at or above "
-                                    "mirror_min_level)")),
+                                   "risk rows (same message type; objects[k] is the k-th risk row at or above "
+                                   "mirror_min_level)")),
     "mirror_min_level": (0, number("lowest level (0 none .. 3 critical) whose objects risk_objects carries", 0, 3)),
     "min_existence_probability": (0.0, number("Autoware input: objects less likely to exist are dropped (counted)",
                                               0.0, 1.0)),
     "publish_field_map": (False, text("also publish the vehicles' field over a grid on field_map "
-                                       "(nav_msgs/OccupancyGrid: 0-100 on a log scale of the field strength)")),
+                                      "(nav_msgs/OccupancyGrid: 0-100 on a log scale of the field strength)")),
     "field_map_rate_hz": (1.0, number("at most this many field maps per second of message time", 0.01, 1.0)),
     "field_map_resolution": (2.0, number("field map cell side (m)", 0.1, 50.0)),
     "field_map_size": (200.0, number("field map side (m), a square centred on the assessed vehicles", 10.0, 5000.0)),
@@ -95,10 +95,10 @@ PARAMETERS: ParameterTable = {
                                                        "conflict (s)", 0.0, 60.0)),
     "conflict_range": (CONFLICT_DEFAULTS.range_m, number("pairs farther apart are not measured (m)", 1.0, 1000.0)),
     "max_open_conflicts": (CONFLICT_DEFAULTS.max_open, number("open conflicts at most; more are counted in "
-                                                            "/diagnostics (conflicts_dropped)", 1, 1000000)),
+                                                              "/diagnostics (conflicts_dropped)", 1, 1000000)),
     "max_conflict_objects": (1000, number("frames with more objects get no conflict extraction (counted in "
-                                        "/diagnostics: conflict_frames_skipped; its cost grows with the objects)",
-                                        2, 100000)),
+                                          "/diagnostics: conflict_frames_skipped; its cost grows with the objects)",
+                                          2, 100000)),
     "level_caution": (FROM_PARAMETER_FILE, number("advised acceleration (m/s^2) at or below which level is 1; "
                                                   "unset: the parameter file's guards.level_thresholds", -50.0, 0.0)),
     "level_warning": (FROM_PARAMETER_FILE, number("advised acceleration (m/s^2) at or below which level is 2; "
