@@ -29,7 +29,7 @@ published (counted as withheld, see :func:`msg_adapters.pipeline.settled`).
 Bad input never stops the node and never reaches the outputs: it is dropped,
 counted by reason in ``/diagnostics``, and logged (throttled). Parameters that
 can change live do so (``ros2 param set``); the topics and the input format are
-read-only; unknown parameter names are refused at start.
+read-only; unknown parameter names are refused, at start and live, by name.
 """
 
 from __future__ import annotations

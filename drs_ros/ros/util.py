@@ -1,4 +1,6 @@
-"""rclpy helpers shared by ``risk_node``, ``drs_bag play`` and ``drs_bag record`` (imports rclpy lazily)."""
+"""rclpy helpers shared by ``risk_node``, ``v2x_bridge``, ``drs_bag play`` and ``drs_bag record`` (rclpy imported
+when called): the ROS session, QoS, message classes, and the one way both nodes declare their parameters and take
+or refuse a live change."""
 
 from __future__ import annotations
 
