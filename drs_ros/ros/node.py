@@ -100,54 +100,65 @@ def refuse_replaced_and_unknown_parameters(given: dict[str, Any]) -> None:
     refuse_unknown_parameters(NODE_NAME, given, list(PARAMETERS))
 
 
-class _Wiring:
-    """The rclpy side of :class:`drs_ros.assessment.RiskAssessment` for one node: its parameters, the input
-    subscription, the publishers and timers, and the callbacks that hand messages to the assessment and
-    publish what it returns. ``start`` creates them (``create_publisher``: the node's, or a lifecycle node's
-    lifecycle publisher), ``stop`` removes them."""
+class RiskNode(Node):
+    """The DRS risk assessment node (see the module docstring): starts assessing as soon as it is created. The
+    rclpy shell of :class:`drs_ros.assessment.RiskAssessment`: its parameters, the input subscription, the
+    publishers and timers, and the callbacks that hand messages to the assessment and publish what it returns;
+    :class:`RiskLifecycleNode` is the same shell, managed."""
 
-    def __init__(self, node: Node, create_publisher: Callable[..., Any],
-                 destroy_publisher: Callable[[Any], Any]) -> None:
-        self.node = node
-        self.create_publisher, self.destroy_publisher = create_publisher, destroy_publisher
-        self.values = declare_parameters(node, PARAMETERS, refuse_replaced_and_unknown_parameters)
-        self.active = False
+    starts_at_once = True
+
+    def __init__(self, **kwargs: Any) -> None:
+        kwargs.setdefault("namespace", NAMESPACE)
+        super().__init__(NODE_NAME, automatically_declare_parameters_from_overrides=True,
+                         allow_undeclared_parameters=True, **kwargs)
+        self.parameter_values = declare_parameters(self, PARAMETERS, refuse_replaced_and_unknown_parameters)
+        self.taking_input = False
         self.assessment: RiskAssessment | None = None
-        self.subscription: Any = None
-        self.timers: list[Any] = []
-        self.publishers: dict[str, Any] = {}
-        watch_parameters(node, PARAMETERS, self._apply)
+        self.input_subscription: Any = None
+        self.shell_timers: list[Any] = []
+        self.outputs: dict[str, Any] = {}
+        watch_parameters(self, PARAMETERS, self._apply_changes)
+        if self.starts_at_once:
+            self.start_assessment()
+            self.begin_input()
 
-    def _log(self) -> Log:
-        logger = self.node.get_logger()
+    def _create_output(self, msg_type: Any, topic: str, qos: QoSProfile) -> Any:
+        return self.create_publisher(msg_type, topic, qos)
+
+    def _destroy_output(self, publisher: Any) -> None:
+        self.destroy_publisher(publisher)
+
+    def _node_log(self) -> Log:
+        logger = self.get_logger()
         return Log(info=logger.info, warn=lambda m: logger.warn(m, throttle_duration_sec=LOG_THROTTLE_S),
                    error=lambda m: logger.error(m, throttle_duration_sec=LOG_THROTTLE_S))
 
-    def start(self) -> None:
+    def start_assessment(self) -> None:
         """The assessment, the subscription, the publishers and the timers.
 
         Raises: ValueError, ModelError, OSError or AdapterError naming what is wrong.
         """
         conflicts_available = self._conflicts_available()
-        self.assessment = RiskAssessment(self.values, rclpy_types(), self.now_ns(), self._log(),
+        self.assessment = RiskAssessment(self.parameter_values, rclpy_types(), self.now_ns(), self._node_log(),
                                          conflicts_available)                  # validates the parameters first
-        msg_type = rclpy_class(INPUT_MSGTYPES[str(self.values["input_format"])])    # AdapterError: not built
-        self._subscribe(msg_type)
-        self.publishers = {RISK_TOPIC: self.create_publisher(PointCloud2, RISK_TOPIC, OUTPUT_QOS),
-                           DIAGNOSTICS_TOPIC: self.create_publisher(DiagnosticArray, DIAGNOSTICS_TOPIC, OUTPUT_QOS)}
-        self.timers.append(self.node.create_timer(1.0, self._on_diagnostics,
-                                                  clock=Clock(clock_type=ClockType.STEADY_TIME)))
-        self._outputs()
+        msg_type = rclpy_class(INPUT_MSGTYPES[str(self.parameter_values["input_format"])])    # AdapterError: not built
+        self._subscribe_input(msg_type)
+        self.outputs = {RISK_TOPIC: self._create_output(PointCloud2, RISK_TOPIC, OUTPUT_QOS),
+                        DIAGNOSTICS_TOPIC: self._create_output(DiagnosticArray, DIAGNOSTICS_TOPIC, OUTPUT_QOS)}
+        self.shell_timers.append(self.create_timer(1.0, self._on_diagnostics,
+                                                   clock=Clock(clock_type=ClockType.STEADY_TIME)))
+        self._set_outputs()
         if self.assessment.settings.lane_map is not None:
-            self.publishers[MAP_TOPIC] = self.create_publisher(MarkerArray, MAP_TOPIC, MAP_QOS)
-        self.node.get_logger().info(self.assessment.describe(self.subscription.topic_name))
+            self.outputs[MAP_TOPIC] = self._create_output(MarkerArray, MAP_TOPIC, MAP_QOS)
+        self.get_logger().info(self.assessment.describe(self.input_subscription.topic_name))
 
-    def activate(self) -> None:
+    def begin_input(self) -> None:
         """Start taking input and publishing; the lane map goes out now, once (a lifecycle publisher sends
         nothing before its node is active)."""
-        self.active = True
-        if MAP_TOPIC in self.publishers and self.assessment is not None:
-            self.publishers[MAP_TOPIC].publish(self.assessment.map_markers(self.now_ns()))
+        self.taking_input = True
+        if MAP_TOPIC in self.outputs and self.assessment is not None:
+            self.outputs[MAP_TOPIC].publish(self.assessment.map_markers(self.now_ns()))
 
     def _conflicts_available(self) -> bool:
         """Whether drs_msgs is built; where not (a node installed with pip alone), it still assesses and
@@ -156,53 +167,53 @@ class _Wiring:
             rclpy_class(CONFLICT_ARRAY)
             return True
         except AdapterError as exc:
-            if self.values["publish_conflicts"]:
-                self.node.get_logger().warn(f"conflicts not published: {exc}; or set publish_conflicts:=false")
+            if self.parameter_values["publish_conflicts"]:
+                self.get_logger().warn(f"conflicts not published: {exc}; or set publish_conflicts:=false")
             return False
 
-    def _outputs(self) -> None:
+    def _set_outputs(self) -> None:
         """The publishers the settings ask for (created once, kept), and the tick timer at ``rate_hz``."""
         assert self.assessment is not None
         s = self.assessment.settings
         wanted = {MARKERS_TOPIC: (s.publish_markers, MarkerArray),
-                  MIRROR_TOPIC: (s.publish_mirror, self.subscription.msg_type),
+                  MIRROR_TOPIC: (s.publish_mirror, self.input_subscription.msg_type),
                   FIELD_MAP_TOPIC: (s.field_map is not None, None),
                   CONFLICTS_TOPIC: (self.assessment.conflicts is not None, None)}
         for topic, (on, msg_type) in wanted.items():
-            if on and topic not in self.publishers:
+            if on and topic not in self.outputs:
                 msg_type = msg_type or rclpy_class(OCCUPANCY_GRID if topic == FIELD_MAP_TOPIC else CONFLICT_ARRAY)
-                self.publishers[topic] = self.create_publisher(msg_type, topic, OUTPUT_QOS)
+                self.outputs[topic] = self._create_output(msg_type, topic, OUTPUT_QOS)
         period = 1.0 / s.rate_hz
-        if len(self.timers) < 2 or self.timers[1].timer_period_ns != int(period * 1e9):
-            if len(self.timers) == 2:
-                self.node.destroy_timer(self.timers.pop())
-            self.timers.append(self.node.create_timer(period, self._on_tick))
+        if len(self.shell_timers) < 2 or self.shell_timers[1].timer_period_ns != int(period * 1e9):
+            if len(self.shell_timers) == 2:
+                self.destroy_timer(self.shell_timers.pop())
+            self.shell_timers.append(self.create_timer(period, self._on_tick))
 
-    def stop(self) -> None:
-        """Remove what :meth:`start` created, also after a start that failed half way."""
-        self.active = False
-        if self.subscription is not None:
-            self.node.destroy_subscription(self.subscription)
-        for timer in self.timers:
-            self.node.destroy_timer(timer)
-        for pub in self.publishers.values():
-            self.destroy_publisher(pub)
-        self.subscription, self.timers, self.publishers, self.assessment = None, [], {}, None
+    def stop_assessment(self) -> None:
+        """Remove what :meth:`start_assessment` created, also after a start that failed half way."""
+        self.taking_input = False
+        if self.input_subscription is not None:
+            self.destroy_subscription(self.input_subscription)
+        for timer in self.shell_timers:
+            self.destroy_timer(timer)
+        for pub in self.outputs.values():
+            self._destroy_output(pub)
+        self.input_subscription, self.shell_timers, self.outputs, self.assessment = None, [], {}, None
 
-    def _apply(self, changes: dict[str, Any]) -> None:
+    def _apply_changes(self, changes: dict[str, Any]) -> None:
         """A live change of our parameters, all or nothing (:func:`drs_ros.ros.util.watch_parameters`). Before
-        :meth:`start` (an unconfigured lifecycle node) the values are checked and kept for the start.
+        :meth:`start_assessment` (an unconfigured lifecycle node) the values are checked and kept for the start.
 
         Raises: ValueError, ModelError or OSError naming what is wrong.
         """
         if self.assessment is None:
-            Settings.from_parameters({**self.values, **changes})
+            Settings.from_parameters({**self.parameter_values, **changes})
         else:
             self.assessment.change(changes)
-            self._outputs()
-        self.values.update(changes)
+            self._set_outputs()
+        self.parameter_values.update(changes)
 
-    def _subscribe(self, msg_type: Any) -> None:
+    def _subscribe_input(self, msg_type: Any) -> None:
         """The input subscription, counting the messages the middleware reports lost where it can."""
         assert self.assessment is not None
         assessment = self.assessment
@@ -211,112 +222,102 @@ class _Wiring:
             assessment.messages_lost(int(info.total_count_change))
 
         try:
-            self.subscription = self.node.create_subscription(
+            self.input_subscription = self.create_subscription(
                 msg_type, OBJECTS_TOPIC, self._on_objects, qos_profile_sensor_data,
                 event_callbacks=SubscriptionEventCallbacks(message_lost=lost))
         except UnsupportedEventTypeError:
-            self.subscription = self.node.create_subscription(msg_type, OBJECTS_TOPIC, self._on_objects,
-                                                              qos_profile_sensor_data)
+            self.input_subscription = self.create_subscription(msg_type, OBJECTS_TOPIC, self._on_objects,
+                                                               qos_profile_sensor_data)
             assessment.lost_not_reported()
 
     def now_ns(self) -> int:
-        return int(self.node.get_clock().now().nanoseconds)
+        return int(self.get_clock().now().nanoseconds)
 
     def _on_objects(self, msg: Any) -> None:
-        if not self.active or self.assessment is None:
+        if not self.taking_input or self.assessment is None:
             return      # an inactive lifecycle node takes nothing in
         try:
             if self.assessment.take(msg, self.now_ns()):
                 self._publish(self.assessment.assess(self.now_ns()))
         except Exception as exc:  # noqa: BLE001  (nothing the input does may stop the node)
             self.assessment.failed()
-            self.node.get_logger().error(f"input callback failed: {type(exc).__name__}: {exc}",
-                                         throttle_duration_sec=LOG_THROTTLE_S)
+            self.get_logger().error(f"input callback failed: {type(exc).__name__}: {exc}",
+                                    throttle_duration_sec=LOG_THROTTLE_S)
 
     def _on_tick(self) -> None:
-        if not self.active or self.assessment is None:
+        if not self.taking_input or self.assessment is None:
             return
         try:
             if self.assessment.due(self.now_ns()):
                 self._publish(self.assessment.assess(self.now_ns()))
         except Exception as exc:  # noqa: BLE001  (a failure on one frame must not stop the node)
             self.assessment.failed()
-            self.node.get_logger().error(f"assessment failed: {type(exc).__name__}: {exc}",
-                                         throttle_duration_sec=LOG_THROTTLE_S)
+            self.get_logger().error(f"assessment failed: {type(exc).__name__}: {exc}",
+                                    throttle_duration_sec=LOG_THROTTLE_S)
 
     def _publish(self, out: Outputs | None) -> None:
         if out is None:
             return
-        self.publishers[RISK_TOPIC].publish(out.risk)
+        self.outputs[RISK_TOPIC].publish(out.risk)
         for topic, msg in ((MARKERS_TOPIC, out.markers), (MIRROR_TOPIC, out.mirror), (CONFLICTS_TOPIC, out.conflicts),
                            (FIELD_MAP_TOPIC, out.field_map)):
-            if msg is not None and topic in self.publishers:
-                self.publishers[topic].publish(msg)
+            if msg is not None and topic in self.outputs:
+                self.outputs[topic].publish(msg)
 
     def _on_diagnostics(self) -> None:
         assert self.assessment is not None
         level, message, values = self.assessment.diagnostics(self.now_ns())
         # The publishers the input subscription has matched, from its own side (drs_bag play --wait-for-input-of).
-        values["input_publishers"] = str(self.subscription.get_publisher_count())
+        values["input_publishers"] = str(self.input_subscription.get_publisher_count())
         status = DiagnosticStatus(level=bytes([level]), name=f"drs_ros: {NODE_NAME}", message=message,
-                                  hardware_id=self.node.get_fully_qualified_name(),
+                                  hardware_id=self.get_fully_qualified_name(),
                                   values=[KeyValue(key=k, value=v) for k, v in values.items()])
         out = DiagnosticArray(status=[status])
-        out.header.stamp = self.node.get_clock().now().to_msg()
-        self.publishers[DIAGNOSTICS_TOPIC].publish(out)
+        out.header.stamp = self.get_clock().now().to_msg()
+        self.outputs[DIAGNOSTICS_TOPIC].publish(out)
 
 
-class RiskNode(Node):
-    """The DRS risk assessment node (see the module docstring): starts assessing as soon as it is created."""
-
-    def __init__(self, **kwargs: Any) -> None:
-        kwargs.setdefault("namespace", NAMESPACE)
-        super().__init__(NODE_NAME, automatically_declare_parameters_from_overrides=True,
-                         allow_undeclared_parameters=True, **kwargs)
-        self.wiring = _Wiring(self, self.create_publisher, self.destroy_publisher)
-        self.wiring.start()
-        self.wiring.activate()
-
-
-class RiskLifecycleNode(LifecycleNode):
+class RiskLifecycleNode(RiskNode, LifecycleNode):
     """risk_node as a managed node: ``configure`` loads the parameters and the road and creates the topics,
     ``activate`` starts taking input and publishing, ``deactivate`` stops both, ``cleanup`` removes the topics.
     A configure that fails (a bad parameter file, a missing road) leaves the node unconfigured and says why."""
 
-    def __init__(self, **kwargs: Any) -> None:
-        kwargs.setdefault("namespace", NAMESPACE)
-        super().__init__(NODE_NAME, automatically_declare_parameters_from_overrides=True,
-                         allow_undeclared_parameters=True, **kwargs)
-        self.wiring = _Wiring(self, self.create_lifecycle_publisher, self.destroy_lifecycle_publisher)
+    starts_at_once = False
+
+    def _create_output(self, msg_type: Any, topic: str, qos: QoSProfile) -> Any:
+        return self.create_lifecycle_publisher(msg_type, topic, qos)
+
+    def _destroy_output(self, publisher: Any) -> None:
+        self.destroy_lifecycle_publisher(publisher)
 
     def on_configure(self, state: LifecycleState) -> TransitionCallbackReturn:
         try:
-            self.wiring.start()
+            self.start_assessment()
         except Exception as exc:  # noqa: BLE001  (a failed transition, reported; the node stays unconfigured)
             self.get_logger().error(f"configure failed: {rcl_message(exc)}")
-            self.wiring.stop()
+            self.stop_assessment()
             return TransitionCallbackReturn.FAILURE
         return TransitionCallbackReturn.SUCCESS
 
     def on_activate(self, state: LifecycleState) -> TransitionCallbackReturn:
-        if self.wiring.assessment is not None:
-            self.wiring.assessment.resume(self.wiring.now_ns())
+        if self.assessment is not None:
+            self.assessment.resume(self.now_ns())
         result = super().on_activate(state)        # activates the lifecycle publishers
-        self.wiring.activate()
+        self.begin_input()
         return result
 
     def on_deactivate(self, state: LifecycleState) -> TransitionCallbackReturn:
-        self.wiring.active = False
-        if self.wiring.assessment is not None:
-            self.wiring.assessment.drop_pending()
+        self.taking_input = False
+        if self.assessment is not None:
+            self.assessment.drop_pending()
         return super().on_deactivate(state)
 
     def on_cleanup(self, state: LifecycleState) -> TransitionCallbackReturn:
-        self.wiring.stop()
+        self.stop_assessment()
         return TransitionCallbackReturn.SUCCESS
 
     def on_shutdown(self, state: LifecycleState) -> TransitionCallbackReturn:
-        self.wiring.stop()
+        self.stop_assessment()
         return TransitionCallbackReturn.SUCCESS
 
 

@@ -69,19 +69,7 @@ def play(bag_path: str | Path, rate: float = 1.0, loop: bool = False, clock: boo
             pubs = {t: node.create_publisher(message_class(available[t].msgtype), t, qos(depth=depth))
                     for t in wanted}
             clock_pub = node.create_publisher(message_class(CLOCK), CLOCK_TOPIC, qos(depth=depth)) if clock else None
-            inputs_matched = _input_matched(node, wait_for_input_of)
-
-            def matched() -> bool:
-                return (all(p.get_subscription_count() >= subscribers for p in pubs.values())
-                        and all(node.count_publishers(t) >= 1 and node.count_subscribers(t) >= 1
-                                for t in wait_for_topics) and inputs_matched())
-
-            _wait(stop, wait_for_subscribers, matched)
-            if wait_for_subscribers > 0 and not matched():
-                lacking = _unmatched(node, pubs, subscribers, wait_for_topics) or (
-                    f"no input_publishers >= 1 in the /diagnostics of {', '.join(wait_for_input_of)}")
-                print(f"drs_bag play: starting unmatched after {wait_for_subscribers:g} s: {lacking}",
-                      file=sys.stderr, flush=True)
+            _wait_for_graph(node, pubs, stop, wait_for_subscribers, subscribers, wait_for_topics, wait_for_input_of)
             time.sleep(start_delay)
             first = bag.start_ns + round(start_offset * NS_PER_S)
             last = None if playback_duration is None else first + round(playback_duration * NS_PER_S) + 1
@@ -94,6 +82,25 @@ def play(bag_path: str | Path, rate: float = 1.0, loop: bool = False, clock: boo
             _wait(stop, 1.0, lambda: False)
             node.destroy_node()
     return published
+
+
+def _wait_for_graph(node: Any, pubs: dict[str, Any], stop: threading.Event, seconds: float, subscribers: int,
+                    wait_for_topics: Sequence[str], wait_for_input_of: Sequence[str]) -> None:
+    """Wait up to ``seconds`` until every publisher has ``subscribers`` subscriptions, every topic of
+    ``wait_for_topics`` a publisher and a subscription, and every node of ``wait_for_input_of`` its input matched
+    (:func:`play`); after that, say on stderr what is still unmatched and start anyway."""
+    inputs_matched = _input_matched(node, wait_for_input_of)
+
+    def matched() -> bool:
+        return (all(p.get_subscription_count() >= subscribers for p in pubs.values())
+                and all(node.count_publishers(t) >= 1 and node.count_subscribers(t) >= 1
+                        for t in wait_for_topics) and inputs_matched())
+
+    _wait(stop, seconds, matched)
+    if seconds > 0 and not matched():
+        lacking = _unmatched(node, pubs, subscribers, wait_for_topics) or (
+            f"no input_publishers >= 1 in the /diagnostics of {', '.join(wait_for_input_of)}")
+        print(f"drs_bag play: starting unmatched after {seconds:g} s: {lacking}", file=sys.stderr, flush=True)
 
 
 def _input_matched(node: Any, names: Sequence[str]) -> Callable[[], bool]:

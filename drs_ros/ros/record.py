@@ -6,6 +6,7 @@ import time
 from collections import deque
 from collections.abc import Sequence
 from pathlib import Path
+from typing import Any
 
 from drs_ros.bag.errors import BagError
 from drs_ros.bag.io import record_bag
@@ -31,6 +32,24 @@ def _resolve_types(node, topics: Sequence[str], explicit: dict[str, str], wait: 
         raise BagError(f"type of {', '.join(missing)} unknown (not discovered within {wait:g} s); "
                        f"give it as --type TOPIC=pkg/msg/Name")
     return types
+
+
+def _drain(queue: deque[tuple[str, int, bytes]], bag: Any) -> int:
+    """Write the received messages into the bag; returns how many."""
+    n = 0
+    while queue:
+        topic, stamp, data = queue.popleft()
+        bag.write_raw(topic, stamp, data)
+        n += 1
+    return n
+
+
+def _done(elapsed: float, total: int, idle: float | None, duration: float | None, max_messages: int | None,
+          idle_timeout: float | None) -> bool:
+    """Whether recording ends: ``duration`` seconds elapsed, ``max_messages`` recorded, or ``idle_timeout``
+    seconds since the last message (``idle``: ``None`` before the first)."""
+    return ((duration is not None and elapsed >= duration) or (max_messages is not None and total >= max_messages)
+            or (idle_timeout is not None and idle is not None and idle >= idle_timeout))
 
 
 def record(topics: Sequence[str], out: str | Path, duration: float | None = None, max_messages: int | None = None,
@@ -82,20 +101,15 @@ def record(topics: Sequence[str], out: str | Path, duration: float | None = None
                 if ready_file is not None and not ready and all(s.get_publisher_count() >= 1 for s in subs):
                     Path(ready_file).touch()
                     ready = True
-                while queue:
-                    topic, stamp, data = queue.popleft()
-                    bag.write_raw(topic, stamp, data)
-                    total += 1
+                if queue:
+                    total += _drain(queue, bag)
                     last = time.monotonic()
                 now = time.monotonic()
                 if now - flushed >= FLUSH_PERIOD_S:
                     bag.flush()
                     flushed = now
-                if duration is not None and now - start >= duration:
-                    break
-                if max_messages is not None and total >= max_messages:
-                    break
-                if idle_timeout is not None and last is not None and now - last >= idle_timeout:
+                if _done(now - start, total, None if last is None else now - last, duration, max_messages,
+                         idle_timeout):
                     break
             counts = dict(bag.counts)
         del subs
