@@ -73,6 +73,26 @@ class _Tracks:
         return _Tracks(*(getattr(self, name)[index] for name in self.__dataclass_fields__))
 
 
+def _filter_step(f: np.ndarray, step: np.ndarray, state: tuple[np.ndarray, ...], z: tuple[np.ndarray, np.ndarray]
+                 ) -> None:
+    """The tracks ``f`` seen again after ``step`` s, updated in place: ``state`` is (x, y, vx, vy, speed,
+    accel, updates), ``z`` the measured (x, y)."""
+    x, y, vx, vy, speed, accel, updates = state
+    # Second sighting: the two-point velocity; later ones: the alpha-beta filter.
+    second = updates[f] == 0
+    for pos_arr, vel_arr, measured in ((x, vx, z[0]), (y, vy, z[1])):
+        predicted = pos_arr[f] + vel_arr[f] * step
+        residual = measured[f] - predicted
+        pos_arr[f] = np.where(second, measured[f], predicted + ALPHA * residual)
+        vel_arr[f] = np.where(second, (measured[f] - predicted) / step, vel_arr[f] + (BETA / step) * residual)
+    new_speed = np.hypot(vx[f], vy[f])
+    # From the third sighting on (a speed difference exists), smoothed from 0: a difference of two noisy speeds
+    # is too noisy to start from.
+    accel[f] = np.where(second, 0.0, accel[f] + GAMMA * ((new_speed - speed[f]) / step - accel[f]))
+    speed[f] = new_speed
+    updates[f] += 1
+
+
 class TrackEstimator:
     """Fills in missing speed, acceleration and heading of successive frames.
 
@@ -153,20 +173,7 @@ class TrackEstimator:
                 yaw[known] = t.yaw[kp]
         f = np.flatnonzero(fresh)
         if f.size:
-            step = dt[f]
-            # Second sighting: the two-point velocity; later ones: the alpha-beta filter.
-            second = updates[f] == 0
-            for pos_arr, vel_arr, z in ((x, vx, zx), (y, vy, zy)):
-                predicted = pos_arr[f] + vel_arr[f] * step
-                residual = z[f] - predicted
-                pos_arr[f] = np.where(second, z[f], predicted + ALPHA * residual)
-                vel_arr[f] = np.where(second, (z[f] - predicted) / step, vel_arr[f] + (BETA / step) * residual)
-            new_speed = np.hypot(vx[f], vy[f])
-            # From the third sighting on (a speed difference exists), smoothed from 0: a difference of two
-            # noisy speeds is too noisy to start from.
-            accel[f] = np.where(second, 0.0, accel[f] + GAMMA * ((new_speed - speed[f]) / step - accel[f]))
-            speed[f] = new_speed
-            updates[f] += 1
+            _filter_step(f, dt[f], (x, y, vx, vy, speed, accel, updates), (zx, zy))
         # A brand-new track starts at its measured position.
         x[~known], y[~known] = zx[~known], zy[~known]
         if not has_yaw:

@@ -85,6 +85,20 @@ class _Swarm:
     since_gain: np.ndarray
 
 
+def _move(x: np.ndarray, v: np.ndarray, pbest: np.ndarray, gbest: np.ndarray, w: float, c: tuple[float, float],
+          rng: np.random.Generator, vmax: np.ndarray, box: tuple[np.ndarray, np.ndarray]
+          ) -> tuple[np.ndarray, np.ndarray]:
+    """One PSO step: velocities pulled toward the personal and global bests (inertia ``w``, coefficients ``c``)
+    and capped at ``vmax``, positions moved and held in the box; a particle that hits a wall stops there."""
+    r1, r2 = rng.random(x.shape), rng.random(x.shape)
+    v = np.clip(w * v + c[0] * r1 * (pbest - x) + c[1] * r2 * (gbest - x), -vmax, vmax)
+    x = x + v
+    hit = (x < box[0]) | (x > box[1])
+    x = np.clip(x, box[0], box[1])
+    v[hit] = 0.0
+    return x, v
+
+
 def _swap_with_standby(swarm: _Swarm, pool_x: np.ndarray, pool_f: np.ndarray, candidates: np.ndarray,
                        rng: np.random.Generator, vmax: np.ndarray) -> int:
     """The standby pool: stalled or infeasible particles (``candidates``) give way to better standby particles,
@@ -158,12 +172,7 @@ def pso(f: Objective, lower: np.ndarray, upper: np.ndarray, n_particles: int = 4
     result = OptimizationResult(gbest, gbest_f, method="pso")
     for it in range(iterations):
         w = inertia[0] + (inertia[1] - inertia[0]) * it / max(1, iterations - 1)
-        r1, r2 = rng.random((n_particles, dim)), rng.random((n_particles, dim))
-        v = np.clip(w * v + c1 * r1 * (pbest - x) + c2 * r2 * (gbest - x), -vmax, vmax)
-        x = x + v
-        hit = (x < lower) | (x > upper)
-        x = np.clip(x, lower, upper)
-        v[hit] = 0.0
+        x, v = _move(x, v, pbest, gbest, w, (c1, c2), rng, vmax, (lower, upper))
         fx = evaluate(x)
         evaluations += n_particles
         gain = fx < pbest_f

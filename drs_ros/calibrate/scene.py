@@ -281,6 +281,64 @@ def _pooled(prepared: Sequence[PreparedScene], pfile: ParameterFile) -> SceneErr
                                                          for r, p in parts))))
 
 
+def _joint_objective(space: SceneSpace, train: Sequence[PreparedScene], model: DRSFollowing,
+                     car_following: Objective | None, references: tuple[float, float]
+                     ) -> Callable[[np.ndarray], np.ndarray]:
+    """The objective of :func:`fit_scene` over (P, D) candidates: the car-following part (the training pairs'
+    RMSE relative to ``references[0]``, or the safety scenarios alone without pairs) plus the training scenes'
+    mean acceleration RMSE relative to ``references[1]``; infeasible candidates keep their violation."""
+    drs_names = DRSParameters.names()
+    cases = safety.calibration_cases()
+    r_pairs, r_scene = references
+
+    def objective(x: np.ndarray) -> np.ndarray:
+        x = np.atleast_2d(x)
+        if car_following is not None:
+            following = car_following(x[:, :len(drs_names)])      # INFEASIBLE + violation where colliding
+            base = np.where(following < INFEASIBLE, following / r_pairs, following)
+        else:
+            base = infeasible_or(property_violation(model, {n: x[:, k] for k, n in enumerate(drs_names)}, cases),
+                                 np.zeros(x.shape[0]))
+        out = base.copy()
+        for p in range(x.shape[0]):
+            if base[p] >= INFEASIBLE:
+                continue
+            try:
+                pfile = space.parameter_file(x[p])
+                scene_part = np.mean([scene.errors(pfile).rmse for scene in train])
+                out[p] = base[p] + scene_part / r_scene
+            except (CalibrationError, ValueError, FloatingPointError, ParameterError):
+                out[p] = np.inf
+        return out
+
+    return objective
+
+
+def _fit_record(pfile: ParameterFile, result: OptimizationResult, space: SceneSpace, scenes: Sequence[SceneSamples],
+                splits: Sequence[tuple[np.ndarray, np.ndarray]],
+                prepared: tuple[Sequence[PreparedScene], Sequence[PreparedScene]],
+                pooled: tuple[SceneErrors, SceneErrors], settings: dict, split: dict, seconds: float,
+                joint: dict) -> dict:
+    """The fit record of :func:`fit_scene` (in the parameter file's ``fit``)."""
+    (train, tests), (train_err, test_err) = prepared, pooled
+    return {
+        "label": pfile.label, "kind": "scene+pairs" if joint else "scene", **settings,
+        # Alone, the objective is the scenes' mean acceleration RMSE; jointly, the dimensionless sum of each
+        # error relative to its reference.
+        ("objective_relative" if joint else "objective_m_s2"): float(result.fun),
+        "converged": result.converged, "seconds": seconds, **split,
+        "scenes": [{"source": s.source, "train_frames": int(tr.size), "test_frames": int(te.size),
+                    "train": p.errors(pfile).__dict__, "test": q.errors(pfile).__dict__}
+                   for s, (tr, te), p, q in zip(scenes, splits, train, tests)],
+        "train_frames": int(sum(tr.size for tr, _ in splits)), "test_frames": int(sum(te.size for _, te in splits)),
+        "train": train_err.__dict__, "test": test_err.__dict__,
+        "on_bounds": on_bounds(result.x, space.names, space.lower, space.upper),
+        "restrictions_fixed": [k for k, lo, hi in zip(Restrictions.KINDS, space.lower[space.n_drs:],
+                                                      space.upper[space.n_drs:]) if lo == hi],
+        **joint, "trace": [float(v) for v in result.trace],
+    }
+
+
 def fit_scene(scenes: SceneSamples | Sequence[SceneSamples], window_s: float = 15.0, test_fraction: float = 0.2,
               split_seed: int = 0, frame_step_s: float = 1.0, particles: int = 20, iterations: int = 60,
               seed: int = 0, pairs: Sequence[Pair] = (), references: tuple[float, float] = (1.0, 1.0),
@@ -312,27 +370,7 @@ def fit_scene(scenes: SceneSamples | Sequence[SceneSamples], window_s: float = 1
         by_name = {p.name: p for p in pairs}
         car_following = Objective(model, drs_names, [by_name[n] for n in train_pairs], properties=cases)
     r_pairs, r_scene = references
-
-    def objective(x: np.ndarray) -> np.ndarray:
-        x = np.atleast_2d(x)
-        if car_following is not None:
-            following = car_following(x[:, :len(drs_names)])      # INFEASIBLE + violation where colliding
-            base = np.where(following < INFEASIBLE, following / r_pairs, following)
-        else:
-            base = infeasible_or(property_violation(model, {n: x[:, k] for k, n in enumerate(drs_names)}, cases),
-                                 np.zeros(x.shape[0]))
-        out = base.copy()
-        for p in range(x.shape[0]):
-            if base[p] >= INFEASIBLE:
-                continue
-            try:
-                pfile = space.parameter_file(x[p])
-                scene_part = np.mean([scene.errors(pfile).rmse for scene in train])
-                out[p] = base[p] + scene_part / (r_scene if pairs else 1.0)
-            except (CalibrationError, ValueError, FloatingPointError, ParameterError):
-                out[p] = np.inf
-        return out
-
+    objective = _joint_objective(space, train, model, car_following, references if pairs else (1.0, 1.0))
     started = time.perf_counter()
     try:
         result = pso(objective, space.lower, space.upper, n_particles=particles, iterations=iterations, seed=seed,
@@ -350,26 +388,11 @@ def fit_scene(scenes: SceneSamples | Sequence[SceneSamples], window_s: float = 1
         errors = car_following.errors(result.x[None, :len(drs_names)])
         joint = {"train_pairs": train_pairs, "pairs_train_rmse_mean_m": float(errors.rmse_position.mean()),
                  "references": {"pairs_m": r_pairs, "scene_m_s2": r_scene}}
-    record = {
-        "label": pfile.label, "kind": "scene+pairs" if pairs else "scene", "optimizer": "pso", "seed": seed,
-        "particles": particles,
-        "iterations": iterations,
-        # Alone, the objective is the scenes' mean acceleration RMSE; jointly, the dimensionless sum of each
-        # error relative to its reference.
-        ("objective_relative" if car_following is not None else "objective_m_s2"): float(result.fun),
-        "converged": result.converged,
-        "seconds": round(time.perf_counter() - started, 1), "window_s": window_s, "test_fraction": test_fraction,
-        "split_seed": split_seed, "frame_step_s": frame_step_s,
-        "scenes": [{"source": s.source, "train_frames": int(tr.size), "test_frames": int(te.size),
-                    "train": p.errors(pfile).__dict__, "test": q.errors(pfile).__dict__}
-                   for s, (tr, te), p, q in zip(scenes, splits, train, tests)],
-        "train_frames": int(sum(tr.size for tr, _ in splits)), "test_frames": int(sum(te.size for _, te in splits)),
-        "train": train_err.__dict__, "test": test_err.__dict__,
-        "on_bounds": on_bounds(result.x, space.names, space.lower, space.upper),
-        "restrictions_fixed": [k for k, lo, hi in zip(Restrictions.KINDS, space.lower[space.n_drs:],
-                                                      space.upper[space.n_drs:]) if lo == hi],
-        **joint, "trace": [float(v) for v in result.trace],
-    }
+    settings = {"optimizer": "pso", "seed": seed, "particles": particles, "iterations": iterations}
+    split = {"window_s": window_s, "test_fraction": test_fraction, "split_seed": split_seed,
+             "frame_step_s": frame_step_s}
+    record = _fit_record(pfile, result, space, scenes, splits, (train, tests), (train_err, test_err), settings,
+                         split, round(time.perf_counter() - started, 1), joint)
     what = (f"{len(scenes)} multi-lane scene{'s' if len(scenes) > 1 else ''}"
             + (" and car-following pairs" if pairs else ""))
     pfile = replace(pfile, description=f"{pfile.label} fitted to {what} by pso (seed {seed})", fit=record)
