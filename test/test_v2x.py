@@ -520,3 +520,29 @@ kill -INT $NODE; wait $NODE
     typo = (tmp_path / "typo.jsonl").read_text().splitlines()
     _check_each(typo, {"rate_Hz": 5.0}, {"rate_Hz"})
     assert "unknown parameter(s) rate_Hz; risk_node has input_format" in json.loads(typo[0])["results"][0]["reason"]
+
+
+def test_a_cam_generated_further_from_its_reception_than_cam_timeout_is_refused_and_counted():
+    receiver = CamReceiver(SITE, cam_timeout=1.0)
+    now = units.timestamp_its(1797600000.0)
+    follower, leader = closing_pair(0.0, now - 300)          # generated 0.3 s before reception: taken
+    assert receiver.receive(encode_cam(follower, SITE), now) == "accepted"
+    _, late = closing_pair(0.0, now - 2500)                   # 2.5 s before: not this moment's state
+    assert receiver.receive(encode_cam(late, SITE), now) == "generation_time_off"
+    assert receiver.counts["generation_time_off"] == 1 and receiver.stations == 1
+
+
+def test_a_cam_log_whose_times_are_not_reception_times_says_so_in_one_line(tmp_path):
+    # The same CAMs (generated at Unix times), logged with times that run from 0 s: every CAM is generated
+    # further from its logged reception than cam_timeout. Before, 80 were accepted and the cars placed 200-500 m
+    # from where they were (their states moved on over the 26.6 s the 16-bit generation time was off).
+    good, shifted = tmp_path / "cam.jsonl", tmp_path / "from_zero.jsonl"
+    _write_cam_log(good, seconds=4.0)
+    rows = [json.loads(line) for line in good.read_text().splitlines()]
+    shifted.write_text("".join(json.dumps({"t": round(r["t"] - 1797600000.0, 3), "uper": r["uper"]}) + "\n"
+                               for r in rows))
+    res = _drs_bag("convert", "--format", "cam", shifted, "--v2x-origin", ORIGIN, "--out", tmp_path / "bag")
+    errors = [line for line in res.stderr.splitlines() if "error:" in line]
+    assert res.returncode == 1 and len(errors) == 1 and "Traceback" not in res.stderr, res.stderr
+    assert "before 2004" in errors[0] and "80 of its 80 CAMs" in errors[0] and "reception time" in errors[0]
+    assert not (tmp_path / "bag").exists()

@@ -22,8 +22,11 @@ def read_cam_log(path: str | Path, site: SiteFrame, rate_hz: float | None = 10.0
     at each grid time, the frame of :class:`CamReceiver` after every CAM received up to it, as ``v2x_bridge``
     publishes it live.
 
+    A CAM generated further from its reception than ``cam_timeout`` is refused (``generation_time_off``).
+
     Raises:
-        DataError: On a missing file, a line that is not ``{"t": seconds, "uper": "hex"}``, or no frames.
+        DataError: On a missing file, a line that is not ``{"t": seconds, "uper": "hex"}``, times that cannot be
+            reception times (before 2004, with CAMs refused for it), or no frames.
     """
     path = require_file(path)
     received = list(_cam_lines(path))
@@ -44,11 +47,23 @@ def read_cam_log(path: str | Path, site: SiteFrame, rate_hz: float | None = 10.0
             times.append(t)
             frames.append(frame)
         grid += 1
+    _check_reception_times(path, received, receiver, cam_timeout)
     if not frames:
         raise DataError(f"{path}: none of its {len(received)} CAMs gave a vehicle ({dict(receiver.counts)})")
     counts = ", ".join(f"{k}: {v}" for k, v in sorted(receiver.counts.items()))
     return Recording(np.array(times), tuple(frames), source=str(path),
                      notes=(f"CAM log: site origin {site}; {len(received)} CAMs ({counts})",))
+
+
+def _check_reception_times(path: Path, received: list[tuple[float, bytes]], receiver: CamReceiver,
+                           cam_timeout: float) -> None:
+    """Raises: DataError where the log's times are before 2004 (no CAM's time can be) and CAMs were refused for
+    being generated far from them: its ``t`` is not the reception time it must be."""
+    off = receiver.counts["generation_time_off"]
+    if off and received[0][0] < units.ITS_EPOCH_UNIX_S:
+        raise DataError(f"{path}: its times run from {received[0][0]:g} s, before 2004, and {off} of its "
+                        f"{len(received)} CAMs were generated more than cam_timeout ({cam_timeout:g} s) from "
+                        "them: a CAM log's t is each CAM's reception time in Unix seconds")
 
 
 def _cam_lines(path: Path) -> Iterable[tuple[float, bytes]]:

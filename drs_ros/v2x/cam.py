@@ -31,8 +31,8 @@ STATION_CLASS = {3: CLASS_MOTORCYCLE, 4: CLASS_MOTORCYCLE, 5: CLASS_CAR, 6: CLAS
 
 # Why a datagram gave no state (counted; v2x_bridge reports them on /diagnostics as cam_<reason>).
 REFUSALS = ("undecodable", "wrong_message_id", "unsupported_version", "not_a_vehicle", "unavailable_position",
-            "unavailable_heading", "unavailable_speed", "duplicate", "out_of_order", "too_frequent",
-            "position_jump", "too_many_stations", "flood")
+            "unavailable_heading", "unavailable_speed", "generation_time_off", "duplicate", "out_of_order",
+            "too_frequent", "position_jump", "too_many_stations", "flood")
 # What was counted besides: a state made with an assumption, and stations dropped for silence.
 NOTES = ("size_assumed", "acceleration_from_speed", "stale")
 MIN_INTERVAL_MS = 50          # a station's CAMs closer in generation time are a flood (ETSI's minimum is 100 ms)
@@ -195,6 +195,11 @@ class CamReceiver:
             return "undecodable"
         if isinstance(state, str):
             return state
+        # Generated further from its reception than a station may stay silent: not this moment's state (a
+        # clock far off, or reception times that are not times of this clock), and moving it on that far would
+        # put the vehicle hundreds of metres from where it is.
+        if abs(now_its_ms - state.its_ms) > self.timeout_ms:
+            return "generation_time_off"
         known = self._stations.get(state.station_id)
         if known is None:
             if len(self._stations) >= self.max_stations:
