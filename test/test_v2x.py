@@ -525,7 +525,7 @@ kill -INT $NODE; wait $NODE
 def test_a_cam_generated_further_from_its_reception_than_cam_timeout_is_refused_and_counted():
     receiver = CamReceiver(SITE, cam_timeout=1.0)
     now = units.timestamp_its(1797600000.0)
-    follower, leader = closing_pair(0.0, now - 300)          # generated 0.3 s before reception: taken
+    follower, _ = closing_pair(0.0, now - 300)          # generated 0.3 s before reception: taken
     assert receiver.receive(encode_cam(follower, SITE), now) == "accepted"
     _, late = closing_pair(0.0, now - 2500)                   # 2.5 s before: not this moment's state
     assert receiver.receive(encode_cam(late, SITE), now) == "generation_time_off"
