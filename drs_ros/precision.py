@@ -62,12 +62,16 @@ def significant(values: np.ndarray, digits: int = SIGNIFICANT_DIGITS) -> np.ndar
     return out
 
 
+def tidied(values: np.ndarray, kind: str) -> np.ndarray:
+    """``values`` at the precision of ``kind`` (a key of :data:`DECIMALS`, or ``field``)."""
+    return significant(values) if kind == "field" else rounded(values, DECIMALS[kind])
+
+
 def tidy_value(value: float, kind: str) -> float:
     """One value at its kind's precision."""
     if not math.isfinite(value):
         return value
-    x = np.array([value], dtype=np.float64)
-    return float((significant(x) if kind == "field" else rounded(x, DECIMALS[kind]))[0])
+    return float(tidied(np.array([value], dtype=np.float64), kind)[0])
 
 
 def tidy_table(columns: dict[str, np.ndarray]) -> dict[str, np.ndarray]:
@@ -77,10 +81,5 @@ def tidy_table(columns: dict[str, np.ndarray]) -> dict[str, np.ndarray]:
     """
     out = {}
     for name, values in columns.items():
-        if np.asarray(values).dtype.kind != "f":
-            out[name] = values
-        elif KINDS[name] == "field":
-            out[name] = significant(values)
-        else:
-            out[name] = rounded(values, DECIMALS[KINDS[name]])
+        out[name] = tidied(values, KINDS[name]) if np.asarray(values).dtype.kind == "f" else values
     return out

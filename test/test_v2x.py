@@ -429,10 +429,11 @@ def test_a_live_change_of_the_bridge_takes_effect_or_is_refused_whole():
     new, = bridge.denms.update(1797600000.0, [_conflict(3)], [], {})
     assert len(bridge.datagram(new)) == len(new.uper) + 4
     # One bad value refuses the whole change: the good one beside it is not applied either.
-    for bad in ({"relevance_distance": "far"}, {"denm_destination": "nowhere"}):
+    for bad in ({"relevance_distance": "far"}, {"denm_destination": "nowhere"}, {"cam_timeout": -1.0}):
         with pytest.raises(V2XError):
             bridge.change({"denm_min_level": 2, **bad})
         assert bridge.denms.settings.min_level == 1 and bridge.destination == ("10.0.0.7", 4000)
+        assert bridge.receiver.timeout_ms == 250
     with pytest.raises(V2XError, match="origin_lat and origin_lon"):
         DenmBridge(_bridge_values(origin_lat=None))
 

@@ -170,12 +170,12 @@ def watch_parameters(node: Any, table: ParameterTable, apply: Callable[[dict[str
 
     def on_set(params: list[Any]) -> Any:
         # The nodes allow undeclared names through rclpy so that this refusal names them (rclpy's own says
-        # "undeclared parameter(s): []").
-        unknown = sorted(p.name for p in params if p.name not in table and not node.has_parameter(p.name))
-        if unknown:
-            reason = f"unknown parameter(s) {', '.join(unknown)}; {node.get_name()} has {', '.join(table)}"
-            node.get_logger().warn(reason)
-            return SetParametersResult(successful=False, reason=reason)
+        # "undeclared parameter(s): []"), by the same rule as at start.
+        try:
+            refuse_unknown_parameters(node.get_name(), [p.name for p in params], list(table))
+        except ValueError as exc:
+            node.get_logger().warn(str(exc))
+            return SetParametersResult(successful=False, reason=str(exc))
         changes = {p.name: p.value for p in params if p.name in table}
         if not changes:
             return SetParametersResult(successful=True)

@@ -97,13 +97,10 @@ class DenmBridge:
         """A live change of the parameters that are not read-only: checked all together, then applied."""
         values = {**self.values, **changes}
         settings, sent_to = _denm_settings(values), destination(str(values["denm_destination"]))
-        if not float(values["cam_timeout"]) > 0 or int(values["max_stations"]) < 1:
-            raise V2XError("cam_timeout must be > 0 and max_stations >= 1")
+        # The last check: it applies the receiver's settings only once they are all valid.
+        self.receiver.configure(float(values["cam_timeout"]), bool(values["btp_header"]), int(values["max_stations"]))
         self.values, self.destination = values, sent_to
         self.denms.settings = settings
-        self.receiver.timeout_ms = round(float(values["cam_timeout"]) * 1000)
-        self.receiver.btp_header = bool(values["btp_header"])
-        self.receiver.max_stations = int(values["max_stations"])
 
     # --- CAMs in ---------------------------------------------------------------------------------
 

@@ -160,12 +160,20 @@ class CamReceiver:
 
     def __init__(self, site: SiteFrame, cam_timeout: float = 1.0, btp_header: bool = False,
                  max_stations: int = 1000, max_per_call: int = 2000) -> None:
-        if not cam_timeout > 0 or max_stations < 1 or max_per_call < 1:
-            raise V2XError("cam_timeout must be > 0, max_stations and max_per_call >= 1")
-        self.site, self.timeout_ms, self.btp_header = site, round(cam_timeout * 1000), btp_header
-        self.max_stations, self.max_per_call = max_stations, max_per_call
+        self.site = site
+        self.configure(cam_timeout, btp_header, max_stations, max_per_call)
         self.counts: Counter[str] = Counter()
         self._stations: dict[int, _Station] = {}
+
+    def configure(self, cam_timeout: float, btp_header: bool, max_stations: int, max_per_call: int = 2000) -> None:
+        """The receiver's settings (the constructor's), also for a live change: checked, then applied.
+
+        Raises: V2XError naming the setting that is out of range (nothing changed then).
+        """
+        if not cam_timeout > 0 or max_stations < 1 or max_per_call < 1:
+            raise V2XError("cam_timeout must be > 0, max_stations and max_per_call >= 1")
+        self.timeout_ms, self.btp_header = round(cam_timeout * 1000), btp_header
+        self.max_stations, self.max_per_call = max_stations, max_per_call
 
     @property
     def stations(self) -> int:
