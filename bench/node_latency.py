@@ -24,6 +24,7 @@ import os
 import sys
 import time
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
@@ -56,6 +57,39 @@ def map_scene(path: str):
     return scene
 
 
+def _publish_for(node: Any, pub: Any, points: np.ndarray, move: bool, warm_up: float, seconds: float,
+                 pid: int) -> tuple[list[int], float, int]:
+    """Publish ``points`` at 10 Hz for ``warm_up + seconds`` (moved on at their speeds with ``move``), then
+    spin 1 s for the last answers. Returns the stamps sent after the warm-up, the node's CPU seconds and the
+    ticks sent over them."""
+    import rclpy
+
+    from msg_adapters import array_to_cloud, rclpy_types
+
+    types = rclpy_types()
+    sent: list[int] = []
+    start = next_due = time.monotonic()
+    cpu0, ticks0 = None, 0
+    while time.monotonic() < start + warm_up + seconds:
+        now = time.monotonic()
+        if now >= next_due:
+            if cpu0 is None and now >= start + warm_up:
+                cpu0, ticks0 = _cpu_seconds(pid), len(sent)
+            if move:
+                points["x"] += 0.1 * points["vx"]
+                points["y"] += 0.1 * points["vy"]
+            stamp = time.time_ns()
+            pub.publish(array_to_cloud(points, stamp, "map", types))
+            if now >= start + warm_up:
+                sent.append(stamp)
+            next_due += 0.1
+        rclpy.spin_once(node, timeout_sec=max(0.0, min(0.01, next_due - time.monotonic())))
+    end = time.monotonic() + 1.0
+    while time.monotonic() < end:
+        rclpy.spin_once(node, timeout_sec=0.05)
+    return sent, _cpu_seconds(pid) - (cpu0 or 0.0), len(sent) - ticks0
+
+
 def measure(seconds: float, scene=None, node_args: tuple[str, ...] = ()) -> dict:
     """The latencies with ``scene(n, rng)`` frames (default: the expressway of bench/core_tick.py, moved on at
     the vehicles' speeds; a scene given stays where it is, on its map) and risk_node started with ``node_args``
@@ -66,13 +100,12 @@ def measure(seconds: float, scene=None, node_args: tuple[str, ...] = ()) -> dict
 
     from bench import start_node_bench, wait_for_risk_node
     from bench.core_tick import expressway_scene
-    from msg_adapters import array_to_cloud, cloud_to_array, frame_to_objects, rclpy_types
+    from msg_adapters import cloud_to_array, frame_to_objects
 
     scene = scene or expressway_scene
     warm_up = min(WARM_UP_S, seconds / 2.0)
     node_proc, node, pub, qos = start_node_bench("drs_latency_bench",
                                                  ["--ros-args", "-p", "rate_hz:=10.0", *node_args])
-    types = rclpy_types()
     received: dict[int, float] = {}
 
     def on_risk(msg: PointCloud2) -> None:
@@ -86,35 +119,14 @@ def measure(seconds: float, scene=None, node_args: tuple[str, ...] = ()) -> dict
         rng = np.random.default_rng(0)
         for n in SIZES:
             frame, _ = scene(n, rng)
-            points = frame_to_objects(frame)
-            sent: list[int] = []
             received.clear()
-            start = time.monotonic()
-            next_due = start
-            cpu0 = None
-            while time.monotonic() < start + warm_up + seconds:
-                now = time.monotonic()
-                if now >= next_due:
-                    if cpu0 is None and now >= start + warm_up:
-                        cpu0, ticks0 = _cpu_seconds(node_proc.pid), len(sent)
-                    if move:
-                        points["x"] += 0.1 * points["vx"]
-                        points["y"] += 0.1 * points["vy"]
-                    stamp = time.time_ns()
-                    pub.publish(array_to_cloud(points, stamp, "map", types))
-                    if now >= start + warm_up:
-                        sent.append(stamp)
-                    next_due += 0.1
-                rclpy.spin_once(node, timeout_sec=max(0.0, min(0.01, next_due - time.monotonic())))
-            end = time.monotonic() + 1.0
-            while time.monotonic() < end:
-                rclpy.spin_once(node, timeout_sec=0.05)
-            cpu = _cpu_seconds(node_proc.pid) - (cpu0 or 0.0)
+            sent, cpu, ticks = _publish_for(node, pub, frame_to_objects(frame), move, warm_up, seconds,
+                                            node_proc.pid)
             lat = np.array([(received[s] - s) / 1e6 for s in sent if s in received])
             result["latency_ms"][str(n)] = {"p50": round(float(np.percentile(lat, 50)), 3) if lat.size else None,
                                             "p99": round(float(np.percentile(lat, 99)), 3) if lat.size else None}
             result["missed_ticks"] += sum(1 for s in sent if s not in received)
-            result["cpu_ms_per_tick"][str(n)] = round(1000.0 * cpu / max(1, len(sent) - ticks0), 3)
+            result["cpu_ms_per_tick"][str(n)] = round(1000.0 * cpu / max(1, ticks), 3)
     finally:
         node.destroy_node()
         rclpy.shutdown()

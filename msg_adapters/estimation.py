@@ -72,6 +72,16 @@ class _Tracks:
     def take(self, index: np.ndarray) -> _Tracks:
         return _Tracks(*(getattr(self, name)[index] for name in self.__dataclass_fields__))
 
+    def match(self, ids: np.ndarray, stamp: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """For sorted ``ids``: the row of each one's track, whether it has one, and the seconds since its last
+        update (0 where it has none)."""
+        n = ids.shape[0]
+        if not self.ids.shape[0]:
+            return np.zeros(n, np.intp), np.zeros(n, bool), np.zeros(n)
+        pos = np.clip(np.searchsorted(self.ids, ids), 0, self.ids.shape[0] - 1)
+        known = self.ids[pos] == ids
+        return pos, known, np.where(known, stamp - self.stamp[pos], 0.0)
+
 
 def _filter_step(f: np.ndarray, step: np.ndarray, state: tuple[np.ndarray, ...], z: tuple[np.ndarray, np.ndarray]
                  ) -> None:
@@ -149,12 +159,7 @@ class TrackEstimator:
         order = np.argsort(frame.id, kind="stable")
         ids = frame.id[order]
         n = ids.shape[0]
-        if t.ids.shape[0]:
-            pos = np.clip(np.searchsorted(t.ids, ids), 0, t.ids.shape[0] - 1)
-            known = t.ids[pos] == ids
-            dt = np.where(known, stamp - t.stamp[pos], 0.0)
-        else:
-            pos, known, dt = np.zeros(n, np.intp), np.zeros(n, bool), np.zeros(n)
+        pos, known, dt = t.match(ids, stamp)
         kp = pos[known]
         fresh = known & (dt > 0)
         zx, zy = frame.x[order], frame.y[order]

@@ -3,6 +3,16 @@ rclpy.
 
 The frames go through :class:`msg_adapters.pipeline.ObjectPipeline`, exactly as
 in ``risk_node``, so a live run and a replay of the same bag give the same outputs.
+
+A replay writes into its output directory: the output bag with ``/drs/risk`` (PointCloud2, the same header as each
+input frame), with markers ``/drs/markers``, with a lane map ``/drs/map``; ``risk.parquet`` and ``risk.csv`` (one
+row per vehicle and frame, ``t`` is the header stamp in s); ``conflicts.csv`` (the conflict events,
+:mod:`drs_ros.conflicts`, times in header stamps), with ``ssam`` also ``conflicts_ssam.csv`` in SSAM's columns,
+with ``figures`` the conflict figure ``conflicts.png`` (:mod:`drs_ros.conflicts.figures`), with a DENM service
+``denm.jsonl`` (the DENMs ``v2x_bridge`` sends for the conflicts; the warnings still active after the last frame
+are cancelled at it); and ``summary.yaml``. With a lane map every vehicle-frame is matched to its lane (``lane``
+in ``risk.csv``, the map's lane id, empty off the map) and the conflict events are found on the map
+(:mod:`drs_ros.conflicts.map_measures`).
 """
 
 from __future__ import annotations
@@ -149,86 +159,71 @@ def replay_bag(bag_path: str | Path, out: str | Path, config: ParameterFile | No
                ssam: bool = False, figures: bool = False, with_conflicts: bool = True,
                denm: Any = None, overwrite: bool = False, lane_map: LaneMap | None = None,
                use_bag_map: bool = True) -> ReplaySummary:
-    """Assess every input frame of a bag and write an output bag plus a table and a summary.
-
-    The output bag has ``/drs/risk`` (PointCloud2, same header as each input
-    frame) and, with ``markers``, ``/drs/markers``. Beside it in the same
-    directory: ``risk.parquet`` and ``risk.csv`` (one row per vehicle and frame,
-    ``t`` is the header stamp in s), ``conflicts.csv`` (the conflict events,
-    :mod:`drs_ros.conflicts`, times in header stamps; with ``ssam`` also
-    ``conflicts_ssam.csv`` in SSAM's columns, with ``figures`` the conflict figure
-    ``conflicts.png``, :mod:`drs_ros.conflicts.figures`) and ``summary.yaml``.
+    """Assess every input frame of a bag and write the outputs of the module docstring into ``out``.
 
     Args:
         bag_path: Input bag with ``/drs/objects`` (or ``/drs/objects_markers`` for markers input).
-        out: Output directory (must not exist).
+        out: Output directory (must not exist, unless ``overwrite``: replaced once the new replay is complete).
         config: DRS parameter file; ``None``: the shipped default for the map in use (with a lane map the
             lane-map field's, :data:`drs_ros.paths.DEFAULT_MAP_DRS_PARAMETERS`).
-        road: Road; default the bag's ``road.yaml``.
+        road: Road; default the lane map's lines where a map is in use, else the bag's ``road.yaml``.
         markers: Also write ``/drs/markers``.
-        input_format: One of :data:`msg_adapters.pipeline.INPUT_FORMATS`; ``markers`` reads
-            ``/drs/objects_markers``; default: the format of ``/drs/objects``'s message type.
+        input_format: One of :data:`msg_adapters.pipeline.INPUT_FORMATS` (``markers`` reads
+            ``/drs/objects_markers``); default: the format of ``/drs/objects``'s message type.
         frame_id: Accepted input frame id.
         progress: Wraps the message iterator and its length (a progress bar).
-        batch_frames: At most this many frames are assessed in one vectorised call (fewer once they hold
-            ``BATCH_OBJECTS`` objects; 1: one at a time, as risk_node does); every output is bit-identical
-            whatever the value.
+        batch_frames: At most this many frames in one vectorised call (fewer once they hold ``BATCH_OBJECTS``
+            objects; 1: one at a time, as risk_node does); every output is bit-identical whatever the value.
         conflicts: Thresholds and limits of the conflict events (default: SUMO's SSM device's).
-        ssam: Also write ``conflicts_ssam.csv``.
-        figures: Also draw ``conflicts.png`` (needs matplotlib).
+        ssam, figures: Also write ``conflicts_ssam.csv``, draw ``conflicts.png`` (needs matplotlib).
         with_conflicts: Extract the conflict events (``False``: no ``conflicts.csv``; the extraction is most of
             a replay's time, docs/conflicts.md).
-        denm: A :class:`drs_ros.v2x.DenmService`: also write ``denm.jsonl``, the DENMs ``v2x_bridge`` sends for
-            the conflicts (docs/v2x.md); the warnings still active after the last frame are cancelled at it.
-        overwrite: Replace an existing ``out`` once the new replay is complete.
-        lane_map: A lane map (:mod:`drs_ros.maps`; default: the map kept with the bag, if any, and
-            ``use_bag_map``): every vehicle-frame is matched to its lane (``lane`` in ``risk.csv``, the map's
-            lane id, empty off the map), the conflict events are found on the map
-            (:mod:`drs_ros.conflicts.map_measures`), and the output bag has the map's markers on ``/drs/map``.
-        use_bag_map: Use the map kept with the bag where ``lane_map`` is not given.
+        denm: A :class:`drs_ros.v2x.DenmService`: also write ``denm.jsonl`` (docs/v2x.md).
+        lane_map: A lane map (:mod:`drs_ros.maps`); default: the map kept with the bag, if ``use_bag_map``.
 
     Raises:
         BagError: Missing bag or topic, wrong topic type, ``out`` exists (without ``overwrite``),
-            ``batch_frames`` < 1.
+            ``batch_frames`` < 1, options that cannot go together.
     """
     _check_options(batch_frames, with_conflicts, ssam, figures, denm is not None)
     summary = ReplaySummary(str(bag_path))
     with read_bag(bag_path) as bag:
-        input_format = input_format or _objects_format(bag)
-        topic = OBJECTS_MARKERS_TOPIC if input_format == "markers" else OBJECTS_TOPIC
-        msgtype = INPUT_MSGTYPES.get(input_format)
-        if msgtype is None:
-            raise BagError(f"input format must be one of {', '.join(INPUT_MSGTYPES)}, got {input_format!r}")
-        pipeline = ObjectPipeline(frame_id=frame_id, input_format=input_format, max_objects=2**31)
-        info = bag.require(topic, msgtype)
-        if lane_map is None and use_bag_map:
-            lane_map = bag.lane_map()
+        topic, count, pipeline = _input_of(bag, input_format, frame_id)
+        lane_map = lane_map if lane_map is not None or not use_bag_map else bag.lane_map()
         if road is None:        # the map is the road model where one is in use: its lines, not road.yaml's
             road = lane_map.road(frame_id) if lane_map is not None else bag.road()
         if config is None:
             config = load_parameters(shipped(default_parameters_for(lane_map is not None)))
         with write_bag(out, road=road, overwrite=overwrite) as writer:
-            writer.add_topic(RISK_TOPIC)
-            if lane_map is not None:
-                writer.add_topic(MAP_TOPIC)
-            if markers:
-                writer.add_topic(RISK_MARKERS_TOPIC)
+            for name, on in ((RISK_TOPIC, True), (MAP_TOPIC, lane_map is not None), (RISK_MARKERS_TOPIC, markers)):
+                if on:
+                    writer.add_topic(name)
             output = _Output(writer, config, road, markers, frame_id, summary,
                              ConflictTracker(conflicts, lane_map) if with_conflicts else None, ssam, figures, denm,
                              lane_map)
             messages: Iterable = bag.messages([topic], clouds_direct=True)
-            if progress is not None:
-                messages = progress(messages, info.count)
             start = time.perf_counter()
-            summary.frames_skipped = _assess_all(messages, pipeline, output, batch_frames)
+            summary.frames_skipped = _assess_all(progress(messages, count) if progress else messages, pipeline,
+                                                 output, batch_frames)
             summary.wall_s = time.perf_counter() - start
             if not output.risks:
                 raise BagError(f"{bag_path}: no valid frame on {topic}")
-            summary.time_offset_s = bag.time_offset_s
+            summary.time_offset_s, summary.rejected = bag.time_offset_s, dict(pipeline.rejected)
             summary.duration_s = (bag.end_ns - bag.start_ns) / NS_PER_S
-            summary.rejected = dict(pipeline.rejected)
             output.finish()
     return summary
+
+
+def _input_of(bag: BagReader, input_format: str | None, frame_id: str) -> tuple[str, int, ObjectPipeline]:
+    """The input topic of ``input_format`` (default: the format of ``/drs/objects``'s type), its message count,
+    and the pipeline that reads it."""
+    input_format = input_format or _objects_format(bag)
+    msgtype = INPUT_MSGTYPES.get(input_format)
+    if msgtype is None:
+        raise BagError(f"input format must be one of {', '.join(INPUT_MSGTYPES)}, got {input_format!r}")
+    topic = OBJECTS_MARKERS_TOPIC if input_format == "markers" else OBJECTS_TOPIC
+    info = bag.require(topic, msgtype)
+    return topic, info.count, ObjectPipeline(frame_id=frame_id, input_format=input_format, max_objects=2**31)
 
 
 def _check_options(batch_frames: int, with_conflicts: bool, ssam: bool, figures: bool, denm: bool) -> None:

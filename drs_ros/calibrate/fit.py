@@ -6,6 +6,7 @@ import time
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
@@ -93,11 +94,10 @@ def fit(label: str, pairs: Sequence[Pair], optimizer: str = "pso", particles: in
             model's, 0 skips it). It stops once the convergence rule holds on its iterations, and
             the fit's ``converged`` is then the refinement's.
         seed: Seeds the optimiser.
-        train_fraction: Share of pairs used for fitting.
-        split_seed: Seeds the train/test split (fits with several optimiser seeds share one split).
+        train_fraction, split_seed: Share of pairs used for fitting, and the seed of the train/test split (fits
+            with several optimiser seeds share one split).
         bounds: Parameter bounds (default: the model's, :func:`load_bounds`).
-        issues: Validation findings, recorded in the result.
-        sources: Data sources, recorded in the result.
+        issues, sources: Validation findings and data sources, recorded in the result.
         callback: Progress, called with (iteration, best objective).
 
     Raises:
@@ -114,42 +114,54 @@ def fit(label: str, pairs: Sequence[Pair], optimizer: str = "pso", particles: in
     if refine_iterations < 0:
         raise CalibrationError(f"--refine-iterations must be >= 0, got {refine_iterations}")
     train, test = split_pairs([p.name for p in pairs], train_fraction, split_seed)
-    by_name = {p.name: p for p in pairs}
-    cases = safety_properties.calibration_cases()
+    by_name, cases = {p.name: p for p in pairs}, safety_properties.calibration_cases()
     with Objective(model, bounds.names, [by_name[n] for n in train], properties=cases) as objective:
         started = time.perf_counter()
         global_result = _global_phase(objective, bounds, optimizer, particles, iterations, seed, callback)
         global_seconds = time.perf_counter() - started
         result = _refinement(objective, bounds, global_result, optimizer, refine_iterations, callback)
-    if not result.fun < INFEASIBLE:
-        raise CalibrationError(
-            f"{label}: no collision-free parameter set found within the budget (best violation "
-            f"{result.fun - INFEASIBLE:.2f}: collisions on training pairs or in the safety scenarios, plus their "
-            "overlap depths in m); raise --particles / --iterations, or the model cannot follow without collisions")
+    _require_feasible(label, result)
     values = dict(zip(bounds.names, (float(v) for v in result.x)))
-    errors = objective.errors(result.x[None, :])
-    record = {
-        "label": label, "optimizer": optimizer, "seed": seed, "particles": particles, "iterations": iterations,
-        "refine_iterations": refine_iterations, "iterations_run": result.iterations,
-        "global_iterations_run": global_result.iterations, "global_objective_m": float(global_result.fun),
-        "evaluations": result.evaluations, "converged": result.converged,
-        "seconds": {"global": round(global_seconds, 1),
-                    "refine": round(time.perf_counter() - started - global_seconds, 1)},
-        "convergence_rule": CONVERGENCE_RULE,
-        "objective_m": float(result.fun), "train_rmse_mean_m": float(errors.rmse_position.mean()),
-        "train_collisions": int(errors.collided.sum()),
-        "safety_scenarios": {"cases": len(cases),
-                             "collisions": int(check_properties(model, values, cases).collided.sum())},
-        "on_bounds": on_bounds(result.x, bounds.names, bounds.lower, bounds.upper), "standby_swaps": result.swaps,
-        "train_fraction": train_fraction, "split_seed": split_seed, "n_train": len(train), "n_test": len(test),
-        "data": list(sources),
-        "excluded": [i.describe() for i in issues], "train_pairs": train, "trace": [float(v) for v in result.trace],
-    }
+    seconds = {"global": round(global_seconds, 1), "refine": round(time.perf_counter() - started - global_seconds, 1)}
+    record = _fit_record({"label": label, "optimizer": optimizer, "seed": seed, "particles": particles,
+                          "iterations": iterations, "refine_iterations": refine_iterations}, result, global_result,
+                         seconds, objective, bounds, cases)
+    record.update({"train_fraction": train_fraction, "split_seed": split_seed, "n_train": len(train),
+                   "n_test": len(test), "data": list(sources), "excluded": [i.describe() for i in issues],
+                   "train_pairs": train, "trace": [float(v) for v in result.trace]})
     pfile = ParameterFile(model=model.name, parameters=model.Parameters.from_mapping(values, model=model.name),
                           guards=Guards(), fit=record, **model.file_options(),
                           description=f"{label} fitted by {optimizer} (seed {seed}) on {len(train)} pairs")
     phases = [optimizer] * len(global_result.trace) + ["refine"] * (len(result.trace) - len(global_result.trace))
     return FitResult(pfile, result, train, test, phases)
+
+
+def _require_feasible(label: str, result: OptimizationResult) -> None:
+    """Raises: CalibrationError if the best set found is infeasible (collides)."""
+    if not result.fun < INFEASIBLE:
+        raise CalibrationError(
+            f"{label}: no collision-free parameter set found within the budget (best violation "
+            f"{result.fun - INFEASIBLE:.2f}: collisions on training pairs or in the safety scenarios, plus their "
+            "overlap depths in m); raise --particles / --iterations, or the model cannot follow without collisions")
+
+
+def _fit_record(settings: dict[str, Any], result: OptimizationResult, global_result: OptimizationResult,
+                seconds: dict[str, float], objective: Objective, bounds: Bounds, cases: Any) -> dict[str, Any]:
+    """The fit record's settings and outcome: the budget asked for and run, the objective of both phases, the
+    errors and collisions of the best set on the training pairs and in the safety scenarios, its bounds hit."""
+    values = dict(zip(bounds.names, (float(v) for v in result.x)))
+    errors = objective.errors(result.x[None, :])
+    return {
+        **settings, "iterations_run": result.iterations,
+        "global_iterations_run": global_result.iterations, "global_objective_m": float(global_result.fun),
+        "evaluations": result.evaluations, "converged": result.converged, "seconds": seconds,
+        "convergence_rule": CONVERGENCE_RULE,
+        "objective_m": float(result.fun), "train_rmse_mean_m": float(errors.rmse_position.mean()),
+        "train_collisions": int(errors.collided.sum()),
+        "safety_scenarios": {"cases": len(cases),
+                             "collisions": int(check_properties(objective.model, values, cases).collided.sum())},
+        "on_bounds": on_bounds(result.x, bounds.names, bounds.lower, bounds.upper), "standby_swaps": result.swaps,
+    }
 
 
 def _global_phase(objective: Objective, bounds: Bounds, optimizer: str, particles: int, iterations: int,

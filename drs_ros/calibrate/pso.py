@@ -130,11 +130,10 @@ def pso(f: Objective, lower: np.ndarray, upper: np.ndarray, n_particles: int = 4
     Args:
         f: Vectorised objective, (P, D) -> (P,); non-finite values mark infeasible particles.
         lower, upper: (D,) bounds.
-        n_particles: Swarm size.
-        iterations: Maximum iterations.
+        n_particles, iterations: Swarm size, maximum iterations.
         seed: Random seed (the run is deterministic for a seed).
-        stall: Iterations without personal-best gain after which a particle is swapped out.
-        n_standby: Standby pool size (default: ``n_particles``).
+        stall, n_standby: Iterations without personal-best gain after which a particle is swapped out for one of
+            the standby pool, and the pool's size (default: ``n_particles``).
         inertia: Start and end inertia weight (linear schedule).
         c1, c2: Cognitive and social coefficients.
         window, tol: Convergence test (see :func:`has_converged`).
@@ -143,50 +142,35 @@ def pso(f: Objective, lower: np.ndarray, upper: np.ndarray, n_particles: int = 4
         callback: Called with (iteration, best value) after each iteration.
     """
     rng = np.random.default_rng(seed)
-    lower = np.asarray(lower, dtype=np.float64)
-    upper = np.asarray(upper, dtype=np.float64)
+    lower, upper = np.asarray(lower, dtype=np.float64), np.asarray(upper, dtype=np.float64)
     if np.any(upper < lower):
         raise ValueError("upper bounds must be >= lower bounds")
-    span = upper - lower
-    vmax = 0.2 * span
-    dim = lower.shape[0]
+    vmax = 0.2 * (upper - lower)
     n_standby = n_particles if n_standby is None else n_standby
 
     def evaluate(x: np.ndarray) -> np.ndarray:
         values = np.asarray(f(x), dtype=np.float64)
         return np.where(np.isfinite(values), values, np.inf)
 
-    x = lower + rng.random((n_particles, dim)) * span
-    v = rng.uniform(-1.0, 1.0, (n_particles, dim)) * vmax
-    fx = evaluate(x)
-    pool_x = lower + rng.random((n_standby, dim)) * span
-    pool_f = evaluate(pool_x) if n_standby else np.empty(0)
-    evaluations = n_particles + n_standby
-    pbest, pbest_f = x.copy(), fx.copy()
-    since_gain: np.ndarray = np.zeros(n_particles, dtype=np.int64)
-    g = int(np.argmin(pbest_f))
-    gbest, gbest_f = pbest[g].copy(), float(pbest_f[g])
-    if n_standby and pool_f.min() < gbest_f:
-        k = int(np.argmin(pool_f))
-        gbest, gbest_f = pool_x[k].copy(), float(pool_f[k])
-    result = OptimizationResult(gbest, gbest_f, method="pso")
+    swarm, pool_x, pool_f = _start(evaluate, (lower, upper), vmax, n_particles, n_standby, rng)
+    starts_x, starts_f = np.vstack([swarm.pbest, pool_x]), np.concatenate([swarm.pbest_f, pool_f])
+    g = int(np.argmin(starts_f))           # the swarm's best on a tie with the pool's
+    gbest, gbest_f = starts_x[g].copy(), float(starts_f[g])
+    result = OptimizationResult(gbest, gbest_f, method="pso", evaluations=n_particles + n_standby)
     for it in range(iterations):
         w = inertia[0] + (inertia[1] - inertia[0]) * it / max(1, iterations - 1)
-        x, v = _move(x, v, pbest, gbest, w, (c1, c2), rng, vmax, (lower, upper))
-        fx = evaluate(x)
-        evaluations += n_particles
-        gain = fx < pbest_f
-        pbest[gain], pbest_f[gain] = x[gain], fx[gain]
-        since_gain = np.where(gain, 0, since_gain + 1)
-
-        candidates = (since_gain >= stall) | (fx >= infeasible_at)
+        swarm.x, swarm.v = _move(swarm.x, swarm.v, swarm.pbest, gbest, w, (c1, c2), rng, vmax, (lower, upper))
+        fx = evaluate(swarm.x)
+        result.evaluations += n_particles
+        gain = fx < swarm.pbest_f
+        swarm.pbest[gain], swarm.pbest_f[gain] = swarm.x[gain], fx[gain]
+        swarm.since_gain = np.where(gain, 0, swarm.since_gain + 1)
         if n_standby:
-            result.swaps += _swap_with_standby(_Swarm(x, v, pbest, pbest_f, since_gain), pool_x, pool_f, candidates,
-                                               rng, vmax)
-
-        g = int(np.argmin(pbest_f))
-        if pbest_f[g] < gbest_f:
-            gbest, gbest_f = pbest[g].copy(), float(pbest_f[g])
+            stalled = (swarm.since_gain >= stall) | (fx >= infeasible_at)
+            result.swaps += _swap_with_standby(swarm, pool_x, pool_f, stalled, rng, vmax)
+        g = int(np.argmin(swarm.pbest_f))
+        if swarm.pbest_f[g] < gbest_f:
+            gbest, gbest_f = swarm.pbest[g].copy(), float(swarm.pbest_f[g])
         result.trace.append(gbest_f)
         if callback is not None:
             callback(it, gbest_f)
@@ -194,9 +178,21 @@ def pso(f: Objective, lower: np.ndarray, upper: np.ndarray, n_particles: int = 4
             break
     result.x, result.fun = gbest, gbest_f
     result.iterations = len(result.trace)
-    result.evaluations = evaluations
     result.converged = has_converged(result.trace, window, tol, infeasible_at)
     return result
+
+
+def _start(evaluate: Objective, box: tuple[np.ndarray, np.ndarray], vmax: np.ndarray, n_particles: int,
+           n_standby: int, rng: np.random.Generator) -> tuple[_Swarm, np.ndarray, np.ndarray]:
+    """The swarm and the standby pool, drawn uniformly in the box (the swarm's velocities within ``vmax``) and
+    evaluated; the personal bests are the starting points."""
+    lower, span = box[0], box[1] - box[0]
+    x = lower + rng.random((n_particles, lower.shape[0])) * span
+    v = rng.uniform(-1.0, 1.0, (n_particles, lower.shape[0])) * vmax
+    fx = evaluate(x)
+    pool_x = lower + rng.random((n_standby, lower.shape[0])) * span
+    pool_f = evaluate(pool_x) if n_standby else np.empty(0)
+    return _Swarm(x, v, x.copy(), fx.copy(), np.zeros(n_particles, dtype=np.int64)), pool_x, pool_f
 
 
 def differential_evolution(f: Objective, lower: np.ndarray, upper: np.ndarray, popsize: int = 15,

@@ -60,57 +60,74 @@ def refine(f: Objective, x0: np.ndarray, lower: np.ndarray, upper: np.ndarray, i
     """
     from scipy.optimize import minimize
 
-    lower = np.asarray(lower, dtype=np.float64)
-    upper = np.asarray(upper, dtype=np.float64)
-    free = upper > lower        # a parameter with lower == upper stays fixed
-    span = np.where(free, upper - lower, 1.0)
-    top = free.astype(np.float64)   # upper bound in normalised units: 1, or 0 for a fixed parameter
-    dim = lower.shape[0]
-    trace: list[float] = []
-    evaluations = 0
-    best_u = np.clip((np.asarray(x0, dtype=np.float64) - lower) / span, 0.0, top)
-    best_f = float(np.asarray(f((lower + best_u * span)[None, :]), dtype=np.float64)[0])
-    evaluations += 1
-    if not best_f < infeasible_at:
-        return OptimizationResult(lower + best_u * span, best_f, trace, evaluations, 0, False, method="refine")
-
-    def value_and_gradient(u: np.ndarray) -> tuple[float, np.ndarray]:
-        nonlocal evaluations, best_u, best_f
-        forward = np.minimum(u + step * np.eye(dim), top)
-        backward = np.maximum(u - step * np.eye(dim), 0.0)
-        rows = np.vstack([u, forward, backward])
-        values = np.asarray(f(lower + rows * span), dtype=np.float64)
-        evaluations += rows.shape[0]
-        if not np.all(values < infeasible_at):
-            # No usable difference: an infeasible point is a wall the line search backs off from; a
-            # feasible point next to an infeasible one reports no slope, so the refinement stops there.
-            return (float(values[0]) if values[0] < infeasible_at else 1e300), np.zeros(dim)
-        if values[0] < best_f:
-            best_u, best_f = u.copy(), float(values[0])
-        # Eq. 18's objective is deterministic: a central difference over the actual (clipped) step.
-        width = (forward - backward).diagonal()
-        gradient = np.where(free, (values[1:dim + 1] - values[dim + 1:]) / np.where(free, width, 1.0), 0.0)
-        return float(values[0]), gradient
+    run = _Refinement(f, np.asarray(lower, dtype=np.float64), np.asarray(upper, dtype=np.float64), step,
+                      infeasible_at, callback)
+    run.start(np.asarray(x0, dtype=np.float64))
+    if not run.best_f < infeasible_at:
+        return run.result(window, tol)
 
     def done() -> bool:
-        return len(trace) >= iterations or has_converged(trace, window, tol, infeasible_at)
-
-    def record() -> None:
-        trace.append(best_f)
-        if callback is not None:
-            callback(len(trace) - 1, best_f)
+        return len(run.trace) >= iterations or has_converged(run.trace, window, tol, infeasible_at)
 
     def on_iteration(intermediate_result) -> None:  # scipy >= 1.11 passes an OptimizeResult
-        record()
+        run.record()
         if done():
             raise StopIteration
 
     while not done():
-        before = len(trace)
-        minimize(value_and_gradient, best_u, jac=True, method="L-BFGS-B", bounds=[(0.0, float(b)) for b in top],
-                 callback=on_iteration,
-                 options={"maxiter": iterations - len(trace), "ftol": 1e-15, "gtol": 1e-12})
-        if len(trace) == before:     # stopped without an iteration: this restart is one iteration
-            record()
-    return OptimizationResult(lower + best_u * span, best_f, trace, evaluations, len(trace),
-                              has_converged(trace, window, tol, infeasible_at), method="refine")
+        before = len(run.trace)
+        minimize(run.value_and_gradient, run.best_u, jac=True, method="L-BFGS-B",
+                 bounds=[(0.0, float(b)) for b in run.top], callback=on_iteration,
+                 options={"maxiter": iterations - len(run.trace), "ftol": 1e-15, "gtol": 1e-12})
+        if len(run.trace) == before:     # stopped without an iteration: this restart is one iteration
+            run.record()
+    return run.result(window, tol)
+
+
+class _Refinement:
+    """One refinement's state in box-normalised coordinates: the best point and value so far, the objective's
+    evaluations and the trace of the best value per iteration."""
+
+    def __init__(self, f: Objective, lower: np.ndarray, upper: np.ndarray, step: float, infeasible_at: float,
+                 callback: Callable[[int, float], None] | None) -> None:
+        self.f, self.lower, self.step, self.infeasible_at, self.callback = f, lower, step, infeasible_at, callback
+        self.free = upper > lower        # a parameter with lower == upper stays fixed
+        self.span = np.where(self.free, upper - lower, 1.0)
+        self.top = self.free.astype(np.float64)   # upper bound in normalised units: 1, or 0 for a fixed parameter
+        self.trace: list[float] = []
+        self.evaluations = 0
+        self.best_u, self.best_f = np.zeros_like(lower), np.inf
+
+    def start(self, x0: np.ndarray) -> None:
+        self.best_u = np.clip((x0 - self.lower) / self.span, 0.0, self.top)
+        self.best_f = float(np.asarray(self.f((self.lower + self.best_u * self.span)[None, :]),
+                                       dtype=np.float64)[0])
+        self.evaluations += 1
+
+    def value_and_gradient(self, u: np.ndarray) -> tuple[float, np.ndarray]:
+        dim = u.shape[0]
+        forward = np.minimum(u + self.step * np.eye(dim), self.top)
+        backward = np.maximum(u - self.step * np.eye(dim), 0.0)
+        rows = np.vstack([u, forward, backward])
+        values = np.asarray(self.f(self.lower + rows * self.span), dtype=np.float64)
+        self.evaluations += rows.shape[0]
+        if not np.all(values < self.infeasible_at):
+            # No usable difference: an infeasible point is a wall the line search backs off from; a
+            # feasible point next to an infeasible one reports no slope, so the refinement stops there.
+            return (float(values[0]) if values[0] < self.infeasible_at else 1e300), np.zeros(dim)
+        if values[0] < self.best_f:
+            self.best_u, self.best_f = u.copy(), float(values[0])
+        # Eq. 18's objective is deterministic: a central difference over the actual (clipped) step.
+        width = (forward - backward).diagonal()
+        gradient = np.where(self.free, (values[1:dim + 1] - values[dim + 1:]) / np.where(self.free, width, 1.0), 0.0)
+        return float(values[0]), gradient
+
+    def record(self) -> None:
+        self.trace.append(self.best_f)
+        if self.callback is not None:
+            self.callback(len(self.trace) - 1, self.best_f)
+
+    def result(self, window: int, tol: float) -> OptimizationResult:
+        return OptimizationResult(self.lower + self.best_u * self.span, self.best_f, self.trace, self.evaluations,
+                                  len(self.trace), has_converged(self.trace, window, tol, self.infeasible_at),
+                                  method="refine")

@@ -115,6 +115,37 @@ def _lane_blips(tracks: TrackTable, min_episode: float) -> np.ndarray:
     return blip
 
 
+def _pieces(starts: np.ndarray, ends: np.ndarray, max_duration: float, min_duration: float,
+            dt: float) -> tuple[np.ndarray, np.ndarray]:
+    """Segments [start, end) cut into consecutive pieces of ``max_duration``."""
+    if max_duration < min_duration:
+        raise DataError(f"--max-duration ({max_duration:g} s) must be at least --min-duration ({min_duration:g} s)")
+    piece = max(1, round(max_duration / dt))
+    cuts = [(lo, min(lo + piece, b)) for a, b in zip(starts, ends) for lo in range(a, b, piece)]
+    return np.array([c[0] for c in cuts], np.intp), np.array([c[1] for c in cuts], np.intp)
+
+
+def _pair(name: str, tracks: TrackTable, s: np.ndarray, fr: np.ndarray, lr: np.ndarray, lane: int,
+          t: np.ndarray) -> Pair:
+    """The pair of follower rows ``fr`` and leader rows ``lr``: positions along the lane (without a lane,
+    along the pair's mean heading), sizes the medians over the segment."""
+    s_f, s_l = s[fr], s[lr]
+    if lane < 0:          # no lane: along the pair's mean heading
+        h = np.array([np.cos(tracks["yaw"][fr]).sum(), np.sin(tracks["yaw"][fr]).sum()])
+        h = h / max(float(np.hypot(*h)), 1e-12)
+        s_f = tracks["x"][fr] * h[0] + tracks["y"][fr] * h[1]
+        s_l = tracks["x"][lr] * h[0] + tracks["y"][lr] * h[1]
+    return Pair(
+        name=name, t=t,
+        leader_x=s_l, leader_v=tracks["v"][lr], leader_a=tracks["a"][lr],
+        leader_length=float(np.median(tracks["length"][lr])), leader_width=float(np.median(tracks["width"][lr])),
+        follower_x=s_f, follower_v=tracks["v"][fr], follower_a=tracks["a"][fr],
+        follower_length=float(np.median(tracks["length"][fr])),
+        follower_width=float(np.median(tracks["width"][fr])),
+        leader_cls=int(tracks["cls"][lr][0]) or -1, follower_cls=int(tracks["cls"][fr][0]) or -1,
+    )
+
+
 def extract_pairs(recording: Recording, min_duration: float = MIN_DURATION,
                   min_lane_episode: float = MIN_LANE_EPISODE,
                   max_duration: float | None = None) -> tuple[list[Pair], list[PairSegment]]:
@@ -152,35 +183,15 @@ def extract_pairs(recording: Recording, min_duration: float = MIN_DURATION,
     starts = np.flatnonzero(np.r_[True, ~cont])
     ends = np.r_[starts[1:], order.shape[0]]
     if max_duration is not None:
-        if max_duration < min_duration:
-            raise DataError(f"--max-duration ({max_duration:g} s) must be at least --min-duration ({min_duration:g} s)")
-        piece = max(1, round(max_duration / dt))
-        cuts = [(lo, min(lo + piece, b)) for a, b in zip(starts, ends) for lo in range(a, b, piece)]
-        starts, ends = np.array([c[0] for c in cuts], np.intp), np.array([c[1] for c in cuts], np.intp)
+        starts, ends = _pieces(starts, ends, max_duration, min_duration, dt)
     pairs, segments = [], []
     for a, b in zip(starts, ends):
         if tt[b - 1] - tt[a] < min_duration - 1e-9:
             continue
-        fr = order[a:b]
-        lr = lead[fr]
-        s_f, s_l = s[fr], s[lr]
-        if lane[a] < 0:          # no lane: along the pair's mean heading
-            h = np.array([np.cos(tracks["yaw"][fr]).sum(), np.sin(tracks["yaw"][fr]).sum()])
-            h = h / max(float(np.hypot(*h)), 1e-12)
-            s_f = tracks["x"][fr] * h[0] + tracks["y"][fr] * h[1]
-            s_l = tracks["x"][lr] * h[0] + tracks["y"][lr] * h[1]
         name = f"f{int(f_id[a])}_l{int(l_id[a])}_t{float(tt[a]):.1f}"
         segments.append(PairSegment(name=name, follower_id=int(f_id[a]), leader_id=int(l_id[a]),
                                     lane=int(lane[a]), t_start=float(tt[a]), t_end=float(tt[b - 1]),
                                     steps=int(b - a)))
-        pairs.append(Pair(
-            name=name, t=tt[a:b] - tt[a],
-            leader_x=s_l, leader_v=tracks["v"][lr], leader_a=tracks["a"][lr],
-            leader_length=float(np.median(tracks["length"][lr])), leader_width=float(np.median(tracks["width"][lr])),
-            follower_x=s_f, follower_v=tracks["v"][fr], follower_a=tracks["a"][fr],
-            follower_length=float(np.median(tracks["length"][fr])),
-            follower_width=float(np.median(tracks["width"][fr])),
-            leader_cls=int(tracks["cls"][lr][0]) or -1, follower_cls=int(tracks["cls"][fr][0]) or -1,
-        ))
+        pairs.append(_pair(name, tracks, s, order[a:b], lead[order[a:b]], int(lane[a]), tt[a:b] - tt[a]))
     order_idx = sorted(range(len(pairs)), key=lambda k: (segments[k].t_start, segments[k].follower_id))
     return [pairs[k] for k in order_idx], [segments[k] for k in order_idx]

@@ -7,7 +7,7 @@ import io
 import zlib
 from collections.abc import Sequence
 from pathlib import Path
-from typing import IO, cast
+from typing import IO, Any, cast
 
 import numpy as np
 
@@ -193,11 +193,33 @@ def read_numeric_csv(path: str | Path, required: Sequence[str], optional: Sequen
             cell, non-finite or wrongly signed value; the message names the
             file, line and column.
     """
-    import pandas as pd
-
     path = require_file(path)
     check_text_file(path)
     whitespace = names is not None and whitespace_separated(path)
+    df = _text_table(path, names, whitespace, (*required, *optional) if ignore_case else ())
+    first_line = 1 if names is not None else 2        # the file line of data row 0
+    missing = [c for c in required if c not in df.columns]
+    if missing:
+        raise DataError(f"{path}: missing column '{missing[0]}'{closest_header(missing[0], list(df.columns))} "
+                        f"(has: {', '.join(df.columns)})")
+    if len(df) == 0:
+        raise DataError(f"{path}: no data rows")
+    out: dict[str, np.ndarray] = {}
+    for col in list(required) + [c for c in optional if c in df.columns]:
+        text = df[col].str.strip()
+        out[col] = _numeric_column(path, text, col, first_line, len(df.columns), whitespace)
+        for sign, bad in ((">", col in positive and out[col] <= 0), (">=", col in non_negative and out[col] < 0)):
+            if np.any(bad):
+                k = int(np.flatnonzero(bad)[0])
+                raise DataError(f"{path}: line {k + first_line}, column '{col}': must be {sign} 0, got {text.iloc[k]}")
+    return out
+
+
+def _text_table(path: Path, names: Sequence[str] | None, whitespace: bool, case_free: Sequence[str]) -> Any:
+    """The table's cells as text, columns named by the header (or ``names``), a header name matching one of
+    ``case_free`` regardless of case taken as that name, trailing blank lines dropped."""
+    import pandas as pd
+
     try:
         df = pd.read_csv(path, dtype=str, keep_default_na=False, skip_blank_lines=False,
                          skipinitialspace=True, header=None if names is not None else "infer",
@@ -210,44 +232,33 @@ def read_numeric_csv(path: str | Path, required: Sequence[str], optional: Sequen
         if df.shape[1] != len(names):
             raise DataError(f"{path}: {df.shape[1]} fields per line, expected {len(names)}")
         df.columns = list(names)
-    df.columns = [str(c).strip() for c in df.columns]
-    if ignore_case:
-        wanted = {c.lower(): c for c in (*required, *optional)}
-        df.columns = [wanted.get(c.lower(), c) for c in df.columns]
-    first_line = 1 if names is not None else 2        # the file line of data row 0
+    wanted = {c.lower(): c for c in case_free}
+    df.columns = [wanted.get(str(c).strip().lower(), str(c).strip()) for c in df.columns]
     # A trailing blank line is common; blank lines inside the table are errors.
     while len(df) and (df.iloc[-1] == "").all():
         df = df.iloc[:-1]
-    missing = [c for c in required if c not in df.columns]
-    if missing:
-        raise DataError(f"{path}: missing column '{missing[0]}'{closest_header(missing[0], list(df.columns))} "
-                        f"(has: {', '.join(df.columns)})")
-    if len(df) == 0:
-        raise DataError(f"{path}: no data rows")
-    out: dict[str, np.ndarray] = {}
-    for col in list(required) + [c for c in optional if c in df.columns]:
-        text = df[col].str.strip()
-        values = pd.to_numeric(text, errors="coerce").to_numpy(dtype=np.float64)
-        bad = ~np.isfinite(values)
-        if bad.any():
-            k = int(np.flatnonzero(bad)[0])
-            cell = text.iloc[k]
-            fields = _field_count(path, k + first_line, whitespace)
-            if fields < len(df.columns):
-                what = f"missing cell: the line has {fields} of {len(df.columns)} fields (truncated file?)"
-            elif cell == "":
-                what = "empty cell"
-            else:
-                what = f"'{cell}' is not a finite number"
-            raise DataError(f"{path}: line {k + first_line}, column '{col}': {what}")
-        if col in positive and (values <= 0).any():
-            k = int(np.flatnonzero(values <= 0)[0])
-            raise DataError(f"{path}: line {k + first_line}, column '{col}': must be > 0, got {text.iloc[k]}")
-        if col in non_negative and (values < 0).any():
-            k = int(np.flatnonzero(values < 0)[0])
-            raise DataError(f"{path}: line {k + first_line}, column '{col}': must be >= 0, got {text.iloc[k]}")
-        out[col] = values
-    return out
+    return df
+
+
+def _numeric_column(path: Path, text: Any, col: str, first_line: int, columns: int, whitespace: bool) -> np.ndarray:
+    """A column's cells as float64; raises DataError naming the first cell that is not a finite number (a
+    truncated line, an empty cell, text)."""
+    import pandas as pd
+
+    values = pd.to_numeric(text, errors="coerce").to_numpy(dtype=np.float64)
+    bad = ~np.isfinite(values)
+    if bad.any():
+        k = int(np.flatnonzero(bad)[0])
+        cell = text.iloc[k]
+        fields = _field_count(path, k + first_line, whitespace)
+        if fields < columns:
+            what = f"missing cell: the line has {fields} of {columns} fields (truncated file?)"
+        elif cell == "":
+            what = "empty cell"
+        else:
+            what = f"'{cell}' is not a finite number"
+        raise DataError(f"{path}: line {k + first_line}, column '{col}': {what}")
+    return values
 
 
 def check_increasing(path: str | Path, t: np.ndarray, group: np.ndarray | None = None,

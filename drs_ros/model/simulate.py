@@ -200,52 +200,66 @@ def simulate(model: CarFollowingModel, params: Mapping[str, object], batch: Pair
     """
     p, n_sets = _parameter_arrays(model, params)
     k, t_max = batch.mask.shape
-    shape = (n_sets, k)
     x0 = batch.follower_x[:, 0] if follower_x0 is None else follower_x0
-    x = np.broadcast_to(x0, shape).astype(np.float64, copy=True)
-    v = np.broadcast_to(batch.follower_v[:, 0], shape).copy()
+    x = np.broadcast_to(x0, (n_sets, k)).astype(np.float64, copy=True)
+    v = np.broadcast_to(batch.follower_v[:, 0], (n_sets, k)).copy()
     dt = batch.dt[None, :]
     lead = batch.leader
     f_len, f_wid, f_cls = batch.follower_length, batch.follower_width, batch.follower_cls
-    sse_x = np.zeros(shape)
-    sse_v = np.zeros(shape)
-    collision_step = np.full(shape, -1, dtype=np.int64)
-    min_gap = np.full(shape, np.inf)
-    final_v = np.zeros(shape)
-    # Per step, whether every pair still runs (until the shortest ends); the pairs at their last step, by step.
-    running: np.ndarray = np.asarray(batch.mask.all(axis=0))
-    last_step = batch.n_steps - 1
-    ending = {int(step): np.flatnonzero(last_step == step) for step in np.unique(last_step)}
+    errors = _Errors.start(batch, n_sets)
     traj = {name: np.empty((n_sets, k, t_max)) for name in ("x", "v", "a", "gap")} if record else None
     for step in range(t_max):
         leader = LeaderState(lead.x[:, step], lead.v[:, step], lead.a[:, step], lead.length, lead.width, lead.cls)
         acc = model.guards.clip_accel(model.acceleration(FollowerState(x, v, f_len, f_wid, f_cls), leader, p))
         gap = bumper_gap_between(lead.x[:, step] - x, lead.length, f_len)
         if traj is not None:
-            traj["x"][:, :, step] = x
-            traj["v"][:, :, step] = v
-            traj["a"][:, :, step] = acc
-            traj["gap"][:, :, step] = gap
-        err_x = x - batch.follower_x[:, step]
-        err_v = v - batch.follower_v[:, step]
-        if not running[step]:           # the padded steps of pairs that have ended count for nothing
-            valid = batch.mask[:, step]
-            gap = np.where(valid, gap, np.inf)
-            err_x, err_v = np.where(valid, err_x, 0.0), np.where(valid, err_v, 0.0)
-        hit = gap <= 0
-        if hit.any():
-            collision_step[hit & (collision_step < 0)] = step
-        np.minimum(min_gap, gap, out=min_gap)
-        if step in ending:
-            final_v[:, ending[step]] = v[:, ending[step]]
-        sse_x += err_x * err_x
-        sse_v += err_v * err_v
+            for name, value in (("x", x), ("v", v), ("a", acc), ("gap", gap)):
+                traj[name][:, :, step] = value
+        errors.add(batch, step, x, v, gap)
         v_next = np.maximum(0.0, v + acc * dt)
         x = x + 0.5 * (v + v_next) * dt
         v = v_next
     n = batch.n_steps[None, :]
     return Simulation(
-        rmse_position=np.sqrt(sse_x / n), rmse_speed=np.sqrt(sse_v / n),
-        collided=collision_step >= 0, collision_step=collision_step, min_gap=min_gap, final_v=final_v,
-        **(traj or {}),
+        rmse_position=np.sqrt(errors.sse_x / n), rmse_speed=np.sqrt(errors.sse_v / n),
+        collided=errors.collision_step >= 0, collision_step=errors.collision_step, min_gap=errors.min_gap,
+        final_v=errors.final_v, **(traj or {}),
     )
+
+
+@dataclass
+class _Errors:
+    """What a simulation sums and keeps per parameter set and pair, step by step: the squared errors against the
+    observed follower, the first step of a collision, the least gap and the speed at the pair's last step."""
+
+    sse_x: np.ndarray
+    sse_v: np.ndarray
+    collision_step: np.ndarray
+    min_gap: np.ndarray
+    final_v: np.ndarray
+    running: np.ndarray                # per step, whether every pair still runs (until the shortest ends)
+    ending: dict[int, np.ndarray]      # the pairs at their last step, by step
+
+    @classmethod
+    def start(cls, batch: PairBatch, n_sets: int) -> _Errors:
+        shape = (n_sets, batch.mask.shape[0])
+        last_step = batch.n_steps - 1
+        return cls(np.zeros(shape), np.zeros(shape), np.full(shape, -1, dtype=np.int64), np.full(shape, np.inf),
+                   np.zeros(shape), np.asarray(batch.mask.all(axis=0)),
+                   {int(step): np.flatnonzero(last_step == step) for step in np.unique(last_step)})
+
+    def add(self, batch: PairBatch, step: int, x: np.ndarray, v: np.ndarray, gap: np.ndarray) -> None:
+        err_x = x - batch.follower_x[:, step]
+        err_v = v - batch.follower_v[:, step]
+        if not self.running[step]:           # the padded steps of pairs that have ended count for nothing
+            valid = batch.mask[:, step]
+            gap = np.where(valid, gap, np.inf)
+            err_x, err_v = np.where(valid, err_x, 0.0), np.where(valid, err_v, 0.0)
+        hit = gap <= 0
+        if hit.any():
+            self.collision_step[hit & (self.collision_step < 0)] = step
+        np.minimum(self.min_gap, gap, out=self.min_gap)
+        if step in self.ending:
+            self.final_v[:, self.ending[step]] = v[:, self.ending[step]]
+        self.sse_x += err_x * err_x
+        self.sse_v += err_v * err_v

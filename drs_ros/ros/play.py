@@ -10,7 +10,7 @@ from pathlib import Path
 from typing import Any
 
 from drs_ros.bag.errors import BagError
-from drs_ros.bag.io import read_bag
+from drs_ros.bag.io import BagReader, read_bag
 from drs_ros.bag.layout import CLOCK, CLOCK_TOPIC, NS_PER_S
 from drs_ros.ros.util import message_class, qos, ros_session
 
@@ -24,8 +24,7 @@ def play(bag_path: str | Path, rate: float = 1.0, loop: bool = False, clock: boo
 
     Args:
         bag_path: The bag.
-        rate: Playback speed factor (> 0).
-        loop: Start over at the end until interrupted.
+        rate, loop: Playback speed factor (> 0); start over at the end until interrupted.
         clock: Publish ``/clock`` from the bag time before each message (recorded ``/clock``
             messages are then skipped).
         topics: Only these topics (default: all).
@@ -33,8 +32,7 @@ def play(bag_path: str | Path, rate: float = 1.0, loop: bool = False, clock: boo
             matched subscriptions.
         depth: Publisher history depth (reliable QoS).
         start_delay: Seconds to sleep after discovery, before the first message.
-        start_offset: Skip the first seconds of the bag.
-        playback_duration: Play only this many seconds of bag time (from the offset).
+        start_offset, playback_duration: Skip the first seconds of the bag; play only this many seconds of it.
         subscribers: How many subscriptions each topic waits for (several recorders of one playback).
         wait_for_topics: Topics downstream of the played ones (``/drs/risk`` of a node -> recorder chain) that
             must each have a publisher and a subscription, within the same ``wait_for_subscribers`` seconds, so
@@ -57,17 +55,12 @@ def play(bag_path: str | Path, rate: float = 1.0, loop: bool = False, clock: boo
     from rclpy.node import Node
 
     with read_bag(bag_path) as bag:
-        available = bag.topics
-        wanted = list(topics) if topics else sorted(available)
-        for topic in wanted:
-            bag.require(topic, any_type=True)
-        if clock:
-            wanted = [t for t in wanted if t != CLOCK_TOPIC]
+        types = _played_topics(bag, topics, clock)
+        wanted = list(types)
         published = dict.fromkeys(wanted, 0)
         with ros_session() as stop:
             node = Node("drs_bag_player")
-            pubs = {t: node.create_publisher(message_class(available[t].msgtype), t, qos(depth=depth))
-                    for t in wanted}
+            pubs = {t: node.create_publisher(message_class(types[t]), t, qos(depth=depth)) for t in wanted}
             clock_pub = node.create_publisher(message_class(CLOCK), CLOCK_TOPIC, qos(depth=depth)) if clock else None
             _wait_for_graph(node, pubs, stop, wait_for_subscribers, subscribers, wait_for_topics, wait_for_input_of)
             time.sleep(start_delay)
@@ -82,6 +75,16 @@ def play(bag_path: str | Path, rate: float = 1.0, loop: bool = False, clock: boo
             _wait(stop, 1.0, lambda: False)
             node.destroy_node()
     return published
+
+
+def _played_topics(bag: BagReader, topics: Sequence[str] | None, clock: bool) -> dict[str, str]:
+    """The message types of the topics to play (default: all, by name), each checked to be in the bag; with
+    ``clock`` the bag's own ``/clock`` gives way to the one published.
+
+    Raises: BagError for a topic the bag does not have."""
+    wanted = list(topics) if topics else sorted(bag.topics)
+    types = {topic: bag.require(topic, any_type=True).msgtype for topic in wanted}
+    return {topic: msgtype for topic, msgtype in types.items() if not (clock and topic == CLOCK_TOPIC)}
 
 
 def _wait_for_graph(node: Any, pubs: dict[str, Any], stop: threading.Event, seconds: float, subscribers: int,

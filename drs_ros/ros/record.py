@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import time
 from collections import deque
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from pathlib import Path
 from typing import Any
 
@@ -17,7 +17,9 @@ from drs_ros.ros.util import message_class, qos, ros_session
 FLUSH_PERIOD_S = 0.5
 
 
-def _resolve_types(node, topics: Sequence[str], explicit: dict[str, str], wait: float, stop) -> dict[str, str]:
+def _resolve_types(node: Any, topics: Sequence[str], explicit: dict[str, str], wait: float,
+                   stop: Any) -> dict[str, str]:
+    """Each topic's type: given, else discovered within ``wait`` seconds, else the project layout's."""
     types: dict[str, str] = {}
     deadline = time.monotonic() + wait
     while True:
@@ -52,6 +54,15 @@ def _done(elapsed: float, total: int, idle: float | None, duration: float | None
             or (idle_timeout is not None and idle is not None and idle >= idle_timeout))
 
 
+def _subscribe(node: Any, topic_types: dict[str, str], depth: int, queue: deque[tuple[str, int, bytes]]) -> list[Any]:
+    """A raw subscription per topic that queues ``(topic, receive time of the node's clock, bytes)``."""
+    def callback_for(topic: str) -> Callable[[bytes], None]:
+        return lambda data: queue.append((topic, node.get_clock().now().nanoseconds, data))
+
+    return [node.create_subscription(message_class(msgtype), topic, callback_for(topic), qos(depth=depth), raw=True)
+            for topic, msgtype in topic_types.items()]
+
+
 def record(topics: Sequence[str], out: str | Path, duration: float | None = None, max_messages: int | None = None,
            idle_timeout: float | None = None, types: dict[str, str] | None = None, depth: int = 1000,
            discovery_wait: float = 5.0, use_sim_time: bool = False, overwrite: bool = False,
@@ -81,12 +92,7 @@ def record(topics: Sequence[str], out: str | Path, duration: float | None = None
                     parameter_overrides=[Parameter("use_sim_time", Parameter.Type.BOOL, use_sim_time)])
         topic_types = _resolve_types(node, topics, types or {}, discovery_wait, stop)
         queue: deque[tuple[str, int, bytes]] = deque()
-
-        def callback_for(topic: str):
-            return lambda data: queue.append((topic, node.get_clock().now().nanoseconds, data))
-
-        subs = [node.create_subscription(message_class(topic_types[t]), t, callback_for(t), qos(depth=depth), raw=True)
-                for t in topics]
+        subs = _subscribe(node, topic_types, depth, queue)
         import rclpy
 
         with record_bag(out, overwrite=overwrite) as bag:
