@@ -11,8 +11,8 @@ from __future__ import annotations
 
 import contextlib
 import os
+import secrets
 import shutil
-import tempfile
 from collections.abc import Iterator
 from pathlib import Path
 
@@ -66,6 +66,14 @@ def remove_stale_partials(directory: str | Path, target_name: str | None = None)
     return removed
 
 
+def _partial_name(target: Path) -> Path:
+    """A free ``.NAME.PID.XXXXXXXX.partial`` path beside ``target`` (not created)."""
+    while True:
+        path = target.parent / f".{target.name}.{os.getpid()}.{secrets.token_hex(4)}{PARTIAL_SUFFIX}"
+        if not path.exists():
+            return path
+
+
 @contextlib.contextmanager
 def atomic_path(target: str | Path, overwrite: bool = False, directory: bool = False) -> Iterator[Path]:
     """Yield a temporary path beside ``target``; rename it to ``target`` on success.
@@ -88,10 +96,12 @@ def atomic_path(target: str | Path, overwrite: bool = False, directory: bool = F
         raise FileExistsError(f"{target} exists; refusing to overwrite")
     target.parent.mkdir(parents=True, exist_ok=True)
     remove_stale_partials(target.parent, target.name)
-    tmp_root = Path(tempfile.mkdtemp(prefix=f".{target.name}.{os.getpid()}.", suffix=PARTIAL_SUFFIX,
-                                     dir=target.parent))
+    tmp_root = _partial_name(target)
     tmp = tmp_root / target.name
     try:
+        # Made inside the try: a SIGTERM or Ctrl-C that lands just after the folder exists must still remove it
+        # (with tempfile.mkdtemp before the try, a signal there left the folder behind under load).
+        tmp_root.mkdir(mode=0o700)
         yield tmp
         if target.exists() and not overwrite:
             raise FileExistsError(f"{target} appeared while writing; refusing to overwrite")

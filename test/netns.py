@@ -47,12 +47,14 @@ def ros_env(domain_id: int | None = None) -> dict[str, str]:
     return env
 
 
-def run_in_netns(script: str, timeout: float, env: dict[str, str] | None = None) -> subprocess.CompletedProcess:
+def run_in_netns(script: str, timeout: float, env: dict[str, str] | None = None,
+                 logs: Path | None = None) -> subprocess.CompletedProcess:
     """Run a bash script in a new network namespace whose only interface is loopback (or, where none can be made,
     with the Fast DDS loopback profile and a random domain).
 
     ``$PY`` in the script is this test's Python interpreter. Whatever the script leaves running is stopped: its
-    background jobs when it exits (also on a failed step), the whole process group on a timeout.
+    background jobs when it exits (also on a failed step), the whole process group on a timeout, which fails the
+    test with the processes still running then and the tails of the files in ``logs`` (the test's folder).
     """
     full = (f"set -eu\ntrap 'kill $(jobs -p) 2>/dev/null || true' EXIT\nip link set lo up\nPY={sys.executable}\n"
             f"cd {ROOT}\n{script}\n")
@@ -69,7 +71,26 @@ def run_in_netns(script: str, timeout: float, env: dict[str, str] | None = None)
     try:
         out, err = proc.communicate(timeout=timeout)
     except subprocess.TimeoutExpired:
+        # What was still running, and what the logs say, is the evidence of a hang that happened once (a CI
+        # run): which process waited, not just that the script did.
+        running = subprocess.run(["ps", "-o", "pid,etimes,stat,args", "-s", str(proc.pid)], capture_output=True,
+                                 text=True).stdout
         os.killpg(proc.pid, signal.SIGKILL)
-        proc.communicate()
-        raise
+        out, err = proc.communicate()
+        pytest.fail(f"the script did not end within {timeout:g} s; still running then:\n{running}\n"
+                    f"stdout:\n{out}\nstderr:\n{err}\n{_log_tails(logs)}", pytrace=False)
     return subprocess.CompletedProcess(proc.args, proc.returncode, out, err)
+
+
+LOG_SUFFIXES = (".log", ".jsonl", ".txt", ".out")
+
+
+def _log_tails(folder: Path | None, lines: int = 40) -> str:
+    """The last lines of every log and text output in ``folder`` (of a test's processes)."""
+    if folder is None:
+        return ""
+    tails = []
+    for path in sorted(p for p in Path(folder).iterdir() if p.is_file() and p.suffix in LOG_SUFFIXES):
+        text = path.read_text(errors="replace").splitlines()[-lines:]
+        tails.append(f"--- {path.name} (last {len(text)} lines)\n" + "\n".join(text))
+    return "\n".join(tails)

@@ -24,6 +24,7 @@ import json
 import os
 import sys
 import time
+from collections.abc import Callable
 from typing import Any
 
 import numpy as np
@@ -41,6 +42,11 @@ from drs_ros.model import VehicleFrame
 from msg_adapters import array_to_cloud, frame_to_objects, rclpy_types
 
 TIMEOUT_S = float(os.environ.get("DRS_CLIENT_TIMEOUT_S", "30"))
+ATTEMPT_S = 5.0         # a service request unanswered this long is asked again (Client._call)
+# The state each lifecycle transition ends in when it succeeds.
+GOAL_STATES = {"configure": "inactive", "activate": "active", "deactivate": "inactive", "cleanup": "unconfigured",
+               "shutdown": "finalized", "unconfigured_shutdown": "finalized", "inactive_shutdown": "finalized",
+               "active_shutdown": "finalized"}
 RISK_NODE = "/drs/risk_node"      # risk_node's fully qualified name in its default namespace
 PARAMETER_NODE = os.environ.get("DRS_CLIENT_NODE", RISK_NODE)
 
@@ -69,12 +75,24 @@ class Client:
         self.risk.append(msg.width * msg.height)
         self.risk_stamps.append(msg.header.stamp.sec * 10**9 + msg.header.stamp.nanosec)
 
-    def _wait(self, future: Any) -> Any:
-        rclpy.spin_until_future_complete(self.node, future, timeout_sec=TIMEOUT_S)
-        return future.result()
+    def _call(self, request: Callable[[], Any], deadline: float | None = None) -> Any:
+        """The response of ``request()`` (a call returning a future), asked again every ``ATTEMPT_S`` until
+        ``deadline`` (default: TIMEOUT_S from now): a server that has not yet matched this client's response
+        reader drops its response (rmw_fastrtps waits 100 ms for it; under load discovery takes longer), so
+        one lost answer must not cost the whole wait. ``None`` if nothing answered."""
+        deadline = deadline or time.monotonic() + TIMEOUT_S
+        while time.monotonic() < deadline:
+            future = request()
+            rclpy.spin_until_future_complete(self.node, future,
+                                             timeout_sec=max(0.0, min(ATTEMPT_S, deadline - time.monotonic())))
+            if future.done():
+                return future.result()
+            future.cancel()
+        return None
 
     def set(self, values: dict[str, Any]) -> dict:
-        result = self._wait(self.params.set_parameters([Parameter(k, value=v) for k, v in values.items()]))
+        # Setting the same values again is harmless: an answer lost and asked for again gives the same results.
+        result = self._call(lambda: self.params.set_parameters([Parameter(k, value=v) for k, v in values.items()]))
         return {"set": values, "results": [{"ok": r.successful, "reason": r.reason} for r in result.results]}
 
     def get(self, names: list[str]) -> dict:
@@ -82,7 +100,7 @@ class Client:
         (risk_node's level_caution, unset) with no values at all; such a parameter reads as None."""
         values = {}
         for name in names:
-            result = self._wait(self.params.get_parameters([name]))
+            result = self._call(lambda name=name: self.params.get_parameters([name]))
             values[name] = parameter_value_to_python(result.values[0]) if result.values else None
         return {"get": values}
 
@@ -126,18 +144,26 @@ class Client:
             "services": names(self.node.get_service_names_and_types_by_node(name, namespace))}}
 
     def lifecycle(self, transition: str) -> dict:
-        """Ask risk_node (a lifecycle node) for a transition by label (configure, activate, ...)."""
+        """Ask risk_node (a lifecycle node) for a transition by label (configure, activate, ...). A transition is
+        not asked for twice blindly: where its answer was lost, the node's state tells whether it was made (the
+        goal state) or is asked for again (a failing one fails again the same way)."""
         request = ChangeState.Request()
         request.transition.id = getattr(Transition, f"TRANSITION_{transition.upper()}")
         client = self.node.create_client(ChangeState, f"{RISK_NODE}/change_state")
+        deadline = time.monotonic() + TIMEOUT_S
         client.wait_for_service(TIMEOUT_S)
-        result = self._wait(client.call_async(request))
-        return {"lifecycle": transition, "ok": bool(result and result.success)}
+        while time.monotonic() < deadline:
+            result = self._call(lambda: client.call_async(request), min(deadline, time.monotonic() + ATTEMPT_S))
+            if result is not None:
+                return {"lifecycle": transition, "ok": bool(result.success)}
+            if self.state()["state"] == GOAL_STATES.get(transition):
+                return {"lifecycle": transition, "ok": True, "answer_lost": True}
+        return {"lifecycle": transition, "ok": False, "timeout": True}
 
     def state(self) -> dict:
         client = self.node.create_client(GetState, f"{RISK_NODE}/get_state")
         client.wait_for_service(TIMEOUT_S)
-        result = self._wait(client.call_async(GetState.Request()))
+        result = self._call(lambda: client.call_async(GetState.Request()))
         return {"state": result.current_state.label if result else None}
 
     def matched(self, topics: list[str]) -> dict:

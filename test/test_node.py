@@ -7,6 +7,7 @@ import itertools
 import math
 import re
 from collections import Counter
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -73,7 +74,7 @@ for ARGS in "" "-p level_warning:=-2.5 -p interaction_range:=90.0"; do
   kill -INT $NODE; wait $NODE
   grep "level thresholds" {tmp_path}/node.log
 done
-""", timeout=120)
+""", timeout=120, logs=tmp_path)
     assert res.returncode == 0, res.stdout + res.stderr
     first, second = res.stdout.strip().splitlines()
     assert "interaction range 80 m, level thresholds -0.7/-2.2/-4.4 m/s^2" in first
@@ -97,7 +98,7 @@ $PY {node} --ros-args -p map_file:={net} > {tmp_path}/node.log 2>&1 &
 NODE=$!
 $PY -m test.ros_client '{json.dumps(steps)}' > {tmp_path}/client.jsonl
 kill -INT $NODE; wait $NODE
-""", timeout=120)
+""", timeout=120, logs=tmp_path)
     assert res.returncode == 0, res.stdout + res.stderr + (tmp_path / "node.log").read_text()
     *_, diagnostics, latched = (json.loads(line) for line in (tmp_path / "client.jsonl").read_text().splitlines())
     assert diagnostics["diagnostics"]["map"].startswith("on: 22 lanes (14 in junctions), 30 conflict areas")
@@ -146,7 +147,7 @@ kill -INT $NODE
 wait $NODE
 NODE_RC=$?
 echo "node_rc=$NODE_RC stop_ms=$(( ($(date +%s%N) - T0) / 1000000 ))"
-""", timeout=600)
+""", timeout=600, logs=Path(out).parent)
 
 
 @pytest.fixture(scope="module")
@@ -295,7 +296,7 @@ $PY -m drs_ros.cli.bag play {BAGS / 'sumo_highway'} --wait-for-subscribers 30 --
 wait $REC
 kill -INT $NODE
 wait $NODE
-""", timeout=300)
+""", timeout=300, logs=tmp_path)
     assert res.returncode == 0, res.stdout + res.stderr
     config = load_parameters(params)
     frames = {round(t * 1e9): f for t, f in read_bag_recording(BAGS / "sumo_highway")}

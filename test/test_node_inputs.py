@@ -4,6 +4,7 @@
 from __future__ import annotations
 
 import json
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -57,7 +58,7 @@ kill -0 $NODE || {{ echo "risk_node died"; cat {out}.node.log; exit 3; }}
 kill -INT $REC; wait $REC
 kill -INT $NODE; wait $NODE
 echo "node_rc=$?"
-""", timeout=300)
+""", timeout=300, logs=Path(out).parent)
 
 
 @requires_netns
@@ -124,7 +125,7 @@ $PY -m test.ros_client '{json.dumps(steps)}' > {tmp_path}/client.jsonl
 kill -INT $PLAY; wait $PLAY
 kill -INT $NODE; wait $NODE
 echo "node_rc=$?"
-""", timeout=300)
+""", timeout=300, logs=tmp_path)
     assert res.returncode == 0 and "node_rc=0" in res.stdout, res.stdout + res.stderr
     lines = [json.loads(line) for line in (tmp_path / "client.jsonl").read_text().splitlines()]
     states = [line["state"] for line in lines if "state" in line]
@@ -146,7 +147,7 @@ NODE=$!
 $PY -m test.ros_client '{json.dumps(steps)}' > {tmp_path}/client.jsonl
 kill -INT $NODE; wait $NODE
 echo "node_rc=$?"
-""", timeout=120)
+""", timeout=120, logs=tmp_path)
     assert res.returncode == 0 and "node_rc=0" in res.stdout, res.stdout + res.stderr
     lines = [json.loads(line) for line in (tmp_path / "client.jsonl").read_text().splitlines()]
     assert lines[0] == {"lifecycle": "configure", "ok": False} and lines[1]["state"] == "unconfigured"

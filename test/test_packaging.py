@@ -77,7 +77,7 @@ kill -TERM $NODE
 wait $NODE
 echo "rc=$? stop_ms=$(( ($(date +%s%N) - T0) / 1000000 ))"
 cat {tmp_path}/node.log
-""", timeout=120, env=ros_env())
+""", timeout=120, env=ros_env(), logs=tmp_path)
     assert res.returncode == 0, res.stdout + res.stderr
     assert "/tracker/objects" in res.stdout and "20 Hz" in res.stdout, res.stdout
     match = re.search(r"rc=(\d+) stop_ms=(\d+)", res.stdout)
@@ -194,7 +194,7 @@ def test_the_wheel_installs_into_a_fresh_venv_and_every_command_runs(tmp_path):
 {bin_ / 'risk_node'} > node.log 2>&1 &
 NODE=$!
 for i in $(seq 300); do grep -q "cloud input on /drs/objects" node.log && break; sleep 0.1; done
-kill -INT $NODE; wait $NODE; echo rc=$?; cat node.log""", timeout=120)
+kill -INT $NODE; wait $NODE; echo rc=$?; cat node.log""", timeout=120, logs=tmp_path)
     assert "rc=0" in res.stdout, res.stdout + res.stderr
     assert "conflicts not published: message type drs_msgs/msg/ConflictArray is not available" in res.stdout
     assert "msg_adapters.interfaces.build" in res.stdout and "cloud input on /drs/objects" in res.stdout

@@ -35,7 +35,7 @@ $PY -m drs_ros.cli.bag record --topics /drs/objects /clock --out {out} --idle-ti
 REC=$!
 $PY -m drs_ros.cli.bag play {BAG} --rate {rate} --wait-for-subscribers 20 --playback-duration {duration}
 wait $REC
-""", timeout=300)
+""", timeout=300, logs=tmp_path)
     assert res.returncode == 0, res.stdout + res.stderr
     with read_bag(BAG) as bag:
         start = bag.start_ns
@@ -71,7 +71,7 @@ def test_killed_recording_is_recovered_up_to_the_last_flush(tmp_path):
 {killers}
 $PY -m drs_ros.cli.bag play {BAG} --wait-for-subscribers 60 --subscribers 3 --playback-duration 12
 wait
-""", timeout=300)
+""", timeout=300, logs=tmp_path)
     assert res.returncode == 0, res.stdout + res.stderr
     played = _messages(BAG)
     for rec, kill_after in zip(recs, kills):
@@ -95,7 +95,7 @@ wait
 def test_play_says_what_the_graph_lacks_when_it_starts_unmatched(tmp_path):
     res = run_in_netns(f"""
 $PY -m drs_ros.cli.bag play {BAG} --wait-for-subscribers 1 --wait-for-topics /drs/nobody --playback-duration 0.3
-""", timeout=120)
+""", timeout=120, logs=tmp_path)
     assert res.returncode == 0, res.stdout + res.stderr
     assert "starting unmatched after 1 s" in res.stderr and "/drs/nobody has 0 publishers and 0 subscribers" in \
         res.stderr, res.stderr

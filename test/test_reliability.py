@@ -201,7 +201,7 @@ $PY -m test.ros_client '{json.dumps(steps)}' > {tmp_path}/client.jsonl
 {after}
 kill -INT $NODE 2>/dev/null || true
 wait $NODE || true
-""", timeout=300)
+""", timeout=300, logs=tmp_path)
     assert res.returncode == 0, res.stdout + res.stderr + log.read_text()
     lines = [json.loads(line) for line in (tmp_path / "client.jsonl").read_text().splitlines()]
     return lines, log.read_text(), res.stdout
@@ -242,7 +242,7 @@ def test_unknown_parameters_and_missing_files_are_refused_at_start_in_one_line(t
     res = run_in_netns(f"""
 $PY -m drs_ros.ros.node --ros-args -p rate_Hz:=50.0 2> {tmp_path}/a.err && exit 9 || true
 $PY -m drs_ros.ros.node --ros-args --params-file {tmp_path}/none.yaml 2> {tmp_path}/b.err && exit 9 || true
-""", timeout=120)
+""", timeout=120, logs=tmp_path)
     assert res.returncode == 0, res.stdout + res.stderr
     a = (tmp_path / "a.err").read_text().strip().splitlines()
     b = (tmp_path / "b.err").read_text().strip().splitlines()

@@ -83,7 +83,7 @@ $PY -m drs_ros.ros.node --ros-args -p publish_markers:=true -p use_sim_time:=tru
 NODE=$!
 $PY -m test.ros_client '[{{"graph": "/drs/risk_node"}}]' > {tmp_path}/graph.json
 kill -INT $NODE; wait $NODE
-""", timeout=120)
+""", timeout=120, logs=tmp_path)
     assert res.returncode == 0, res.stdout + res.stderr
     graph = json.loads((tmp_path / "graph.json").read_text())["graph"]
     published = {_dds(t) for t in graph["publishers"]}
@@ -113,7 +113,7 @@ export {env} ROS_SECURITY_ENABLE=true ROS_SECURITY_STRATEGY=Enforce
 set +e
 $PY -m drs_ros.ros.node --ros-args --enclave {enclave} 2> {tmp_path}/err
 echo "rc=$?"
-""", timeout=120)
+""", timeout=120, logs=tmp_path)
     assert res.returncode == 0, res.stdout + res.stderr
     assert "rc=1" in res.stdout
     error = [line for line in (tmp_path / "err").read_text().splitlines() if line.startswith("risk_node: error:")]
@@ -207,7 +207,7 @@ FASTRTPS_DEFAULT_PROFILES_FILE={tmp_path}/uplink.xml DRS_CLIENT_TIMEOUT_S={60 if
 UPLINK=$!
 wait $UPLINK
 kill -INT $NODE; wait $NODE; kill $TAP
-""", timeout=240)
+""", timeout=240, logs=tmp_path)
     assert res.returncode == 0, res.stdout + res.stderr
     lines = (tmp_path / "uplink.jsonl").read_text().splitlines()
     got = json.loads(lines[-1]).get("risk", []) if lines else []

@@ -354,7 +354,8 @@ NODE=$!
 $PY -m drs_ros.ros.v2x_bridge --ros-args -p origin_lat:={SITE.lat} -p origin_lon:={SITE.lon} -p cam_port:={cam_port} \
   -p denm_destination:=127.0.0.1:{denm_port} > {tmp_path}/bridge.log 2>&1 &
 BRIDGE=$!
-$PY -m drs_ros.cli.bag record --topics /drs/objects --out {objects} --type /drs/objects=sensor_msgs/msg/PointCloud2 \
+$PY -m drs_ros.cli.bag record --topics /drs/objects /drs/risk --out {objects} \
+  --type /drs/objects=sensor_msgs/msg/PointCloud2 --type /drs/risk=sensor_msgs/msg/PointCloud2 \
   --ready-file {objects}.ready &
 REC=$!
 $PY -m test.v2x_peer listen --port {denm_port} --out {denms} --timeout 90 &
@@ -367,7 +368,7 @@ wait $LISTEN
 kill -INT $REC; wait $REC
 kill -INT $BRIDGE; wait $BRIDGE || {{ echo "bridge failed"; cat {tmp_path}/bridge.log; exit 3; }}
 kill -INT $NODE; wait $NODE
-""", timeout=300)
+""", timeout=300, logs=tmp_path)
     assert res.returncode == 0, res.stdout + res.stderr
     assert '"/drs/objects": [1, 2]' in res.stdout, res.stdout
     live = denms.read_text().split()
@@ -377,10 +378,34 @@ kill -INT $NODE; wait $NODE
     assert len({(d["management"]["actionID"]["originatingStationID"], d["management"]["actionID"]["sequenceNumber"])
                 for d in decoded}) == 1
     out = tmp_path / "offline"
-    rep = _drs_bag("replay", objects, "--out", out, "--v2x-origin", ORIGIN)
+    rep = _drs_bag("replay", _assessed_objects(objects, tmp_path / "assessed"), "--out", out, "--v2x-origin", ORIGIN)
     assert rep.returncode == 0, rep.stderr
     offline = [json.loads(line)["uper"] for line in (out / "denm.jsonl").read_text().splitlines()]
     assert live == offline
+
+
+def _assessed_objects(recorded, out):
+    """The recorded ``/drs/objects`` frames that risk_node assessed (those with a ``/drs/risk`` of their stamp), as
+    a bag: under load its best-effort input may lose a frame that the (reliable) recorder got, and a frame
+    superseded before it was assessed was never assessed; the offline replay of the same frames gives the same
+    DENMs. Everything else is copied byte for byte."""
+    from drs_ros.bag import read_bag
+    from drs_ros.bag.io import write_bag
+
+    def stamp(msg):
+        return msg.header.stamp.sec * 10**9 + msg.header.stamp.nanosec
+
+    with read_bag(recorded) as bag:
+        assessed = {stamp(msg) for _, _, msg in bag.messages(["/drs/risk"])}
+        objects = [(t, stamp(msg)) for _, t, msg in bag.messages(["/drs/objects"])]
+        raw = [(t, data) for _, _, t, data in bag.raw_messages(["/drs/objects"])]
+        with write_bag(out, road=bag.road()) as writer:
+            writer.add_topic("/drs/objects", "sensor_msgs/msg/PointCloud2")
+            for (t, header), (_, data) in zip(objects, raw, strict=True):
+                if header in assessed:
+                    writer.write_raw("/drs/objects", t, data)
+    assert assessed and len(assessed) >= 0.8 * len(objects), (len(assessed), len(objects))
+    return out
 
 
 def test_a_warning_without_a_known_position_says_unavailable():
@@ -402,7 +427,7 @@ $PY -c "import socket, time; s = socket.socket(socket.AF_INET, socket.SOCK_DGRAM
 open('{tmp_path}/bound', 'w').close(); time.sleep(60)" &
 while [ ! -f {tmp_path}/bound ]; do sleep 0.05; done
 $PY -m drs_ros.ros.v2x_bridge --ros-args -p origin_lat:=48.0 -p origin_lon:=11.0 -p cam_port:={taken} || echo "rc=$?"
-""", timeout=120)
+""", timeout=120, logs=tmp_path)
     lines = [line for line in res.stderr.splitlines() if line.startswith("v2x_bridge: error:")]
     assert res.stdout.count("rc=1") == 3, res.stdout + res.stderr
     assert "origin_lat and origin_lon" in lines[0] and "cam_prot" in lines[1] and "in use" in lines[2], lines
@@ -503,7 +528,7 @@ DRS_CLIENT_NODE=/drs/v2x_bridge $PY -m test.ros_client '{_set_each(BRIDGE_LIVE)}
 DRS_CLIENT_NODE=/drs/v2x_bridge $PY -m test.ros_client '{_set_each(BRIDGE_BAD)}' > {tmp_path}/bad.jsonl
 kill -INT $BRIDGE; wait $BRIDGE
 kill -INT $NODE; wait $NODE
-""", timeout=240)
+""", timeout=240, logs=tmp_path)
     assert res.returncode == 0, res.stdout + res.stderr + (tmp_path / "bridge.log").read_text()
     lines = {name: (tmp_path / f"{name}.jsonl").read_text().splitlines() for name in ("node", "bridge", "bad")}
     assert len(lines["node"]) == len(node_values) + 1, lines["node"] + [(tmp_path / "node.log").read_text()]
