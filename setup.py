@@ -24,6 +24,8 @@ TEST = ["pytest>=9.2.0,<10", "pytest-xdist>=3.8.0,<4", "hypothesis>=6.170.15,<7"
 V2X = ["asn1tools>=0.169.0,<0.170", "pymap3d>=3.2.0,<4"]
 # Lane maps (drs_ros.maps): Lanelet2 maps through the Lanelet2 project's wheel, SUMO networks through sumolib.
 MAPS = ["lanelet2>=1.2.3,<1.3", "sumolib>=1.28.0,<1.29"]
+# Compiled kernels (drs_ros.kernels): numba, with its cache; without it every kernel takes its numpy path.
+FAST = ["numba>=0.68.1,<0.69"]
 # Real SUMO for bench/vs_sumo.py and its test.
 SUMO = ["libsumo>=1.28.0,<1.29", "eclipse-sumo>=1.28.0,<1.29"]
 
@@ -44,7 +46,7 @@ setup(
     ],
     install_requires=["setuptools", *RUNTIME],
     extras_require={"ros": ROS, "test": TEST, "sumo": SUMO, "v2x": V2X,
-                    "science": SCIENCE, "batch": BATCH, "maps": MAPS},
+                    "science": SCIENCE, "batch": BATCH, "maps": MAPS, "fast": FAST},
     zip_safe=True,
     maintainer="drs_ros maintainers",
     maintainer_email="drs-ros@example.org",

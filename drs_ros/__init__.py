@@ -8,6 +8,7 @@ Subpackages and modules, in the order of :data:`LAYERS`, lowest first:
   :mod:`~drs_ros.node_parameters` (what a node parameter is, for both nodes' tables),
   :mod:`~drs_ros.precision` (how values are written where a person reads them),
   :mod:`~drs_ros.security` (keystore and TLS profiles);
+- :mod:`drs_ros.kernels`: compiled kernels (numba) beside the numpy functions they equal, chosen in one place;
 - :mod:`drs_ros.batch`: batch work on Dask, or in process;
 - :mod:`drs_ros.model`: the pure-numpy model core (DRS, IDM, DRPFM, TTC, the simulator);
 - :mod:`drs_ros.maps`: the road model, lane maps (Lanelet2, SUMO networks) compiled into arrays, matching and
@@ -32,6 +33,7 @@ __version__ = "0.1.0"
 # The one rule of the layout: a module of a layer imports nothing of a later layer.
 LAYERS: tuple[tuple[str, ...], ...] = (
     ("errors", "defaults", "paths", "extras", "heap", "files", "plotting", "node_parameters", "precision", "security"),
+    ("kernels",),
     ("batch",),
     ("model",),
     ("maps",),

@@ -20,6 +20,7 @@ from test.netns import netns_available
     ("bench/scale.py", {"replay", "per_pair", "highd_projection"}),
     ("bench/vs_sumo.py", {"cases", "max_position_difference_m", "follower_steps_per_s"}),
     ("bench/conflicts_vs_sumo.py", {"scenes", "rear_end", "replay_frames_per_s"}),
+    ("bench/conflicts.py", {"objects", "kernels"}),
     pytest.param("bench/node_latency.py", {"latency_ms", "missed_ticks"},
                  marks=pytest.mark.skipif(not netns_available(), reason="needs a private network namespace")),
     pytest.param("bench/soak.py", {"frames_sent", "frames_answered", "latency_ms", "rss_mb"},

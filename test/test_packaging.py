@@ -125,7 +125,7 @@ def test_declared_dependencies_agree_with_the_pins():
     source = (ROOT / "setup.py").read_text()
     exec(source[:source.index("setup(")].replace("from setuptools import find_packages, setup", ""), namespace)
     for spec in (namespace["RUNTIME"] + namespace["ROS"] + namespace["TEST"] + namespace["SUMO"] + namespace["V2X"]
-                 + namespace["SCIENCE"] + namespace["BATCH"] + namespace["MAPS"]):
+                 + namespace["SCIENCE"] + namespace["BATCH"] + namespace["MAPS"] + namespace["FAST"]):
         req = Requirement(spec)
         assert req.name.lower() in pins, f"{req.name} is declared in setup.py but not pinned in requirements.txt"
         assert req.specifier.contains(pins[req.name.lower()]), (spec, pins[req.name.lower()])
@@ -134,7 +134,8 @@ def test_declared_dependencies_agree_with_the_pins():
     assert {"numpy", "pyyaml", "pandas", "pyarrow", "tqdm", "rosbags", "mcap", "mcap-ros2-support",
             "scipy"} <= declared
     # ... and no more: figures, Dask and V2X are extras, not the node's.
-    assert not declared & {"matplotlib", "dask", "distributed", "asn1tools", "pymap3d", "lanelet2", "sumolib"}
+    assert not declared & {"matplotlib", "dask", "distributed", "asn1tools", "pymap3d", "lanelet2", "sumolib",
+                           "numba"}
 
 
 SCRIPTS = ("risk_node", "risk_lifecycle_node", "v2x_bridge", "drs_bag", "drs_assess", "drs_simulate", "drs_pairs",

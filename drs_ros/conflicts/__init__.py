@@ -17,7 +17,7 @@ from drs_ros.conflicts.events import (
     conflict_table,
 )
 from drs_ros.conflicts.measures import KINDS, PairMeasures, pair_measures
-from drs_ros.conflicts.pet import EncroachmentTracker, PetSample
+from drs_ros.conflicts.pet import EncroachmentTracker, PetSample, PetSamples
 from drs_ros.conflicts.ssam import SSAM_COLUMNS, ssam_table
 
 __all__ = [
@@ -32,6 +32,7 @@ __all__ = [
     "EncroachmentTracker",
     "PairMeasures",
     "PetSample",
+    "PetSamples",
     "TickConflicts",
     "conflict_table",
     "pair_measures",

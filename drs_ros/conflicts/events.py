@@ -157,9 +157,12 @@ class ConflictTracker:
             if ev is not None:
                 _measured(ev, t, frame, int(m.ego[k]), int(m.foe[k]), float(m.ttc[k]), float(m.drac[k]),
                           float(m.angle[k]))
-        for sample in self._pet.update(t, frame):
-            if sample.crossing_paths and sample.pet <= s.pet and sample.second in index and sample.first in index \
-                    and self._paths_met(sample.first, sample.second):
+        samples = self._pet.update(t, frame)
+        ids = frame.id.astype(np.int64)
+        counted = samples.crossing_paths & (samples.pet <= s.pet) & np.isin(samples.second, ids) \
+            & np.isin(samples.first, ids)
+        for sample in samples.take(np.flatnonzero(counted)):
+            if self._paths_met(sample.first, sample.second):
                 ev = self._event(sample.second, sample.first, t)
                 if ev is not None:
                     _encroached(ev, t, sample)

@@ -26,6 +26,8 @@ from typing import Protocol
 
 import numpy as np
 
+from drs_ros.kernels import body_points
+
 REAR_END_MAX_DEG = 30.0     # SSAM's angle thresholds
 CROSSING_MIN_DEG = 85.0
 KINDS = ("rear_end", "lane_change", "crossing")
@@ -72,13 +74,15 @@ def kind_of(angle: np.ndarray) -> np.ndarray:
     return np.where(angle < REAR_END_MAX_DEG, 0, np.where(angle > CROSSING_MIN_DEG, 2, 1))
 
 
-def footprint_samples(tracks: Columns, cell: float) -> tuple[np.ndarray, ...]:
-    """Footprint sample points of every vehicle, at the recorded steps and in between: (x, y, t, id)."""
+def footprint_poses(tracks: Columns, cell: float) -> tuple[np.ndarray, ...]:
+    """Footprint poses of every vehicle, at the recorded steps and in between, so that it moves at most half a
+    cell from one to the next: (x, y, t, yaw, length, width, id), a vehicle's poses consecutive and in time
+    order."""
     order = np.lexsort((tracks["t"], tracks["id"]))
     t, ids = tracks["t"][order], tracks["id"][order]
     x, y, yaw = tracks["x"][order], tracks["y"][order], np.unwrap(tracks["yaw"][order])
     length, width = tracks["length"][order], tracks["width"][order]
-    nxt = np.r_[np.arange(1, t.size), t.size - 1]
+    nxt = np.concatenate((np.arange(1, t.size), [t.size - 1]))
     joined = (ids[nxt] == ids) & (t[nxt] - t <= SEGMENT_GAP_S) & (nxt != np.arange(t.size))
     step = np.where(joined, np.hypot(x[nxt] - x, y[nxt] - y), 0.0)
     n_sub = np.maximum(1, np.ceil(step / (0.5 * cell)).astype(np.int64))
@@ -89,20 +93,16 @@ def footprint_samples(tracks: Columns, cell: float) -> tuple[np.ndarray, ...]:
     px, py = x[row] + frac * (x[j] - x[row]), y[row] + frac * (y[j] - y[row])
     pt = t[row] + frac * (t[j] - t[row])
     pyaw = yaw[row] + frac * (yaw[j] - yaw[row])
-    # The rectangle shrunk by half a cell on every side (so that two bodies share a cell only when they
-    # come within about 0.4 cell of each other, not whenever they touch the same cell), sampled every half cell.
-    inner_l = np.maximum(0.0, length[row] - cell)
-    inner_w = np.maximum(0.0, width[row] - cell)
-    n_long = np.ceil(inner_l / (0.5 * cell)).astype(np.int64) + 1
-    n_lat = np.ceil(inner_w / (0.5 * cell)).astype(np.int64) + 1
-    per = n_long * n_lat
-    owner = np.repeat(np.arange(row.size), per)
-    k = np.arange(owner.size) - np.repeat(np.cumsum(per) - per, per)
-    a = np.where(n_long[owner] > 1, (k // n_lat[owner]) / np.maximum(1, n_long[owner] - 1) - 0.5, 0.0)
-    b = np.where(n_lat[owner] > 1, (k % n_lat[owner]) / np.maximum(1, n_lat[owner] - 1) - 0.5, 0.0)
-    lon, lat = a * inner_l[owner], b * inner_w[owner]
-    c, s = np.cos(pyaw[owner]), np.sin(pyaw[owner])
-    return (px[owner] + lon * c - lat * s, py[owner] + lon * s + lat * c, pt[owner], ids[row][owner])
+    return px, py, pt, pyaw, length[row], width[row], ids[row]
+
+
+def footprint_samples(tracks: Columns, cell: float) -> tuple[np.ndarray, ...]:
+    """Footprint sample points of every vehicle's poses (:func:`footprint_poses`): the rectangle shrunk by half
+    a cell on every side (so that two bodies share a cell only when they come within about 0.4 cell of each
+    other, not whenever they touch the same cell), sampled every half cell. Returns (x, y, t, id)."""
+    px, py, pt, yaw, length, width, pid = footprint_poses(tracks, cell)
+    x, y, owner = body_points(px, py, yaw, length, width, cell)
+    return x, y, pt[owner], pid[owner]
 
 
 def post_encroachment_times(tracks: Columns, cell: float = 1.0, max_pet: float = MAX_PET_S,

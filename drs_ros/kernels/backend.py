@@ -1,0 +1,28 @@
+"""Which path the kernels take (:data:`BACKEND`), decided once, at import."""
+
+from __future__ import annotations
+
+import importlib.util
+import os
+import sys
+
+ENVIRONMENT_VARIABLE = "DRS_ROS_KERNELS"
+
+
+def numba_available() -> bool:
+    """Whether the ``numba`` wheel is installed (the ``fast`` extra)."""
+    return importlib.util.find_spec("numba") is not None
+
+
+def _choose() -> str:
+    wanted = os.environ.get(ENVIRONMENT_VARIABLE, "").strip().lower()
+    if wanted not in ("", "numba", "numpy"):       # said once, at import; the results are the same either way
+        print(f"drs_ros: {ENVIRONMENT_VARIABLE}={wanted!r} is neither numba nor numpy; using numpy",
+              file=sys.stderr)
+        wanted = "numpy"
+    if wanted == "numpy" or not numba_available():
+        return "numpy"
+    return "numba"
+
+
+BACKEND = _choose()

@@ -1,0 +1,126 @@
+"""The compiled kernels equal their numpy paths (drs_ros.kernels), and the arrays that replaced per-vehicle Python
+in the PET give what the lists gave."""
+
+from __future__ import annotations
+
+import bisect
+import functools
+from pathlib import Path
+
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from drs_ros.bag import replay_bag
+from drs_ros.conflicts import pet as pet_module
+from drs_ros.conflicts.headings import HeadingHistory
+from drs_ros.kernels import BACKEND, body_cells, body_points, numba_available
+from drs_ros.kernels.footprints import CELL_OFFSET, CELL_ROW
+from test.helpers import default_drs_parameters
+
+ROOT = Path(__file__).resolve().parents[1]
+needs_numba = pytest.mark.skipif(not numba_available(), reason="numba is not installed (the fast extra)")
+
+
+def _poses(rng: np.random.Generator, vehicles: int) -> tuple[np.ndarray, ...]:
+    ids = np.unique(rng.integers(0, 2**32 - 1, vehicles, dtype=np.int64))
+    pid = np.repeat(rng.permutation(ids), rng.integers(1, 7, ids.size))
+    n = pid.size
+    return (rng.uniform(-5e3, 5e3, n), rng.uniform(-100, 100, n), rng.uniform(0, 3, n), rng.uniform(-9, 9, n),
+            rng.choice([0.0, 0.4, 1.0, 4.5, 18.75], n) + rng.uniform(0, 0.01, n), rng.uniform(0, 3, n), pid)
+
+
+@needs_numba
+@settings(max_examples=40, deadline=None)
+@given(seed=st.integers(0, 2**32 - 1), vehicles=st.integers(0, 40), cell=st.sampled_from([0.25, 0.5, 1.0, 2.0]))
+def test_body_cells_compiled_equals_numpy_bit_for_bit(seed, vehicles, cell):
+    poses = _poses(np.random.default_rng(seed), vehicles)
+    numpy_cells = body_cells(*poses, cell, backend="numpy")
+    compiled = body_cells(*poses, cell, backend="numba")
+    for a, b in zip(numpy_cells, compiled, strict=True):
+        assert a.dtype == b.dtype and np.array_equal(a, b)
+
+
+def test_body_cells_are_the_cells_of_the_body_points_with_first_and_last_times():
+    # By hand, from the points: a 4.5 m x 1.8 m car at the origin heading east, cell 1 m, shrunk to 3.5 x 0.8
+    # and sampled every 0.5 m: x in -1.75..1.75 (8 points), y in -0.4..0.4 (3 points): cells x -2..1, y -1..0;
+    # 1 m on (t = 2) x in -0.75..2.75: cells x -1..2.
+    px, py, pt = np.array([0.0, 1.0]), np.array([0.0, 0.0]), np.array([1.0, 2.0])
+    yaw, length, width, pid = np.zeros(2), np.full(2, 4.5), np.full(2, 1.8), np.array([7, 7])
+    x, _, owner = body_points(px, py, yaw, length, width, 1.0)
+    assert x.size == 2 * 8 * 3 and np.allclose(sorted(set(np.round(x[owner == 0], 6))), np.arange(-1.75, 1.8, 0.5))
+    key, vid, t_in, t_out = body_cells(px, py, pt, yaw, length, width, pid, 1.0, backend=BACKEND)
+    ix, iy = np.divmod(key, CELL_ROW)
+    cells = {(int(a), int(b) - CELL_OFFSET): (float(s), float(e)) for a, b, s, e in zip(ix, iy, t_in, t_out)}
+    # Cell 2 is entered at t = 2 only, cell -2 left at t = 1; cells -1..1 are held from t = 1 to t = 2.
+    assert set(cells) == {(cx, cy) for cx in (-2, -1, 0, 1, 2) for cy in (-1, 0)}
+    assert cells[(2, 0)] == (2.0, 2.0) and cells[(-2, 0)] == (1.0, 1.0) and cells[(0, 0)] == (1.0, 2.0)
+    assert set(vid.tolist()) == {7} and np.all(np.diff(key) >= 0)
+
+
+class _ListHeadings:
+    """The per-vehicle lists HeadingHistory replaced (the reference it must equal)."""
+
+    def __init__(self, horizon: float) -> None:
+        self.horizon, self.history = horizon, {}
+
+    def append(self, t: float, ids, yaw) -> None:
+        for vid, y in zip(ids.tolist(), yaw.tolist(), strict=True):
+            times, yaws = self.history.setdefault(vid, ([], []))
+            times.append(t)
+            yaws.append(y)
+            if times[0] < t - 2 * self.horizon:
+                cut = bisect.bisect_left(times, t - self.horizon)
+                del times[:cut], yaws[:cut]
+
+    def forget(self, ids) -> None:
+        for vid in ids.tolist():
+            self.history.pop(vid, None)
+
+    def heading_at(self, vid: int, when: float):
+        history = self.history.get(vid)
+        if not history or not history[0]:
+            return None
+        times, yaws = history
+        k = bisect.bisect_left(times, when)
+        if k == len(times) or (k > 0 and when - times[k - 1] <= times[k] - when):
+            k -= 1
+        return yaws[max(k, 0)]
+
+
+@settings(max_examples=30, deadline=None)
+@given(seed=st.integers(0, 2**32 - 1))
+def test_heading_history_equals_the_per_vehicle_lists(seed):
+    rng = np.random.default_rng(seed)
+    arrays, lists = HeadingHistory(1.5), _ListHeadings(1.5)
+    pool = np.arange(1, 40, dtype=np.int64)
+    for step in range(120):
+        t = 0.1 * step + rng.uniform(0, 0.02)
+        ids = rng.choice(pool, rng.integers(0, 25), replace=False)
+        yaw = rng.uniform(-4, 4, ids.size)
+        arrays.append(t, ids, yaw)
+        lists.append(t, ids, yaw)
+        if step % 13 == 0:
+            gone = rng.choice(pool, 3, replace=False)
+            arrays.forget(gone)
+            lists.forget(gone)
+        ask = rng.choice(np.r_[pool, 99], 30)
+        when = t - rng.uniform(-0.5, 4.0, 30)
+        got, known = arrays.heading_at(ask, when)
+        want = [lists.heading_at(int(v), float(w)) for v, w in zip(ask, when, strict=True)]
+        assert known.tolist() == [w is not None for w in want]
+        assert [g for g, k in zip(got.tolist(), known.tolist(), strict=True) if k] == [w for w in want if w is not None]
+
+
+@needs_numba
+@pytest.mark.parametrize("bag", ["sumo_highway", "openacc_platoon"])
+def test_both_shipped_bags_replay_the_same_on_the_compiled_and_the_numpy_path(bag, tmp_path, monkeypatch):
+    config = default_drs_parameters()
+    for backend in ("numba", "numpy"):
+        monkeypatch.setattr(pet_module, "body_cells", functools.partial(body_cells, backend=backend))
+        replay_bag(ROOT / "bags" / bag, tmp_path / backend / "out", config)
+    for name in ("conflicts.csv", "risk.csv", "risk.parquet", "out.mcap"):
+        a, b = (tmp_path / "numba" / "out" / name).read_bytes(), (tmp_path / "numpy" / "out" / name).read_bytes()
+        assert a == b, name
+    assert (tmp_path / "numba" / "out" / "conflicts.csv").read_text().count("\n") > 1      # events to compare
