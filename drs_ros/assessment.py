@@ -44,6 +44,11 @@ LATENCY_WINDOW = 200
 MAP_FIT_FRAMES = 20
 # /diagnostics levels (diagnostic_msgs/DiagnosticStatus's OK and WARN).
 OK, WARN = 0, 1
+# The objects of a frame above which it is not a plausible roadside frame, and so gets no conflict extraction.
+MAX_CONFLICT_OBJECTS = 5000
+# The optional outputs in the order they are kept when a frame runs out of time: the field map is shed first (the
+# costliest, a picture), then the markers (for viewers), then the mirror (the assessed objects for consumers).
+OPTIONAL_OUTPUTS = ("mirror", "markers", "field_map")
 
 
 # The parameter file's value, unless the node parameter is set (a float parameter declared without a default).
@@ -96,9 +101,13 @@ PARAMETERS: ParameterTable = {
     "conflict_range": (CONFLICT_DEFAULTS.range_m, number("pairs farther apart are not measured (m)", 1.0, 1000.0)),
     "max_open_conflicts": (CONFLICT_DEFAULTS.max_open, number("open conflicts at most; more are counted in "
                                                               "/diagnostics (conflicts_dropped)", 1, 1000000)),
-    "max_conflict_objects": (1000, number("frames with more objects get no conflict extraction (counted in "
-                                          "/diagnostics: conflict_frames_skipped; its cost grows with the objects)",
-                                          2, 100000)),
+    "max_conflict_objects": (MAX_CONFLICT_OBJECTS, number(
+        "frames with more objects get no conflict extraction (counted in /diagnostics: conflict_frames_skipped); "
+        "the default is the plausibility limit of a frame, so that load never costs the conflicts", 2, 100000)),
+    "output_budget_ms": (0.0, number(
+        "the time a frame's outputs may take (ms; 0: one tick, 1000 / rate_hz); past it the optional outputs are "
+        "shed, the field map first, then the markers, then the mirror (counted in /diagnostics: "
+        "outputs_shed_<name>); the risk and the conflicts always go out", 0.0, 60000.0)),
     "level_caution": (FROM_PARAMETER_FILE, number("advised acceleration (m/s^2) at or below which level is 1; "
                                                   "unset: the parameter file's guards.level_thresholds", -50.0, 0.0)),
     "level_warning": (FROM_PARAMETER_FILE, number("advised acceleration (m/s^2) at or below which level is 2; "
@@ -127,6 +136,7 @@ class Settings:
     field_map: FieldMapSettings | None
     conflicts: ConflictSettings | None
     max_conflict_objects: int
+    output_budget_s: float      # past it, the optional outputs are shed (OPTIONAL_OUTPUTS)
 
     @classmethod
     def from_parameters(cls, p: dict[str, Any]) -> Settings:
@@ -147,7 +157,8 @@ class Settings:
                    publish_mirror=bool(p["publish_mirror"]), mirror_min_level=int(p["mirror_min_level"]),
                    min_existence_probability=float(p["min_existence_probability"]), field_map=field_map,
                    conflicts=_conflict_settings(p) if p["publish_conflicts"] else None,
-                   max_conflict_objects=int(p["max_conflict_objects"]))
+                   max_conflict_objects=int(p["max_conflict_objects"]),
+                   output_budget_s=float(p["output_budget_ms"]) / 1000.0 or 1.0 / float(p["rate_hz"]))
 
 
 def _road(road_file: str, lane_map: LaneMap | None, frame_id: str) -> Road | None:
@@ -275,6 +286,7 @@ class RiskAssessment:
                                        max_objects=settings.max_objects, track_timeout=settings.track_timeout,
                                        min_existence_probability=settings.min_existence_probability)
         self.counters: Counter[str] = Counter()
+        self._output_cost_s: dict[str, float] = {}     # each optional output's last cost (s)
         self.conflicts: ConflictTracker | None = None
         self.lost_supported = True
         self.received = 0
@@ -408,17 +420,32 @@ class RiskAssessment:
             self.counters["frames_over_budget"] += 1
             self.log.warn(f"assessing {len(item.frame)} objects took {1000 * elapsed_s:.0f} ms, more than a tick "
                           f"({1000 / s.rate_hz:.0f} ms): newer frames are skipped, not queued")
-        if s.publish_markers:
-            out.markers = risk_to_markers(published, frame, item.stamp_ns, s.frame_id, self.types,
-                                          lifetime_ns=int(NS_PER_S * s.stale_timeout))
-        if s.publish_mirror:
-            rows = item.source_index[keep][published.level >= s.mirror_min_level]
-            out.mirror = type(message)(header=message.header, objects=[message.objects[i] for i in rows])
         if s.conflicts is not None and self.conflicts is not None:
             out.conflicts = self._conflicts(item, frame, published, on_map)
-        if s.field_map is not None:
-            out.field_map = self._field_map(item, s, s.field_map)
+        makers: dict[str, Callable[[], Any]] = {
+            "mirror": lambda: type(message)(header=message.header, objects=[
+                message.objects[i] for i in item.source_index[keep][published.level >= s.mirror_min_level]]),
+            "markers": lambda: risk_to_markers(published, frame, item.stamp_ns, s.frame_id, self.types,
+                                               lifetime_ns=int(NS_PER_S * s.stale_timeout)),
+            "field_map": lambda: self._field_map(item, s, s.field_map) if s.field_map is not None else None}
+        self._optional_outputs(out, {"mirror": s.publish_mirror, "markers": s.publish_markers,
+                                     "field_map": self._field_map_due(item, s.field_map)}, makers, t0)
         return out
+
+    def _optional_outputs(self, out: Outputs, wanted: dict[str, bool], makers: dict[str, Callable[[], Any]],
+                          t0: float) -> None:
+        """The optional outputs the settings ask for, in the order they are kept (:data:`OPTIONAL_OUTPUTS`): each is
+        made only if the frame's time so far and its own last cost fit in ``output_budget_s``, else it is shed for
+        this frame and counted. The risk and the conflicts are made before and never shed."""
+        for name in OPTIONAL_OUTPUTS:
+            if not wanted[name]:
+                continue
+            if time.perf_counter() - t0 + self._output_cost_s.get(name, 0.0) > self.settings.output_budget_s:
+                self.counters[f"outputs_shed_{name}"] += 1
+                continue
+            start = time.perf_counter()
+            setattr(out, name, makers[name]())
+            self._output_cost_s[name] = time.perf_counter() - start
 
     def _on_map(self, frame: Any) -> MapFrame | None:
         """The frame on the lane map (``None`` without one). Over the first :data:`MAP_FIT_FRAMES` frames the
@@ -467,12 +494,15 @@ class RiskAssessment:
                                      on_map if self.conflicts.lane_map is not None else None)
         return conflicts_to_message(tick, self.conflicts.dropped, item.stamp_ns, self.settings.frame_id, self.types)
 
-    def _field_map(self, item: InputFrame, s: Settings, fm: FieldMapSettings) -> Any:
-        """The vehicles' field over the grid (drs_ros.model.field_map), at most once per ``period_ns`` of message
-        time, after the frame's risk (its cost is not in the assessment time of /diagnostics)."""
+    def _field_map_due(self, item: InputFrame, fm: FieldMapSettings | None) -> bool:
+        """Whether the frame is due for a field map: at most once per ``period_ns`` of message time (time going
+        back, a bag loop, starts the maps again)."""
         last = self._last_field_map_ns
-        if last is not None and 0 <= item.stamp_ns - last < fm.period_ns:     # time going back (a bag loop)
-            return None                                                            # starts the maps again
+        return fm is not None and (last is None or not 0 <= item.stamp_ns - last < fm.period_ns)
+
+    def _field_map(self, item: InputFrame, s: Settings, fm: FieldMapSettings) -> Any:
+        """The vehicles' field over the grid (drs_ros.model.field_map), after the frame's risk (its cost is not
+        in the assessment time of /diagnostics)."""
         self._last_field_map_ns = item.stamp_ns
         origin = fm.origin(item.frame)
         grid = field_grid(item.frame, s.config, origin, fm.resolution, fm.cells, fm.cells)
@@ -496,7 +526,8 @@ class RiskAssessment:
             **{key: str(c[key]) for key in ("frames_assessed", "frames_superseded", "frames_over_budget",
                                             "stale_frames_dropped", "vehicles_withheld_estimating",
                                             "frames_with_capped_sources", "internal_errors",
-                                            "field_maps_published", "conflict_frames_skipped")},
+                                            "field_maps_published", "conflict_frames_skipped",
+                                            *(f"outputs_shed_{name}" for name in OPTIONAL_OUTPUTS))},
             "conflicts_open": str(len(self.conflicts.open_events)) if self.conflicts else "off",
             "conflicts_closed": str(self.conflicts.closed_count) if self.conflicts else "off",
             "conflicts_dropped": str(self.conflicts.dropped) if self.conflicts else "off",

@@ -14,6 +14,7 @@ from drs_ros.assessment import FROM_PARAMETER_FILE, OK, PARAMETERS, WARN, Log, R
 from drs_ros.bag import read_bag, replay_bag
 from drs_ros.bag.layout import OBJECTS_TOPIC
 from drs_ros.maps import load_map
+from drs_ros.model import VehicleFrame
 from msg_adapters import array_to_cloud, frame_to_objects, rosbags_types
 from msg_adapters.conflicts import message_to_conflict
 from msg_adapters.pointcloud import cloud_to_array
@@ -185,3 +186,41 @@ def test_a_map_that_does_not_fit_is_dropped_once_and_the_node_runs_on(tmp_path):
         RiskAssessment(_values(map_origin="49.0,8.4"), rosbags_types(), now_ns=0)
     with pytest.raises(ValueError, match="no such map file"):
         RiskAssessment(_values(map_file=str(tmp_path / "none.osm")), rosbags_types(), now_ns=0)
+
+
+@pytest.mark.parametrize("budget_ms, shed", [(60000.0, False), (1e-6, True)])
+def test_past_the_output_budget_the_optional_outputs_are_shed_in_order_never_the_risk_or_conflicts(budget_ms, shed):
+    # Markers and the field map asked for: within a generous budget every frame has them; with a budget no frame
+    # can meet (a nanosecond), they are shed and counted, and the risk and the conflicts still go out every frame.
+    assessment = RiskAssessment(_values(publish_markers=True, publish_field_map=True, field_map_rate_hz=100.0,
+                                        output_budget_ms=budget_ms), rosbags_types(), now_ns=0)
+    outputs = []
+    with read_bag(BAG) as bag:
+        for k, (_, _, msg) in enumerate(bag.messages([OBJECTS_TOPIC])):
+            if k == 5:
+                break
+            assessment.take(msg, _stamp(msg))
+            outputs.append(assessment.assess(_stamp(msg)))
+    assert all(out.risk is not None and out.conflicts is not None for out in outputs)
+    _, _, values = assessment.diagnostics(0)
+    if shed:
+        assert all(out.markers is None and out.field_map is None for out in outputs)
+        assert values["outputs_shed_field_map"] == values["outputs_shed_markers"] == "5"
+        assert values["outputs_shed_mirror"] == "0"            # not asked for (cloud input), so never shed
+    else:
+        assert all(out.markers is not None and out.field_map is not None for out in outputs)
+        assert values["outputs_shed_field_map"] == values["outputs_shed_markers"] == "0"
+
+
+def test_a_frame_of_up_to_5000_objects_gets_its_conflicts_by_default():
+    assert PARAMETERS["max_conflict_objects"][0] == 5000
+    n = 5000             # 10 lanes of 500 cars 8 m apart: a dense but plausible frame
+    crowd = VehicleFrame.from_arrays(id=np.arange(1, n + 1), x=(np.arange(n) // 10) * 8.0, y=(np.arange(n) % 10) * 3.5,
+                                     yaw=np.zeros(n), v=np.full(n, 10.0), a=np.zeros(n), length=np.full(n, 4.5),
+                                     width=np.full(n, 1.8))
+    assessment = RiskAssessment(_values(), rosbags_types(), now_ns=0)
+    msg = array_to_cloud(frame_to_objects(crowd), 10**9, "map", rosbags_types())
+    assessment.take(msg, 10**9)
+    out = assessment.assess(10**9)
+    _, _, values = assessment.diagnostics(0)
+    assert out.conflicts is not None and values["conflict_frames_skipped"] == "0"

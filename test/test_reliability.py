@@ -269,8 +269,9 @@ echo "node_rc=$? stop_ms=$(( ($(date +%s%N) - T0) / 1000000 ))"
     diag = lines[2]["diagnostics"]
     assert diag["vehicles_capped_last_frame"] == "5000" and diag["max_field_sources"] == "48"
     assert int(diag["frames_assessed"]) >= 1 and diag["internal_errors"] == "0"
-    # Above max_conflict_objects (1,000) the frames get no conflict extraction, counted.
-    assert int(diag["conflict_frames_skipped"]) >= 1 and diag["conflicts_open"] == "0"
+    # Up to max_conflict_objects (5,000, the default) every frame gets its conflict extraction: none skipped for
+    # load (the cars of this square all drive one way at one speed, so none is in conflict).
+    assert diag["conflict_frames_skipped"] == "0" and diag["conflicts_open"] == "0"
     match = re.search(r"node_rc=(\d+) stop_ms=(\d+)", out)
     assert match and match.group(1) == "0" and int(match.group(2)) < 1000, out + log
 
