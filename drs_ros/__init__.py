@@ -7,7 +7,8 @@ Subpackages and modules, in the order of :data:`LAYERS`, lowest first:
   :mod:`~drs_ros.files` (outputs written whole or not at all), :mod:`~drs_ros.plotting`,
   :mod:`~drs_ros.node_parameters` (what a node parameter is, for both nodes' tables),
   :mod:`~drs_ros.precision` (how values are written where a person reads them),
-  :mod:`~drs_ros.security` (keystore and TLS profiles);
+  :mod:`~drs_ros.security` (keystore and TLS profiles), :mod:`~drs_ros.workers` (worker processes that end with
+  their parent);
 - :mod:`drs_ros.kernels`: compiled kernels (numba) beside the numpy functions they equal, chosen in one place;
 - :mod:`drs_ros.batch`: batch work on Dask, or in process;
 - :mod:`drs_ros.model`: the pure-numpy model core (DRS, IDM, DRPFM, TTC, the simulator);
@@ -32,7 +33,8 @@ __version__ = "0.1.0"
 
 # The one rule of the layout: a module of a layer imports nothing of a later layer.
 LAYERS: tuple[tuple[str, ...], ...] = (
-    ("errors", "defaults", "paths", "extras", "heap", "files", "plotting", "node_parameters", "precision", "security"),
+    ("errors", "defaults", "paths", "extras", "heap", "files", "plotting", "node_parameters", "precision", "security",
+     "workers"),
     ("kernels",),
     ("batch",),
     ("model",),

@@ -30,6 +30,7 @@ from types import TracebackType
 import numpy as np
 
 from drs_ros.model import CarFollowingModel, Pair, PairBatch, safety, simulate
+from drs_ros.workers import end_with_parent
 
 INFEASIBLE = 1e4            # m: far above any mean RMSE of a feasible set
 # A batch holds at least this many pairs before a pair of less than half its longest starts a new one (below,
@@ -140,7 +141,8 @@ class Objective:
             return None
         if self._pool is None:
             # spawn: the worker does not inherit the caller's threads (a Dask client, a progress bar).
-            self._pool = ProcessPoolExecutor(max_workers=1, mp_context=multiprocessing.get_context("spawn"))
+            self._pool = ProcessPoolExecutor(max_workers=1, mp_context=multiprocessing.get_context("spawn"),
+                                             initializer=end_with_parent, initargs=(os.getpid(),))
         return self._pool.submit(property_violation, self.model, self.params(x), self.properties)
 
     def params(self, x: np.ndarray) -> dict[str, np.ndarray]:
