@@ -286,7 +286,7 @@ def test_field_map_is_the_field_grid_of_the_assessed_frame(tmp_path):
     params = ROOT / "config" / "drs_clearance_ngsim.yaml"
     res = run_in_netns(f"""
 $PY -m drs_ros.ros.node --ros-args --params-file config/risk_node.yaml -p use_sim_time:=true \
-    -p publish_field_map:=true -p field_map_resolution:=4.0 -p field_map_size:=600.0 \
+    -p publish_field_map:=true -p field_map_resolution:=4.0 -p field_map_size:=600.0 -p output_budget_ms:=60000.0 \
     -p params_file:={params} > {out}.node.log 2>&1 &
 NODE=$!
 $PY -m drs_ros.cli.bag record --topics /drs/field_map --out {out} --type /drs/field_map=nav_msgs/msg/OccupancyGrid \

@@ -86,7 +86,8 @@ def test_mirror_carries_the_input_objects_row_for_row_and_topics_remap(tmp_path,
     # In another namespace, the input remapped back to the bag's topic: outputs move, input is found.
     out = tmp_path / "out"
     res = _run(bags["autoware_tracked"], out,
-               "-r __ns:=/site3 -r objects:=/drs/objects -p input_format:=autoware_tracked -p publish_mirror:=true",
+               "-r __ns:=/site3 -r objects:=/drs/objects -p input_format:=autoware_tracked -p publish_mirror:=true "
+               "-p output_budget_ms:=60000.0",     # every frame's mirror: none shed for load (a busy machine)
                topics="/site3/risk /site3/risk_objects",
                types="--type /site3/risk=sensor_msgs/msg/PointCloud2 "
                      "--type /site3/risk_objects=autoware_perception_msgs/msg/TrackedObjects")

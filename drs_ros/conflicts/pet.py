@@ -23,7 +23,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from drs_ros.conflicts.headings import HeadingHistory
-from drs_ros.kernels import body_cells
+from drs_ros.kernels import body_cells, warm_up
 from drs_ros.kernels.footprints import CELL_OFFSET, CELL_ROW
 from drs_ros.model import VehicleFrame
 from drs_ros.model.encroachment import LOOKBACK_S, MAX_PET_S, REAR_END_MAX_DEG, SEGMENT_GAP_S, footprint_poses
@@ -79,6 +79,7 @@ class EncroachmentTracker:
         self._pose: dict[int, tuple[float, float, float, float, float, float]] = {}   # id -> t, x, y, yaw, l, w
         self._headings = HeadingHistory(lookback_s + SEGMENT_GAP_S)
         self.reset()
+        warm_up()       # the compiled footprints now, not in the first frame's time
 
     def reset(self) -> None:
         """Forget everything (a track reset: stamps went back or jumped)."""

@@ -11,11 +11,13 @@ Kernels:
 
 - :func:`~drs_ros.kernels.footprints.body_cells`: the conflict cells of the vehicles' footprints with their
   first and last occupancy (:mod:`drs_ros.conflicts.pet`).
+
+:func:`warm_up` compiles or loads them before the first frame (the PET tracker calls it when it is made).
 """
 
 from __future__ import annotations
 
 from drs_ros.kernels.backend import BACKEND, numba_available
-from drs_ros.kernels.footprints import body_cells, body_points
+from drs_ros.kernels.footprints import body_cells, body_points, warm_up
 
-__all__ = ["BACKEND", "body_cells", "body_points", "numba_available"]
+__all__ = ["BACKEND", "body_cells", "body_points", "numba_available", "warm_up"]

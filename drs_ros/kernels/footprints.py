@@ -99,3 +99,11 @@ def body_cells(px: np.ndarray, py: np.ndarray, pt: np.ndarray, yaw: np.ndarray, 
     key, vid, t_in, t_out = run(px, py, pt, yaw, length, width, pid, cell)
     order = np.lexsort((vid, t_in, key))
     return key[order], vid[order], t_in[order], t_out[order]
+
+
+def warm_up(backend: str = BACKEND) -> None:
+    """Compile (or load from numba's cache) the compiled path now, not on the first frame: a node that met it
+    on its first frame stopped taking input for that long and lost messages (best-effort input)."""
+    if backend == "numba":
+        one = np.zeros(1)
+        body_cells(one, one, one, one, one, one, np.zeros(1, np.int64), 1.0, backend=backend)
