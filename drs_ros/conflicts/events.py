@@ -158,9 +158,8 @@ class ConflictTracker:
                 _measured(ev, t, frame, int(m.ego[k]), int(m.foe[k]), float(m.ttc[k]), float(m.drac[k]),
                           float(m.angle[k]))
         samples = self._pet.update(t, frame)
-        ids = frame.id.astype(np.int64)
-        counted = samples.crossing_paths & (samples.pet <= s.pet) & np.isin(samples.second, ids) \
-            & np.isin(samples.first, ids)
+        # The second of a sample is in this frame (its footprint entered the cell); the first may be gone.
+        counted = samples.crossing_paths & (samples.pet <= s.pet) & np.isin(samples.first, frame.id.astype(np.int64))
         for sample in samples.take(np.flatnonzero(counted)):
             if self._paths_met(sample.first, sample.second):
                 ev = self._event(sample.second, sample.first, t)

@@ -73,14 +73,10 @@ class HeadingHistory:
         known[known] = self._count[rows[known]] > self._first[rows[known]]
         r, w = rows[known], np.asarray(when, np.float64)[known]
         lo, hi = self._first[r], self._count[r]
-        k = lo.copy()
-        top = hi.copy()
-        while np.any(k < top):                  # bisect_left within each row's kept samples
-            open_ = k < top
-            mid = (k + top) // 2
-            go = open_ & (self._t[r, np.minimum(mid, self._t.shape[1] - 1)] < w)
-            k = np.where(go, mid + 1, k)
-            top = np.where(open_ & ~go, mid, top)
+        # bisect_left within each row's kept samples (sorted): the first kept one plus those earlier than w.
+        cols = np.arange(self._t.shape[1])
+        kept = (cols >= lo[:, None]) & (cols < hi[:, None])
+        k = lo + np.count_nonzero(kept & (self._t[r] < w[:, None]), axis=1)
         t_at = self._t[r, np.minimum(k, self._t.shape[1] - 1)]
         t_before = self._t[r, np.maximum(k - 1, 0)]
         back = (k == hi) | ((k > lo) & (w - t_before <= t_at - w))

@@ -126,7 +126,8 @@ class EncroachmentTracker:
         crossing = angle >= REAR_END_MAX_DEG
         if same_way.size:
             # A pair's approaches are judged once per frame, at its first same-way sample in order of entry.
-            _, at, back = np.unique(pairs[same_way], axis=0, return_index=True, return_inverse=True)
+            code = (pairs[same_way, 0].astype(np.uint64) << np.uint64(32)) | pairs[same_way, 1].astype(np.uint64)
+            _, at, back = np.unique(code, return_index=True, return_inverse=True)      # ids are uint32
             judged = same_way[at]
             apart = self._came_apart(pairs[judged, 0], t_first[order][judged], pairs[judged, 1], t_in[order][judged])
             crossing[same_way] = apart[back.ravel()]
