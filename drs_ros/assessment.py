@@ -422,29 +422,33 @@ class RiskAssessment:
                           f"({1000 / s.rate_hz:.0f} ms): newer frames are skipped, not queued")
         if s.conflicts is not None and self.conflicts is not None:
             out.conflicts = self._conflicts(item, frame, published, on_map)
-        makers: dict[str, Callable[[], Any]] = {
-            "mirror": lambda: type(message)(header=message.header, objects=[
-                message.objects[i] for i in item.source_index[keep][published.level >= s.mirror_min_level]]),
-            "markers": lambda: risk_to_markers(published, frame, item.stamp_ns, s.frame_id, self.types,
-                                               lifetime_ns=int(NS_PER_S * s.stale_timeout)),
-            "field_map": lambda: self._field_map(item, s, s.field_map) if s.field_map is not None else None}
-        self._optional_outputs(out, {"mirror": s.publish_mirror, "markers": s.publish_markers,
-                                     "field_map": self._field_map_due(item, s.field_map)}, makers, t0)
+        fm = s.field_map
+        makers: dict[str, Callable[[], Any] | None] = {
+            "mirror": (lambda: type(message)(header=message.header, objects=[
+                message.objects[i] for i in item.source_index[keep][published.level >= s.mirror_min_level]]))
+            if s.publish_mirror else None,
+            "markers": (lambda: risk_to_markers(published, frame, item.stamp_ns, s.frame_id, self.types,
+                                                lifetime_ns=int(NS_PER_S * s.stale_timeout)))
+            if s.publish_markers else None,
+            "field_map": (lambda: self._field_map(item, s, fm)) if fm is not None and self._field_map_due(item, fm)
+            else None}
+        self._optional_outputs(out, makers, t0)
         return out
 
-    def _optional_outputs(self, out: Outputs, wanted: dict[str, bool], makers: dict[str, Callable[[], Any]],
-                          t0: float) -> None:
-        """The optional outputs the settings ask for, in the order they are kept (:data:`OPTIONAL_OUTPUTS`): each is
-        made only if the frame's time so far and its own last cost fit in ``output_budget_s``, else it is shed for
-        this frame and counted. The risk and the conflicts are made before and never shed."""
+    def _optional_outputs(self, out: Outputs, makers: dict[str, Callable[[], Any] | None], t0: float) -> None:
+        """The optional outputs asked for this frame (a maker each; ``None``: not asked), in the order they are kept
+        (:data:`OPTIONAL_OUTPUTS`): each is made only if the frame's time so far and its own last cost fit in
+        ``output_budget_s``, else it is shed for this frame and counted. The risk and the conflicts are made before
+        and never shed."""
         for name in OPTIONAL_OUTPUTS:
-            if not wanted[name]:
+            make = makers[name]
+            if make is None:
                 continue
             if time.perf_counter() - t0 + self._output_cost_s.get(name, 0.0) > self.settings.output_budget_s:
                 self.counters[f"outputs_shed_{name}"] += 1
                 continue
             start = time.perf_counter()
-            setattr(out, name, makers[name]())
+            setattr(out, name, make())
             self._output_cost_s[name] = time.perf_counter() - start
 
     def _on_map(self, frame: Any) -> MapFrame | None:
@@ -494,11 +498,11 @@ class RiskAssessment:
                                      on_map if self.conflicts.lane_map is not None else None)
         return conflicts_to_message(tick, self.conflicts.dropped, item.stamp_ns, self.settings.frame_id, self.types)
 
-    def _field_map_due(self, item: InputFrame, fm: FieldMapSettings | None) -> bool:
+    def _field_map_due(self, item: InputFrame, fm: FieldMapSettings) -> bool:
         """Whether the frame is due for a field map: at most once per ``period_ns`` of message time (time going
         back, a bag loop, starts the maps again)."""
         last = self._last_field_map_ns
-        return fm is not None and (last is None or not 0 <= item.stamp_ns - last < fm.period_ns)
+        return last is None or not 0 <= item.stamp_ns - last < fm.period_ns
 
     def _field_map(self, item: InputFrame, s: Settings, fm: FieldMapSettings) -> Any:
         """The vehicles' field over the grid (drs_ros.model.field_map), after the frame's risk (its cost is not

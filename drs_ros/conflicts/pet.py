@@ -122,6 +122,7 @@ class EncroachmentTracker:
         order = hit[np.lexsort((vid[hit], t_in[hit]))]
         angle = np.degrees(np.abs(np.angle(np.exp(1j * turn[order]))))
         pairs = np.stack([first[order], vid[order]], 1).astype(np.int64)
+        entered, left = t_in[order], t_first[order]
         same_way = np.flatnonzero(angle < REAR_END_MAX_DEG)
         crossing = angle >= REAR_END_MAX_DEG
         if same_way.size:
@@ -129,10 +130,10 @@ class EncroachmentTracker:
             code = (pairs[same_way, 0].astype(np.uint64) << np.uint64(32)) | pairs[same_way, 1].astype(np.uint64)
             _, at, back = np.unique(code, return_index=True, return_inverse=True)      # ids are uint32
             judged = same_way[at]
-            apart = self._came_apart(pairs[judged, 0], t_first[order][judged], pairs[judged, 1], t_in[order][judged])
+            apart = self._came_apart(pairs[judged, 0], left[judged], pairs[judged, 1], entered[judged])
             crossing[same_way] = apart[back.ravel()]
         cx, cy = np.divmod(key[order], CELL_ROW)
-        return PetSamples(pairs[:, 0], pairs[:, 1], t_in[order], t_in[order] - t_first[order],
+        return PetSamples(pairs[:, 0], pairs[:, 1], entered, entered - left,
                           (cx + 0.5) * self.cell, (cy - CELL_OFFSET + 0.5) * self.cell, angle, crossing)
 
     def _store(self, key: np.ndarray, vid: np.ndarray, t_out: np.ndarray, yaw: np.ndarray, t: float) -> bool:

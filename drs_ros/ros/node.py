@@ -38,7 +38,7 @@ import sys
 from collections.abc import Callable, Sequence
 from typing import Any
 
-from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
+from diagnostic_msgs.msg import DiagnosticArray
 from rclpy.clock import Clock, ClockType
 from rclpy.event_handler import SubscriptionEventCallbacks, UnsupportedEventTypeError
 from rclpy.lifecycle import LifecycleNode, LifecycleState, TransitionCallbackReturn
@@ -60,6 +60,7 @@ from drs_ros.assessment import (
 from drs_ros.heap import keep_heap
 from drs_ros.ros.util import (
     declare_parameters,
+    diagnostic_array,
     rcl_message,
     refuse_unknown_parameters,
     run_node,
@@ -269,12 +270,7 @@ class RiskNode(Node):
         level, message, values = self.assessment.diagnostics(self.now_ns())
         # The publishers the input subscription has matched, from its own side (drs_bag play --wait-for-input-of).
         values["input_publishers"] = str(self.input_subscription.get_publisher_count())
-        status = DiagnosticStatus(level=bytes([level]), name=f"drs_ros: {NODE_NAME}", message=message,
-                                  hardware_id=self.get_fully_qualified_name(),
-                                  values=[KeyValue(key=k, value=v) for k, v in values.items()])
-        out = DiagnosticArray(status=[status])
-        out.header.stamp = self.get_clock().now().to_msg()
-        self.outputs[DIAGNOSTICS_TOPIC].publish(out)
+        self.outputs[DIAGNOSTICS_TOPIC].publish(diagnostic_array(self, NODE_NAME, message, values, level))
 
 
 class RiskLifecycleNode(RiskNode, LifecycleNode):

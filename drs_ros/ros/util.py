@@ -59,6 +59,22 @@ def message_class(msgtype: str) -> type:
         raise MessageTypeError(str(exc)) from None
 
 
+def init_rclpy(args: list[str] | None, **options: Any) -> None:
+    """``rclpy.init`` after the checks whose failures rcl reports badly (a missing ``--params-file``, security
+    enforced without a keystore).
+
+    Raises: RosArgumentError naming what is wrong (rcl's own error as one line, without its source locations).
+    """
+    import rclpy
+
+    check_ros_args(args)
+    check_security_environment()
+    try:
+        rclpy.init(args=args, **options)
+    except Exception as exc:  # noqa: BLE001  (rclpy's RCLError)
+        raise RosArgumentError(rcl_message(exc)) from None
+
+
 @contextlib.contextmanager
 def ros_session(args: list[str] | None = None) -> Iterator[threading.Event]:
     """rclpy initialised with our own SIGINT/SIGTERM handling.
@@ -72,13 +88,8 @@ def ros_session(args: list[str] | None = None) -> Iterator[threading.Event]:
     import rclpy
     from rclpy.signals import SignalHandlerOptions
 
-    check_ros_args(args)
-    check_security_environment()
+    init_rclpy(args, signal_handler_options=SignalHandlerOptions.NO)
     stop = threading.Event()
-    try:
-        rclpy.init(args=args, signal_handler_options=SignalHandlerOptions.NO)
-    except Exception as exc:  # noqa: BLE001  (rclpy's RCLError: the message without rcl's source locations)
-        raise RosArgumentError(rcl_message(exc)) from None
     previous = {sig: signal.signal(sig, lambda *_: stop.set()) for sig in (signal.SIGINT, signal.SIGTERM)}
     try:
         yield stop
@@ -87,6 +98,18 @@ def ros_session(args: list[str] | None = None) -> Iterator[threading.Event]:
             rclpy.shutdown()
         for sig, handler in previous.items():
             signal.signal(sig, handler)
+
+
+def diagnostic_array(node: Any, name: str, message: str, values: dict[str, str], level: int = 0) -> Any:
+    """A node's ``/diagnostics`` message: one status (``level`` 0 OK, 1 WARN) of ``values``, stamped now."""
+    from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
+
+    status = DiagnosticStatus(level=bytes([level]), name=f"drs_ros: {name}", message=message,
+                              hardware_id=node.get_fully_qualified_name(),
+                              values=[KeyValue(key=k, value=v) for k, v in values.items()])
+    out = DiagnosticArray(status=[status])
+    out.header.stamp = node.get_clock().now().to_msg()
+    return out
 
 
 def qos(reliable: bool = True, depth: int = 100, transient: bool = False) -> Any:
@@ -204,11 +227,9 @@ def run_node(prog: str, argv: Sequence[str], node_class: Callable[[], Any], usag
         print(usage(), end="")
         return 0
     try:
-        check_ros_args(argv)
-        check_security_environment()
-        rclpy.init(args=argv)
-    except Exception as exc:  # noqa: BLE001  (RosArgumentError, rclpy's RCLError: one line)
-        print(f"{prog}: error: {rcl_message(exc)}", file=sys.stderr, flush=True)
+        init_rclpy(argv)
+    except RosArgumentError as exc:
+        print(f"{prog}: error: {exc}", file=sys.stderr, flush=True)
         return 1
     try:
         node = node_class()

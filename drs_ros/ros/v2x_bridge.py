@@ -23,12 +23,18 @@ import sys
 from collections.abc import Callable, Sequence
 from typing import Any, TypeVar
 
-from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
+from diagnostic_msgs.msg import DiagnosticArray
 from rclpy.node import Node
 from rclpy.qos import HistoryPolicy, QoSProfile, ReliabilityPolicy
 from sensor_msgs.msg import PointCloud2
 
-from drs_ros.ros.util import declare_parameters, refuse_unknown_parameters, run_node, watch_parameters
+from drs_ros.ros.util import (
+    declare_parameters,
+    diagnostic_array,
+    refuse_unknown_parameters,
+    run_node,
+    watch_parameters,
+)
 from drs_ros.v2x import codec
 from drs_ros.v2x.bridge import PARAMETERS, DenmBridge
 from drs_ros.v2x.denm import Denm
@@ -144,12 +150,7 @@ class V2XBridge(Node):
 
     def _on_diagnostics(self) -> None:
         message, values = self.bridge.diagnostics()
-        status = DiagnosticStatus(level=DiagnosticStatus.OK, name=f"drs_ros: {NODE_NAME}", message=message,
-                                  hardware_id=self.get_fully_qualified_name(),
-                                  values=[KeyValue(key=k, value=v) for k, v in values.items()])
-        out = DiagnosticArray(status=[status])
-        out.header.stamp = self.get_clock().now().to_msg()
-        self.diag_pub.publish(out)
+        self.diag_pub.publish(diagnostic_array(self, NODE_NAME, message, values))
 
     def destroy_node(self) -> None:
         """Cancel the active warnings, close the sockets."""

@@ -16,8 +16,8 @@ from drs_ros.v2x.cam import CamReceiver
 from drs_ros.v2x.denm import Denm, DenmService, DenmSettings
 from drs_ros.v2x.errors import V2XError
 from drs_ros.v2x.site import SiteFrame
+from msg_adapters.types import NS_PER_S
 
-NS_PER_S = 1_000_000_000
 RISK_FRAMES_KEPT = 50             # risk frames kept for the conflicts that arrive after them
 PAIRING_WAIT_NS = 2 * NS_PER_S    # a conflicts frame waits this long (frame time) for its risk frame
 
