@@ -238,7 +238,7 @@ def run_node(prog: str, argv: Sequence[str], node_class: Callable[[], Any], usag
         rclpy.try_shutdown()
         return 1
     try:
-        rclpy.spin(node)
+        _spin(node)
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
     except Exception:
@@ -251,3 +251,24 @@ def run_node(prog: str, argv: Sequence[str], node_class: Callable[[], Any], usag
         node.destroy_node()
         rclpy.try_shutdown()
     return 0
+
+
+# The longest an idle node waits before it looks again whether rclpy was shut down (by SIGINT/SIGTERM).
+SHUTDOWN_CHECK_S = 1.0
+
+
+def _spin(node: Any) -> None:
+    """``rclpy.spin``, except that no wait is longer than :data:`SHUTDOWN_CHECK_S`. A node with no timer (an
+    unconfigured lifecycle node) otherwise waits on its services alone, and in CI such a risk_lifecycle_node was
+    still running 300 s after its SIGINT (the processes a test's timeout lists): where the signal's wake-up of the
+    wait is lost, only the next event would end it. Work that is ready is taken at once as by ``rclpy.spin``."""
+    import rclpy
+    from rclpy.executors import SingleThreadedExecutor
+
+    executor = SingleThreadedExecutor()
+    executor.add_node(node)
+    try:
+        while rclpy.ok():
+            executor.spin_once(timeout_sec=SHUTDOWN_CHECK_S)
+    finally:
+        executor.shutdown()
