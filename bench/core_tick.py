@@ -2,14 +2,15 @@
 
 Prints one JSON object:
     {"tick_ms": {"10": .., "100": .., "200": .., "1000": .., "5000": ..},
-     "tick_ms_best": {...}, "tick_ms_default_heap": {...}, "sim_steps_per_s": ..}
+     "tick_ms_best": {...}, "tick_ms_default_heap": {...}, "danger_ms": {...}, "sim_steps_per_s": ..}
 
 Scene: a two-way expressway, 3 lanes per direction, 30 m mean headway per lane,
 cars and trucks, small heading noise, lanes known, with edge/dashed road lines.
 tick_ms is the median over repeated runs (one core, numpy only; tick_ms_best the
 fastest of them, the least disturbed by other tenants' load), with the heap
 settings the commands and risk_node use (drs_ros.heap); tick_ms_default_heap is
-the same in a child process with glibc's defaults. Simulation: 40 parameter
+the same in a child process with glibc's defaults. danger_ms: the default file's probability
+of danger on the tick's assessment (median; part of a tick of that file). Simulation: 40 parameter
 sets x 150 pairs x 600 steps of DRS car following.
 """
 
@@ -82,6 +83,26 @@ def tick_times(n: int, repeats: int, rng: np.random.Generator) -> list[float]:
     return times
 
 
+def danger_times(repeats: int, rng: np.random.Generator) -> dict[str, float]:
+    """Per scene size, the median time (ms) of the default parameter file's probability of danger of a frame."""
+    from drs_ros.paths import DEFAULT_DRS_PARAMETERS
+
+    model = load_parameters(ROOT / DEFAULT_DRS_PARAMETERS).danger
+    assert model is not None, "the default parameter file has a danger model"
+    out = {}
+    for n in SIZES:
+        frame, road = expressway_scene(n, rng)
+        risk = assess(frame, load_parameters(ROOT / "config" / "drs_paper.yaml"), road)
+        a_leader = np.zeros(n)
+        times = []
+        for _ in range(repeats):
+            t0 = time.perf_counter()
+            model.of_frame(risk, frame.v, frame.a, a_leader)
+            times.append(time.perf_counter() - t0)
+        out[str(n)] = round(1000.0 * statistics.median(times), 3)
+    return out
+
+
 def sim_steps_per_s(n_sets: int, n_pairs: int, n_steps: int, rng: np.random.Generator) -> float:
     dt = 0.1
     t = np.arange(n_steps) * dt
@@ -124,6 +145,7 @@ def main() -> None:
     ticks = tick_table(repeats, rng)
     result["tick_ms"], result["tick_ms_best"] = ticks["median"], ticks["best"]
     result["tick_ms_default_heap"] = json.loads(child.stdout)["median"]
+    result["danger_ms"] = danger_times(repeats, rng)
     shape = (4, 15, 60) if args.smoke else (40, 150, 600)
     result["sim_steps_per_s"] = round(sim_steps_per_s(*shape, rng))
     result["cpu"] = os.cpu_count()

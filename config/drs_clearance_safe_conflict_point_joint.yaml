@@ -12,6 +12,108 @@ interaction:
   tau: 0.0
   delta: 0.05
   t_p: 3.325042569272984
+danger:
+  feature_set: no_drs
+  horizon_s: 2.0
+  levels_from: advice
+  thresholds:
+  - 0.11
+  - 0.22
+  - 0.34
+  intercept: -5.3240441844730135
+  features:
+    inverse_ttc:
+      knots:
+      - 0.0
+      - 0.03783464081086036
+      - 0.0824907235621523
+      - 0.14292059148243907
+      - 0.34368059714215254
+      - 0.6663257478987198
+      slopes:
+      - 0.0
+      - 4.795175050850339
+      - 3.1310382411800846
+      - 3.8441808032401945
+      - 9.414515812809155
+    drac:
+      knots:
+      - 0.0
+      - 0.02879623970953012
+      - 0.119007839981692
+      - 0.34256714605096794
+      - 1.4030201675314296
+      - 3.336639319425454
+      slopes:
+      - 0.0
+      - 1.7221952071647857
+      - 0.9956616275952521
+      - 0.06126215098702692
+      - 0.41575499944264893
+    inverse_thw:
+      knots:
+      - 0.0
+      - 0.4729531347946563
+      - 0.688040321942133
+      - 0.822958613942985
+      - 0.9445576433248689
+      - 1.2487681143939446
+      - 10.0
+      slopes:
+      - 0.0
+      - 0.0
+      - 1.2813106209367693
+      - 2.398541837549395
+      - 0.13405666818212453
+      - 0.019101606988271874
+    leader_braking:
+      knots:
+      - -3.41
+      - -0.0
+      - 0.252
+      - 0.632
+      - 1.164
+      - 2.654
+      - 6.742
+      slopes:
+      - 0.0
+      - 0.0
+      - 0.0
+      - 0.05214239470737692
+      - 0.71815367849547
+      - 0.7242141465813771
+    speed:
+      knots:
+      - 0.0
+      - 17.027
+      - 26.700000762939453
+      - 29.351
+      - 31.136
+      - 34.35628999999998
+      - 45.135
+      slopes:
+      - 0.14735844179482926
+      - -0.06494848517543282
+      - 0.2370476388109468
+      - 0.08115890188005728
+      - -0.07939272122130267
+      - 0.03301061101922927
+    braking:
+      knots:
+      - -3.41
+      - -0.0
+      - 0.34
+      - 0.756
+      - 1.3
+      - 2.454289977874735
+      - 2.998
+      slopes:
+      - 0.0
+      - 0.0
+      - 0.0
+      - 0.0
+      - 0.37860316276032036
+      - 1.141064876187512
 parameters:
   v0: 23.89067078632761
   alpha: 0.2145828302836787
@@ -473,3 +575,51 @@ fit:
     - -2.6
     - -3.8
     - -5.2
+  danger:
+    rule: 'The fit: the monotone additive logistic model on the scored samples of
+      training sets (samples where no danger is under way, whose next seconds are
+      known; their label: a danger starts within the horizon), each training set weighing
+      the same in the log-likelihood (a long scene would otherwise decide alone),
+      a small ridge on the ramp slopes (the ramps scaled to [0, 1]), slopes of monotone
+      features bounded at 0 (L-BFGS-B). Knots at quantiles of the pooled training
+      values.'
+    feature_set: no_drs
+    event: danger
+    horizon_s: 2.0
+    data:
+    - source: ../shared/data/ngsim_i80/i80_pairs.parquet
+      samples: 53120
+      vehicle_hours: 1.4756
+    - source: bags/sumo_highway (train windows)
+      samples: 46447
+      vehicle_hours: 1.2902
+    - source: scenarios/highway_eidm_sl2015/tracks.csv.gz (train windows)
+      samples: 46076
+      vehicle_hours: 1.2799
+    - source: scenarios/highway_krauss_dense/tracks.csv.gz (train windows)
+      samples: 51555
+      vehicle_hours: 1.4321
+    - source: scenarios/merge/tracks.csv.gz (train windows)
+      samples: 63765
+      vehicle_hours: 1.7712
+    - source: scenarios/intersection_krauss/tracks.csv.gz (train windows)
+      samples: 71546
+      vehicle_hours: 1.9874
+    split: train
+    seed: 0
+    levels:
+    - level: caution
+      threshold: 0.11
+      precision: 0.2156
+      target: 0.2
+      met: true
+    - level: warning
+      threshold: 0.22
+      precision: 0.4059
+      target: 0.4
+      met: true
+    - level: critical
+      threshold: 0.34
+      precision: 0.6013
+      target: 0.6
+      met: true

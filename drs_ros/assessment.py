@@ -27,6 +27,7 @@ from drs_ros.maps import LaneMap, MapError, MapSource, misfit, parse_origin
 from drs_ros.maps.frame import MapFrame, MapTracker
 from drs_ros.maps.relations import road_relations
 from drs_ros.model import ParameterFile, Road, assess, load_parameters, load_road
+from drs_ros.model.danger import LEVEL_SOURCES, DangerModel
 from drs_ros.model.field_map import field_grid
 from drs_ros.node_parameters import UNSET, ParameterTable, number, text
 from drs_ros.paths import default_parameters_for, shipped
@@ -108,6 +109,10 @@ PARAMETERS: ParameterTable = {
         "the time a frame's outputs may take (ms; 0: one tick, 1000 / rate_hz); past it the optional outputs are "
         "shed, the field map first, then the markers, then the mirror (counted in /diagnostics: "
         "outputs_shed_<name>); the risk and the conflicts always go out", 0.0, 60000.0)),
+    "levels_from": ("", text("what the levels come from: probability (the probability of danger at the parameter "
+                             "file's danger.thresholds; the file needs a danger model), advice (the advised "
+                             "acceleration at the level thresholds below: the paper's way); empty: the parameter "
+                             "file's danger.levels_from, advice without a danger model")),
     "level_caution": (FROM_PARAMETER_FILE, number("advised acceleration (m/s^2) at or below which level is 1; "
                                                   "unset: the parameter file's guards.level_thresholds", -50.0, 0.0)),
     "level_warning": (FROM_PARAMETER_FILE, number("advised acceleration (m/s^2) at or below which level is 2; "
@@ -230,7 +235,24 @@ def _model_config(p: dict[str, Any]) -> ParameterFile:
         raise ValueError(f"{p['params_file']}: risk_node needs a DRS parameter file, got '{pfile.model}'")
     guards = pfile.guards.with_overrides(p["interaction_range"], [p[name] for name in LEVEL_PARAMETERS])
     guards.validate("risk_node parameters")
-    return replace(pfile, guards=guards)
+    return replace(pfile, guards=guards, danger=_danger_levels(pfile, str(p["levels_from"])))
+
+
+def _danger_levels(pfile: ParameterFile, levels_from: str) -> DangerModel | None:
+    """The parameter file's probability of danger, with its levels' source replaced where ``levels_from`` is set.
+
+    Raises: ValueError for an unknown source, or probability without a danger model.
+    """
+    if not levels_from:
+        return pfile.danger
+    if levels_from not in LEVEL_SOURCES:
+        raise ValueError(f"levels_from must be one of {', '.join(LEVEL_SOURCES)} or empty, got {levels_from!r}")
+    if pfile.danger is None:
+        if levels_from == "probability":
+            raise ValueError("levels_from probability needs a parameter file with a danger model "
+                             "(drs_calibrate danger), the file has none")
+        return None
+    return replace(pfile.danger, levels_from=levels_from)
 
 
 @dataclass

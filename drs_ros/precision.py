@@ -5,7 +5,8 @@ binary outputs (``risk.parquet``, the MCAP bags) keep every bit.
 
 Every float column of those tables has a kind here (a test checks it): times to the microsecond (float64 holds
 no finer at a Unix time's magnitude, 2.4e-7 s), lengths, speeds, accelerations, durations and angles to a
-thousandth of their unit, field strengths (which span orders of magnitude) to six significant digits.
+thousandth of their unit, probabilities to 1e-4, field strengths (which span orders of magnitude) to six
+significant digits.
 """
 
 from __future__ import annotations
@@ -14,7 +15,8 @@ import math
 
 import numpy as np
 
-DECIMALS = {"time": 6, "length": 3, "speed": 3, "acceleration": 3, "duration": 3, "angle": 3, "integer": 0}
+DECIMALS = {"time": 6, "length": 3, "speed": 3, "acceleration": 3, "duration": 3, "angle": 3, "probability": 4,
+            "integer": 0}
 SIGNIFICANT_DIGITS = 6       # field strengths
 # Column name -> kind, for every float column a person-read table has.
 KINDS = {
@@ -27,6 +29,7 @@ KINDS = {
     **dict.fromkeys(("ttc", "thw", "min_ttc", "pet", "TTC", "PET"), "duration"),
     **dict.fromkeys(("angle", "ConflictAngle"), "angle"),
     **dict.fromkeys(("field", "field_vehicle", "field_restriction", "field_speed"), "field"),
+    "danger_probability": "probability",
     # Ids and levels (floats only in an empty table).
     **dict.fromkeys(("id", "leader_id", "level", "ego_id", "foe_id", "max_level", "FirstVID", "SecondVID"),
                     "integer"),

@@ -6,7 +6,7 @@ Public API: :func:`pso`, :func:`differential_evolution`, :func:`refine`, :class:
 :func:`load_bounds`, and :class:`CalibrationError`, the one exception class of this subsystem.
 """
 
-from drs_ros.calibrate import field_figure, multilane
+from drs_ros.calibrate import danger, field_figure, multilane
 from drs_ros.calibrate.bounds import Bounds, load_bounds, model_for
 from drs_ros.calibrate.errors import CalibrationError
 from drs_ros.calibrate.evaluate import Evaluation, evaluate, per_pair_table, summary_table, tukey
@@ -30,6 +30,7 @@ __all__ = [
     "PairErrors",
     "PairIssue",
     "Selection",
+    "danger",
     "de_population",
     "differential_evolution",
     "evaluate",

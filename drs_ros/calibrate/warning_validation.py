@@ -53,12 +53,13 @@ from drs_ros.model import (
     model_from_parameters,
 )
 from drs_ros.model.carfollowing import bumper_gap
+from drs_ros.model.danger import DRAC_NEAR_MISS, FEATURES, HARD_BRAKING, TTC_NEAR_MISS, feature_columns, leader_values
+from drs_ros.model.frame import VehicleFrame
+from drs_ros.model.risk import RiskFrame
+from drs_ros.model.risk_field import assess_prepared, prepare_frames
 from drs_ros.model.safety import CAR_CLASS, CAR_LENGTH, CAR_WIDTH
 from drs_ros.model.ttc import deceleration_to_avoid_crash, time_headway, time_to_collision
 
-HARD_BRAKING = -3.0         # m/s^2
-TTC_NEAR_MISS = 1.5         # s
-DRAC_NEAR_MISS = 3.35       # m/s^2
 HORIZONS = (1.0, 2.0, 3.0)  # s
 EVENTS = ("hard_braking", "ttc_below_1.5", "drac_above_3.35", "danger")
 PREDICTORS = ("drs", "ttc", "thw", "drac", "idm")
@@ -80,6 +81,7 @@ class Samples:
         advice: (N,) the DRS advice (m/s^2).
         scores: Predictor -> (N,) score, higher = more danger.
         source: What the samples came from.
+        features: The features of the probability of danger (``drs_ros.model.danger.feature_columns``), by name.
     """
 
     track: np.ndarray
@@ -91,6 +93,7 @@ class Samples:
     advice: np.ndarray
     scores: dict[str, np.ndarray]
     source: str = ""
+    features: dict[str, np.ndarray] = field(default_factory=dict)
 
     def __len__(self) -> int:
         return int(self.t.shape[0])
@@ -121,6 +124,20 @@ def _scores(advice: np.ndarray, ttc: np.ndarray, thw: np.ndarray, drac: np.ndarr
     return {k: np.nan_to_num(v, posinf=1e9) for k, v in out.items()}
 
 
+def _pair_risk(pair: Pair, drs: ParameterFile) -> RiskFrame:
+    """The multi-vehicle assessment of a pair's follower at each of its samples, a two-vehicle frame each, as the
+    node would assess them (within the interaction range its advice is the car-following model's: the same field
+    primitives)."""
+    lc, fc = pair.classes
+    size = {"length": [pair.follower_length, pair.leader_length], "width": [pair.follower_width, pair.leader_width],
+            "cls_": [fc, lc]}
+    frames = [VehicleFrame.from_arrays(id=[1, 2], x=[fx, lx], y=[0.0, 0.0], yaw=[0.0, 0.0], v=[fv, lv], a=[fa, la],
+                                       validate=False, **size)
+              for fx, lx, fv, lv, fa, la in zip(pair.follower_x, pair.leader_x, pair.follower_v, pair.leader_v,
+                                                pair.follower_a, pair.leader_a)]
+    return assess_prepared(prepare_frames(frames, drs.guards, drs.distance), drs).take(slice(0, None, 2))
+
+
 def samples_from_pairs(pairs: Sequence[Pair], drs: ParameterFile, idm: ParameterFile | None = None,
                        source: str = "") -> Samples:
     """Samples of every pair's follower, the predictors computed on the observed states."""
@@ -130,6 +147,7 @@ def samples_from_pairs(pairs: Sequence[Pair], drs: ParameterFile, idm: Parameter
     idm_model, idm_params = model_from_parameters(idm) if idm is not None else (None, None)
     parts: dict[str, list[np.ndarray]] = {k: [] for k in ("track", "t", "accel", "ttc", "thw", "drac", "advice",
                                                           "idm")}
+    features: list[dict[str, np.ndarray]] = []
     for k, pair in enumerate(pairs):
         n = len(pair)
         ones = np.ones(n)
@@ -141,9 +159,15 @@ def samples_from_pairs(pairs: Sequence[Pair], drs: ParameterFile, idm: Parameter
         gap = bumper_gap(follower, leader)
         closing = pair.follower_v - pair.leader_v
         with np.errstate(all="ignore"):
+            # The advice of the car-following model: the leader acts at any gap (the assessment's, which gives
+            # the features, sees no leader beyond the interaction range).
             advice = drs_model.guards.clip_accel(drs_model.acceleration(follower, leader, drs_params))
+            risk = _pair_risk(pair, drs)
             a_idm = (idm_model.guards.clip_accel(idm_model.acceleration(follower, leader, idm_params))
                      if idm_model is not None and idm_params is not None else np.zeros(n))
+        # The leader of the features is the assessment's, as in a frame (none where it sees none).
+        a_leader = np.where(risk.leader_id >= 0, pair.leader_a, 0.0)
+        features.append(feature_columns(risk, pair.follower_v, pair.follower_a, a_leader))
         for name, values in (("track", np.full(n, k)), ("t", pair.t), ("accel", pair.follower_a),
                              ("ttc", time_to_collision(gap, closing)), ("thw", time_headway(gap, pair.follower_v)),
                              ("drac", deceleration_to_avoid_crash(gap, closing)), ("advice", advice),
@@ -153,7 +177,8 @@ def samples_from_pairs(pairs: Sequence[Pair], drs: ParameterFile, idm: Parameter
     dt = float(np.median([p.dt for p in pairs]))
     return Samples(cols["track"].astype(np.int64), cols["t"], dt, cols["accel"], cols["ttc"], cols["drac"],
                    cols["advice"], _scores(cols["advice"], cols["ttc"], cols["thw"], cols["drac"],
-                                           cols["idm"] if idm is not None else None), source)
+                                           cols["idm"] if idm is not None else None), source,
+                   {name: np.concatenate([f[name] for f in features]) for name in features[0]})
 
 
 def _idm_in_scene(idm: ParameterFile, v: np.ndarray, gap: np.ndarray, v_leader: np.ndarray) -> np.ndarray:
@@ -177,11 +202,14 @@ def samples_from_recording(recording: Recording, drs: ParameterFile, idm: Parame
     """Samples of every vehicle of every frame, the DRS advice from the multi-vehicle assessment."""
     if len(recording) < 2:
         raise CalibrationError(f"{recording.source or 'recording'}: fewer than two frames")
-    rows: dict[str, list[np.ndarray]] = {k: [] for k in ("id", "t", "accel", "ttc", "thw", "drac", "advice", "idm")}
+    rows: dict[str, list[np.ndarray]] = {k: [] for k in ("id", "t", "accel", "ttc", "thw", "drac", "advice", "idm",
+                                                         *FEATURES)}
     for t, frame in recording:
         if len(frame) == 0:
             continue
         risk = assess(frame, drs, road if road is not None else recording.road)
+        for name, values in feature_columns(risk, frame.v, frame.a, leader_values(risk, frame.id, frame.a)).items():
+            rows[name].append(values)
         rows["id"].append(frame.id.astype(np.int64))
         rows["t"].append(np.full(len(frame), t))
         rows["accel"].append(frame.a)
@@ -202,7 +230,7 @@ def samples_from_recording(recording: Recording, drs: ParameterFile, idm: Parame
     track = np.cumsum(breaks) - 1
     return Samples(track, cols["t"], dt, cols["accel"], cols["ttc"], cols["drac"], cols["advice"],
                    _scores(cols["advice"], cols["ttc"], cols["thw"], cols["drac"], cols.get("idm")),
-                   recording.source)
+                   recording.source, {name: cols[name] for name in FEATURES})
 
 
 # ---------------------------------------------------------------------------
@@ -466,8 +494,10 @@ def _columns(rows: Sequence[dict]) -> dict[str, np.ndarray]:
 
 
 def write_validation(validation: Validation, out_dir: str | Path, meta: Mapping[str, object],
-                     overwrite: bool = False) -> list[Path]:
-    """``auc.csv``, ``alarms.csv``, ``summary.yaml`` and one ROC figure per event into a new folder.
+                     overwrite: bool = False, danger: tuple[list[dict], list[dict]] | None = None) -> list[Path]:
+    """``auc.csv``, ``alarms.csv``, ``summary.yaml`` and one ROC figure per event into a new folder; with the
+    judging of probabilities of danger (``drs_ros.calibrate.danger.judge``), ``danger.csv``, ``reliability.csv``
+    and ``reliability.png``.
 
     Raises:
         FileExistsError: If ``out_dir`` exists.
@@ -488,6 +518,10 @@ def write_validation(validation: Validation, out_dir: str | Path, meta: Mapping[
         (tmp / "summary.yaml").write_text(yaml.safe_dump(summary, sort_keys=False), encoding="utf-8")
         for event in sorted({e for e, _ in validation.curves}):
             roc_figure(validation, event, tmp / f"roc_{event}.png")
+        if danger is not None:
+            write_table(_columns(danger[0]), tmp / "danger.csv")
+            write_table(_columns(danger[1]), tmp / "reliability.csv")
+            reliability_figure(danger[1], validation.source, tmp / "reliability.png")
         written = sorted(p.name for p in tmp.iterdir())
     return [out_dir / name for name in written]
 
@@ -510,5 +544,26 @@ def roc_figure(validation: Validation, event: str, path: Path) -> None:
         ax.legend(fontsize=7, loc="lower right")
     fig.suptitle(f"{validation.source}: {validation.samples} samples, {validation.vehicle_hours:.2f} vehicle-hours",
                  fontsize=9)
+    fig.savefig(path, dpi=100)
+    plt.close(fig)
+
+
+def reliability_figure(rows: Sequence[dict], source: str, path: Path) -> None:
+    """Predicted against observed frequency of danger per decile, one line per probability."""
+    from drs_ros.plotting import pyplot
+
+    plt = pyplot()
+    fig, ax = plt.subplots(figsize=(4.2, 4.0), constrained_layout=True)
+    top = 0.0
+    for name in dict.fromkeys(r["predictor"] for r in rows):
+        mine = [r for r in rows if r["predictor"] == name]
+        x, y = [r["predicted"] for r in mine], [r["observed"] for r in mine]
+        ax.plot(x, y, marker="o", ms=3, lw=1.2, label=name)
+        top = max(top, *x, *y)
+    ax.plot([0, top], [0, top], color="0.6", lw=0.6, ls="--")
+    ax.set_xlabel("predicted probability of danger (decile mean)")
+    ax.set_ylabel("observed frequency")
+    ax.set_title(f"{source}: reliability", fontsize=9)
+    ax.legend(fontsize=7, loc="upper left")
     fig.savefig(path, dpi=100)
     plt.close(fig)

@@ -15,6 +15,9 @@
             precision/recall, false alarms per vehicle-hour, lead times, ROC figures
   levels    choose the level thresholds of a DRS parameter file from data: by
             the precision of its alarms (default) or a false-alarm budget
+  danger    fit the probability of danger (hard braking, TTC < 1.5 s or DRAC >
+            3.35 m/s^2 within 2 s) of a DRS parameter file on training data,
+            with level thresholds on it; 'warnings' then judges it
   scene     scene calibration (beyond the paper): DRS, restriction strengths and
             the interactive field's variant included, fitted to the observed
             longitudinal and lateral accelerations of every vehicle of multi-lane
@@ -38,11 +41,13 @@ import sys
 from collections.abc import Sequence
 from dataclasses import replace
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
 from drs_ros.calibrate import (
     CalibrationError,
+    danger,
     evaluate,
     field_figure,
     fit,
@@ -65,6 +70,7 @@ from drs_ros.data import Recording, write_table
 from drs_ros.data.readers import load_pairs
 from drs_ros.files import atomic_path
 from drs_ros.model import load_parameters, result_labels, save_parameters
+from drs_ros.model.danger import FEATURE_SETS, LEVEL_SOURCES
 from drs_ros.model.interaction import INTERACTION_VARIANTS as INTERACTIONS
 
 PROG = "drs_calibrate"
@@ -304,20 +310,54 @@ def _warnings(args) -> int:
     drs = _parameter_file(args.params, "drs", "--params")
     idm = _parameter_file(args.idm, "idm", "--idm") if args.idm else None
     samples, units = _warning_samples(args, drs, idm)
+    models = _danger_models(drs, args.compare)
+    # The probabilities are predictors like the others (their AUC for every event, their ROC curves).
+    samples = replace(samples, scores={**samples.scores, **{name: danger.probability_of_samples(model, samples)
+                                                            for name, model in models.items()}})
     thresholds = drs.guards.level_thresholds
     validation = warning_validation.validate_warnings(samples, thresholds)
     meta = {"drs_parameters": str(args.params), "idm_parameters": str(args.idm) if args.idm else None,
             "level_thresholds": list(thresholds), "split": args.split,
             "units": units, "dt_s": round(float(samples.dt), 6)}
-    warning_validation.write_validation(validation, args.out, meta, overwrite=args.force)
+    judged = danger.judge(samples, models) if models else None
+    warning_validation.write_validation(validation, args.out, meta, overwrite=args.force, danger=judged)
     print(f"{PROG}: {len(samples)} samples ({samples.vehicle_hours:.2f} vehicle-hours, {units} "
           f"{'pairs' if args.pairs else 'frames'}) -> {args.out}")
-    print("  ROC AUC at H = 2 s:   " + "  ".join(f"{p:>6}" for p in samples.scores))
+    width = {p: max(6, len(p)) for p in samples.scores}
+    print("  ROC AUC at H = 2 s:   " + "  ".join(f"{p:>{width[p]}}" for p in samples.scores))
     for event in warning_validation.EVENTS:
         row = {r["predictor"]: r["auc"] for r in validation.auc if r["event"] == event and r["horizon_s"] == 2.0}
         positives = next(r["positives"] for r in validation.auc if r["event"] == event and r["horizon_s"] == 2.0)
-        print(f"  {event:<17} ({positives:>5})" + "".join(f"  {row[p]:6.3f}" for p in samples.scores))
+        print(f"  {event:<17} ({positives:>5})" + "".join(f"  {row[p]:{width[p]}.3f}" for p in samples.scores))
+    for row in judged[0] if judged else []:
+        print(f"  {row['predictor']}: hard braking AUC {row['auc']:.3f} [{row['auc_low']:.3f}, {row['auc_high']:.3f}], "
+              f"{row['margin']:+.3f} over {row['best_kinematic']}; Brier {row['brier']:.4f}, largest decile miss "
+              f"{row['reliability_max_miss']:.3f}; caution {row['caution_false_alarms_per_vh']:.1f} false alarms "
+              f"per vehicle-hour (TTC {row['ttc_false_alarms_per_vh']:.1f} at the same detection)")
     return 0
+
+
+def _danger_models(drs, compare: Sequence[Path]) -> dict:
+    """The probability of danger of the ``--params`` file (``danger``) and of each ``--compare`` file
+    (``danger_<feature set>``); the features are the ``--params`` field's, so the compared files must have the same
+    field.
+
+    Raises:
+        CalibrationError: For a compared file without a model, with another field, or a second one of a set.
+    """
+    out = {"danger": drs.danger} if drs.danger is not None else {}
+    bare = replace(drs, danger=None, fit={}, description="")
+    for path in compare:
+        other = _parameter_file(path, "drs", "--compare")
+        if other.danger is None:
+            raise CalibrationError(f"{path}: --compare needs a parameter file with a 'danger' model")
+        if replace(other, danger=None, fit={}, description="") != bare:
+            raise CalibrationError(f"{path}: --compare needs the field of --params (the features are computed once)")
+        name = f"danger_{other.danger.feature_set}"
+        if name in out:
+            raise CalibrationError(f"{path}: a second model of feature set '{other.danger.feature_set}'")
+        out[name] = other.danger
+    return out
 
 
 def _levels(args) -> int:
@@ -358,6 +398,52 @@ def _levels(args) -> int:
         print(f"    {level:<8} <= {chosen[level]:6.2f} m/s^2: precision {achieved[level]['precision']:.3f}, "
               f"{achieved[level]['false_alarms_per_vehicle_hour']:.1f} false alarms per vehicle-hour "
               f"(target {targets[level]:g}{'' if achieved[level]['met'] else ', not met'})")
+    return 0
+
+
+def _danger_training_sets(args, drs) -> list:
+    """The training samples of ``danger``: the file's training pairs, and the training windows of each recording."""
+    sets = []
+    if args.pairs:
+        pairs, _ = _load(args)
+        sets.append(warning_validation.samples_from_pairs(_held_out(pairs, [drs], "train"), drs,
+                                                          source=", ".join(str(p) for p in args.pairs)))
+    if args.bag or args.scene or args.recording:
+        for recording in _recordings(args):
+            sets.append(warning_validation.samples_from_recording(_windows(recording, args, "train"), drs))
+    if not sets:
+        raise CalibrationError("give the training data: --pairs, --bag, --scene or --recording")
+    return sets
+
+
+def _danger(args) -> int:
+    drs = _parameter_file(args.params, "drs", "--params")
+    refuse_existing(args.out, args.force)
+    sets = _danger_training_sets(args, drs)
+    if args.recalibrate:
+        if drs.danger is None:
+            raise CalibrationError(f"{args.params}: --recalibrate needs a parameter file with a 'danger' model")
+        model = danger.recalibrate(drs.danger, sets, seed=args.seed)
+        what: dict[str, Any] = {"recalibrated": {"intercept_before": drs.danger.intercept,
+                                                 "intercept": model.intercept}}
+    else:
+        model = danger.fit_danger(sets, args.feature_set, horizon=args.horizon, seed=args.seed)
+        what = {"rule": (danger.__doc__ or "").split("\n\n")[1].replace("\n", " ")}
+    thresholds, achieved = danger.probability_levels(sets, model, args.target)
+    model = replace(model, thresholds=thresholds, levels_from=args.levels_from)
+    data = [{"source": s.source, "samples": len(s), "vehicle_hours": round(s.vehicle_hours, 4)} for s in sets]
+    record = {**what, "feature_set": model.feature_set, "event": "danger", "horizon_s": model.horizon_s,
+              "data": data, "split": "train", "seed": args.seed, "levels": achieved}
+    out = replace(drs, danger=model, fit={**drs.fit, "danger": record})
+    with atomic_path(args.out, overwrite=args.force) as tmp:
+        save_parameters(out, tmp)
+    done = f"recalibrated (intercept {drs.danger.intercept:.3f} -> {model.intercept:.3f})" if args.recalibrate \
+        else "fitted"
+    print(f"{PROG}: probability of danger within {model.horizon_s:g} s ({model.feature_set}: "
+          f"{', '.join(model.features)}) {done} on {len(sets)} training sets -> {args.out}")
+    for row in achieved:
+        print(f"    {row['level']:<8} at p >= {row['threshold']:.2f}: precision {row['precision']:.3f} "
+              f"(target {row['target']:g}{'' if row['met'] else ', not met'})")
     return 0
 
 
@@ -693,6 +779,9 @@ def _add_warnings(sub: argparse._SubParsersAction[argparse.ArgumentParser], ap: 
     _pair_validation_options(p)
     p.add_argument("--params", required=True, type=Path, help="DRS parameter YAML (its level thresholds are used)")
     p.add_argument("--idm", type=Path, default=None, help="IDM parameter YAML for the IDM predictor")
+    p.add_argument("--compare", nargs="+", type=Path, default=[], metavar="YAML",
+                   help="DRS parameter files whose probabilities of danger (of 'danger') are judged beside --params' "
+                        "(one per feature set, e.g. the ablation's no_drs and drs_only)")
     p.add_argument("--split", choices=("test", "train", "all"), default="test",
                    help="'test' (default): pairs the parameter files were not fitted on, or the held-out time "
                         "windows of a recording (the split of 'scene': --window, --test-fraction, --split-seed); "
@@ -751,6 +840,42 @@ def _add_levels(sub: argparse._SubParsersAction[argparse.ArgumentParser], ap: ar
     p.set_defaults(func=_levels)
 
 
+def _add_danger(sub: argparse._SubParsersAction[argparse.ArgumentParser], ap: argparse.ArgumentParser) -> None:
+    """The ``danger`` subcommand."""
+    p = sub.add_parser("danger", help="fit the probability of danger",
+                       formatter_class=argparse.RawDescriptionHelpFormatter,
+                       description="Fits the probability that a vehicle meets danger (its hard braking, TTC < 1.5 s "
+                       "or DRAC > 3.35 m/s^2) within --horizon s, from the present frame, on training data only: the "
+                       "training pairs of --params' fit record, the training windows of each recording (the split "
+                       "of 'scene'). Writes a copy of --params with a 'danger' section: the model, its level "
+                       "thresholds on the probability (the precision rule, --target) and whether the levels come "
+                       "from it (--levels-from). 'warnings --params OUT' judges it on held-out data.\n\n"
+                       + (danger.__doc__ or "").split("\n\n", 1)[1])
+    group = p.add_argument_group("training data")
+    group.add_argument("--pairs", nargs="+", type=Path, help=PAIRS_HELP)
+    _pair_validation_options(p)
+    _recording_options(p, group, several=True)
+    _window_options(p)
+    p.add_argument("--params", required=True, type=Path, help="DRS parameter YAML (its field gives the features)")
+    p.add_argument("--feature-set", choices=tuple(FEATURE_SETS), default="all",
+                   help="which features: all (default), no_drs (TTC, DRAC, THW, the leader's and own braking, "
+                        "speed) or drs_only (the advice, the field's parts, own braking, speed)")
+    p.add_argument("--horizon", type=float, default=2.0, help="seconds of 'danger within' (default 2)")
+    p.add_argument("--target", nargs=3, type=float, default=LEVEL_TARGETS["precision"],
+                   metavar=("CAUTION", "WARNING", "CRITICAL"),
+                   help="per level, the precision its alarms must reach on the training data (default 0.2 0.4 0.6)")
+    p.add_argument("--levels-from", choices=LEVEL_SOURCES, default="probability",
+                   help="where the written file's levels come from (default probability; advice: the paper's way)")
+    p.add_argument("--recalibrate", action="store_true",
+                   help="keep --params' danger model and refit only its intercept (and level thresholds) on this "
+                        "data: a site's own recordings, where danger is more or less frequent than in the data it "
+                        "was fitted on (--feature-set and --horizon are the model's)")
+    p.add_argument("--seed", type=int, default=0, help="seeds the rows drawn from large training sets (default 0)")
+    p.add_argument("--out", required=True, type=Path, help="parameter YAML to write")
+    add_force(p)
+    p.set_defaults(func=_danger)
+
+
 def _add_scene(sub: argparse._SubParsersAction[argparse.ArgumentParser], ap: argparse.ArgumentParser) -> None:
     """The ``scene`` subcommand."""
     p = sub.add_parser("scene", help="scene calibration on multi-lane recordings",
@@ -787,7 +912,8 @@ def _add_scene(sub: argparse._SubParsersAction[argparse.ArgumentParser], ap: arg
 def main(argv: Sequence[str] | None = None) -> int:
     """Entry point; returns the exit status."""
     return dispatch(PROG, __doc__ or "", (_add_fit, _add_evaluate, _add_select, _add_figures, _add_field_figure,
-                                          _add_properties, _add_warnings, _add_multilane, _add_levels, _add_scene),
+                                          _add_properties, _add_warnings, _add_multilane, _add_levels, _add_danger,
+                                          _add_scene),
                     argv)
 
 

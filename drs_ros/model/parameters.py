@@ -6,6 +6,7 @@ A parameter file is::
     distance: centroid | clearance      # DRS only (docs/design.md, The assessment)
     safety: {term: stopping_point, ...} # DRS only, optional (the safe variant)
     interaction: {variant: NAME, ...}   # DRS only, optional: the interactive field's variant (default paper)
+    danger: {...}                       # DRS only, optional: the probability of danger (drs_ros.model.danger)
     parameters: {...}                   # keyed by the paper's Table 1 symbols (the model's parameter set)
     restrictions: {edge: .., solid: .., dashed: ..}   # DRS only, optional
     guards: {...}                       # optional numeric guards and physical limits
@@ -33,6 +34,7 @@ from drs_ros.model.registry import MODELS, model_class, models
 from drs_ros.model.yamlio import load_yaml
 
 if TYPE_CHECKING:
+    from drs_ros.model.danger import DangerModel
     from drs_ros.model.interaction.base import InteractionVariant
 
 
@@ -344,6 +346,7 @@ class ParameterFile:
         distance: DRS distance variant, ``centroid`` (the paper) or ``clearance``.
         safety: DRS only: the stopping-point term of the ``safe`` variant, or ``None`` (the paper).
         interaction: DRS only: the variant of the interactive-vehicle field (``None``: the paper's).
+        danger: DRS only: the probability of danger and its levels (``None``: none, levels from the advice).
         restrictions: Road-line field strengths (DRS).
         guards: Numeric guards.
         description: Free text.
@@ -359,6 +362,7 @@ class ParameterFile:
     fit: Mapping[str, Any] = field(default_factory=dict)
     safety: StoppingPoint | None = None
     interaction: InteractionVariant | None = None
+    danger: DangerModel | None = None
 
     @property
     def uses_map(self) -> bool:
@@ -384,6 +388,8 @@ class ParameterFile:
             out["safety"] = {"term": self.safety.TERM, **asdict(self.safety)}
         if "interaction" in keys and self.interaction is not None and self.interaction.name != "paper":
             out["interaction"] = self.interaction.to_mapping()
+        if "danger" in keys and self.danger is not None:
+            out["danger"] = self.danger.to_mapping()
         out["parameters"] = self.parameters.to_mapping()
         if "restrictions" in keys:
             out["restrictions"] = asdict(self.restrictions)

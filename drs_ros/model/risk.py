@@ -26,7 +26,8 @@ class RiskFrame:
     physical limits. The ``accel_*`` parts are the longitudinal components of the
     three sources before the limits, for research use. ``gap``, ``ttc`` and ``thw``
     may be +inf (no leader, not closing, standing still); ``drac`` is +inf only
-    for touching bodies that still close; nothing is NaN.
+    for touching bodies that still close; nothing is NaN but ``danger_probability`` where the parameter file has
+    no model of it.
     """
 
     # The published fields carry their wire type (``/drs/risk``); RISK_SCHEMA derives from them.
@@ -48,6 +49,8 @@ class RiskFrame:
     thw: np.ndarray = dataclasses.field(metadata=_wire("<f4"))
     drac: np.ndarray = dataclasses.field(metadata=_wire("<f4"))
     level: np.ndarray = dataclasses.field(metadata=_wire("u1"))
+    # The probability of danger within the parameter file's horizon (drs_ros.model.danger); NaN without its model.
+    danger_probability: np.ndarray = dataclasses.field(metadata=_wire("<f4"))
     # More than guards.max_field_sources vehicles within range: only the nearest acted (node diagnostics).
     capped: np.ndarray
 
@@ -84,4 +87,4 @@ def empty_risk() -> RiskFrame:
                      field_restriction=f, field_speed=f, accel=f, accel_lat=f,
                      accel_vehicle=f, accel_restriction=f, accel_speed=f,
                      leader_id=np.empty(0, np.int64), gap=f, ttc=f, thw=f, drac=f,
-                     level=np.empty(0, np.uint8), capped=np.empty(0, bool))
+                     level=np.empty(0, np.uint8), danger_probability=f, capped=np.empty(0, bool))

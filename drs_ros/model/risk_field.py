@@ -9,11 +9,12 @@ import functools
 import itertools
 import math
 from collections.abc import Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from typing import cast
 
 import numpy as np
 
+from drs_ros.model.danger import DangerModel
 from drs_ros.model.errors import ParameterError
 from drs_ros.model.field import (
     COINCIDENT,
@@ -502,7 +503,7 @@ def _evaluate(geo: AssessmentGeometry, config: ParameterFile) -> RiskFrame:
         accel = _behind_binding(geo, stops, term, p, accel)
     accel = g.clip_accel(accel)
     leader_id = np.where(has_leader, frame.id[np.where(has_leader, follow.leader, 0)].astype(np.int64), -1)
-    return RiskFrame(
+    risk = RiskFrame(
         id=frame.id.copy(), x=frame.x.copy(), y=frame.y.copy(),
         field=np.minimum(field_vehicle + field_restriction + field_speed, np.finfo(np.float64).max),
         field_vehicle=field_vehicle, field_restriction=field_restriction, field_speed=field_speed,
@@ -510,8 +511,19 @@ def _evaluate(geo: AssessmentGeometry, config: ParameterFile) -> RiskFrame:
         accel_vehicle=np.clip(avx * hx + avy * hy, -FINITE_MAX, FINITE_MAX),
         accel_restriction=awx * hx + awy * hy, accel_speed=a_speed,
         leader_id=leader_id, gap=follow.gap, ttc=follow.ttc, thw=follow.thw, drac=follow.drac,
-        level=risk_level(accel, g.level_thresholds), capped=geo.pairs.capped,
+        level=risk_level(accel, g.level_thresholds), danger_probability=np.full(n, np.nan), capped=geo.pairs.capped,
     )
+    a_leader = np.where(has_leader, frame.a[np.where(has_leader, follow.leader, 0)], 0.0)
+    return _with_danger(risk, config.danger, frame, a_leader)
+
+
+def _with_danger(risk: RiskFrame, danger: DangerModel | None, frame: VehicleFrame, a_leader: np.ndarray) -> RiskFrame:
+    """The probability of danger of the parameter file's model, and the levels from it where the file says so."""
+    if danger is None:
+        return risk
+    p = danger.of_frame(risk, frame.v, frame.a, a_leader)
+    level = danger.levels(p) if danger.levels_from == "probability" else risk.level
+    return replace(risk, danger_probability=p, level=level)
 
 
 @dataclass(frozen=True)

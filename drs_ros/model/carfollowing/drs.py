@@ -15,6 +15,7 @@ import numpy as np
 
 from drs_ros.model import field
 from drs_ros.model.carfollowing.base import Budget, CarFollowingModel, FollowerState, LeaderState, bumper_gap
+from drs_ros.model.danger import danger_from_mapping
 from drs_ros.model.errors import ParameterError
 from drs_ros.model.field import DISTANCE_VARIANTS, DRSParameters
 from drs_ros.model.interaction import interaction_from_mapping
@@ -43,7 +44,7 @@ class DRSFollowing(CarFollowingModel):
     Parameters = DRSParameters
     rank = 0              # the paper's model first in tables
     plot_order = 100      # and drawn over the baselines
-    file_keys = ("distance", "safety", "restrictions", "interaction")
+    file_keys = ("distance", "safety", "restrictions", "interaction", "danger")
     budget = Budget(particles=40, iterations=600, refine=1000)   # 12 parameters: more than IDM's
     # Every variant shares the bounds. Signs follow the paper's conditions: lambda*beta2 > 0 (Eq. k2),
     # lambda*alpha > 0 (Eq. dv3), sigma > 0 (Eq. vd3, the sigma > 0 branch), w2 >= 0 (Eq. 4). The rest
@@ -104,8 +105,8 @@ class DRSFollowing(CarFollowingModel):
 
     @classmethod
     def parse_options(cls, data: Mapping[str, Any]) -> dict[str, Any]:
-        """``distance``, ``safety``, ``restrictions`` and ``interaction`` of a DRS parameter file (``ParameterFile``
-        keywords).
+        """``distance``, ``safety``, ``restrictions``, ``interaction`` and ``danger`` of a DRS parameter file
+        (``ParameterFile`` keywords).
 
         Raises:
             ParameterError: naming the key.
@@ -115,7 +116,8 @@ class DRSFollowing(CarFollowingModel):
             raise ParameterError(f"'distance' must be centroid or clearance, got {distance!r}", "distance")
         return {"distance": distance, "safety": safety_from_mapping(data.get("safety")),
                 "restrictions": strengths_from_mapping(data.get("restrictions") or {}),
-                "interaction": interaction_from_mapping(data.get("interaction"))}
+                "interaction": interaction_from_mapping(data.get("interaction")),
+                "danger": danger_from_mapping(data.get("danger"))}
 
     @property
     def result_label(self) -> str:

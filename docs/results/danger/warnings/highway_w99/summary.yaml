@@ -1,0 +1,12 @@
+source: scenarios/highway_w99/tracks.csv.gz
+samples: 58539
+vehicle_hours: 1.6261
+drs_parameters: docs/results/danger/danger_all.yaml
+idm_parameters: config/idm_ngsim.yaml
+level_thresholds:
+- -2.6
+- -3.8
+- -5.2
+split: all
+units: 1801
+dt_s: 0.1
