@@ -14,7 +14,7 @@ help:
 	@echo "make test   - set up .venv, run the whole test suite"
 	@echo "make lint   - ruff"
 	@echo "make bench  - the benchmark scripts that need no DDS (JSON on stdout)"
-	@echo "make keystore - SROS2 keystore for risk_node's enclave in ./keystore (SECURITY.md)"
+	@echo "make keystore - SROS2 keystore for the enclaves of risk_node and v2x_bridge in ./keystore (SECURITY.md)"
 	@echo "make venv   - only the set-up: .venv, and the interface packages built into it"
 
 INTERFACES := $(wildcard msg_adapters/interfaces/*.cmake msg_adapters/interfaces/*/package.xml \

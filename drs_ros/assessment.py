@@ -193,7 +193,8 @@ def _conflict_settings(p: dict[str, Any]) -> ConflictSettings:
     """The conflict parameters; the tracks restart where the estimator's do (track_timeout)."""
     return ConflictSettings(ttc=float(p["conflict_ttc"]), drac=float(p["conflict_drac"]), pet=float(p["conflict_pet"]),
                             hold_s=float(p["conflict_hold"]), range_m=float(p["conflict_range"]),
-                            max_open=int(p["max_open_conflicts"]), reset_gap_s=float(p["track_timeout"]))
+                            max_open=int(p["max_open_conflicts"]), reset_gap_s=float(p["track_timeout"]),
+                            input_timeout_s=float(p["stale_timeout"]))
 
 
 @dataclass(frozen=True)
@@ -508,6 +509,16 @@ class RiskAssessment:
         if self.settings.lane_map is None:
             return None
         return lane_map_to_markers(self.settings.lane_map, now_ns, self.settings.frame_id, self.types)
+
+    def input_lost(self, now_ns: int) -> Any:
+        """The conflicts message that ends every open event once the input has been stale (``input_lost``, stamped
+        at the last assessed frame's stamp plus ``stale_timeout``, as the offline replay ends them), so that the
+        bridge cancels their warnings; ``None`` while the input is fresh or no event is open."""
+        if self.conflicts is None or not self.conflicts.open_events or not self.stale(now_ns):
+            return None
+        tick = self.conflicts.lose_input()
+        return conflicts_to_message(tick, self.conflicts.dropped, round(tick.t * NS_PER_S), self.settings.frame_id,
+                                    self.types)
 
     def _conflicts(self, item: InputFrame, frame: Any, risk: Any, on_map: MapFrame | None) -> Any:
         """The frame through the conflict tracker, as a drs_msgs/ConflictArray; a frame of more than

@@ -1,20 +1,20 @@
 """Security set-up files for roadside networks, made with openssl (SECURITY.md). The command that writes them is
 :mod:`drs_ros.cli.security`.
 
-keystore: an SROS2 keystore for risk_node's enclave (``make keystore``); layout as
+keystore: an SROS2 keystore for the enclaves of risk_node and v2x_bridge (``make keystore``); layout as
 ``ros2 security create_keystore`` + ``create_enclave`` make it, which rcl and
 rmw_fastrtps look for under ``ROS_SECURITY_KEYSTORE``::
 
     keystore/public/{identity_ca,permissions_ca}.cert.pem
     keystore/private/{identity_ca,permissions_ca}.key.pem        (mode 0600)
-    keystore/enclaves/drs/risk_node/identity_ca.cert.pem, permissions_ca.cert.pem,
+    keystore/enclaves/drs/{risk_node,v2x_bridge}/identity_ca.cert.pem, permissions_ca.cert.pem,
         cert.pem, key.pem (0600), governance.p7s, permissions.p7s
 
-Both CAs and the enclave key are ECDSA on prime256v1. The governance document
+Both CAs and the enclave keys are ECDSA on prime256v1. The governance document
 (signed S/MIME by the permissions CA) refuses unauthenticated participants,
 controls joining, reading and writing on every topic and encrypts discovery,
-liveliness, metadata and data. The permissions document grants the enclave's
-subject exactly the node's topics (DDS names: ``rt/`` topics, ``rq/``/``rr/``
+liveliness, metadata and data. Each enclave's permissions document grants its
+subject exactly its node's topics (DDS names: ``rt/`` topics, ``rq/``/``rr/``
 parameter services) and denies everything else. Using it needs a DDS built
 with security; the PyPI Fast DDS is not.
 
@@ -34,15 +34,20 @@ from pathlib import Path
 
 from drs_ros.errors import DrsRosError
 
-DEFAULT_ENCLAVE = "/drs/risk_node"
 CURVE = "prime256v1"
 NODE = "drs/risk_node"      # the node's fully qualified name (default namespace /drs), without the leading /
+BRIDGE = "drs/v2x_bridge"
 
-# The node's DDS topics in its default namespace (ROS topic /a/b is DDS topic rt/a/b; a service's request
-# and reply topics are rq/NODE/NAMERequest and rr/NODE/NAMEReply).
+# Each node's DDS topics in its default namespace (ROS topic /a/b is DDS topic rt/a/b; a service's request
+# and reply topics are rq/NODE/NAMERequest and rr/NODE/NAMEReply); every node logs and announces parameters.
 PUBLISHED = ("rt/drs/risk", "rt/drs/markers", "rt/drs/risk_objects", "rt/drs/field_map", "rt/drs/conflicts",
              "rt/drs/map", "rt/diagnostics", "rt/rosout", "rt/parameter_events", f"rr/{NODE}/*Reply")
 SUBSCRIBED = ("rt/drs/objects", "rt/clock", f"rq/{NODE}/*Request")
+BRIDGE_PUBLISHED = ("rt/drs/objects", "rt/diagnostics", "rt/rosout", "rt/parameter_events", f"rr/{BRIDGE}/*Reply")
+BRIDGE_SUBSCRIBED = ("rt/drs/risk", "rt/drs/conflicts", "rt/clock", f"rq/{BRIDGE}/*Request")
+# Enclave -> (published, subscribed) grants: the nodes a keystore is made for.
+ENCLAVES: dict[str, tuple[tuple[str, ...], tuple[str, ...]]] = {
+    f"/{NODE}": (PUBLISHED, SUBSCRIBED), f"/{BRIDGE}": (BRIDGE_PUBLISHED, BRIDGE_SUBSCRIBED)}
 
 
 class KeystoreError(DrsRosError, RuntimeError):
@@ -106,7 +111,8 @@ def governance(domain: int) -> str:
 
 
 def permissions(subject: str, domain: int, not_before: dt.datetime, not_after: dt.datetime) -> str:
-    """The permissions document: the node's topics for ``subject``, everything else denied."""
+    """The permissions document: the topics of ``subject``'s node (:data:`ENCLAVES`), everything else denied."""
+    published, subscribed = ENCLAVES[subject]
     def topics(names: Sequence[str]) -> str:
         return "".join(f"\n            <topic>{name}</topic>" for name in names)
 
@@ -124,11 +130,11 @@ def permissions(subject: str, domain: int, not_before: dt.datetime, not_after: d
       <allow_rule>
         <domains><id>{domain}</id></domains>
         <publish>
-          <topics>{topics(PUBLISHED)}
+          <topics>{topics(published)}
           </topics>
         </publish>
         <subscribe>
-          <topics>{topics(SUBSCRIBED)}
+          <topics>{topics(subscribed)}
           </topics>
         </subscribe>
       </allow_rule>
@@ -139,20 +145,32 @@ def permissions(subject: str, domain: int, not_before: dt.datetime, not_after: d
 """
 
 
-def make_keystore(out: Path, enclave: str = DEFAULT_ENCLAVE, domain: int = 0, days: int = 365) -> Path:
-    """Create the keystore; returns the enclave directory.
+def make_keystore(out: Path, enclaves: Sequence[str] = tuple(ENCLAVES), domain: int = 0, days: int = 365
+                  ) -> Path:
+    """Create the keystore with an enclave for each of ``enclaves`` (of :data:`ENCLAVES`); returns the first
+    enclave's directory.
 
     Raises:
-        KeystoreError: If ``out`` exists or openssl fails.
+        KeystoreError: If ``out`` exists, an enclave is not a node's, or openssl fails.
     """
     if out.exists():
         raise KeystoreError(f"{out} exists; refusing to overwrite")
-    if not enclave.startswith("/") or enclave == "/":
-        raise KeystoreError(f"--enclave must be an absolute name like {DEFAULT_ENCLAVE}, got {enclave!r}")
+    unknown = [name for name in enclaves if name not in ENCLAVES]
+    if unknown or not enclaves:
+        raise KeystoreError(f"--enclave must be one or more of {', '.join(ENCLAVES)}, got "
+                            f"{', '.join(unknown) or 'none'}")
     (out / "public").mkdir(parents=True)
     (out / "private").mkdir(mode=0o700)
-    identity_key, identity_cert = _ca(out, "identity_ca", days)
-    permissions_key, permissions_cert = _ca(out, "permissions_ca", days)
+    identity = _ca(out, "identity_ca", days)
+    authority = _ca(out, "permissions_ca", days)
+    directories = [_enclave(out, name, identity, authority, domain, days) for name in enclaves]
+    return directories[0]
+
+
+def _enclave(out: Path, enclave: str, identity: tuple[Path, Path], authority: tuple[Path, Path], domain: int,
+             days: int) -> Path:
+    """One enclave's directory: the CAs' certificates, its key and certificate, the signed documents."""
+    (identity_key, identity_cert), (permissions_key, permissions_cert) = identity, authority
     directory = out / "enclaves" / enclave.strip("/")
     directory.mkdir(parents=True)
     for cert in (identity_cert, permissions_cert):

@@ -263,6 +263,27 @@ def test_replay_writes_the_log_the_ssam_table_the_figure_and_the_counts(tmp_path
     assert "--ssam and --figures need the conflict events" in capsys.readouterr().err
 
 
+def test_silent_input_ends_the_open_events_at_the_last_stamp_plus_the_timeout():
+    settings = ConflictSettings(input_timeout_s=0.5)
+    frames = closing_pair(2.0)                      # in conflict from 1.6 s to the last frame at 2.0 s
+    live = ConflictTracker(settings)
+    for t, cars in frames:
+        live.update(t, frame(cars))
+    assert live.silent_at == pytest.approx(2.5)
+    (ev,) = live.lose_input().closed                # the node's input went stale
+    assert ev.end_reason == "input_lost" and ev.t_end == pytest.approx(2.0) and not live.open_events
+    # Offline the same at a gap: nothing at a gap within the timeout, the events end at 2.5 s at a longer one.
+    offline = ConflictTracker(settings)
+    for t, cars in frames:
+        offline.update(t, frame(cars))
+    assert offline.lost_before(2.5) is None and len(offline.open_events) == 1
+    tick = offline.lost_before(2.7)
+    assert tick is not None and tick.t == pytest.approx(2.5) and [e.end_reason for e in tick.closed] == ["input_lost"]
+    # The input back within reset_gap_s: the pair still in conflict opens a new event.
+    again = offline.update(2.7, frame([car(1, 54.0, 0, v=20.0), car(2, 77.5, 0, v=10.0)]))   # TTC 1.85 s
+    assert len(again.open) == 1 and again.open[0].t_begin == pytest.approx(2.7) and not again.closed
+
+
 def test_an_empty_frame_closes_every_open_event_as_lost():
     frames = closing_pair(2.0)
     (ev,), _ = run([*frames, (2.1, [])])

@@ -10,11 +10,12 @@ import subprocess
 
 import pytest
 
-from drs_ros.security import PUBLISHED, SUBSCRIBED, make_keystore, tls_client_profile, tls_server_profile
+from drs_ros.security import ENCLAVES, make_keystore, tls_client_profile, tls_server_profile
 from test.helpers import ROOT
 from test.netns import requires_netns, run_in_netns
 
 ENCLAVE = "/drs/risk_node"
+BRIDGE_ENCLAVE = "/drs/v2x_bridge"
 
 
 @pytest.fixture(scope="module")
@@ -34,8 +35,9 @@ def _signed_document(path, ca):
     return res.stdout
 
 
-def test_keystore_layout_keys_and_signatures(keystore):
-    enclave = keystore / "enclaves" / "drs" / "risk_node"
+@pytest.mark.parametrize("name", [ENCLAVE, BRIDGE_ENCLAVE])
+def test_keystore_layout_keys_and_signatures(keystore, name):
+    enclave = keystore / "enclaves" / name.strip("/")
     assert sorted(p.name for p in enclave.iterdir()) == ["cert.pem", "governance.p7s", "identity_ca.cert.pem",
                                                          "key.pem", "permissions.p7s", "permissions_ca.cert.pem"]
     assert (enclave / "key.pem").stat().st_mode & 0o077 == 0
@@ -47,13 +49,17 @@ def test_keystore_layout_keys_and_signatures(keystore):
     # The enclave certificate is not signed by the permissions CA (two distinct authorities).
     assert _openssl("verify", "-CAfile", enclave / "permissions_ca.cert.pem", enclave / "cert.pem").returncode != 0
     subject = _openssl("x509", "-in", enclave / "cert.pem", "-noout", "-subject").stdout
-    assert subject.strip() == f"subject=CN = {ENCLAVE}"
+    assert subject.strip() == f"subject=CN = {name}"
     governance = _signed_document(enclave / "governance.p7s", enclave / "permissions_ca.cert.pem")
     for rule in ("<allow_unauthenticated_participants>false", "<enable_join_access_control>true",
                  "<data_protection_kind>ENCRYPT", "<discovery_protection_kind>ENCRYPT"):
         assert rule in governance
     permissions = _signed_document(enclave / "permissions.p7s", enclave / "permissions_ca.cert.pem")
-    assert f"<subject_name>CN={ENCLAVE}</subject_name>" in permissions and "<default>DENY</default>" in permissions
+    assert f"<subject_name>CN={name}</subject_name>" in permissions and "<default>DENY</default>" in permissions
+    # Each enclave is granted its own node's topics: the bridge publishes the objects, risk_node reads them.
+    objects = "<topic>rt/drs/objects</topic>"
+    publish, subscribe = permissions.split("<subscribe>")
+    assert (objects in publish, objects in subscribe) == ((False, True) if name == ENCLAVE else (True, False))
     tampered = (enclave / "permissions.p7s").read_text().replace("rt/drs/risk<", "rt/drs/anything<")
     (keystore / "tampered.p7s").write_text(tampered)
     assert _openssl("smime", "-verify", "-in", keystore / "tampered.p7s", "-CAfile",
@@ -65,61 +71,74 @@ def test_keystore_refuses_to_overwrite(keystore):
 
     with pytest.raises(KeystoreError, match="exists"):
         make_keystore(keystore)
+    with pytest.raises(KeystoreError, match="one or more of /drs/risk_node, /drs/v2x_bridge"):
+        make_keystore(keystore.parent / "other", ["/drs/someone"])
 
 
 def _dds(ros_topic: str) -> str:
     return "rt" + ros_topic
 
 
+# Each node with every optional endpoint (risk_node: markers, the Autoware mirror, the field map, conflicts, the
+# lane map; both: /clock), as the live graph shows it.
+NODE_COMMANDS = {
+    ENCLAVE: "$PY -m drs_ros.ros.node --ros-args -p publish_markers:=true -p use_sim_time:=true "
+             "-p input_format:=autoware_tracked -p publish_mirror:=true -p publish_field_map:=true "
+             "-p publish_conflicts:=true -p map_file:=" + str(ROOT / "scenarios" / "intersection" / "net.net.xml"),
+    BRIDGE_ENCLAVE: "$PY -m drs_ros.ros.v2x_bridge --ros-args -p use_sim_time:=true -p origin_lat:=48.1 "
+                    "-p origin_lon:=11.5",
+}
+
+
 @requires_netns
-def test_permissions_grant_exactly_the_topics_the_node_uses(tmp_path):
-    # The node with every optional endpoint (markers, the Autoware mirror, the field map, conflicts, the lane map,
-    # /clock), as the live graph shows it.
-    lane_map = ROOT / "scenarios" / "intersection" / "net.net.xml"
+@pytest.mark.parametrize("node", list(NODE_COMMANDS))
+def test_permissions_grant_exactly_the_topics_the_node_uses(tmp_path, node):
     res = run_in_netns(f"""
-$PY -m drs_ros.ros.node --ros-args -p publish_markers:=true -p use_sim_time:=true -p input_format:=autoware_tracked \
-    -p publish_mirror:=true -p publish_field_map:=true -p publish_conflicts:=true -p map_file:={lane_map} \
-    > {tmp_path}/node.log 2>&1 &
+{NODE_COMMANDS[node]} > {tmp_path}/node.log 2>&1 &
 NODE=$!
-$PY -m test.ros_client '[{{"graph": "/drs/risk_node"}}]' > {tmp_path}/graph.json
+DRS_CLIENT_NODE={node} $PY -m test.ros_client '[{{"graph": "{node}"}}]' > {tmp_path}/graph.json
 kill -INT $NODE; wait $NODE
 """, timeout=120, logs=tmp_path)
     assert res.returncode == 0, res.stdout + res.stderr
     graph = json.loads((tmp_path / "graph.json").read_text())["graph"]
     published = {_dds(t) for t in graph["publishers"]}
     subscribed = {_dds(t) for t in graph["subscriptions"]}
-    services = [s.rsplit("/", 1)[-1] for s in graph["services"] if s.startswith("/drs/risk_node/")]
-    assert services and all(s.startswith("/drs/risk_node/") for s in graph["services"])
-    published |= {f"rr/drs/risk_node/{s}Reply" for s in services}
-    subscribed |= {f"rq/drs/risk_node/{s}Request" for s in services}
+    services = [s.rsplit("/", 1)[-1] for s in graph["services"] if s.startswith(f"{node}/")]
+    assert services and all(s.startswith(f"{node}/") for s in graph["services"])
+    published |= {f"rr{node}/{s}Reply" for s in services}
+    subscribed |= {f"rq{node}/{s}Request" for s in services}
 
     def covered(names, patterns):
         return {n for n in names if any(fnmatch.fnmatchcase(n, p) for p in patterns)}
 
-    assert covered(published, PUBLISHED) == published
-    assert covered(subscribed, SUBSCRIBED) == subscribed
+    grants_published, grants_subscribed = ENCLAVES[node]
+    assert covered(published, grants_published) == published
+    assert covered(subscribed, grants_subscribed) == subscribed
     # Exactly: every grant is used by the node (no pattern grants a topic it does not have).
-    assert all(covered(published, [p]) for p in PUBLISHED) and all(covered(subscribed, [p]) for p in SUBSCRIBED)
+    assert all(covered(published, [p]) for p in grants_published)
+    assert all(covered(subscribed, [p]) for p in grants_subscribed)
 
 
 @requires_netns
-@pytest.mark.parametrize("case", ["keystore", "no keystore", "unknown enclave"])
+@pytest.mark.parametrize("case", ["keystore", "no keystore", "unknown enclave", "bridge, keystore"])
 def test_the_node_refuses_to_start_unsecured_when_enforce_is_asked(tmp_path, keystore, case):
-    env = {"keystore": f"ROS_SECURITY_KEYSTORE={keystore}", "no keystore": "",
-           "unknown enclave": f"ROS_SECURITY_KEYSTORE={keystore}"}[case]
-    enclave = "/nowhere" if case == "unknown enclave" else ENCLAVE
+    env = "" if case == "no keystore" else f"ROS_SECURITY_KEYSTORE={keystore}"
+    enclave = {"unknown enclave": "/nowhere", "bridge, keystore": BRIDGE_ENCLAVE}.get(case, ENCLAVE)
+    node, command = (("v2x_bridge", "drs_ros.ros.v2x_bridge --ros-args -p origin_lat:=48.1 -p origin_lon:=11.5")
+                     if case.startswith("bridge") else ("risk_node", "drs_ros.ros.node --ros-args"))
     res = run_in_netns(f"""
 export {env} ROS_SECURITY_ENABLE=true ROS_SECURITY_STRATEGY=Enforce
 set +e
-$PY -m drs_ros.ros.node --ros-args --enclave {enclave} 2> {tmp_path}/err
+$PY -m {command} --enclave {enclave} 2> {tmp_path}/err
 echo "rc=$?"
 """, timeout=120, logs=tmp_path)
     assert res.returncode == 0, res.stdout + res.stderr
     assert "rc=1" in res.stdout
-    error = [line for line in (tmp_path / "err").read_text().splitlines() if line.startswith("risk_node: error:")]
+    error = [line for line in (tmp_path / "err").read_text().splitlines() if line.startswith(f"{node}: error:")]
     assert len(error) == 1
     expected = {"keystore": "doesn't have the security libraries", "no keystore": "needs ROS_SECURITY_KEYSTORE",
-                "unknown enclave": re.escape("enclaves/nowhere' does not exist")}[case]
+                "unknown enclave": re.escape("enclaves/nowhere' does not exist"),
+                "bridge, keystore": "doesn't have the security libraries"}[case]
     assert re.search(expected, error[0]), error[0]
 
 

@@ -10,6 +10,7 @@ import subprocess
 import sys
 
 import numpy as np
+import pandas as pd
 import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
@@ -291,10 +292,14 @@ def test_settings_and_origins_are_checked_in_words():
         SiteFrame(95.0, 0.0)
 
 
-def _write_cam_log(path, seconds: float = 9.0, t0: float = 1797600000.0) -> None:
+def _write_cam_log(path, seconds: float = 9.0, t0: float = 1797600000.0, hole: tuple[float, float] = (0.0, 0.0)
+                   ) -> None:
+    """The CAMs of :func:`closing_pair` at 10 Hz for ``seconds``, none heard within ``hole`` (from, to: s)."""
     lines = []
     for k in range(int(seconds * 10)):
         t = 0.1 * k
+        if hole[0] <= t < hole[1]:
+            continue
         for state in closing_pair(t, units.timestamp_its(t0 + t)):
             lines.append(json.dumps({"t": round(t0 + t + 0.02, 3), "uper": encode_cam(state, SITE).hex()}))
     path.write_text("\n".join(lines) + "\n")
@@ -332,6 +337,33 @@ def test_a_cam_log_converts_and_replays_into_the_denms_of_its_conflict(tmp_path)
     assert new["management"]["referenceTime"] == units.timestamp_its(rows[0]["t"])
 
 
+def test_a_warning_is_cancelled_when_the_input_goes_silent_and_a_new_one_follows(tmp_path):
+    """The CAMs stop for 2 s mid-conflict: the objects stop once the stations are older than cam_timeout, and the
+    warning is cancelled stale_timeout (0.5 s, risk_node's default) after the last frame, as risk_node ends the
+    event (input_lost); the conflict on again after the gap is a new warning."""
+    log = tmp_path / "cam.jsonl"
+    _write_cam_log(log, seconds=6.0, hole=(2.0, 4.0))
+    res = _drs_bag("convert", "--format", "cam", log, "--v2x-origin", ORIGIN, "--out", tmp_path / "bag")
+    assert res.returncode == 0, res.stderr
+    res = _drs_bag("replay", tmp_path / "bag", "--out", tmp_path / "replay", "--v2x-origin", ORIGIN)
+    assert res.returncode == 0, res.stderr
+    rows = [json.loads(line) for line in (tmp_path / "replay" / "denm.jsonl").read_text().splitlines()]
+    risk = pd.read_csv(tmp_path / "replay" / "risk.csv")
+    times = np.unique(risk.t)
+    before = times[times < 1797600000.0 + 3.5].max()        # the last frame before the objects stop
+    after = times[times > before].min()
+    assert after - before > 1.0
+    first = [r for r in rows if r["sequence"] == 0]
+    assert first[0]["action"] == "new" and first[-1]["action"] == "cancel"
+    assert first[-1]["t"] == pytest.approx(before + 0.5, abs=1e-6)
+    cancel = codec.decode("DENM", bytes.fromhex(first[-1]["uper"]))["denm"]["management"]
+    assert cancel["termination"] == "isCancellation" and cancel["referenceTime"] == units.timestamp_its(before + 0.5)
+    second = [r for r in rows if r["sequence"] == 1]
+    assert second and second[0]["action"] == "new" and second[0]["t"] >= after - 1e-6
+    events = pd.read_csv(tmp_path / "replay" / "conflicts.csv")
+    assert "input_lost" in set(events.end_reason)
+
+
 def _free_udp_ports(n: int) -> list[int]:
     socks = [socket.socket(socket.AF_INET, socket.SOCK_DGRAM) for _ in range(n)]
     for s in socks:
@@ -343,9 +375,11 @@ def _free_udp_ports(n: int) -> list[int]:
 
 
 @requires_netns
-def test_live_bridge_cams_in_denm_out_equal_to_the_offline_replay(tmp_path):
+@pytest.mark.parametrize("seconds", [9.0, 2.5], ids=["conflict clears", "cams stop mid-conflict"])
+def test_live_bridge_cams_in_denm_out_equal_to_the_offline_replay(tmp_path, seconds):
     """risk_node and v2x_bridge on loopback: the CAMs of a closing pair in over UDP, DENMs collisionRisk out
-    over UDP; the recorded objects replayed offline give the same DENM bytes."""
+    over UDP; the recorded objects replayed offline give the same DENM bytes. Where the CAMs stop while the
+    conflict is on, the warning is cancelled stale_timeout (0.5 s) after risk_node's last assessed frame."""
     denms, objects = tmp_path / "denms.txt", tmp_path / "objects"
     cam_port, denm_port = _free_udp_ports(2)       # free here too where no namespace is made (test/netns.py)
     res = run_in_netns(f"""
@@ -363,7 +397,7 @@ LISTEN=$!
 $PY -m test.ros_client '[{{"matched": ["/drs/objects=2", "/drs/risk", "/drs/conflicts"]}}, \
   {{"diagnostics": {{"input_publishers": 1}}}}]'
 while [ ! -f {denms}.ready ] || [ ! -f {objects}.ready ]; do sleep 0.05; done
-$PY -m test.v2x_peer send --port {cam_port} --seconds 9
+$PY -m test.v2x_peer send --port {cam_port} --seconds {seconds}
 wait $LISTEN
 kill -INT $REC; wait $REC
 kill -INT $BRIDGE; wait $BRIDGE || {{ echo "bridge failed"; cat {tmp_path}/bridge.log; exit 3; }}
@@ -382,6 +416,9 @@ kill -INT $NODE; wait $NODE
     assert rep.returncode == 0, rep.stderr
     offline = [json.loads(line)["uper"] for line in (out / "denm.jsonl").read_text().splitlines()]
     assert live == offline
+    if seconds < 9:
+        last = pd.read_csv(out / "risk.csv").t.max()        # risk_node's last assessed frame
+        assert decoded[-1]["management"]["referenceTime"] == units.timestamp_its(last + 0.5)
 
 
 def _assessed_objects(recorded, out):
@@ -461,6 +498,27 @@ def test_a_live_change_of_the_bridge_takes_effect_or_is_refused_whole():
         assert bridge.receiver.timeout_ms == 250
     with pytest.raises(V2XError, match="origin_lat and origin_lon"):
         DenmBridge(_bridge_values(origin_lat=None))
+
+
+def test_the_bridge_cancels_at_once_on_a_conflicts_frame_that_only_ends_events():
+    """risk_node's conflicts frame when its input went silent has no risk frame of its stamp: it only ends events,
+    needs no positions and does not wait for one; a frame with open events does wait for its risk frame."""
+    from drs_ros.v2x.bridge import DenmBridge
+
+    bridge = DenmBridge(_bridge_values())
+    ns = 1797600000 * 10**9
+    ev = _conflict(3)
+    bridge.risk(ns, {ev.ego_id: (1.0, 2.0)})
+    assert [d.action for d in bridge.conflicts(ns, [ev], [])] == ["new"]
+    ended = _closed(_conflict(3))
+    ended.end_reason = "input_lost"
+    (cancel,) = bridge.conflicts(ns + 5 * 10**8, [], [ended])
+    assert cancel.action == "cancel" and cancel.t == pytest.approx(1797600000.5)
+    assert bridge.counters["denm_frames_without_risk"] == 0 and bridge.denms.active == 0
+    # An open event's frame waits for its risk frame, and goes out once it is there.
+    later = _conflict(3, ego=7)
+    assert bridge.conflicts(ns + 10**9, [later], []) == []
+    assert [d.action for d in bridge.risk(ns + 10**9, {7: (3.0, 4.0)})] == ["new"]
 
 
 def _set_each(values: dict) -> str:

@@ -10,8 +10,9 @@ row per vehicle and frame, ``t`` is the header stamp in s); ``conflicts.csv`` (t
 :mod:`drs_ros.conflicts`, times in header stamps), with ``ssam`` also ``conflicts_ssam.csv`` in SSAM's columns,
 with ``figures`` the conflict figure ``conflicts.png`` (:mod:`drs_ros.conflicts.figures`), with a DENM service
 ``denm.jsonl`` (the DENMs ``v2x_bridge`` sends for the conflicts; the warnings still active after the last frame
-are cancelled at it); and ``summary.yaml``. With a lane map every vehicle-frame is matched to its lane (``lane``
-in ``risk.csv``, the map's lane id, empty off the map) and the conflict events are found on the map
+are cancelled the conflicts' ``input_timeout_s`` after it, when risk_node would find its input silent, and so are
+those of a gap in the frames that long); and ``summary.yaml``. With a lane map every vehicle-frame is matched to
+its lane (``lane`` in ``risk.csv``, the map's lane id, empty off the map) and the conflict events are found on the map
 (:mod:`drs_ros.conflicts.map_measures`).
 """
 
@@ -325,6 +326,11 @@ class _Output:
                                                                        self.types))
         self.times.append(item.stamp_ns / NS_PER_S)
         if self.tracker is not None:
+            lost = self.tracker.lost_before(item.stamp_ns / NS_PER_S)   # a gap in the input, as risk_node's stale
+            if lost is not None:
+                self.events.extend(lost.closed)
+                if self.denm is not None:
+                    self.denms.extend(self.denm.update(lost.t, (), lost.closed, {}))
             tick = self.tracker.update(item.stamp_ns / NS_PER_S, frame, risk, on_map)
             self.events.extend(tick.closed)
             if self.denm is not None:      # the positions v2x_bridge reads off the /drs/risk message
@@ -366,7 +372,8 @@ class _Output:
         if self.denm is not None:
             from drs_ros.v2x.log import DENM_LOG_NAME, write_denm_log
 
-            self.denms.extend(self.denm.finish(self.times[-1]))
+            # The warnings still active are cancelled when risk_node would end them: its input silent at the end.
+            self.denms.extend(self.denm.finish(self.times[-1] + self.tracker.settings.input_timeout_s))
             write_denm_log(self.denms, path / DENM_LOG_NAME)
             summary.denm = dict(self.denm.sent)
         conflicts = conflict_table(self.events)

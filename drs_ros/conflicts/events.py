@@ -10,7 +10,10 @@ paths cross; a pair is *in conflict* in a frame where TTC <= ``ttc``, DRAC >= ``
 - ends once no measure has crossed for ``hold_s``; ``t_end`` is its last frame in conflict
   (``end_reason: clear``); it ends at once when the ego or the foe is missing from a frame
   (``track_lost``), on a track reset (``track_reset``: stamps that go back, or jump on by more than
-  ``reset_gap_s``, as the node's track estimator restarts) and at the end of the input (``end_of_input``),
+  ``reset_gap_s``, as the node's track estimator restarts), when the input goes silent for ``input_timeout_s``
+  (``input_lost``: :meth:`ConflictTracker.lose_input`, at the last frame's stamp plus the timeout, live when the
+  node's input has been stale that long and offline at a gap in the frames that long) and at the end of the input
+  (``end_of_input``),
 - carries the extremes of its frames in conflict (minimum TTC, maximum DRAC, minimum PET, with their times,
   and the two positions and the speed difference at the minimum TTC) and, over all its frames, the largest
   speed of either vehicle, the ego's strongest deceleration, and the ego's lowest DRS advice and highest
@@ -45,7 +48,7 @@ from drs_ros.maps import LaneMap
 from drs_ros.maps.frame import MapFrame
 from drs_ros.model import RiskFrame, VehicleFrame
 
-END_REASONS = ("clear", "track_lost", "track_reset", "end_of_input")
+END_REASONS = ("clear", "track_lost", "track_reset", "end_of_input", "input_lost")
 
 
 @dataclass(frozen=True)
@@ -61,11 +64,12 @@ class ConflictSettings:
     max_open: int = 1000        # open events at most
     cell_m: float = 1.0         # conflict cells of the PET
     reset_gap_s: float = 1.0    # stamps going back, or on by more than this, restart the tracks (track_timeout)
+    input_timeout_s: float = 0.5    # the input silent this long ends every open event (the node's stale_timeout)
     pet_memory_s: float = 5.0   # with a map: a PET counts if the pair's paths met in a conflict area this recently
     course_share: float = MIN_COURSE_SHARE  # with a map: share of the path combinations a conflict must hold on
 
     def __post_init__(self) -> None:
-        for name in ("ttc", "drac", "pet", "range_m", "cell_m", "reset_gap_s"):
+        for name in ("ttc", "drac", "pet", "range_m", "cell_m", "reset_gap_s", "input_timeout_s"):
             if not getattr(self, name) > 0:
                 raise ConflictError(f"conflict setting {name} must be > 0, got {getattr(self, name)!r}")
         if self.hold_s < 0 or self.max_open < 1 or self.max_partners < 1:
@@ -203,6 +207,27 @@ class ConflictTracker:
     def finish(self) -> tuple[Conflict, ...]:
         """Close every open event (``end_of_input``)."""
         return tuple(self._close(key, "end_of_input") for key in list(self._open))
+
+    @property
+    def silent_at(self) -> float | None:
+        """When the input counts as lost if no frame comes: the last frame's stamp plus ``input_timeout_s``."""
+        return None if self._last_t is None else self._last_t + self.settings.input_timeout_s
+
+    def lose_input(self) -> TickConflicts:
+        """Close every open event (``input_lost``) at :attr:`silent_at`: the input went silent. The encroachments
+        are kept (a frame within ``reset_gap_s`` continues the tracks)."""
+        t = self.silent_at
+        if t is None:
+            return TickConflicts(float("nan"), (), ())
+        return TickConflicts(t, (), tuple(self._close(key, "input_lost") for key in list(self._open)))
+
+    def lost_before(self, t: float) -> TickConflicts | None:
+        """Offline, before the frame at ``t``: where the frames stopped for longer than ``input_timeout_s``, the
+        open events end as the node's would have (:meth:`lose_input`); ``None`` where nothing ended."""
+        silent = self.silent_at
+        if silent is None or not self._open or t - silent <= 1e-9:
+            return None
+        return self.lose_input()
 
     def _event(self, ego: int, foe: int, t: float) -> Conflict | None:
         key = (ego, foe)

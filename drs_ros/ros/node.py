@@ -251,6 +251,9 @@ class RiskNode(Node):
         try:
             if self.assessment.due(self.now_ns()):
                 self._publish(self.assessment.assess(self.now_ns()))
+            lost = self.assessment.input_lost(self.now_ns())
+            if lost is not None and CONFLICTS_TOPIC in self.outputs:
+                self.outputs[CONFLICTS_TOPIC].publish(lost)
         except Exception as exc:  # noqa: BLE001  (a failure on one frame must not stop the node)
             self.assessment.failed()
             self.get_logger().error(f"assessment failed: {type(exc).__name__}: {exc}",

@@ -132,14 +132,15 @@ class DenmBridge:
 
     def _flush(self, newest_risk_ns: int) -> list[Denm]:
         """The waiting conflicts frames as DENMs, in stamp order, each with its risk frame's positions (or
-        without, once that frame is ``PAIRING_WAIT_NS`` overdue)."""
+        without, once that frame is ``PAIRING_WAIT_NS`` overdue); a frame without open events (one that only
+        ends events, as risk_node's when its input went silent) needs no positions and does not wait."""
         self._waiting.sort(key=lambda item: item[0])
         out: list[Denm] = []
         while self._waiting:
-            stamp = self._waiting[0][0]
-            if stamp not in self._risk and newest_risk_ns - stamp < PAIRING_WAIT_NS:
+            stamp, open_now = self._waiting[0][0], self._waiting[0][1]
+            if stamp not in self._risk and open_now and newest_risk_ns - stamp < PAIRING_WAIT_NS:
                 break
-            if stamp not in self._risk:
+            if stamp not in self._risk and open_now:
                 self.counters["denm_frames_without_risk"] += 1
             _, open_events, closed = self._waiting.pop(0)
             out.extend(self.denms.update(stamp / NS_PER_S, open_events, closed, self._risk.get(stamp, {})))

@@ -11,6 +11,7 @@ uint8 CLEAR = 1
 uint8 TRACK_LOST = 2
 uint8 TRACK_RESET = 3
 uint8 END_OF_INPUT = 4
+uint8 INPUT_LOST = 5
 
 uint32 ego_id                  # the road user on the collision course (the follower of a rear-end pair)
 uint32 foe_id
@@ -32,4 +33,4 @@ uint8 max_level                # the ego's highest DRS level (0 none .. 3 critic
 geometry_msgs/Point ego_position   # at the minimum TTC (the PET cell for a PET-only event)
 geometry_msgs/Point foe_position   # at the minimum TTC, NaN if none
 float64 angle                  # degrees between the headings
-uint8 end_reason               # OPEN while open, else CLEAR, TRACK_LOST, TRACK_RESET or END_OF_INPUT
+uint8 end_reason               # OPEN while open, else CLEAR, TRACK_LOST, TRACK_RESET, END_OF_INPUT or INPUT_LOST
