@@ -18,6 +18,7 @@ from hypothesis import strategies as st
 from drs_ros.conflicts import Conflict
 from drs_ros.v2x import (
     CamReceiver,
+    Denm,
     DenmService,
     DenmSettings,
     SiteFrame,
@@ -97,6 +98,55 @@ def test_a_denm_cancellation_is_the_bits_of_the_standard_worked_out_by_hand():
     ])
     assert cancel.uper == expected
     assert new.action == "new" and cancel.action == "cancel" and new.sequence == cancel.sequence == 0
+
+
+def _location(denm: Denm) -> dict:
+    return codec.decode("DENM", denm.uper)["denm"]["location"]
+
+
+def test_a_denm_carries_the_egos_trace_speed_and_heading_within_the_standards_limits():
+    """The ego drives north-east at 10 m/s for 6 s of 10 Hz frames: the update's trace rebuilds its positions of
+    the last 5 s every 0.5 s to within the units' quantisation, and its speed and heading are the ego's."""
+    service = DenmService(SITE, DenmSettings(station_id=9, transmission_interval=1.0))
+    ev = _conflict(max_level=3)
+    heading = math.radians(30.0)                          # ENU: 30 degrees north of east = 60 degrees from north
+    path = {}
+    sent = []
+    for k in range(61):
+        t = 1797600000.0 + 0.1 * k
+        path[round(0.1 * k, 1)] = (10.0 * 0.1 * k * math.cos(heading), 10.0 * 0.1 * k * math.sin(heading))
+        sent += service.update(t, [ev], [], {FOLLOWER: path[round(0.1 * k, 1)], LEADER: (500.0, 0.0)})
+    last = sent[-1]
+    assert [d.action for d in sent] == ["new"] + ["update"] * 6 and last.t == pytest.approx(1797600006.0)
+    loc = _location(last)
+    assert loc["eventSpeed"] == {"speedValue": 1000, "speedConfidence": 127}              # 10 m/s, unmeasured
+    assert loc["eventPositionHeading"] == {"headingValue": 600, "headingConfidence": 127}
+    (points,) = loc["traces"]
+    assert len(points) == 10 and all(p["pathDeltaTime"] == 50 for p in points)          # 0.5 s each, 10 ms units
+    # Rebuilt from the event position, point by point, as a receiver does.
+    lat, lon = (units.degrees_to_etsi(float(c)) for c in SITE.to_geodetic(*path[6.0]))
+    for k, point in enumerate(points, start=1):
+        lat, lon = lat + point["pathPosition"]["deltaLatitude"], lon + point["pathPosition"]["deltaLongitude"]
+        assert point["pathPosition"]["deltaAltitude"] == 12800                       # unavailable
+        x, y = SITE.to_local(lat / 1e7, lon / 1e7)
+        expected = path[round(6.0 - 0.5 * k, 1)]
+        assert math.hypot(float(x) - expected[0], float(y) - expected[1]) < 0.02
+    # The first DENM had no past yet: an empty trace and no motion.
+    assert _location(sent[0]) == {"traces": [[]]}
+
+
+def test_a_standing_ego_has_speed_zero_no_heading_and_a_jump_ends_its_trace():
+    service = DenmService(SITE, DenmSettings(station_id=9, transmission_interval=0.5))
+    ev = _conflict(max_level=3)
+    sent = []
+    for k in range(21):
+        # Standing at 0 for 1 s, at 2000 m before that (a step beyond DeltaLongitude's 131071 units).
+        x = 0.0 if k >= 10 else 2000.0
+        sent += service.update(1797600000.0 + 0.1 * k, [ev], [], {FOLLOWER: (x, 0.0)})
+    loc = _location(sent[-1])
+    assert loc["eventSpeed"]["speedValue"] == 0 and "eventPositionHeading" not in loc
+    (points,) = loc["traces"]
+    assert len(points) == 2 and all(p["pathPosition"]["deltaLongitude"] == 0 for p in points)
 
 
 def test_timestamp_its_counts_the_leap_seconds_and_generation_time_wraps():

@@ -11,7 +11,11 @@ into DENMs, the same in ``v2x_bridge`` and in ``drs_bag replay --v2x-origin``:
 - when it ends (closed, or gone from the open events), a **cancellation** (``termination: isCancellation``).
 
 Contents: cause ``collisionRisk`` (97), sub-cause by the conflict's type (rear_end: longitudinal, crossing:
-crossing, lane_change: lateral collision risk), event position = the ego's position in the frame, station
+crossing, lane_change: lateral collision risk), event position = the ego's position in the frame; the location
+container's trace = the ego's path before it (:func:`trace`: its positions of the last ``TRACE_S`` at
+``TRACE_SPACING_S``, newest first, each point relative to the one before it, the first to the event position),
+and the event's speed and heading from the ego's displacement over the last ``MOTION_BASE_S`` (confidences
+*unavailable*: they are the roadside unit's estimates from the positions, not measured), station
 type roadSideUnit, relevance distance ``relevance_distance``, traffic direction upstream for rear-end and
 lane-change conflicts (the traffic coming up behind the event) and all directions for crossing ones,
 information quality 1 + 2 x the ego's level (7 at critical), ``transmissionInterval`` and a
@@ -40,6 +44,15 @@ ACTIONS = ("new", "update", "cancel")
 SEQUENCE_MODULUS = 65536
 # A frame this close to the interval counts as due (stamps are rounded to the ns).
 INTERVAL_TOLERANCE_S = 1e-6
+# The trace: the ego's positions of the last TRACE_S, one every TRACE_SPACING_S (10 points; PathHistory holds 40).
+TRACE_S = 5.0
+TRACE_SPACING_S = 0.5
+MOTION_BASE_S = 0.5         # the event's speed and heading: the ego's displacement over this long
+STANDING_M = 0.1            # a smaller displacement is standing still: speed 0, heading unknown (left out)
+DELTA_LIMIT = 131071        # DeltaLatitude / DeltaLongitude: +-131071 (0.1 microdegree); a longer step ends a trace
+PATH_DELTA_TIME_MAX = 65535  # 10 ms
+CONFIDENCE_UNAVAILABLE = 127     # SpeedConfidence, HeadingConfidence
+DELTA_ALTITUDE_UNAVAILABLE = 12800
 
 
 @dataclass(frozen=True)
@@ -94,11 +107,33 @@ class _Active:
     position: tuple[float, float]
 
 
+class _Paths:
+    """The road users' positions of the last frames (by id), for the traces."""
+
+    def __init__(self) -> None:
+        self._frames: list[tuple[float, Mapping[int, tuple[float, float]]]] = []
+
+    def add(self, t: float, positions: Mapping[int, tuple[float, float]]) -> None:
+        if not positions:
+            return          # a frame that only ends events carries none
+        self._frames.append((t, positions))
+        while self._frames and self._frames[0][0] < t - TRACE_S - MOTION_BASE_S:
+            self._frames.pop(0)
+
+    def at(self, vid: int, t: float) -> tuple[float, tuple[float, float]] | None:
+        """The road user's newest (time, position) at or before ``t``, within the kept frames."""
+        for ft, positions in reversed(self._frames):
+            if ft <= t + INTERVAL_TOLERANCE_S and vid in positions:
+                return ft, positions[vid]
+        return None
+
+
 class DenmService:
     """DENMs of the conflicts of successive frames (module docstring)."""
 
     def __init__(self, site: SiteFrame, settings: DenmSettings) -> None:
         self.site, self.settings = site, settings
+        self._paths = _Paths()
         self._active: dict[tuple[int, int], _Active] = {}
         self._next_sequence = 0
         self.sent: dict[str, int] = dict.fromkeys(ACTIONS, 0)
@@ -111,6 +146,7 @@ class DenmService:
                positions: Mapping[int, tuple[float, float]]) -> list[Denm]:
         """The DENMs of one frame at ``t`` (s): its open and just-closed conflicts and the positions (m, site
         frame) of the frame's assessed road users by id."""
+        self._paths.add(t, positions)
         out: list[Denm] = []
         for ev in closed:
             out.extend(self._cancel((ev.ego_id, ev.foe_id), t, positions))
@@ -173,5 +209,49 @@ class DenmService:
             denm["situation"] = {"informationQuality": min(7, 1 + 2 * int(ev.max_level)),
                                  "eventType": {"causeCode": CAUSE_COLLISION_RISK,
                                                "subCauseCode": SUB_CAUSE.get(ev.type, 0)}}
-            denm["location"] = {"traces": [[]]}
+            denm["location"] = self._location(ev.ego_id, t, active.position)
         return {"header": codec.pdu_header("denm", s.station_id), "denm": denm}
+
+    def _location(self, ego: int, t: float, position: tuple[float, float]) -> dict[str, Any]:
+        """The location container: the ego's trace to the event position, and its speed and heading where known."""
+        now = (t, position)
+        earlier = [self._paths.at(ego, t - k * TRACE_SPACING_S) for k in range(1, round(TRACE_S / TRACE_SPACING_S)
+                                                                                + 1)]
+        out: dict[str, Any] = {}
+        base = self._paths.at(ego, t - MOTION_BASE_S)
+        if base is not None and all(math.isfinite(c) for c in position) and t - base[0] > INTERVAL_TOLERANCE_S:
+            dx, dy = position[0] - base[1][0], position[1] - base[1][1]
+            moved = math.hypot(dx, dy)
+            out["eventSpeed"] = {"speedValue": units.speed_to_etsi(moved / (t - base[0])),
+                                 "speedConfidence": CONFIDENCE_UNAVAILABLE}
+            if moved >= STANDING_M:
+                out["eventPositionHeading"] = {"headingValue": units.heading_to_etsi(math.atan2(dy, dx)),
+                                               "headingConfidence": CONFIDENCE_UNAVAILABLE}
+        out["traces"] = [trace(self.site, now, [p for p in earlier if p is not None])]
+        return out
+
+
+def trace(site: SiteFrame, event: tuple[float, tuple[float, float]],
+          earlier: Sequence[tuple[float, tuple[float, float]]]) -> list[dict[str, Any]]:
+    """A ``PathHistory`` from the event (time, site-frame position) back through ``earlier`` points (newest
+    first): each point's position in 0.1 microdegree relative to the point after it in time (the first to the
+    event position, as the receiver rebuilds them), its time before that point in 10 ms; repeated times are
+    skipped, and the trace ends at a step the types cannot hold (over 131071 units, or 655.35 s)."""
+    if not all(math.isfinite(c) for c in event[1]):
+        return []
+    out: list[dict[str, Any]] = []
+    t_prev, (lat, lon) = event[0], site.to_geodetic(*event[1])
+    prev = (units.degrees_to_etsi(float(lat)), units.degrees_to_etsi(float(lon)))
+    for t, position in earlier:
+        lat, lon = site.to_geodetic(*position)
+        here = (units.degrees_to_etsi(float(lat)), units.degrees_to_etsi(float(lon)))
+        dt = round((t_prev - t) * 100.0)
+        if dt < 1:
+            continue
+        d_lat, d_lon = here[0] - prev[0], here[1] - prev[1]
+        if abs(d_lat) > DELTA_LIMIT or abs(d_lon) > DELTA_LIMIT or dt > PATH_DELTA_TIME_MAX:
+            break
+        out.append({"pathPosition": {"deltaLatitude": d_lat, "deltaLongitude": d_lon,
+                                     "deltaAltitude": DELTA_ALTITUDE_UNAVAILABLE}, "pathDeltaTime": dt})
+        t_prev, prev = t, here
+    return out
