@@ -2,7 +2,8 @@
 
 Prints one JSON object:
     {"tick_ms": {"10": .., "100": .., "200": .., "1000": .., "5000": ..},
-     "tick_ms_best": {...}, "tick_ms_default_heap": {...}, "danger_ms": {...}, "sim_steps_per_s": ..}
+     "tick_ms_best": {...}, "tick_ms_default_heap": {...}, "danger_ms": {...}, "keep_nearest_ms": {...},
+     "sim_steps_per_s": ..}
 
 Scene: a two-way expressway, 3 lanes per direction, 30 m mean headway per lane,
 cars and trucks, small heading noise, lanes known, with edge/dashed road lines.
@@ -10,7 +11,9 @@ tick_ms is the median over repeated runs (one core, numpy only; tick_ms_best the
 fastest of them, the least disturbed by other tenants' load), with the heap
 settings the commands and risk_node use (drs_ros.heap); tick_ms_default_heap is
 the same in a child process with glibc's defaults. danger_ms: the default file's probability
-of danger on the tick's assessment (median; part of a tick of that file). Simulation: 40 parameter
+of danger on the tick's assessment (median; part of a tick of that file). keep_nearest_ms: the
+pruning of each capped vehicle's field sources to its nearest (drs_ros.kernels.nearest) in the
+default file's 5,000-object tick, on each kernel backend in the same run (median). Simulation: 40 parameter
 sets x 150 pairs x 600 steps of DRS car following.
 """
 
@@ -103,6 +106,38 @@ def danger_times(repeats: int, rng: np.random.Generator) -> dict[str, float]:
     return out
 
 
+def keep_nearest_times(repeats: int, rng: np.random.Generator) -> dict[str, float]:
+    """The median time (ms) of the nearest-source pruning of a 5,000-object tick of the default file, per backend
+    (numba only where installed)."""
+    from drs_ros.kernels import nearest, numba_available
+    from drs_ros.model import neighbours
+    from drs_ros.paths import DEFAULT_DRS_PARAMETERS
+
+    calls = []
+    real = neighbours.keep_nearest
+
+    def spy(*args):          # the arguments of the tick's own call
+        calls.append(args)
+        return real(*args)
+
+    neighbours.keep_nearest = spy
+    try:
+        frame, road = expressway_scene(5000, rng)
+        assess(frame, load_parameters(ROOT / DEFAULT_DRS_PARAMETERS), road)
+    finally:
+        neighbours.keep_nearest = real
+    out = {}
+    for backend in ("numpy", "numba") if numba_available() else ("numpy",):
+        times = []
+        for _ in range(repeats):
+            t0 = time.perf_counter()
+            for i, d2, capped, k in calls:
+                nearest.keep_nearest(i, d2, capped, k, backend=backend)
+            times.append(time.perf_counter() - t0)
+        out[backend] = round(1000.0 * statistics.median(times), 3)
+    return out
+
+
 def sim_steps_per_s(n_sets: int, n_pairs: int, n_steps: int, rng: np.random.Generator) -> float:
     dt = 0.1
     t = np.arange(n_steps) * dt
@@ -146,6 +181,7 @@ def main() -> None:
     result["tick_ms"], result["tick_ms_best"] = ticks["median"], ticks["best"]
     result["tick_ms_default_heap"] = json.loads(child.stdout)["median"]
     result["danger_ms"] = danger_times(repeats, rng)
+    result["keep_nearest_ms"] = keep_nearest_times(repeats, rng)
     shape = (4, 15, 60) if args.smoke else (40, 150, 600)
     result["sim_steps_per_s"] = round(sim_steps_per_s(*shape, rng))
     result["cpu"] = os.cpu_count()

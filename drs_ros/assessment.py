@@ -23,6 +23,7 @@ import numpy as np
 
 from drs_ros.conflicts import ConflictSettings, ConflictTracker
 from drs_ros.extras import MissingExtraError
+from drs_ros.kernels import warm_up
 from drs_ros.maps import LaneMap, MapError, MapSource, misfit, parse_origin
 from drs_ros.maps.frame import MapFrame, MapTracker
 from drs_ros.maps.relations import road_relations
@@ -303,6 +304,7 @@ class RiskAssessment:
                  conflicts_available: bool = True) -> None:
         self.values = dict(values)
         self.types, self.log, self.conflicts_available = types, log or Log(), conflicts_available
+        warm_up()       # the compiled kernels now, not in the first frame's time
         settings = Settings.from_parameters(self.values)
         self.input_format = str(values["input_format"])
         self.pipeline = ObjectPipeline(frame_id=settings.frame_id, input_format=self.input_format,

@@ -15,7 +15,7 @@ from hypothesis import strategies as st
 from drs_ros.bag import replay_bag
 from drs_ros.conflicts import pet as pet_module
 from drs_ros.conflicts.headings import HeadingHistory
-from drs_ros.kernels import BACKEND, body_cells, body_points, numba_available
+from drs_ros.kernels import BACKEND, body_cells, body_points, keep_nearest, numba_available
 from drs_ros.kernels.footprints import CELL_OFFSET, CELL_ROW
 from test.helpers import default_drs_parameters
 
@@ -40,6 +40,28 @@ def test_body_cells_compiled_equals_numpy_bit_for_bit(seed, vehicles, cell):
     compiled = body_cells(*poses, cell, backend="numba")
     for a, b in zip(numpy_cells, compiled, strict=True):
         assert a.dtype == b.dtype and np.array_equal(a, b)
+
+
+@needs_numba
+@settings(max_examples=60, deadline=None)
+@given(seed=st.integers(0, 2**32 - 1), vehicles=st.integers(1, 30), pairs=st.integers(0, 600), k=st.integers(1, 9))
+def test_keep_nearest_compiled_equals_numpy(seed, vehicles, pairs, k):
+    rng = np.random.default_rng(seed)
+    i = rng.integers(0, vehicles, pairs)
+    d2 = rng.integers(0, 5, pairs).astype(np.float64) * rng.choice([1.0, 0.1]) # many equal distances
+    capped = np.bincount(i, minlength=vehicles) > k
+    assert np.array_equal(keep_nearest(i, d2, capped, k, backend="numpy"),
+                          keep_nearest(i, d2, capped, k, backend="numba"))
+
+
+@pytest.mark.parametrize("backend", ["numpy", pytest.param("numba", marks=needs_numba)])
+def test_keep_nearest_by_hand(backend):
+    # Vehicle 0 has four pairs (capped at 2): its nearest are pairs 3 (d2 1) and 1 (d2 2, tied with pair 4: the
+    # earlier wins); vehicle 1's two pairs are kept (not capped).
+    i = np.array([0, 0, 1, 0, 0, 1])
+    d2 = np.array([9.0, 2.0, 5.0, 1.0, 2.0, 7.0])
+    capped = np.array([True, False])
+    assert keep_nearest(i, d2, capped, 2, backend=backend).tolist() == [1, 2, 3, 5]
 
 
 def test_body_cells_are_the_cells_of_the_body_points_with_first_and_last_times():

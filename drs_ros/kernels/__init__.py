@@ -10,14 +10,27 @@ Every kernel is compiled with numba's cache (``cache=True``: in ``__pycache__`` 
 Kernels:
 
 - :func:`~drs_ros.kernels.footprints.body_cells`: the conflict cells of the vehicles' footprints with their
-  first and last occupancy (:mod:`drs_ros.conflicts.pet`).
+  first and last occupancy (:mod:`drs_ros.conflicts.pet`);
+- :func:`~drs_ros.kernels.nearest.keep_nearest`: each vehicle's nearest field sources where it has more than
+  the cap (:mod:`drs_ros.model.neighbours`, for the field and the conflict log).
 
-:func:`warm_up` compiles or loads them before the first frame (the PET tracker calls it when it is made).
+:func:`warm_up` compiles or loads them all before the first frame (the PET tracker and the node's assessment
+call it when they are made).
 """
 
 from __future__ import annotations
 
+from drs_ros.kernels import footprints, nearest
 from drs_ros.kernels.backend import BACKEND, numba_available
-from drs_ros.kernels.footprints import body_cells, body_points, warm_up
+from drs_ros.kernels.footprints import body_cells, body_points
+from drs_ros.kernels.nearest import keep_nearest
 
-__all__ = ["BACKEND", "body_cells", "body_points", "numba_available", "warm_up"]
+
+def warm_up(backend: str = BACKEND) -> None:
+    """Compile (or load from numba's cache) every compiled path now, not on the first frame: a node that met one
+    on its first frame stopped taking input for that long and lost messages (best-effort input)."""
+    footprints.warm_up(backend)
+    nearest.warm_up(backend)
+
+
+__all__ = ["BACKEND", "body_cells", "body_points", "keep_nearest", "numba_available", "warm_up"]

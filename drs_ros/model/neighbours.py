@@ -25,6 +25,8 @@ from typing import Any
 
 import numpy as np
 
+from drs_ros.kernels.nearest import keep_nearest
+
 # Grid candidates per vehicle (ordered pairs, on average over a frame) above which the KD-tree path is taken.
 CANDIDATE_BUDGET = 256
 
@@ -97,7 +99,7 @@ def candidate_pairs(x: np.ndarray, y: np.ndarray, radius: float, hx: np.ndarray 
     if max_neighbours is not None:
         capped = np.bincount(pairs.i, minlength=n) > max_neighbours
         if capped.any():
-            pairs = pairs.take(_keep_nearest(pairs.i, pairs.d2, capped, max_neighbours))
+            pairs = pairs.take(keep_nearest(pairs.i, pairs.d2, capped, max_neighbours))
         pairs = dataclasses.replace(pairs, capped=capped)
     for first, stop in dense:
         part = slice(first, stop)
@@ -211,16 +213,6 @@ class _Grid:
         positions = np.repeat(starts - (np.cumsum(counts) - counts), counts) + np.arange(int(counts.sum()))
         a = np.repeat(np.arange(self.n), count_a + count_b)
         return a, self.order.take(positions)
-
-
-def _keep_nearest(i: np.ndarray, d2: np.ndarray, capped: np.ndarray, k: int) -> np.ndarray:
-    """Indices (ascending: the pairs' order is kept) of the pairs to keep: all of the uncapped vehicles', the
-    ``k`` nearest of each capped one (equal distances: the earlier pair)."""
-    sub = np.flatnonzero(capped.take(i))
-    order = sub.take(np.lexsort((d2.take(sub), i.take(sub))))       # grouped by i, nearest first
-    counts = np.bincount(i.take(order), minlength=capped.shape[0])[np.flatnonzero(capped)]
-    rank = np.arange(order.shape[0]) - np.repeat(np.cumsum(counts) - counts, counts)
-    return np.sort(np.concatenate([np.flatnonzero(~capped.take(i)), order[rank < k]]))
 
 
 def _nearest(x: np.ndarray, y: np.ndarray, radius: float, k: int, heading_ok: HeadingFilter, one_way: bool
