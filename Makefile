@@ -44,7 +44,7 @@ lint: $(STAMP)
 	$(BIN)/ruff check .
 
 # The benchmarks that need no DDS (node_latency.py and soak.py start risk_node: run them by hand).
-BENCHES := core_tick replay conflicts dense calibration vs_sumo conflicts_vs_sumo scale
+BENCHES := core_tick replay conflicts fusion dense calibration vs_sumo conflicts_vs_sumo scale
 bench: $(STAMP)
 	@for b in $(BENCHES); do echo "# bench/$$b.py"; $(BIN)/python bench/$$b.py || exit 1; done
 

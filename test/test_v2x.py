@@ -414,6 +414,32 @@ def test_a_warning_is_cancelled_when_the_input_goes_silent_and_a_new_one_follows
     assert "input_lost" in set(events.end_reason)
 
 
+def test_replay_with_a_cam_log_fuses_the_stations_with_the_objects(tmp_path):
+    """The bag's objects are the vehicles the CAMs describe (a bag converted from the same log): with --cam-log
+    each vehicle is one object, joined with its station, and the conflict log says which stations they were."""
+    log = tmp_path / "cam.jsonl"
+    _write_cam_log(log, seconds=6.0)
+    assert _drs_bag("convert", "--format", "cam", log, "--v2x-origin", ORIGIN, "--out", tmp_path / "bag"
+                    ).returncode == 0
+    res = _drs_bag("replay", tmp_path / "bag", "--out", tmp_path / "fused", "--cam-log", log, "--v2x-origin", ORIGIN)
+    assert res.returncode == 0, res.stderr
+    plain = _drs_bag("replay", tmp_path / "bag", "--out", tmp_path / "plain")
+    assert plain.returncode == 0, plain.stderr
+    fused, alone = pd.read_csv(tmp_path / "fused" / "risk.csv"), pd.read_csv(tmp_path / "plain" / "risk.csv")
+    assert len(fused) == len(alone) and fused.groupby("t").size().max() == 2          # not four: one per vehicle
+    assert (fused.station_id == fused.id).mean() > 0.9 and set(fused.id) == {FOLLOWER, LEADER}
+    pd.testing.assert_frame_equal(fused.drop(columns="station_id"), alone)       # joined: the sensor's state
+    events = pd.read_csv(tmp_path / "fused" / "conflicts.csv")
+    assert len(events) and (events.ego_station_id == FOLLOWER).all() and (events.foe_station_id == LEADER).all()
+    # A log of another day does not overlap the bag: refused in one line; --cam-log needs the origin.
+    other = tmp_path / "other.jsonl"
+    _write_cam_log(other, seconds=2.0, t0=1797600000.0 + 86400)
+    res = _drs_bag("replay", tmp_path / "bag", "--out", tmp_path / "x", "--cam-log", other, "--v2x-origin", ORIGIN)
+    assert res.returncode == 1 and "no overlap" in res.stderr and "Traceback" not in res.stderr
+    res = _drs_bag("replay", tmp_path / "bag", "--out", tmp_path / "y", "--cam-log", log)
+    assert res.returncode == 1 and "--v2x-origin" in res.stderr
+
+
 def _free_udp_ports(n: int) -> list[int]:
     socks = [socket.socket(socket.AF_INET, socket.SOCK_DGRAM) for _ in range(n)]
     for s in socks:

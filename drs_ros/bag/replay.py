@@ -159,7 +159,7 @@ def replay_bag(bag_path: str | Path, out: str | Path, config: ParameterFile | No
                batch_frames: int = BATCH_FRAMES, conflicts: ConflictSettings | None = None,
                ssam: bool = False, figures: bool = False, with_conflicts: bool = True,
                denm: Any = None, overwrite: bool = False, lane_map: LaneMap | None = None,
-               use_bag_map: bool = True) -> ReplaySummary:
+               use_bag_map: bool = True, cams: Any = None) -> ReplaySummary:
     """Assess every input frame of a bag and write the outputs of the module docstring into ``out``.
 
     Args:
@@ -180,6 +180,9 @@ def replay_bag(bag_path: str | Path, out: str | Path, config: ParameterFile | No
         with_conflicts: Extract the conflict events (``False``: no ``conflicts.csv``; the extraction is most of
             a replay's time, docs/conflicts.md).
         denm: A :class:`drs_ros.v2x.DenmService`: also write ``denm.jsonl`` (docs/v2x.md).
+        cams: A :class:`drs_ros.data.cam_log.CamFeed`: fuse its CAMs with the bag's objects, frame by frame
+            (:mod:`drs_ros.v2x.fusion`); ``risk.csv`` and ``conflicts.csv`` then say which objects are joined
+            (``station_id``, ``ego_station_id``, ``foe_station_id``: empty where none).
         lane_map: A lane map (:mod:`drs_ros.maps`); default: the map kept with the bag, if ``use_bag_map``.
 
     Raises:
@@ -201,7 +204,7 @@ def replay_bag(bag_path: str | Path, out: str | Path, config: ParameterFile | No
                     writer.add_topic(name)
             output = _Output(writer, config, road, markers, frame_id, summary,
                              ConflictTracker(conflicts, lane_map) if with_conflicts else None, ssam, figures, denm,
-                             lane_map)
+                             lane_map, _Stations(cams, (bag.end_ns - bag.start_ns) / NS_PER_S) if cams else None)
             messages: Iterable = bag.messages([topic], clouds_direct=True)
             start = time.perf_counter()
             summary.frames_skipped = _assess_all(progress(messages, count) if progress else messages, pipeline,
@@ -265,13 +268,50 @@ def _batched(items: Iterable[Any], size: int, weight: Callable[[Any], int]) -> I
         yield batch
 
 
+class _Stations:
+    """With a CAM log: each frame's fusion, and the station of every published row (docs/v2x.md, Fusion)."""
+
+    def __init__(self, feed: Any, duration_s: float) -> None:
+        self.feed, self.duration_s = feed, duration_s
+        self._waiting: dict[int, np.ndarray] = {}
+        self.rows: list[np.ndarray] = []
+        self.by_id: dict[int, int] = {}            # joined id -> its station, as last joined
+
+    def fuse(self, item: InputFrame) -> InputFrame:
+        from drs_ros.v2x.fusion import fused_input
+
+        t = item.stamp_ns / NS_PER_S
+        if not self._waiting and not self.rows:
+            self.feed.check_overlap(t, t + self.duration_s)
+        fused = self.feed.fusion.fuse(t, item.frame, self.feed.cams_at(t))
+        self._waiting[item.stamp_ns] = fused.station_id
+        return fused_input(item, fused)
+
+    def kept(self, stamp_ns: int, keep: np.ndarray, ids: np.ndarray) -> None:
+        """The frame's published rows (``keep`` of its fused rows, ``ids`` theirs)."""
+        station = self._waiting.pop(stamp_ns)
+        self.rows.append(station[keep])
+        joined = station >= 0
+        self.by_id.update(zip(ids[joined].tolist(), station[joined].tolist()))
+
+    def column(self) -> np.ndarray:
+        """``station_id`` of every published row in order: the station as text, empty where none."""
+        values = np.concatenate(self.rows) if self.rows else np.zeros(0, np.int64)
+        return np.array([str(v) if v >= 0 else "" for v in values.tolist()], dtype=object)
+
+    def of(self, ids: np.ndarray) -> np.ndarray:
+        """The station each id was joined with (text, empty where never)."""
+        return np.array([str(self.by_id[int(v)]) if int(v) in self.by_id else "" for v in ids], dtype=object)
+
+
 class _Output:
     """Assesses batches of input frames and writes each frame's risk, as it comes, then the tables."""
 
     def __init__(self, writer: Any, config: ParameterFile, road: Road | None, markers: bool, frame_id: str,
                  summary: ReplaySummary, tracker: ConflictTracker | None, ssam: bool, figures: bool,
-                 denm: Any = None, lane_map: LaneMap | None = None) -> None:
+                 denm: Any = None, lane_map: LaneMap | None = None, stations: _Stations | None = None) -> None:
         self.writer, self.config, self.road, self.markers = writer, config, road, markers
+        self.stations = stations
         self.lane_map = lane_map
         self.on_map = MapTracker(lane_map) if lane_map is not None else None
         self.map_lanes: list[np.ndarray] = []
@@ -291,6 +331,8 @@ class _Output:
         in order."""
         if not pending:
             return
+        if self.stations is not None:
+            pending = [(stamp, msg, self.stations.fuse(item)) for stamp, msg, item in pending]
         frames = [item.frame for _, _, item in pending]
         on_maps: list[MapFrame | None] = [None] * len(frames)
         relations = None
@@ -307,6 +349,8 @@ class _Output:
     def _write(self, bag_stamp: int, msg: Any, item: InputFrame, risk: RiskFrame, on_map: MapFrame | None) -> None:
         keep = settled(item, risk)
         frame = item.frame
+        if self.stations is not None:
+            self.stations.kept(item.stamp_ns, keep, frame.id)
         if not keep.all():
             self.summary.withheld += int((~keep).sum())
             risk, frame = risk.take(keep), frame.take(keep)
@@ -352,6 +396,8 @@ class _Output:
             ids = np.array([*self.lane_map.ids, ""], dtype=object)
             table["lane"] = ids[np.where(lanes >= 0, lanes, len(self.lane_map.ids))]
             summary.map, summary.off_map = self.lane_map.source, int(np.count_nonzero(lanes < 0))
+        if self.stations is not None:
+            table["station_id"] = self.stations.column()
         write_table(table, path / TABLE_NAME)
         write_table(tidy_table(table), path / CSV_NAME)
         summary.frames = len(self.risks)
@@ -377,6 +423,9 @@ class _Output:
             write_denm_log(self.denms, path / DENM_LOG_NAME)
             summary.denm = dict(self.denm.sent)
         conflicts = conflict_table(self.events)
+        if self.stations is not None:
+            conflicts["ego_station_id"] = self.stations.of(conflicts["ego_id"])
+            conflicts["foe_station_id"] = self.stations.of(conflicts["foe_id"])
         write_table(tidy_table(conflicts), path / CONFLICTS_NAME)
         if self.ssam:
             write_table(tidy_table(ssam_table(conflicts, Path(summary.bag).name)), path / SSAM_NAME)

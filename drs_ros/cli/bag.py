@@ -81,6 +81,8 @@ def _replay(args) -> int:
     from drs_ros.model import load_parameters, load_road
 
     if len(args.bag) > 1:
+        if args.cam_log is not None:
+            raise BagError("--cam-log fuses one bag's objects with its CAM log; replay one bag with it")
         if args.force and args.out.exists():       # a batch folder resumes; --force starts it afresh
             shutil.rmtree(args.out)
         return _replay_many(args)
@@ -99,7 +101,8 @@ def _replay(args) -> int:
                          input_format=args.input_format, frame_id=args.frame_id, batch_frames=args.batch_frames,
                          progress=lambda it, total: progress(it, total=total, desc="replaying", unit="frame"),
                          conflicts=_conflict_settings(args), ssam=args.ssam, figures=args.figures,
-                         with_conflicts=not args.no_conflicts, denm=_denm_service(args), overwrite=args.force)
+                         with_conflicts=not args.no_conflicts, denm=_denm_service(args), overwrite=args.force,
+                         cams=_cam_feed(args))
     m = summary.to_mapping()
     print(f"{PROG}: {m['frames']} frames ({m['frames_skipped']} skipped), {m['vehicles']} vehicles, "
           f"{m['rows']} rows -> {args.out}\nlevels: {m['levels']}\nleast TTC: {m['min_leader_ttc_s']} s to a leader, "
@@ -116,6 +119,18 @@ def _replay(args) -> int:
 def _conflict_settings(args) -> ConflictSettings:
     ttc, drac, pet = args.conflict_thresholds
     return ConflictSettings(ttc=ttc, drac=drac, pet=pet, hold_s=args.conflict_hold)
+
+
+def _cam_feed(args) -> object:
+    """The CAM log of ``--cam-log`` to fuse with the bag's objects (placed around ``--v2x-origin``); else ``None``."""
+    if args.cam_log is None:
+        return None
+    if args.v2x_origin is None:
+        raise BagError("--cam-log needs --v2x-origin LAT,LON: the site origin its CAM positions are placed around")
+    from drs_ros.data.cam_log import CamFeed
+    from drs_ros.v2x import SiteFrame
+
+    return CamFeed(args.cam_log, SiteFrame.parse(args.v2x_origin))
 
 
 def _denm_service(args) -> object:
@@ -260,6 +275,11 @@ def _add_replay(sub: argparse._SubParsersAction[argparse.ArgumentParser], ap: ar
     p.add_argument("--v2x-origin", default=None, metavar="LAT,LON",
                    help="also write denm.jsonl: the DENMs v2x_bridge sends for the conflicts, positions placed "
                         "around this site origin (degree; docs/v2x.md; the v2x extra)")
+    p.add_argument("--cam-log", type=Path, default=None, metavar="LOG.jsonl",
+                   help="fuse a recorded CAM log (the JSON lines 'convert --format cam' reads) with the bag's objects: "
+                        "one object per vehicle seen by both (docs/v2x.md, Fusion), its station in risk.csv's "
+                        "station_id and conflicts.csv's ego_station_id / foe_station_id (needs --v2x-origin; the v2x "
+                        "extra)")
     p.add_argument("--v2x-station-id", type=int, default=1, metavar="ID",
                    help="the roadside unit's station ID in the DENMs (v2x_bridge's station_id, default 1)")
     p.add_argument("--denm-min-level", type=int, default=3, choices=(1, 2, 3),

@@ -1,5 +1,6 @@
 """Recorded CAMs (``t``, ``uper`` hex per JSON line) -> a recording, through the live CAM receiver
-(:class:`drs_ros.v2x.CamReceiver`); needs the ``v2x`` extra."""
+(:class:`drs_ros.v2x.CamReceiver`), or fed frame by frame to the fusion with a bag's sensor tracks
+(:class:`CamFeed`); needs the ``v2x`` extra."""
 
 from __future__ import annotations
 
@@ -13,6 +14,7 @@ import numpy as np
 from drs_ros.data.errors import DataError
 from drs_ros.data.tables import require_file
 from drs_ros.data.tracks import Recording
+from drs_ros.model import VehicleFrame
 from drs_ros.v2x import CamReceiver, SiteFrame, units
 
 
@@ -77,3 +79,41 @@ def _cam_lines(path: Path) -> Iterable[tuple[float, bytes]]:
             except (ValueError, KeyError, TypeError):
                 raise DataError(f"{path}:{number}: a CAM line is {{\"t\": seconds, \"uper\": \"hex\"}}, got "
                                 f"{line.strip()[:80]!r}") from None
+
+
+class CamFeed:
+    """A recorded CAM log fed to the live receiver as the frames' time goes on, and fused with each frame's sensor
+    tracks (:class:`drs_ros.v2x.fusion.CamFusion`): ``drs_bag replay --cam-log`` (docs/v2x.md, Fusion)."""
+
+    def __init__(self, path: str | Path, site: SiteFrame, cam_timeout: float = 1.0) -> None:
+        from drs_ros.v2x.fusion import CamFusion
+
+        self.path = require_file(path)
+        self._received = list(_cam_lines(self.path))
+        if not self._received:
+            raise DataError(f"{self.path}: no CAM lines")
+        self.receiver = CamReceiver(site, cam_timeout)
+        self.fusion = CamFusion()
+        self._next = 0
+        self.frames_with_cams = 0
+
+    @property
+    def span(self) -> tuple[float, float]:
+        """The first and last reception time (s)."""
+        return self._received[0][0], self._received[-1][0]
+
+    def check_overlap(self, first: float, last: float) -> None:
+        """Raises: DataError where the log's reception times do not overlap the frames' stamps (s)."""
+        start, end = self.span
+        if end < first or start > last:
+            raise DataError(f"{self.path}: its CAMs were received from {start:.3f} to {end:.3f} s, the bag's frames "
+                            f"run from {first:.3f} to {last:.3f} s: no overlap (a log of another recording, or a bag "
+                            "whose stamps are not Unix times)")
+
+    def cams_at(self, t: float) -> VehicleFrame:
+        """The receiver's frame at ``t`` (s), after every CAM received up to it."""
+        while self._next < len(self._received) and self._received[self._next][0] <= t + 1e-9:
+            stamp, datagram = self._received[self._next]
+            self.receiver.receive(datagram, units.timestamp_its(stamp))
+            self._next += 1
+        return self.receiver.frame(units.timestamp_its(t))

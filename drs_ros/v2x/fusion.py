@@ -1,0 +1,180 @@
+"""One object per vehicle where the unit's sensors and the vehicles' CAMs both see it (issue 35; docs/v2x.md,
+Fusion).
+
+Per frame, the sensors' tracks (a :class:`~drs_ros.model.VehicleFrame`, ids the tracker's) and the CAM stations
+(the receiver's frame at the same time: each station moved on to it at its last speed, ids the station ids) are
+associated one to one: a pair is a candidate when the positions are within ``gate_m``, the speeds within
+``speed_gate`` and, where both move, the headings within ``heading_gate_deg``; among the candidates,
+``scipy.optimize.linear_sum_assignment`` takes the pairing of the least total distance, a track left alone
+costing ``gate_m`` (so a pairing is never forced), and a pair joined in the frame before counting ``keep_m`` less
+(so that two cars side by side do not swap). A joined vehicle is its sensor track's
+state (the unit's own sensors see where it is now; the CAM is up to ``cam_timeout`` old), with both source ids
+kept. Sensor-only tracks and CAM-only stations (hidden from the sensors) are kept as they are.
+
+The joined id is the first id the vehicle had in the output: a track's id, or for a station first heard alone
+``CAM_ID_BASE`` plus its station id modulo ``CAM_ID_BASE``; it is kept while either source goes on (a CAM that stops
+arriving hands its vehicle back to the sensor track under the same id). Without CAMs the output is the sensors'
+frame, unchanged.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from drs_ros.model import VehicleFrame
+from drs_ros.model.frame import FRAME_DTYPES, HEADING_MIN_SPEED
+from msg_adapters.pipeline import InputFrame
+
+CAM_ID_BASE = 1 << 31        # the ids of CAM-only vehicles: the upper half of the uint32 ids
+NO_SOURCE = -1               # a vehicle without a track (CAM-only) or without a station (sensor-only)
+UNPAIRED = 1e9               # the assignment's cost of a pair outside the gates
+
+
+@dataclass(frozen=True)
+class FusionSettings:
+    """The gates of the association (module docstring)."""
+
+    gate_m: float = 4.0
+    speed_gate: float = 3.0                 # m/s
+    heading_gate_deg: float = 30.0
+    keep_m: float = 1.0                     # a pair joined in the frame before is this much nearer
+    forget_s: float = 2.0                   # a joined id unused this long is forgotten
+
+
+@dataclass(frozen=True)
+class Fused:
+    """A fused frame: the objects (ids the joined ids) and, per object, its track and station id (-1: none)."""
+
+    frame: VehicleFrame
+    track_id: np.ndarray
+    station_id: np.ndarray
+    sensor_row: np.ndarray              # the row of the sensors' frame it is (-1: CAM-only)
+
+
+@dataclass
+class _Memory:
+    by_track: dict[int, tuple[int, float]] = field(default_factory=dict)      # track -> (joined id, last seen)
+    by_station: dict[int, tuple[int, float]] = field(default_factory=dict)
+    pairs: set[tuple[int, int]] = field(default_factory=set)                   # (track, station) of the last frame
+
+
+class CamFusion:
+    """Sensors and CAMs joined frame by frame (module docstring)."""
+
+    def __init__(self, settings: FusionSettings | None = None) -> None:
+        self.settings = settings or FusionSettings()
+        self._memory = _Memory()
+        self.joined_last = 0
+
+    def fuse(self, t: float, sensors: VehicleFrame, cams: VehicleFrame) -> Fused:
+        """The fused frame at ``t`` (s) of the sensors' frame and the CAM frame at that time."""
+        rows, cols = self._associate(sensors, cams)
+        self.joined_last = rows.size
+        tracks, stations = sensors.id.astype(np.int64), cams.id.astype(np.int64)
+        lone = np.setdiff1d(np.arange(len(cams)), cols)
+        station_of = np.full(len(sensors), NO_SOURCE, np.int64)
+        station_of[rows] = stations[cols]
+        own = np.r_[tracks, CAM_ID_BASE + stations[lone] % CAM_ID_BASE]
+        ids = _unique_ids(self._remembered(tracks, station_of, stations[lone], own), own)
+        self._remember(t, tracks, station_of, stations[lone], ids)
+        frame = _concatenate(sensors.with_values(id=ids[:len(sensors)]),
+                             cams.take(lone).with_values(id=ids[len(sensors):]))
+        return Fused(frame, np.r_[tracks, np.full(lone.size, NO_SOURCE)], np.r_[station_of, stations[lone]],
+                     np.r_[np.arange(len(sensors)), np.full(lone.size, NO_SOURCE)])
+
+    def _remembered(self, tracks: np.ndarray, station_of: np.ndarray, lone: np.ndarray, own: np.ndarray
+                    ) -> np.ndarray:
+        """Each object's joined id: its track's, else its station's from an earlier frame, else its own."""
+        mem = self._memory
+        out = own.copy()
+        for k, (track, station) in enumerate(zip(tracks.tolist(), station_of.tolist())):
+            first = mem.by_track.get(track) or (mem.by_station.get(station) if station != NO_SOURCE else None)
+            if first is not None:
+                out[k] = first[0]
+        for k, station in enumerate(lone.tolist(), start=tracks.size):
+            first = mem.by_station.get(station)
+            if first is not None:
+                out[k] = first[0]
+        return out
+
+    def _remember(self, t: float, tracks: np.ndarray, station_of: np.ndarray, lone: np.ndarray,
+                  ids: np.ndarray) -> None:
+        mem = self._memory
+        for track, station, joined in zip(tracks.tolist(), station_of.tolist(), ids.tolist()):
+            mem.by_track[track] = (joined, t)
+            if station != NO_SOURCE:
+                mem.by_station[station] = (joined, t)
+        for station, joined in zip(lone.tolist(), ids[tracks.size:].tolist()):
+            mem.by_station[station] = (joined, t)
+        mem.pairs = {(a, b) for a, b in zip(tracks.tolist(), station_of.tolist()) if b != NO_SOURCE}
+        limit = self.settings.forget_s
+        mem.by_track = {k: v for k, v in mem.by_track.items() if t - v[1] <= limit}
+        mem.by_station = {k: v for k, v in mem.by_station.items() if t - v[1] <= limit}
+
+    def _associate(self, sensors: VehicleFrame, cams: VehicleFrame) -> tuple[np.ndarray, np.ndarray]:
+        """The (sensor row, CAM row) pairs: the least-distance one-to-one pairing among the gated candidates."""
+        from scipy.optimize import linear_sum_assignment
+
+        s = self.settings
+        empty = np.zeros(0, np.int64)
+        if not len(sensors) or not len(cams):
+            return empty, empty
+        from scipy.spatial import cKDTree
+
+        near = cKDTree(np.column_stack([cams.x, cams.y])).query_ball_point(np.column_stack([sensors.x, sensors.y]),
+                                                                         s.gate_m)
+        r = np.repeat(np.arange(len(sensors)), [len(c) for c in near])
+        c = np.fromiter((j for cands in near for j in cands), np.int64, r.size)
+        ok = np.abs(sensors.v[r] - cams.v[c]) <= s.speed_gate
+        moving = (sensors.v[r] >= HEADING_MIN_SPEED) & (cams.v[c] >= HEADING_MIN_SPEED)
+        turn = np.abs(np.angle(np.exp(1j * (sensors.yaw[r] - cams.yaw[c]))))
+        ok &= ~moving | (turn <= math.radians(s.heading_gate_deg))
+        r, c = r[ok], c[ok]
+        if not r.size:
+            return empty, empty
+        cost = np.hypot(sensors.x[r] - cams.x[c], sensors.y[r] - cams.y[c])
+        kept = np.array([(int(a), int(b)) in self._memory.pairs for a, b in
+                         zip(sensors.id[r].tolist(), cams.id[c].tolist())], bool)
+        cost = np.maximum(cost - s.keep_m * kept, 0.0)
+        # Only the rows and columns with a candidate enter the assignment (a frame's 1,000 tracks meet 300 CAMs).
+        ur, ri = np.unique(r, return_inverse=True)
+        uc, ci = np.unique(c, return_inverse=True)
+        # One "stays alone" column per track at the gate's price: a pairing is taken only where it lowers the
+        # total, never forced (a lone CAM is not pulled onto the car in the next lane).
+        matrix = np.full((ur.size, uc.size + ur.size), UNPAIRED)
+        matrix[ri, ci] = cost
+        matrix[np.arange(ur.size), uc.size + np.arange(ur.size)] = s.gate_m
+        a, b = linear_sum_assignment(matrix)
+        real = b < uc.size
+        return ur[a[real]].astype(np.int64), uc[b[real]].astype(np.int64)
+
+
+def _unique_ids(wanted: np.ndarray, own: np.ndarray) -> np.ndarray:
+    """The remembered ids, except where two objects would share one (a station that moved from one track to
+    another): then the object whose own id it is keeps it, and the other takes its own."""
+    out = wanted.copy()
+    values, counts = np.unique(wanted, return_counts=True)
+    for value in values[counts > 1].tolist():
+        rows = np.flatnonzero(wanted == value)
+        keeper = rows[own[rows] == value][:1] if np.any(own[rows] == value) else rows[:1]
+        for r in rows[rows != keeper[0]].tolist():
+            out[r] = own[r]
+    return out
+
+
+def _concatenate(a: VehicleFrame, b: VehicleFrame) -> VehicleFrame:
+    return VehicleFrame(**{name: np.concatenate([getattr(a, name), getattr(b, name)]).astype(dtype)
+                           for name, dtype in FRAME_DTYPES.items()})
+
+
+def fused_input(item: InputFrame, fused: Fused) -> InputFrame:
+    """The pipeline's frame after fusion: a joined or sensor-only row keeps its track's estimation state and
+    message index; a CAM-only row carries its own kinematics (never estimating) and no message index (-1)."""
+    rows = fused.sensor_row
+    at = np.maximum(rows, 0)
+    alone = rows < 0
+    return InputFrame(item.stamp_ns, fused.frame, np.where(alone, False, item.estimating[at]),
+                      np.where(alone, -1, item.source_index[at]))

@@ -1,0 +1,111 @@
+"""Fusion of CAM stations with sensor tracks (drs_ros.v2x.fusion): one object per vehicle, stable ids, both
+sources kept, no conflict of a vehicle with itself (issue 35's checks)."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from drs_ros.conflicts import ConflictTracker
+from drs_ros.model import VehicleFrame
+from drs_ros.v2x.fusion import CAM_ID_BASE, NO_SOURCE, CamFusion
+
+LANES, PER_LANE = 4, 25
+
+
+def _traffic(t: float) -> VehicleFrame:
+    """100 cars in four 3.5 m lanes, 30 m apart, at 20-28 m/s (track ids 1..100)."""
+    k = np.arange(LANES * PER_LANE)
+    lane, slot = k // PER_LANE, k % PER_LANE
+    v = 20.0 + 2.0 * lane
+    return VehicleFrame.from_arrays(id=k + 1, x=30.0 * slot + v * t, y=3.5 * lane, yaw=np.zeros(k.size), v=v,
+                                    a=np.zeros(k.size), length=np.full(k.size, 4.5), width=np.full(k.size, 1.8))
+
+
+def _cams(sensors: VehicleFrame, rng: np.random.Generator, error_m=(1.0, 2.0), stations=None) -> VehicleFrame:
+    """The same vehicles as CAM stations (ids 5000 + track): each 0-300 ms old (moved on at its speed, as the
+    receiver does, so the age shows as the speed's error over it) and 1-2 m off in a random direction."""
+    n = len(sensors)
+    rows = np.arange(n) if stations is None else stations
+    age = rng.uniform(0.0, 0.3, rows.size)
+    dv = rng.normal(0.0, 0.3, rows.size)              # the CAM's speed a little off: the extrapolation error
+    off = rng.uniform(*error_m, rows.size)
+    angle = rng.uniform(0, 2 * np.pi, rows.size)
+    return VehicleFrame.from_arrays(id=5000 + sensors.id[rows], x=sensors.x[rows] + off * np.cos(angle) + dv * age,
+                                    y=sensors.y[rows] + off * np.sin(angle), yaw=sensors.yaw[rows],
+                                    v=sensors.v[rows] + dv, a=sensors.a[rows], length=sensors.length[rows],
+                                    width=sensors.width[rows])
+
+
+def test_the_same_vehicles_in_both_streams_are_one_object_each_and_never_their_own_conflict():
+    rng = np.random.default_rng(1)
+    fusion, tracker = CamFusion(), ConflictTracker()
+    sizes, pairs, wrong = [], 0, 0
+    for k in range(100):
+        t = 0.1 * k
+        sensors = _traffic(t)
+        fused = fusion.fuse(t, sensors, _cams(sensors, rng))
+        sizes.append(len(fused.frame))
+        joined = fused.station_id >= 0
+        pairs += int(joined.sum())
+        wrong += int(np.count_nonzero(fused.station_id[joined] != 5000 + fused.track_id[joined]))
+        fused.frame.validate()
+        tick = tracker.update(t, fused.frame)
+        # A vehicle and its own CAM are one object: no event can be between them.
+        for ev in (*tick.open, *tick.closed):
+            assert ev.ego_id % CAM_ID_BASE + 5000 != ev.foe_id % CAM_ID_BASE
+    # 100 objects in at least 99 % of the frames, and at least 99 % of the joined pairs the right ones.
+    assert np.mean(np.array(sizes) == 100) >= 0.99 and wrong <= 0.01 * pairs and pairs >= 0.99 * 100 * 100
+    assert not tracker.open_events or all(ev.ego_id < CAM_ID_BASE and ev.foe_id < CAM_ID_BASE
+                                          for ev in tracker.open_events)
+
+
+def test_two_cars_side_by_side_one_metre_apart_are_not_merged():
+    rng = np.random.default_rng(2)
+    fusion = CamFusion()
+    for k in range(50):
+        t = 0.1 * k
+        # Lateral gap 1 m between the bodies (centres 2.8 m apart), the same speed.
+        sensors = VehicleFrame.from_arrays(id=[1, 2], x=[20.0 * t, 20.0 * t], y=[0.0, 2.8], yaw=[0.0, 0.0],
+                                           v=[20.0, 20.0], a=[0.0, 0.0], length=[4.5, 4.5], width=[1.8, 1.8])
+        fused = fusion.fuse(t, sensors, _cams(sensors, rng, error_m=(0.0, 1.0)))
+        assert len(fused.frame) == 2 and fused.station_id.tolist() == [5001, 5002]
+        assert fused.frame.id.tolist() == [1, 2]
+
+
+def test_a_cam_that_stops_hands_its_vehicle_back_to_the_track_under_the_same_id():
+    rng = np.random.default_rng(3)
+    fusion = CamFusion()
+    ids = []
+    for k in range(40):
+        t = 0.1 * k
+        sensors = _traffic(t)
+        cams = _cams(sensors, rng) if k < 20 else _cams(sensors, rng, stations=np.zeros(0, np.int64))
+        fused = fusion.fuse(t, sensors, cams)
+        ids.append(fused.frame.id.copy())
+        assert len(fused.frame) == 100
+    assert all(np.array_equal(ids[0], other) for other in ids)
+
+
+def test_cam_only_and_sensor_only_vehicles_are_kept_and_a_station_heard_first_keeps_its_id():
+    rng = np.random.default_rng(4)
+    fusion = CamFusion()
+    sensors = _traffic(0.0)
+    # Vehicle 1 is hidden from the sensors: CAM-only; vehicles 51..100 send no CAM: sensor-only.
+    hidden = sensors.take(np.arange(1, 100))
+    fused = fusion.fuse(0.0, hidden, _cams(sensors, rng, stations=np.arange(50)))
+    assert len(fused.frame) == 100
+    cam_only = np.flatnonzero(fused.track_id == NO_SOURCE)
+    assert fused.station_id[cam_only].tolist() == [5001] and fused.frame.id[cam_only].tolist() == [CAM_ID_BASE + 5001]
+    assert np.all(fused.station_id[fused.track_id > 50] == NO_SOURCE)
+    # The sensors see vehicle 1 from the next frame: it is joined, and keeps the id it had.
+    fused = fusion.fuse(0.1, _traffic(0.1), _cams(_traffic(0.1), rng, stations=np.arange(50)))
+    row = np.flatnonzero(fused.track_id == 1)[0]
+    assert fused.station_id[row] == 5001 and fused.frame.id[row] == CAM_ID_BASE + 5001 and len(fused.frame) == 100
+
+
+def test_without_cams_the_sensors_frame_is_the_output():
+    sensors = _traffic(1.0)
+    fused = CamFusion().fuse(1.0, sensors, _traffic(1.0).take(np.zeros(0, np.int64)))
+    for name in ("id", "x", "y", "yaw", "v", "a", "length", "width", "cls", "lane"):
+        np.testing.assert_array_equal(getattr(fused.frame, name), getattr(sensors, name))
+    assert np.all(fused.station_id == NO_SOURCE) and np.array_equal(fused.sensor_row, np.arange(100))
