@@ -177,12 +177,9 @@ def replay_bag(bag_path: str | Path, out: str | Path, config: ParameterFile | No
             objects; 1: one at a time, as risk_node does); every output is bit-identical whatever the value.
         conflicts: Thresholds and limits of the conflict events (default: SUMO's SSM device's).
         ssam, figures: Also write ``conflicts_ssam.csv``, draw ``conflicts.png`` (needs matplotlib).
-        with_conflicts: Extract the conflict events (``False``: no ``conflicts.csv``; the extraction is most of
-            a replay's time, docs/conflicts.md).
+        with_conflicts: Extract the conflict events (``False``: no ``conflicts.csv``; most of a replay's time).
         denm: A :class:`drs_ros.v2x.DenmService`: also write ``denm.jsonl`` (docs/v2x.md).
-        cams: A :class:`drs_ros.data.cam_log.CamFeed`: fuse its CAMs with the bag's objects, frame by frame
-            (:mod:`drs_ros.v2x.fusion`); ``risk.csv`` and ``conflicts.csv`` then say which objects are joined
-            (``station_id``, ``ego_station_id``, ``foe_station_id``: empty where none).
+        cams: A :class:`drs_ros.data.cam_log.CamFeed` whose CAMs are fused with the objects (:class:`_Stations`).
         lane_map: A lane map (:mod:`drs_ros.maps`); default: the map kept with the bag, if ``use_bag_map``.
 
     Raises:
@@ -269,7 +266,9 @@ def _batched(items: Iterable[Any], size: int, weight: Callable[[Any], int]) -> I
 
 
 class _Stations:
-    """With a CAM log: each frame's fusion, and the station of every published row (docs/v2x.md, Fusion)."""
+    """With a CAM log: each frame's fusion (:mod:`drs_ros.v2x.fusion`), and the station of every published row:
+    ``risk.csv``'s ``station_id`` and ``conflicts.csv``'s ``ego_station_id`` / ``foe_station_id`` (empty where
+    none; docs/v2x.md, Fusion)."""
 
     def __init__(self, feed: Any, duration_s: float) -> None:
         self.feed, self.duration_s = feed, duration_s
