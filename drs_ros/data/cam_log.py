@@ -95,7 +95,6 @@ class CamFeed:
         self.receiver = CamReceiver(site, cam_timeout)
         self.fusion = CamFusion()
         self._next = 0
-        self.frames_with_cams = 0
 
     @property
     def span(self) -> tuple[float, float]:

@@ -43,7 +43,7 @@ from rclpy.clock import Clock, ClockType
 from rclpy.event_handler import SubscriptionEventCallbacks, UnsupportedEventTypeError
 from rclpy.lifecycle import LifecycleNode, LifecycleState, TransitionCallbackReturn
 from rclpy.node import Node
-from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy, qos_profile_sensor_data
+from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 from sensor_msgs.msg import PointCloud2
 from visualization_msgs.msg import MarkerArray
 
@@ -85,8 +85,11 @@ DIAGNOSTICS_TOPIC = "/diagnostics"
 # Parameters of earlier releases that remapping replaced: name -> the topic to remap.
 REMOVED_PARAMETERS = {"input_topic": OBJECTS_TOPIC, "output_topic": RISK_TOPIC, "markers_topic": MARKERS_TOPIC}
 LOG_THROTTLE_S = 5.0
-# Outputs are reliable; the input takes the sensor-data QoS (best effort accepts every publisher).
+# Outputs are reliable; the input is best effort (it accepts every publisher), as the sensor-data QoS, but keeps
+# the last 50 (2.5 s at 20 Hz; the sensor-data profile keeps 5): a first frame or a busy machine that holds the
+# executor a few hundred milliseconds then costs no track update (each message updates the tracks).
 OUTPUT_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=10, reliability=ReliabilityPolicy.RELIABLE)
+INPUT_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=50, reliability=ReliabilityPolicy.BEST_EFFORT)
 # The lane map is published once and latched: a viewer that subscribes later (transient local) still gets it.
 MAP_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1, reliability=ReliabilityPolicy.RELIABLE,
                      durability=DurabilityPolicy.TRANSIENT_LOCAL)
@@ -224,11 +227,11 @@ class RiskNode(Node):
 
         try:
             self.input_subscription = self.create_subscription(
-                msg_type, OBJECTS_TOPIC, self._on_objects, qos_profile_sensor_data,
+                msg_type, OBJECTS_TOPIC, self._on_objects, INPUT_QOS,
                 event_callbacks=SubscriptionEventCallbacks(message_lost=lost))
         except UnsupportedEventTypeError:
             self.input_subscription = self.create_subscription(msg_type, OBJECTS_TOPIC, self._on_objects,
-                                                               qos_profile_sensor_data)
+                                                               INPUT_QOS)
             assessment.lost_not_reported()
 
     def now_ns(self) -> int:
