@@ -34,7 +34,9 @@ def main() -> None:
     source = ROOT / "test" / "fixtures" / "pairs" if args.smoke or not NGSIM.is_file() else NGSIM
     iterations = 5 if args.smoke else 150
     pairs, _ = validate_pairs(load_pairs([source]))
-    result = {"pairs": len(pairs), "source": source.name, "iterations": iterations, "particles": 40, "fit_s": {}}
+    fit_s: dict[str, float] = {}
+    result: dict[str, object] = {"pairs": len(pairs), "source": source.name, "iterations": iterations,
+                                 "particles": 40, "fit_s": fit_s}
     steps = 0
     seconds = 0.0
     for label in result_labels():
@@ -42,7 +44,7 @@ def main() -> None:
         res = fit(label, pairs, particles=40, iterations=iterations, refine_iterations=0, seed=0,
                   train_fraction=1.0)
         elapsed = time.perf_counter() - t0
-        result["fit_s"][label] = round(elapsed, 2)
+        fit_s[label] = round(elapsed, 2)
         steps += res.optimization.evaluations * sum(len(p) for p in pairs)
         seconds += elapsed
     result["sim_steps_per_s"] = round(steps / seconds)

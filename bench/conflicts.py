@@ -59,8 +59,9 @@ def profile(n: int, seconds: float) -> dict:
     for name, attr in (("pet_footprints", "_footprints"), ("pet_store", "_store"), ("pet_samples", "_samples"),
                        ("pet_memory", "_remember")):
         setattr(pet, attr, _timed(clock, name, getattr(pet, attr)))
-    pet.update = _timed(clock, "pet", pet.update)
-    tracker._measures = _timed(clock, "measures_all", tracker._measures)
+    # The instance's methods wrapped with timers (an instance attribute shadows the method).
+    pet.update = _timed(clock, "pet", pet.update)                                   # type: ignore[method-assign]
+    tracker._measures = _timed(clock, "measures_all", tracker._measures)            # type: ignore[method-assign]
     search = measures_module.candidate_pairs
     measures_module.candidate_pairs = _timed(clock, "pair_search", search)
     pairs = 0

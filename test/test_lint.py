@@ -18,8 +18,9 @@ def test_ruff_clean():
 
 
 def test_type_check_clean():
-    # mypy, pinned in requirements.txt, on the package (settings in setup.cfg).
+    # mypy, pinned in requirements.txt, on the package and the benchmarks (settings in setup.cfg).
     mypy = shutil.which("mypy", path=str(Path(sys.executable).parent)) or shutil.which("mypy")
     assert mypy, "mypy is pinned in requirements.txt"
-    res = subprocess.run([mypy, "drs_ros", "msg_adapters"], cwd=ROOT, capture_output=True, text=True, timeout=600)
+    res = subprocess.run([mypy, "drs_ros", "msg_adapters", "bench"], cwd=ROOT, capture_output=True, text=True,
+                         timeout=600)
     assert res.returncode == 0, res.stdout + res.stderr
