@@ -16,6 +16,7 @@ from typing import Any
 import numpy as np
 
 from drs_ros.model import RiskFrame, VehicleFrame
+from drs_ros.model.risk import leader_rows
 from msg_adapters.autoware import (
     DETECTED_OBJECTS,
     TRACKED_OBJECTS,
@@ -100,11 +101,8 @@ def settled(item: InputFrame, risk: RiskFrame) -> np.ndarray:
     estimating = item.estimating
     if not estimating.any():
         return np.ones(len(risk), dtype=bool)
-    ids = item.frame.id
-    order = np.argsort(ids, kind="stable")
-    has_leader = risk.leader_id >= 0
-    where = order[np.clip(np.searchsorted(ids, risk.leader_id.astype(ids.dtype), sorter=order), 0, len(ids) - 1)]
-    return ~estimating & ~(has_leader & estimating[where])
+    rows, has_leader = leader_rows(risk.leader_id, item.frame.id)
+    return ~estimating & ~(has_leader & estimating[rows])
 
 
 class ObjectPipeline:

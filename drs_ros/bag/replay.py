@@ -271,7 +271,9 @@ class _Stations:
     none; docs/v2x.md, Fusion)."""
 
     def __init__(self, feed: Any, duration_s: float) -> None:
-        self.feed, self.duration_s = feed, duration_s
+        from drs_ros.v2x.fusion import CamFusion
+
+        self.feed, self.duration_s, self.fusion = feed, duration_s, CamFusion()
         self._waiting: dict[int, np.ndarray] = {}
         self.rows: list[np.ndarray] = []
         self.by_id: dict[int, int] = {}            # joined id -> its station, as last joined
@@ -282,7 +284,7 @@ class _Stations:
         t = item.stamp_ns / NS_PER_S
         if not self._waiting and not self.rows:
             self.feed.check_overlap(t, t + self.duration_s)
-        fused = self.feed.fusion.fuse(t, item.frame, self.feed.cams_at(t))
+        fused = self.fusion.fuse(t, item.frame, self.feed.cams_at(t))
         self._waiting[item.stamp_ns] = fused.station_id
         return fused_input(item, fused)
 

@@ -19,7 +19,7 @@ import numpy as np
 
 from drs_ros.calibrate.errors import CalibrationError
 from drs_ros.calibrate.warning_validation import LEVELS, AlarmStats, Labels, Samples, alarm_stats, labels, roc_auc
-from drs_ros.model.danger import FEATURES, DangerModel, danger_now, features_of, ramps
+from drs_ros.model.danger import FEATURES, DangerModel, features_of, ramps
 
 KNOT_QUANTILES = (0.0, 0.5, 0.8, 0.9, 0.95, 0.99, 1.0)
 # On the slopes of ramps scaled to [0, 1], per unit of (mean) log-likelihood: the largest whose hard-braking AUC in
@@ -29,6 +29,7 @@ MAX_ROWS_PER_SET = 150_000  # rows drawn (seeded) from a larger set: the fit's m
 PROBABILITY_STEP = 0.01     # resolution of the level thresholds on the probability
 BOOTSTRAP = 200             # resamples of the vehicles
 CONFIDENCE = 0.95
+JUDGED_EVENT = "hard_braking"   # the one event no feature defines (issue 34)
 
 
 @dataclass(frozen=True)
@@ -45,15 +46,31 @@ def _knots(values: np.ndarray) -> np.ndarray | None:
     return knots if knots.size >= 2 else None
 
 
+def _features(samples: Samples) -> dict[str, np.ndarray]:
+    """The samples' feature columns.
+
+    Raises:
+        CalibrationError: Where they carry none.
+    """
+    if not samples.features:
+        raise CalibrationError(f"{samples.source}: the samples carry no features of the probability of danger")
+    return samples.features
+
+
 def _training_rows(sets: Sequence[Samples], event: str, horizon: float, seed: int
                    ) -> tuple[dict[str, np.ndarray], np.ndarray, np.ndarray]:
-    """The scored rows of every set (at most :data:`MAX_ROWS_PER_SET` each): features, labels, weights."""
+    """The scored rows of every set (at most :data:`MAX_ROWS_PER_SET` each): features, labels, weights.
+
+    Raises:
+        CalibrationError: Without sets, features, scored samples, or samples of both outcomes.
+    """
+    if not sets:
+        raise CalibrationError("no data for the probability of danger")
     rng = np.random.default_rng(seed)
     columns: dict[str, list[np.ndarray]] = {name: [] for name in FEATURES}
     positive, weight = [], []
     for samples in sets:
-        if not samples.features:
-            raise CalibrationError(f"{samples.source}: the samples carry no features of the probability of danger")
+        features = _features(samples)
         lab = labels(samples, event, horizon)
         rows = np.flatnonzero(lab.scored)
         if rows.size > MAX_ROWS_PER_SET:
@@ -61,10 +78,13 @@ def _training_rows(sets: Sequence[Samples], event: str, horizon: float, seed: in
         if rows.size == 0:
             raise CalibrationError(f"{samples.source}: no scored sample to fit on")
         for name in FEATURES:
-            columns[name].append(samples.features[name][rows])
+            columns[name].append(features[name][rows])
         positive.append(lab.positive[rows])
         weight.append(np.full(rows.size, 1.0 / (rows.size * len(sets))))
-    return ({k: np.concatenate(v) for k, v in columns.items()}, np.concatenate(positive), np.concatenate(weight))
+    y = np.concatenate(positive)
+    if not y.any() or y.all():
+        raise CalibrationError(f"the data need samples with and without '{event}' within {horizon:g} s")
+    return {k: np.concatenate(v) for k, v in columns.items()}, y, np.concatenate(weight)
 
 
 def _design(columns: dict[str, np.ndarray], features: Sequence[str]) -> tuple[_Design, list, list]:
@@ -114,11 +134,7 @@ def fit_danger(sets: Sequence[Samples], feature_set: str = "all", event: str = "
     Raises:
         CalibrationError: Without sets, scored samples or a varying feature.
     """
-    if not sets:
-        raise CalibrationError("no training set for the probability of danger")
     columns, positive, weight = _training_rows(sets, event, horizon, seed)
-    if not positive.any() or positive.all():
-        raise CalibrationError(f"the training sets need samples with and without '{event}' within {horizon:g} s")
     design, kept, knots = _design(columns, features_of(feature_set))
     theta = _log_likelihood_fit(design, positive, weight, ridge)
     slopes = theta[1:] / design.widths
@@ -138,11 +154,7 @@ def recalibrate(model: DangerModel, sets: Sequence[Samples], event: str = "dange
     """
     from scipy.optimize import minimize_scalar
 
-    if not sets:
-        raise CalibrationError("no data to recalibrate the probability of danger on")
     columns, positive, weight = _training_rows(sets, event, model.horizon_s, seed)
-    if not positive.any() or positive.all():
-        raise CalibrationError(f"the data need samples with and without '{event}' within {model.horizon_s:g} s")
     offset = model.logit(columns) - model.intercept
     y = positive.astype(np.float64)
 
@@ -156,10 +168,7 @@ def recalibrate(model: DangerModel, sets: Sequence[Samples], event: str = "dange
 
 def probability_of_samples(model: DangerModel, samples: Samples) -> np.ndarray:
     """The probability the node would publish for every sample: the model's, 1 where danger is under way."""
-    if not samples.features:
-        raise CalibrationError(f"{samples.source}: the samples carry no features of the probability of danger")
-    p = model.probability(samples.features)
-    return np.where(danger_now(samples.ttc, samples.drac, samples.accel), 1.0, p)
+    return model.published(_features(samples), samples.ttc, samples.drac, samples.accel)
 
 
 def probability_levels(samples: Sequence[Samples], model: DangerModel, targets: Sequence[float],
@@ -167,7 +176,10 @@ def probability_levels(samples: Sequence[Samples], model: DangerModel, targets: 
     """Level thresholds on the probability by the precision rule, on training sets pooled: per level the lowest
     probability (in :data:`PROBABILITY_STEP`s, above the level below) whose alarms reach the level's precision for
     ``event`` within the model's horizon (where none does, the most precise one, recorded as not met)."""
-    pooled = [(s, probability_of_samples(model, s), labels(s, event, model.horizon_s)) for s in samples]
+    # The sets pooled: the scored samples' probabilities and outcomes, one after another.
+    scored = [(probability_of_samples(model, s), labels(s, event, model.horizon_s)) for s in samples]
+    p = np.concatenate([q[lab.scored] for q, lab in scored])
+    positive = np.concatenate([lab.positive[lab.scored] for _, lab in scored])
     chosen: list[float] = []
     record = []
     grid = np.round(np.arange(PROBABILITY_STEP, 1.0, PROBABILITY_STEP), 6)
@@ -175,9 +187,9 @@ def probability_levels(samples: Sequence[Samples], model: DangerModel, targets: 
         floor = chosen[-1] if chosen else 0.0
         best: tuple[float, float] | None = None
         for thr in grid[grid > floor + 1e-9]:
-            tp = sum(int((p[lab.scored] >= thr)[lab.positive[lab.scored]].sum()) for _, p, lab in pooled)
-            alarms = sum(int((p[lab.scored] >= thr).sum()) for _, p, lab in pooled)
-            precision = tp / alarms if alarms else float("nan")
+            alarm = p >= thr
+            alarms = int(alarm.sum())
+            precision = int(positive[alarm].sum()) / alarms if alarms else float("nan")
             if precision == precision and (best is None or precision > best[0]):
                 best = (precision, float(thr))
             if precision >= target:
@@ -255,14 +267,11 @@ def matched_detection(samples: Samples, score: np.ndarray, detected: float, lab:
     """The alarms of ``score >= threshold`` at the highest threshold (of ``points`` quantiles of the scored samples)
     that detects at least the share ``detected`` of the events (the lowest one where none does)."""
     candidates = np.unique(np.quantile(score[lab.scored], np.linspace(0.5, 1.0, points)))[::-1]
-    stats = alarm_stats(samples, score, float(candidates[-1]), lab)
-    for thr in candidates:
+    for thr in candidates[:-1]:
         stats = alarm_stats(samples, score, float(thr), lab)
         if stats.detected_share >= detected - 1e-12:
-            break
-    return stats
-
-JUDGED_EVENT = "hard_braking"   # the one event no feature defines (issue 34)
+            return stats
+    return alarm_stats(samples, score, float(candidates[-1]), lab)
 
 
 def _bootstrap_aucs(samples: Samples, scores: Mapping[str, np.ndarray], lab: Labels, seed: int
@@ -290,17 +299,16 @@ def _caution_against_others(samples: Samples, p: np.ndarray, caution: float, lab
     return out
 
 
-def judge(samples: Samples, models: Mapping[str, DangerModel], horizon: float = 2.0, seed: int = 0
-          ) -> tuple[list[dict], list[dict]]:
-    """Each model's probability against TTC and DRAC on one held-out set, for hard braking within ``horizon``: its
-    AUC with its bootstrap interval, its margin over the better of TTC and DRAC (interval of the difference), the
-    DRS features' contribution (``danger`` minus ``danger_no_drs`` where both are given), its caution level's false
-    alarms per vehicle-hour against TTC's and the advice's at the same share of events detected; and for danger
-    within the horizon,
-    the Brier score and the largest decile miss of its reliability. Returns those rows and the reliability rows."""
+def judge(samples: Samples, probabilities: Mapping[str, np.ndarray], cautions: Mapping[str, float],
+          horizon: float = 2.0, seed: int = 0) -> tuple[list[dict], list[dict]]:
+    """Each probability (:func:`probability_of_samples`) against TTC and DRAC on one held-out set, for hard braking
+    within ``horizon``: its AUC with its bootstrap interval, its margin over the better of TTC and DRAC (interval of
+    the difference), the DRS features' contribution (``danger`` minus ``danger_no_drs`` where both are given), its
+    caution level's (at ``cautions[name]``) false alarms per vehicle-hour against TTC's and the advice's at the same
+    share of events detected; and, for danger within the horizon, the Brier score and the largest decile miss of
+    its reliability. Returns those rows and the reliability rows."""
     lab = labels(samples, JUDGED_EVENT, horizon)
     danger = labels(samples, "danger", horizon)
-    probabilities = {name: probability_of_samples(m, samples) for name, m in models.items()}
     kinematic = {name: samples.scores[name] for name in ("ttc", "drac")}
     every = {**kinematic, **probabilities}
     boot = _bootstrap_aucs(samples, every, lab, seed)
@@ -310,17 +318,20 @@ def judge(samples: Samples, models: Mapping[str, DangerModel], horizon: float = 
     for name, p in probabilities.items():
         rel = reliability(p[danger.scored], danger.positive[danger.scored])
         curve += [{"predictor": name, **r} for r in rel]
-        row = {"predictor": name, "auc": point[name], "auc_low": interval(boot[name])[0],
-               "auc_high": interval(boot[name])[1], "best_kinematic": best, "best_kinematic_auc": point[best],
-               "margin": point[name] - point[best], "margin_low": interval(boot[name] - boot[best])[0],
-               "margin_high": interval(boot[name] - boot[best])[1],
+        auc_low, auc_high = interval(boot[name])
+        margin_low, margin_high = interval(boot[name] - boot[best])
+        row = {"predictor": name, "auc": point[name], "auc_low": auc_low, "auc_high": auc_high,
+               "best_kinematic": best, "best_kinematic_auc": point[best], "margin": point[name] - point[best],
+               "margin_low": margin_low, "margin_high": margin_high,
                "brier": brier(p[danger.scored], danger.positive[danger.scored]),
                "reliability_max_miss": max(abs(r["predicted"] - r["observed"]) for r in rel)}
         # The DRS features' contribution: the all-feature model against the one without them (NaN elsewhere).
-        contribution = (boot[name] - boot["danger_no_drs"] if name == "danger" and "danger_no_drs" in probabilities
-                        else np.full(1, np.nan))
-        row.update(drs_contribution=(point[name] - point["danger_no_drs"]) if contribution.size > 1 else np.nan,
-                   drs_contribution_low=interval(contribution)[0], drs_contribution_high=interval(contribution)[1])
-        row.update(_caution_against_others(samples, p, models[name].thresholds[0], lab))
+        if name == "danger" and "danger_no_drs" in probabilities:
+            low, high = interval(boot[name] - boot["danger_no_drs"])
+            contribution = point[name] - point["danger_no_drs"]
+        else:
+            contribution = low = high = float("nan")
+        row.update(drs_contribution=contribution, drs_contribution_low=low, drs_contribution_high=high)
+        row.update(_caution_against_others(samples, p, cautions[name], lab))
         rows.append(row)
     return rows, curve

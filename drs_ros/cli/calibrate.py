@@ -311,15 +311,16 @@ def _warnings(args) -> int:
     idm = _parameter_file(args.idm, "idm", "--idm") if args.idm else None
     samples, units = _warning_samples(args, drs, idm)
     models = _danger_models(drs, args.compare)
+    probabilities = {name: danger.probability_of_samples(model, samples) for name, model in models.items()}
     # The probabilities are predictors like the others (their AUC for every event, their ROC curves).
-    samples = replace(samples, scores={**samples.scores, **{name: danger.probability_of_samples(model, samples)
-                                                            for name, model in models.items()}})
+    samples = replace(samples, scores={**samples.scores, **probabilities})
     thresholds = drs.guards.level_thresholds
     validation = warning_validation.validate_warnings(samples, thresholds)
     meta = {"drs_parameters": str(args.params), "idm_parameters": str(args.idm) if args.idm else None,
             "level_thresholds": list(thresholds), "split": args.split,
             "units": units, "dt_s": round(float(samples.dt), 6)}
-    judged = danger.judge(samples, models) if models else None
+    judged = (danger.judge(samples, probabilities, {name: m.thresholds[0] for name, m in models.items()})
+              if models else None)
     warning_validation.write_validation(validation, args.out, meta, overwrite=args.force, danger=judged)
     print(f"{PROG}: {len(samples)} samples ({samples.vehicle_hours:.2f} vehicle-hours, {units} "
           f"{'pairs' if args.pairs else 'frames'}) -> {args.out}")

@@ -30,25 +30,18 @@ def read_cam_log(path: str | Path, site: SiteFrame, rate_hz: float | None = 10.0
         DataError: On a missing file, a line that is not ``{"t": seconds, "uper": "hex"}``, times that cannot be
             reception times (before 2004, with CAMs refused for it), or no frames.
     """
-    path = require_file(path)
-    received = list(_cam_lines(path))
-    if not received:
-        raise DataError(f"{path}: no CAM lines")
+    feed = CamFeed(path, site, cam_timeout)
     dt = 1.0 / (rate_hz or 10.0)
-    receiver = CamReceiver(site, cam_timeout)
     times, frames = [], []
-    k = 0
-    grid = math.ceil(received[0][0] / dt - 1e-9)
-    while k < len(received):
+    grid = math.ceil(feed.span[0] / dt - 1e-9)
+    while not feed.exhausted:
         t = round(grid * dt, 9)
-        while k < len(received) and received[k][0] <= t + 1e-9:
-            receiver.receive(received[k][1], units.timestamp_its(received[k][0]))
-            k += 1
-        frame = receiver.frame(units.timestamp_its(t))
+        frame = feed.cams_at(t)
         if len(frame):
             times.append(t)
             frames.append(frame)
         grid += 1
+    path, received, receiver = feed.path, feed.received, feed.receiver
     _check_reception_times(path, received, receiver, cam_timeout)
     if not frames:
         raise DataError(f"{path}: none of its {len(received)} CAMs gave a vehicle ({dict(receiver.counts)})")
@@ -82,24 +75,27 @@ def _cam_lines(path: Path) -> Iterable[tuple[float, bytes]]:
 
 
 class CamFeed:
-    """A recorded CAM log fed to the live receiver as the frames' time goes on, and fused with each frame's sensor
-    tracks (:class:`drs_ros.v2x.fusion.CamFusion`): ``drs_bag replay --cam-log`` (docs/v2x.md, Fusion)."""
+    """A recorded CAM log fed to the live receiver as the frames' time goes on: the frames of
+    :func:`read_cam_log`, and those ``drs_bag replay --cam-log`` fuses with the bag's objects (docs/v2x.md,
+    Fusion)."""
 
     def __init__(self, path: str | Path, site: SiteFrame, cam_timeout: float = 1.0) -> None:
-        from drs_ros.v2x.fusion import CamFusion
-
         self.path = require_file(path)
-        self._received = list(_cam_lines(self.path))
-        if not self._received:
+        self.received = list(_cam_lines(self.path))
+        if not self.received:
             raise DataError(f"{self.path}: no CAM lines")
         self.receiver = CamReceiver(site, cam_timeout)
-        self.fusion = CamFusion()
         self._next = 0
 
     @property
     def span(self) -> tuple[float, float]:
         """The first and last reception time (s)."""
-        return self._received[0][0], self._received[-1][0]
+        return self.received[0][0], self.received[-1][0]
+
+    @property
+    def exhausted(self) -> bool:
+        """Whether every CAM of the log has been received."""
+        return self._next >= len(self.received)
 
     def check_overlap(self, first: float, last: float) -> None:
         """Raises: DataError where the log's reception times do not overlap the frames' stamps (s)."""
@@ -111,8 +107,8 @@ class CamFeed:
 
     def cams_at(self, t: float) -> VehicleFrame:
         """The receiver's frame at ``t`` (s), after every CAM received up to it."""
-        while self._next < len(self._received) and self._received[self._next][0] <= t + 1e-9:
-            stamp, datagram = self._received[self._next]
+        while self._next < len(self.received) and self.received[self._next][0] <= t + 1e-9:
+            stamp, datagram = self.received[self._next]
             self.receiver.receive(datagram, units.timestamp_its(stamp))
             self._next += 1
         return self.receiver.frame(units.timestamp_its(t))

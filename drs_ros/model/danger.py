@@ -15,14 +15,14 @@ probability 1: the danger is under way.
 from __future__ import annotations
 
 from collections.abc import Mapping, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, fields
 from typing import Any
 
 import numpy as np
 
 from drs_ros.model.errors import ParameterError
 from drs_ros.model.parameters import number, require
-from drs_ros.model.risk import RiskFrame
+from drs_ros.model.risk import RiskFrame, leader_rows
 
 # The events of the danger definition (drs_ros.calibrate.warning_validation uses the same).
 HARD_BRAKING = -3.0         # m/s^2
@@ -78,10 +78,8 @@ def _reciprocal(value: np.ndarray) -> np.ndarray:
 
 def leader_values(risk: RiskFrame, ids: np.ndarray, values: np.ndarray) -> np.ndarray:
     """A frame's per-vehicle ``values`` (``ids`` its ids) of each vehicle's leader in the assessment; 0 without."""
-    order = np.argsort(ids, kind="stable")
-    at = np.clip(np.searchsorted(ids[order], risk.leader_id), 0, max(ids.size - 1, 0))
-    found = (risk.leader_id >= 0) & (ids[order][at] == risk.leader_id) if ids.size else np.zeros(len(risk), bool)
-    return np.where(found, values[order][at], 0.0) if ids.size else np.zeros(len(risk))
+    rows, found = leader_rows(risk.leader_id, ids)
+    return np.where(found, values[rows], 0.0) if ids.size else np.zeros(len(risk))
 
 
 def feature_columns(risk: RiskFrame, v: np.ndarray, a: np.ndarray, a_leader: np.ndarray) -> dict[str, np.ndarray]:
@@ -149,11 +147,15 @@ class DangerModel:
         z = np.clip(self.logit(columns), -700.0, 700.0)
         return 1.0 / (1.0 + np.exp(-z))
 
+    def published(self, columns: Mapping[str, np.ndarray], ttc: np.ndarray, drac: np.ndarray,
+                  accel: np.ndarray) -> np.ndarray:
+        """The probability as published: the model's, 1 where the danger is under way (:func:`danger_now`)."""
+        return np.where(danger_now(ttc, drac, accel), 1.0, self.probability(columns))
+
     def of_frame(self, risk: RiskFrame, v: np.ndarray, a: np.ndarray, a_leader: np.ndarray) -> np.ndarray:
         """The probability of danger of every vehicle of an assessed frame (``v``, ``a``: the vehicles' speeds and
-        accelerations, ``a_leader`` their leaders', 0 without one): 1 where the danger is under way."""
-        p = self.probability(feature_columns(risk, v, a, a_leader))
-        return np.where(danger_now(risk.ttc, risk.drac, a), 1.0, p)
+        accelerations, ``a_leader`` their leaders', 0 without one), as published."""
+        return self.published(feature_columns(risk, v, a, a_leader), risk.ttc, risk.drac, a)
 
     def levels(self, probability: np.ndarray) -> np.ndarray:
         """Level 0-3 from the probability (caution, warning, critical at or above the thresholds)."""
@@ -195,20 +197,21 @@ def danger_from_mapping(values: Any, where: str = "danger") -> DangerModel | Non
     if values is None:
         return None
     require(isinstance(values, Mapping), where, "must be a mapping")
+    default: dict[str, Any] = {f.name: f.default for f in fields(DangerModel)}     # the one place of the defaults
     known = {"feature_set", "horizon_s", "levels_from", "thresholds", "intercept", "features"}
     for key in values:
         require(key in known, f"{where}.{key}", f"is not a key of {where} (expected: {', '.join(sorted(known))})")
     require("features" in values and isinstance(values["features"], Mapping), f"{where}.features",
             "must be a mapping of feature: {knots, slopes}")
     parts = {name: _feature_from_mapping(name, v, where) for name, v in values["features"].items()}
-    thresholds = _numbers(values.get("thresholds", [0.2, 0.4, 0.6]), f"{where}.thresholds")
+    thresholds = _numbers(values.get("thresholds", list(default["thresholds"])), f"{where}.thresholds")
     require(len(thresholds) == 3 and 0 < thresholds[0] < thresholds[1] < thresholds[2] <= 1, f"{where}.thresholds",
             "must be three increasing probabilities in (0, 1]")
-    levels_from = values.get("levels_from", "advice")
+    levels_from = values.get("levels_from", default["levels_from"])
     require(levels_from in LEVEL_SOURCES, f"{where}.levels_from", f"must be one of {', '.join(LEVEL_SOURCES)}")
-    feature_set = values.get("feature_set", "all")
+    feature_set = values.get("feature_set", default["feature_set"])
     require(feature_set in FEATURE_SETS, f"{where}.feature_set", f"must be one of {', '.join(FEATURE_SETS)}")
-    horizon = number(values.get("horizon_s", 2.0), f"{where}.horizon_s")
+    horizon = number(values.get("horizon_s", default["horizon_s"]), f"{where}.horizon_s")
     require(horizon > 0, f"{where}.horizon_s", "must be > 0")
     return DangerModel(tuple(parts), tuple(k for k, _ in parts.values()), tuple(s for _, s in parts.values()),
                        number(values.get("intercept", 0.0), f"{where}.intercept"), horizon,

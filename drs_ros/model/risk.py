@@ -70,6 +70,16 @@ RISK_SCHEMA: tuple[tuple[str, np.dtype], ...] = tuple(
     (f.name, f.metadata["wire"]) for f in fields(RiskFrame) if "wire" in f.metadata)
 
 
+def leader_rows(leader_id: np.ndarray, ids: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Each vehicle's leader as a row of its frame (``ids`` the frame's ids, in any order), and where it has one
+    that is in the frame (elsewhere the row is meaningless)."""
+    if not ids.size:
+        return np.zeros(leader_id.shape, np.intp), np.zeros(leader_id.shape, bool)
+    order = np.argsort(ids, kind="stable")
+    at = order[np.clip(np.searchsorted(ids, leader_id.astype(ids.dtype), sorter=order), 0, ids.size - 1)]
+    return at, (leader_id >= 0) & (ids[at] == leader_id)
+
+
 def risk_level(accel: np.ndarray, thresholds: tuple[float, float, float]) -> np.ndarray:
     """Level 0-3 from the advised acceleration (caution, warning, critical thresholds)."""
     caution, warning, critical = thresholds

@@ -43,7 +43,7 @@ from rclpy.clock import Clock, ClockType
 from rclpy.event_handler import SubscriptionEventCallbacks, UnsupportedEventTypeError
 from rclpy.lifecycle import LifecycleNode, LifecycleState, TransitionCallbackReturn
 from rclpy.node import Node
-from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
+from rclpy.qos import QoSProfile
 from sensor_msgs.msg import PointCloud2
 from visualization_msgs.msg import MarkerArray
 
@@ -61,6 +61,7 @@ from drs_ros.heap import keep_heap
 from drs_ros.ros.util import (
     declare_parameters,
     diagnostic_array,
+    qos,
     rcl_message,
     refuse_unknown_parameters,
     run_node,
@@ -88,11 +89,10 @@ LOG_THROTTLE_S = 5.0
 # Outputs are reliable; the input is best effort (it accepts every publisher), as the sensor-data QoS, but keeps
 # the last 50 (2.5 s at 20 Hz; the sensor-data profile keeps 5): a first frame or a busy machine that holds the
 # executor a few hundred milliseconds then costs no track update (each message updates the tracks).
-OUTPUT_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=10, reliability=ReliabilityPolicy.RELIABLE)
-INPUT_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=50, reliability=ReliabilityPolicy.BEST_EFFORT)
+OUTPUT_QOS = qos(reliable=True, depth=10)
+INPUT_QOS = qos(reliable=False, depth=50)
 # The lane map is published once and latched: a viewer that subscribes later (transient local) still gets it.
-MAP_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1, reliability=ReliabilityPolicy.RELIABLE,
-                     durability=DurabilityPolicy.TRANSIENT_LOCAL)
+MAP_QOS = qos(reliable=True, depth=1, transient=True)
 
 
 def refuse_replaced_and_unknown_parameters(given: dict[str, Any]) -> None:

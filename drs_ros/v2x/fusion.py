@@ -67,12 +67,10 @@ class CamFusion:
     def __init__(self, settings: FusionSettings | None = None) -> None:
         self.settings = settings or FusionSettings()
         self._memory = _Memory()
-        self.joined_last = 0
 
     def fuse(self, t: float, sensors: VehicleFrame, cams: VehicleFrame) -> Fused:
         """The fused frame at ``t`` (s) of the sensors' frame and the CAM frame at that time."""
         rows, cols = self._associate(sensors, cams)
-        self.joined_last = rows.size
         tracks, stations = sensors.id.astype(np.int64), cams.id.astype(np.int64)
         lone = np.setdiff1d(np.arange(len(cams)), cols)
         station_of = np.full(len(sensors), NO_SOURCE, np.int64)
