@@ -77,13 +77,38 @@ def tick_times(n: int, repeats: int, rng: np.random.Generator) -> list[float]:
     """Seconds of each of ``repeats`` ticks of an ``n``-vehicle scene (after one warm-up tick)."""
     pfile = load_parameters(ROOT / "config" / "drs_paper.yaml")
     frame, road = expressway_scene(n, rng)
-    assess(frame, pfile, road)
+    return _timed(lambda: assess(frame, pfile, road), repeats)
+
+
+def _timed(call, repeats: int) -> list[float]:
+    """Seconds of each of ``repeats`` calls (after one warm-up call)."""
+    call()
     times = []
     for _ in range(repeats):
         t0 = time.perf_counter()
-        assess(frame, pfile, road)
+        call()
         times.append(time.perf_counter() - t0)
     return times
+
+
+def pedestrian_times(n: int, repeats: int, rng: np.random.Generator) -> dict[str, float]:
+    """The median tick (ms) of the default parameter file on an ``n``-object scene, as vehicles and with half of the
+    objects pedestrians (walking at 1.4 m/s in random directions where the vehicles were), and their ratio."""
+    from drs_ros.model.frame import CLASS_PEDESTRIAN
+    from drs_ros.paths import DEFAULT_DRS_PARAMETERS
+
+    pfile = load_parameters(ROOT / DEFAULT_DRS_PARAMETERS)
+    frame, road = expressway_scene(n, rng)
+    half = rng.random(n) < 0.5
+    people = frame.with_values(cls=np.where(half, CLASS_PEDESTRIAN, frame.cls), v=np.where(half, 1.4, frame.v),
+                               yaw=np.where(half, rng.uniform(-np.pi, np.pi, n), frame.yaw),
+                               length=np.where(half, 0.5, frame.length), width=np.where(half, 0.5, frame.width))
+    out = {}
+    for name, scene in (("vehicles", frame), ("half_pedestrians", people)):
+        times = _timed(lambda scene=scene: assess(scene, pfile, road), repeats)
+        out[name] = round(1000.0 * statistics.median(times), 3)
+    out["ratio"] = round(out["half_pedestrians"] / out["vehicles"], 3)
+    return out
 
 
 def danger_times(repeats: int, rng: np.random.Generator) -> dict[str, float]:
@@ -182,6 +207,7 @@ def main() -> None:
     result["tick_ms_default_heap"] = json.loads(child.stdout)["median"]
     result["danger_ms"] = danger_times(repeats, rng)
     result["keep_nearest_ms"] = keep_nearest_times(repeats, rng)
+    result["pedestrians_5000_ms"] = pedestrian_times(5000, max(3, repeats // 5), rng)
     shape = (4, 15, 60) if args.smoke else (40, 150, 600)
     result["sim_steps_per_s"] = round(sim_steps_per_s(*shape, rng))
     result["cpu"] = os.cpu_count()

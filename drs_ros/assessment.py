@@ -30,6 +30,7 @@ from drs_ros.maps.relations import road_relations
 from drs_ros.model import ParameterFile, Road, assess, load_parameters, load_road
 from drs_ros.model.danger import LEVEL_SOURCES, DangerModel
 from drs_ros.model.field_map import field_grid
+from drs_ros.model.vulnerable import implausible_pedestrians
 from drs_ros.node_parameters import UNSET, ParameterTable, number, text
 from drs_ros.paths import default_parameters_for, shipped
 from msg_adapters import lane_map_to_markers, risk_to_cloud, risk_to_markers
@@ -432,6 +433,11 @@ class RiskAssessment:
         self.last_withheld = int((~keep).sum())
         self.counters["vehicles_withheld_estimating"] += self.last_withheld
         self.counters["frames_with_capped_sources"] += int(self.last_capped > 0)
+        fast = implausible_pedestrians(item.frame, s.config.guards)
+        if fast and not self.counters["pedestrian_frames_at_vehicle_speed"]:
+            self.log.warn(f"{fast} objects classed as pedestrians move faster than "
+                          f"{s.config.guards.pedestrian_max_speed:g} m/s: modelled by their motion, as vehicles")
+        self.counters["pedestrian_frames_at_vehicle_speed"] += fast
         published, frame = (risk, item.frame) if keep.all() else (risk.take(keep), item.frame.take(keep))
         if on_map is not None and not keep.all():
             on_map = on_map.take(keep)
@@ -566,6 +572,7 @@ class RiskAssessment:
                                             "stale_frames_dropped", "vehicles_withheld_estimating",
                                             "frames_with_capped_sources", "internal_errors",
                                             "field_maps_published", "conflict_frames_skipped",
+                                            "pedestrian_frames_at_vehicle_speed",
                                             *(f"outputs_shed_{name}" for name in OPTIONAL_OUTPUTS))},
             "conflicts_open": str(len(self.conflicts.open_events)) if self.conflicts else "off",
             "conflicts_closed": str(self.conflicts.closed_count) if self.conflicts else "off",

@@ -16,7 +16,7 @@ What is read from each object (all in the message header's frame, ENU):
 - size: ``shape``: BOUNDING_BOX dimensions x/y = length/width; CYLINDER dimensions x = diameter; POLYGON the
   footprint's extent along and across the heading.
 - class: the most probable ``classification`` label (CAR -> car; TRUCK, BUS, TRAILER -> truck; MOTORCYCLE ->
-  motorcycle; anything else -> unknown).
+  motorcycle; BICYCLE -> bicycle; PEDESTRIAN -> pedestrian; anything else -> unknown).
 - ``existence_probability``: objects below the pipeline's ``min_existence_probability`` are dropped, counted.
 - identity: TrackedObject ``object_id`` (UUID) -> a uint32 per session (:class:`UuidTrackIds`);
   DetectedObjects: nearest-neighbour association (:class:`DetectionAssociation`).
@@ -35,7 +35,14 @@ from typing import Any
 import numpy as np
 
 from drs_ros.model import VehicleFrame
-from drs_ros.model.frame import CLASS_CAR, CLASS_MOTORCYCLE, CLASS_TRUCK, CLASS_UNKNOWN
+from drs_ros.model.frame import (
+    CLASS_BICYCLE,
+    CLASS_CAR,
+    CLASS_MOTORCYCLE,
+    CLASS_PEDESTRIAN,
+    CLASS_TRUCK,
+    CLASS_UNKNOWN,
+)
 from msg_adapters.objects import (
     OBJECT_DTYPE,
     REASON_TOO_MANY,
@@ -52,10 +59,11 @@ DETECTED_OBJECTS = "autoware_perception_msgs/msg/DetectedObjects"
 PKG = "autoware_perception_msgs/msg/"
 
 # ObjectClassification labels -> model classes, and back (for writing).
-UNKNOWN, CAR, TRUCK, BUS, TRAILER, MOTORCYCLE = 0, 1, 2, 3, 4, 5
+UNKNOWN, CAR, TRUCK, BUS, TRAILER, MOTORCYCLE, BICYCLE, PEDESTRIAN = 0, 1, 2, 3, 4, 5, 6, 7
 TO_MODEL_CLASS = {CAR: CLASS_CAR, TRUCK: CLASS_TRUCK, BUS: CLASS_TRUCK, TRAILER: CLASS_TRUCK,
-                  MOTORCYCLE: CLASS_MOTORCYCLE}
-FROM_MODEL_CLASS = {CLASS_UNKNOWN: UNKNOWN, CLASS_CAR: CAR, CLASS_TRUCK: TRUCK, CLASS_MOTORCYCLE: MOTORCYCLE}
+                  MOTORCYCLE: CLASS_MOTORCYCLE, BICYCLE: CLASS_BICYCLE, PEDESTRIAN: CLASS_PEDESTRIAN}
+FROM_MODEL_CLASS = {CLASS_UNKNOWN: UNKNOWN, CLASS_CAR: CAR, CLASS_TRUCK: TRUCK, CLASS_MOTORCYCLE: MOTORCYCLE,
+                    CLASS_BICYCLE: BICYCLE, CLASS_PEDESTRIAN: PEDESTRIAN}
 # Shape.type and the kinematics' orientation_availability.
 BOUNDING_BOX, CYLINDER, POLYGON = 0, 1, 2
 ORIENTATION_UNAVAILABLE, ORIENTATION_SIGN_UNKNOWN, ORIENTATION_AVAILABLE = 0, 1, 2

@@ -2,14 +2,16 @@
 
 The fields are those of :class:`drs_ros.conflicts.Conflict`, one for one (``msg_adapters/interfaces/drs_msgs``);
 the type and the end reason travel as the message's constants, in the order of
-:data:`drs_ros.conflicts.KINDS` and ``("", *END_REASONS)`` (an open event has no end reason yet).
+:data:`drs_ros.conflicts.TYPES` and ``("", *END_REASONS)`` (an open event has no end reason yet), the classes as
+the model's class codes (:data:`drs_ros.model.frame.CLASS_NAMES`).
 """
 
 from __future__ import annotations
 
 from typing import Any
 
-from drs_ros.conflicts import END_REASONS, KINDS, Conflict, TickConflicts
+from drs_ros.conflicts import END_REASONS, TYPES, Conflict, TickConflicts
+from drs_ros.model.frame import CLASS_NAMES, class_name
 from msg_adapters.types import MessageTypes
 
 CONFLICT = "drs_msgs/msg/Conflict"
@@ -26,7 +28,8 @@ def _point(types: MessageTypes, x: float, y: float) -> Any:
 def conflict_to_message(ev: Conflict, types: MessageTypes) -> Any:
     """One event as a drs_msgs/Conflict."""
     return types.cls(CONFLICT)(
-        ego_id=int(ev.ego_id), foe_id=int(ev.foe_id), type=KINDS.index(ev.type),
+        ego_id=int(ev.ego_id), foe_id=int(ev.foe_id), type=TYPES.index(ev.type),
+        ego_class=CLASS_NAMES.index(ev.ego_class or "unknown"), foe_class=CLASS_NAMES.index(ev.foe_class or "unknown"),
         max_level=int(ev.max_level), end_reason=REASONS.index(ev.end_reason),
         ego_position=_point(types, ev.ego_x, ev.ego_y), foe_position=_point(types, ev.foe_x, ev.foe_y),
         **{name: float(getattr(ev, name)) for name in _FLOATS})
@@ -45,7 +48,8 @@ def message_to_conflict(msg: Any) -> Conflict:
     ev = Conflict(int(msg.ego_id), int(msg.foe_id), float(msg.t_begin))
     for name in _FLOATS:
         setattr(ev, name, float(getattr(msg, name)))
-    ev.type = KINDS[int(msg.type)]
+    ev.type = TYPES[int(msg.type)]
+    ev.ego_class, ev.foe_class = class_name(int(msg.ego_class)), class_name(int(msg.foe_class))
     ev.max_level, ev.end_reason = int(msg.max_level), REASONS[int(msg.end_reason)]
     ev.ego_x, ev.ego_y = float(msg.ego_position.x), float(msg.ego_position.y)
     ev.foe_x, ev.foe_y = float(msg.foe_position.x), float(msg.foe_position.y)

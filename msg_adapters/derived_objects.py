@@ -22,7 +22,14 @@ from typing import Any
 import numpy as np
 
 from drs_ros.model import VehicleFrame
-from drs_ros.model.frame import CLASS_CAR, CLASS_MOTORCYCLE, CLASS_TRUCK, CLASS_UNKNOWN
+from drs_ros.model.frame import (
+    CLASS_BICYCLE,
+    CLASS_CAR,
+    CLASS_MOTORCYCLE,
+    CLASS_PEDESTRIAN,
+    CLASS_TRUCK,
+    CLASS_UNKNOWN,
+)
 from msg_adapters.objects import (
     OBJECT_DTYPE,
     REASON_TOO_MANY,
@@ -36,9 +43,13 @@ from msg_adapters.types import BOX_HEIGHT_M, MessageTypes
 OBJECT_ARRAY = "derived_object_msgs/msg/ObjectArray"
 OBJECT = "derived_object_msgs/msg/Object"
 OBJECT_DETECTED, OBJECT_TRACKED = 0, 1
-CLASSIFICATION_UNKNOWN, CLASSIFICATION_CAR, CLASSIFICATION_TRUCK, CLASSIFICATION_MOTORCYCLE = 0, 6, 7, 8
+# Object.classification: UNKNOWN 0, UNKNOWN_SMALL 1, UNKNOWN_MEDIUM 2, UNKNOWN_BIG 3, PEDESTRIAN 4, BIKE 5, CAR 6,
+# TRUCK 7, MOTORCYCLE 8, OTHER_VEHICLE 9, BARRIER 10, SIGN 11 (the unknown kinds, barriers and signs are unknown).
+CLASSIFICATION_UNKNOWN, CLASSIFICATION_PEDESTRIAN, CLASSIFICATION_BIKE = 0, 4, 5
+CLASSIFICATION_CAR, CLASSIFICATION_TRUCK, CLASSIFICATION_MOTORCYCLE = 6, 7, 8
 TO_MODEL_CLASS = {CLASSIFICATION_CAR: CLASS_CAR, CLASSIFICATION_TRUCK: CLASS_TRUCK,
-                  CLASSIFICATION_MOTORCYCLE: CLASS_MOTORCYCLE}
+                  CLASSIFICATION_MOTORCYCLE: CLASS_MOTORCYCLE, CLASSIFICATION_PEDESTRIAN: CLASS_PEDESTRIAN,
+                  CLASSIFICATION_BIKE: CLASS_BICYCLE}
 FROM_MODEL_CLASS = {v: k for k, v in TO_MODEL_CLASS.items()}
 # shape_msgs/SolidPrimitive types; the index of the radius in ``dimensions`` for the round ones.
 BOX, SPHERE, CYLINDER, CONE = 1, 2, 3, 4

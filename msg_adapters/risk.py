@@ -8,6 +8,7 @@ from typing import Any
 import numpy as np
 
 from drs_ros.model import RiskFrame, VehicleFrame
+from drs_ros.model.frame import class_name
 from drs_ros.model.risk import RISK_SCHEMA
 from msg_adapters.pointcloud import array_to_cloud, packed_dtype
 from msg_adapters.types import BOX_HEIGHT_M, MessageTypes
@@ -33,7 +34,7 @@ def risk_to_array(risk: RiskFrame, lanes: np.ndarray | None = None) -> np.ndarra
             lid = risk.leader_id
             out[name] = np.where((lid >= 0) & (lid < 2**31), lid, -1)
         else:
-            out[name] = getattr(risk, name)
+            out[name] = risk.column(name)
     return out
 
 
@@ -62,8 +63,16 @@ def risk_to_markers(risk: RiskFrame, frame: VehicleFrame, stamp_ns: int, frame_i
         markers.append(types.marker(
             header=header, ns="drs/labels", id=int(risk.id[k]) % 2**31, type=TEXT_VIEW_FACING, action=ADD,
             x=frame.x[k], y=frame.y[k], z=2.5, yaw=0.0, scale=(0, 0, 1.2), rgba=(1, 1, 1, 1),
-            text=f"{int(risk.id[k])}: {float(risk.accel[k]):+.1f} m/s2", lifetime_ns=lifetime_ns))
+            text=_label(risk, k), lifetime_ns=lifetime_ns))
     return types.cls("visualization_msgs/msg/MarkerArray")(markers=markers)
+
+
+def _label(risk: RiskFrame, k: int) -> str:
+    """A road user's marker text: its id and advice, or its class where it gets none (a pedestrian)."""
+    accel = float(risk.accel[k])
+    if np.isnan(accel):
+        return f"{int(risk.id[k])}: {class_name(int(risk.cls[k]))}"
+    return f"{int(risk.id[k])}: {accel:+.1f} m/s2"
 
 
 def frame_to_markers(frame: VehicleFrame, stamp_ns: int, frame_id: str, types: MessageTypes) -> Any:

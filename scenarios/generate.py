@@ -49,7 +49,9 @@ sys.path.insert(0, str(ROOT))
 
 STEP_S = 0.1
 LANE_WIDTH = 3.75
-CLASS_CAR, CLASS_TRUCK = 1, 2      # drs_ros.model.frame.CLASS_* (not imported: the child stays numpy-only)
+# drs_ros.model.frame.CLASS_* (not imported: the child stays numpy-only)
+CLASS_CAR, CLASS_TRUCK, CLASS_PEDESTRIAN, CLASS_BICYCLE = 1, 2, 4, 5
+PERSON_SIZE = (0.5, 0.5)            # the footprint of drs_ros.model.frame.CLASS_SIZE (SUMO's persons are 0.2 x 0.5)
 RAW = "raw.npz"
 
 
@@ -101,6 +103,9 @@ class Scene:
     junction_minor_gap_s: float = 1.0           # jmTimegapMinor of every vehicle
     impatience: float = 0.0
     extra_options: tuple[str, ...] = ()
+    walks: tuple[Flow, ...] = ()                # pedestrians: Poisson arrivals walking these edges' sidewalks
+    cyclist_share: float = 0.0                  # of each vehicle flow, bicycles
+    network_options: tuple[str, ...] = ()       # more netconvert options (sidewalks, crossings)
 
     @property
     def end_s(self) -> float:
@@ -227,6 +232,19 @@ _scene(Scene(
     junction_minor_gap_s=0.6))
 
 
+_PEDESTRIAN_JUNCTION = _junction(1, 13.89, (220.0, 160.0), (60.0, 50.0))
+_scene(Scene(
+    name="intersection_pedestrians", family="intersection_pedestrians",
+    description="Four-arm priority junction, one lane per direction, 50 km/h, sidewalks and a zebra crossing on "
+                "every arm; IDM cars, 8 % bicycles on the road, crossing and turning traffic; 400 pedestrians/h "
+                "walking across the junction (held out of every fit)",
+    **_PEDESTRIAN_JUNCTION, car_model="IDM", truck_model="IDM", lane_change_model="LC2013", warmup_s=60.0,
+    record_s=360.0, seed=2209, junction_minor_gap_s=0.6, impatience=0.5, cyclist_share=0.08,
+    walks=tuple(Flow((a, b), 50.0) for a, b in (("WC", "CE"), ("CE", "WC"), ("NC", "CS"), ("CS", "NC"),
+                                                 ("WC", "CN"), ("EC", "CS"), ("NC", "CE"), ("SC", "CW"))),
+    network_options=("--sidewalks.guess", "true", "--crossings.guess", "true", "--walkingareas", "true")))
+
+
 # ---------------------------------------------------------------------------------------------------------
 # Network and demand
 # ---------------------------------------------------------------------------------------------------------
@@ -252,14 +270,18 @@ def build_network(scene: Scene, folder: Path) -> Path:
     subprocess.run([sumo_binary("netconvert"), "-n", str(folder / "n.nod.xml"), "-e", str(folder / "e.edg.xml"),
                     "-x", str(folder / "c.con.xml"), "-o", str(net), "--offset.disable-normalization", "true",
                     "--no-turnarounds", "true", "--junctions.corner-detail", "5", "--output.street-names", "false",
-                    "--no-warnings", "true"], check=True, capture_output=True)
+                    "--no-warnings", "true", *scene.network_options], check=True, capture_output=True)
     return net
 
 
-def _vtype(vid: str, truck: bool, scene: Scene, rng: np.random.Generator) -> str:
+def _vtype(vid: str, truck: bool, scene: Scene, rng: np.random.Generator, bicycle: bool = False) -> str:
     """One vehicle's own vType: sizes and model parameters drawn around typical values."""
     u = rng.uniform
-    if truck:
+    if bicycle:
+        attrs = {"vClass": "bicycle", "length": 1.8, "width": 0.65, "accel": u(0.8, 1.2), "decel": u(2.5, 3.5),
+                 "tau": 1.0, "minGap": 0.5, "maxSpeed": u(4.5, 6.5), "speedFactor": 1.0,
+                 "carFollowModel": scene.car_model}
+    elif truck:
         attrs = {"vClass": "truck", "length": u(12.0, 16.0), "width": 2.5, "accel": u(0.5, 0.9),
                  "decel": u(3.0, 4.0), "tau": u(1.3, 1.9), "minGap": u(2.0, 3.0), "maxSpeed": 25.0,
                  "speedFactor": 1.0, "carFollowModel": scene.truck_model}
@@ -299,20 +321,38 @@ def build_routes(scene: Scene, folder: Path) -> Path:
             if t >= scene.end_s:
                 break
             truck = bool(rng.random() < flow.truck_share)
-            vid = f"{'truck' if truck else 'car'}_{k}_{n}"
+            bicycle = bool(scene.cyclist_share and rng.random() < scene.cyclist_share)
+            vid = f"{'truck' if truck else 'bike' if bicycle else 'car'}_{k}_{n}"
             n += 1
             lane: int | str = (int(rng.choice(len(flow.depart_lanes), p=flow.depart_lanes)) if flow.depart_lanes
                                else "best")
             if truck and flow.depart_lanes:
                 lane = 0
-            types.append(_vtype(vid, truck, scene, rng))
+            types.append(_vtype(vid, truck, scene, rng, bicycle))
             vehicles.append((round(t, 1), vid, f"r{k}", lane))
-    vehicles.sort()
-    body = "".join(f'<vehicle id="{vid}" type="t_{vid}" route="{r}" depart="{t:.1f}" departLane="{lane}" '
-                   'departSpeed="desired" departPos="base"/>' for t, vid, r, lane in vehicles)
+    # SUMO reads the demand in order of departure: vehicles and persons in one sequence.
+    elements = [(t, f'<vehicle id="{vid}" type="t_{vid}" route="{r}" depart="{t:.1f}" departLane="{lane}" '
+                    'departSpeed="desired" departPos="base"/>') for t, vid, r, lane in sorted(vehicles)]
+    body = "".join(text for _, text in sorted(elements + _persons(scene, rng), key=lambda e: e[0]))
     path = folder / "routes.rou.xml"
     path.write_text("<routes>\n" + "\n".join(types) + "\n" + "\n".join(routes) + "\n" + body + "\n</routes>\n")
     return path
+
+
+def _persons(scene: Scene, rng: np.random.Generator) -> list[tuple[float, str]]:
+    """The scene's pedestrians (departure, element), Poisson departures per walk, each with its own speed."""
+    people: list[tuple[float, str]] = []
+    for k, walk in enumerate(scene.walks):
+        t, n = 0.0, 0
+        while True:
+            t += rng.exponential(3600.0 / walk.rate)
+            if t >= scene.end_s:
+                break
+            speed = float(np.clip(rng.normal(1.3, 0.2), 0.8, 1.9))
+            people.append((round(t, 1), f'<person id="ped_{k}_{n}" depart="{t:.1f}" speed="{speed:.3f}">'
+                                        f'<walk edges="{" ".join(walk.route)}"/></person>'))
+            n += 1
+    return people
 
 
 # ---------------------------------------------------------------------------------------------------------
@@ -408,15 +448,34 @@ def simulate(scene: Scene, folder: Path) -> None:
                 continue
             lane = -1 if scene.lane_offsets is None else last_lane.get(vid, -1)    # in a junction: the lane it left
             number = sumo_ids.setdefault(vid, len(sumo_ids) + 1)
-            cls = CLASS_TRUCK if veh.getVehicleClass(vid) == "truck" else CLASS_CAR
+            kind = veh.getVehicleClass(vid)
+            cls = CLASS_TRUCK if kind == "truck" else CLASS_BICYCLE if kind == "bicycle" else CLASS_CAR
             rows.append((now - scene.warmup_s, number, cx, cy, np.pi / 2 - angle, veh.getSpeed(vid),
                          veh.getAcceleration(vid), length, veh.getWidth(vid), lane, cls))
+        rows.extend(_person_rows(traci, scene, now, sumo_ids))
     collisions = traci.simulation.getCollidingVehiclesNumber()
     traci.close()
     table = np.array(rows, dtype=np.float64).reshape(-1, 11)
     names = np.array(sorted(sumo_ids, key=sumo_ids.__getitem__))
     np.savez(folder / RAW, table=table, sumo_ids=names, slowdowns=json.dumps(driver.log),
              collisions_last_step=collisions)
+
+
+def _person_rows(traci, scene: Scene, now: float, sumo_ids: dict[str, int]) -> list[tuple]:
+    """The pedestrians inside the recorded area at ``now`` (their position is their centre; acceleration from
+    SUMO's speed of the last step)."""
+    person = traci.person
+    x0, y0, x1, y1 = scene.box
+    rows = []
+    for pid in person.getIDList():
+        x, y = person.getPosition(pid)
+        if not (x0 <= x <= x1 and y0 <= y <= y1):
+            continue
+        number = sumo_ids.setdefault(pid, len(sumo_ids) + 1)
+        angle = np.radians(person.getAngle(pid))
+        rows.append((now - scene.warmup_s, number, x, y, np.pi / 2 - angle, person.getSpeed(pid), 0.0,
+                     *PERSON_SIZE, -1, CLASS_PEDESTRIAN))
+    return rows
 
 
 # ---------------------------------------------------------------------------------------------------------
@@ -505,7 +564,7 @@ def _write_vehicles(routes: Path, sumo_ids: np.ndarray, path: Path) -> None:
             "speedFactor", "sigma")
     lines = ["id,sumo_id," + ",".join(keys)]
     for number, sid in enumerate(sumo_ids, start=1):
-        attrs = types[str(sid)]
+        attrs = types.get(str(sid), {"vClass": "pedestrian"})
         lines.append(f"{number},{sid}," + ",".join(attrs.get(k, "") for k in keys))
     path.write_text("\n".join(lines) + "\n")
 

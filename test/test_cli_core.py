@@ -37,7 +37,7 @@ def test_assess_small_scene_matches_library(tmp_path):
     table = pd.read_csv(out)
     assert list(table.columns) == ["t", "t_source", "id", "x", "y", "v", "field", "field_vehicle",
                                    "field_restriction", "field_speed", "accel", "accel_lat", "leader_id", "gap",
-                                   "ttc", "thw", "drac", "level", "danger_probability"]
+                                   "ttc", "thw", "drac", "level", "danger_probability", "class"]
     assert len(table) == 8
     recording = read_scene(FIXTURES / "scene_small.csv")
     # Every row joins back to the scene: its time, id, position and speed are the input's.

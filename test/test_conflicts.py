@@ -248,7 +248,7 @@ def test_replay_writes_the_log_the_ssam_table_the_figure_and_the_counts(tmp_path
     assert (ssam["ConflictType"] == "rear end").all() and (ssam["trjFile"] == "bag").all()
     counts = yaml.safe_load((out / "summary.yaml").read_text())["conflicts"]
     assert counts == {"events": len(conflicts), "rear_end": len(conflicts), "lane_change": 0, "crossing": 0,
-                      "dropped": 0}
+                      "pedestrian": 0, "cyclist": 0, "dropped": 0}
     assert (out / "conflicts.png").stat().st_size > 20_000
     assert f"conflicts: {{'events': {len(conflicts)}" in capsys.readouterr().out
     # Tighter thresholds: fewer events; without conflicts, no log, and the tables that need one refused.

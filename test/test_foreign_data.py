@@ -215,9 +215,9 @@ def test_a_folder_given_for_a_file_says_so(tmp_path, capsys):
 
 
 @pytest.mark.parametrize(("fmt", "source", "hint"), [
-    ("ngsim", FIXTURES / "interaction_tracks.csv", "the header looks like INTERACTION/levelX track files: "
-                                                   "try --format csv --mapping interaction"),
-    ("csv", FIXTURES / "interaction_tracks.csv", "try --format csv --mapping interaction"),
+    ("ngsim", FIXTURES / "interaction_tracks.csv", "the header looks like INTERACTION track files: "
+                                                   "try --format interaction"),
+    ("csv", FIXTURES / "interaction_tracks.csv", "try --format interaction"),
     ("csv", FIXTURES / "ngsim_small.csv", "the header looks like NGSIM trajectories: try --format ngsim"),
     ("ngsim", FIXTURES / "highd_two_directions" / "01_tracks.csv", "looks like highD/levelX tracks: try --format "
                                                                    "highd"),

@@ -17,6 +17,7 @@ from drs_ros.data.errors import DataError
 from drs_ros.data.levelx import read_levelx
 from drs_ros.maps import UtmOrigin, load_map, origin_of_utm
 from drs_ros.maps.geometry import point_at
+from drs_ros.model.frame import CLASS_CAR, CLASS_PEDESTRIAN
 from test.helpers import FIXTURES
 
 EXAMPLE = FIXTURES / "maps" / "lanelet2_example" / "mapping_example.osm"
@@ -78,9 +79,10 @@ def test_a_levelx_recording_reads_in_its_frame_with_sizes_for_its_pedestrians(re
     assert len(rec) == 30 and np.isclose(rec.times[1] - rec.times[0], 0.1)
     first = rec.frames[0]
     pedestrian = first.id == 3
-    assert first.length[pedestrian][0] == 0.5 and first.width[pedestrian][0] == 0.5 and first.cls[pedestrian][0] == 0
+    assert first.length[pedestrian][0] == 0.5 and first.width[pedestrian][0] == 0.5
+    assert first.cls[pedestrian][0] == CLASS_PEDESTRIAN and set(first.cls[~pedestrian]) == {CLASS_CAR}
     np.testing.assert_allclose(first.v[~pedestrian], 8.0)
-    assert any("1 tracks of pedestrians" in note for note in rec.notes)
+    assert not rec.notes        # every class name known
 
 
 def test_convert_places_the_map_in_the_tracks_frame_from_the_utm_origin(recording, tmp_path, capsys):

@@ -18,7 +18,7 @@ from drs_ros.data.scene import RISK_COLUMNS
 from drs_ros.precision import DECIMALS, KINDS, SIGNIFICANT_DIGITS, rounded, significant, tidy_value
 from test.helpers import ROOT, default_drs_parameters
 
-TEXT_COLUMNS = {"type", "end_reason", "trjFile", "ConflictType", "lane"}
+TEXT_COLUMNS = {"type", "end_reason", "trjFile", "ConflictType", "lane", "class", "ego_class", "foe_class"}
 
 
 def test_every_column_of_the_person_read_tables_has_a_kind():
@@ -65,7 +65,8 @@ def test_a_replays_csv_is_its_parquet_at_the_written_precision(replay):
     text = pd.read_csv(replay / "risk.csv", dtype=str, keep_default_na=False)
     csv, full = pd.read_csv(replay / "risk.csv"), pd.read_parquet(replay / "risk.parquet")
     assert list(csv.columns) == list(full.columns) and len(csv) == len(full) > 50_000
-    for column in csv.columns:
+    assert csv["class"].equals(full["class"]) and set(csv["class"]) <= {"car", "truck", "motorcycle", "unknown"}
+    for column in csv.columns.drop("class"):
         kind = KINDS[column]
         if kind == "field":
             np.testing.assert_allclose(csv[column], full[column], rtol=0.5 * 10.0 ** (1 - SIGNIFICANT_DIGITS),

@@ -13,7 +13,7 @@ from drs_ros.data.generic import ColumnMapping, read_generic, read_generic_track
 from drs_ros.data.ngsim import read_ngsim, read_ngsim_pairs, read_ngsim_tracks
 from drs_ros.data.openacc import ASSUMED_LENGTH, read_openacc
 from drs_ros.data.readers import load_pairs, load_recording
-from drs_ros.model.frame import CLASS_CAR, CLASS_TRUCK
+from drs_ros.model.frame import CLASS_BICYCLE, CLASS_CAR, CLASS_TRUCK
 from test.helpers import FIXTURES, ROOT, SHARED_DATA
 
 FT = 0.3048
@@ -215,7 +215,7 @@ def test_interaction_mapping_reads_the_levelx_layout():
     np.testing.assert_allclose(frame.v, [8.0, 6.0, 4.0], atol=1e-9)
     np.testing.assert_allclose(frame.yaw, [0.0, 0.0, math.pi / 2], atol=1e-6)
     np.testing.assert_allclose(np.concatenate([f.a for f in rec.frames]), 0.0, atol=1e-6)   # constant speeds
-    assert list(frame.cls) == [CLASS_CAR, CLASS_CAR, 0]        # a bicycle is no class of ours: unknown
+    assert list(frame.cls) == [CLASS_CAR, CLASS_CAR, CLASS_BICYCLE]
 
 
 def test_positions_only_are_estimated_with_the_nodes_estimator(tmp_path):

@@ -39,7 +39,7 @@ from drs_ros.bag.layout import (
     RISK_MARKERS_TOPIC,
     RISK_TOPIC,
 )
-from drs_ros.conflicts import KINDS, Conflict, ConflictSettings, ConflictTracker, conflict_table, ssam_table
+from drs_ros.conflicts import TYPES, Conflict, ConflictSettings, ConflictTracker, conflict_table, ssam_table
 from drs_ros.data import Recording, risk_table, write_table
 from drs_ros.extras import require
 from drs_ros.maps import LaneMap
@@ -432,7 +432,7 @@ class _Output:
             write_table(tidy_table(ssam_table(conflicts, Path(summary.bag).name)), path / SSAM_NAME)
         summary.min_conflict_ttc_s = float(np.min(conflicts["min_ttc"], initial=np.inf))
         kinds = Counter(str(k) for k in conflicts["type"])
-        summary.conflicts = {"events": len(self.events), **{k: kinds.get(k, 0) for k in KINDS},
+        summary.conflicts = {"events": len(self.events), **{k: kinds.get(k, 0) for k in TYPES},
                              "dropped": self.tracker.dropped}
         if self.lanes is not None:
             from drs_ros.conflicts.figures import conflict_figure

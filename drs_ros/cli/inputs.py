@@ -30,6 +30,11 @@ FORMAT_HELP = f"""input formats:
            --column field=header; speed/acceleration may be absent (then from
            vx/vy, or estimated from positions); time in s, ms, us or frames
            (--time-unit, --dt); class numbers or names
+  interaction
+           an INTERACTION recording: INPUT is vehicle_tracks_NNN.csv, with its
+           people from pedestrian_tracks_NNN.csv (found beside it, or given
+           second): pedestrians and cyclists told apart by speed, headings
+           from their velocity, sizes by class
   openacc  OpenACC platoon (Time, Speed1..N, IVS1..N-1), {CAR_LENGTH_M:g} m x {CAR_WIDTH_M:g} m cars assumed
   scene    the project's scene CSV (t,id,x,y,yaw,v,a,length,width[,lane,cls])
   cam      a recorded CAM log (JSON lines {{"t": reception time in s, "uper":

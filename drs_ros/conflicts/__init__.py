@@ -10,6 +10,7 @@ from drs_ros.conflicts.errors import ConflictError
 from drs_ros.conflicts.events import (
     CONFLICT_COLUMNS,
     END_REASONS,
+    TYPES,
     Conflict,
     ConflictSettings,
     ConflictTracker,
@@ -25,6 +26,7 @@ __all__ = [
     "END_REASONS",
     "KINDS",
     "SSAM_COLUMNS",
+    "TYPES",
     "Conflict",
     "ConflictError",
     "ConflictSettings",

@@ -20,7 +20,11 @@ paths cross; a pair is *in conflict* in a frame where TTC <= ``ttc``, DRAC >= ``
   level.
 
 Its ``type`` is SSAM's, from the angle between the headings at the minimum TTC (at the minimum PET for a
-PET-only event): below 30 degrees rear_end, above 85 crossing, in between lane_change.
+PET-only event): below 30 degrees rear_end, above 85 crossing, in between lane_change; an event with a pedestrian
+is of type ``pedestrian``, one with a cyclist (and no pedestrian) ``cyclist``, whatever the angle, and the
+classes of both road users are kept (``ego_class``, ``foe_class``). The pedestrian is never the ego: the vehicle
+is the one that can yield. Encounters between two pedestrians are not traffic conflicts and are not logged
+(``pedestrian_pairs`` logs them).
 
 At most ``max_open`` events are open at once; a pair that would open one more is counted in ``dropped``
 (once per frame in which it is refused).
@@ -47,8 +51,11 @@ from drs_ros.conflicts.pet import EncroachmentTracker, PetSample
 from drs_ros.maps import LaneMap
 from drs_ros.maps.frame import MapFrame
 from drs_ros.model import RiskFrame, VehicleFrame
+from drs_ros.model.frame import CLASS_PEDESTRIAN, class_name
 
 END_REASONS = ("clear", "track_lost", "track_reset", "end_of_input", "input_lost")
+# Event types: SSAM's three by the angle, then the vulnerable road user's (whatever the angle).
+TYPES = (*KINDS, "pedestrian", "cyclist")
 
 
 @dataclass(frozen=True)
@@ -67,6 +74,7 @@ class ConflictSettings:
     input_timeout_s: float = 0.5    # the input silent this long ends every open event (the node's stale_timeout)
     pet_memory_s: float = 5.0   # with a map: a PET counts if the pair's paths met in a conflict area this recently
     course_share: float = MIN_COURSE_SHARE  # with a map: share of the path combinations a conflict must hold on
+    pedestrian_pairs: bool = False  # log encounters between two pedestrians too (no traffic conflict)
 
     def __post_init__(self) -> None:
         for name in ("ttc", "drac", "pet", "range_m", "cell_m", "reset_gap_s", "input_timeout_s"):
@@ -103,6 +111,8 @@ class Conflict:
     foe_y: float = float("nan")
     angle: float = float("nan")
     end_reason: str = ""
+    ego_class: str = ""
+    foe_class: str = ""
     last_in_conflict: float = field(default=float("nan"), repr=False)
 
     def to_row(self) -> dict[str, object]:
@@ -111,6 +121,7 @@ class Conflict:
 
 
 CONFLICT_COLUMNS = tuple(f.name for f in dataclasses.fields(Conflict) if f.name != "last_in_conflict")
+TEXT_COLUMNS = ("type", "end_reason", "ego_class", "foe_class")
 
 
 @dataclass(frozen=True)
@@ -155,18 +166,21 @@ class ConflictTracker:
         closed.extend(self._close(key, "track_lost") for key in list(self._open)
                       if key[0] not in index or key[1] not in index)
         m = self._measures(t, frame, on_map)
-        hit = np.flatnonzero((m.ttc <= s.ttc) | (m.drac >= s.drac))
+        hit = np.flatnonzero(((m.ttc <= s.ttc) | (m.drac >= s.drac)) & self._logged(frame.cls, m.ego, m.foe))
         for k in hit:
-            ev = self._event(int(frame.id[m.ego[k]]), int(frame.id[m.foe[k]]), t)
+            e, f = _vehicle_first(frame.cls, int(m.ego[k]), int(m.foe[k]))
+            ev = self._event(frame, e, f, t)
             if ev is not None:
-                _measured(ev, t, frame, int(m.ego[k]), int(m.foe[k]), float(m.ttc[k]), float(m.drac[k]),
-                          float(m.angle[k]))
+                _measured(ev, t, frame, e, f, float(m.ttc[k]), float(m.drac[k]), float(m.angle[k]))
         samples = self._pet.update(t, frame)
         # The second of a sample is in this frame (its footprint entered the cell); the first may be gone.
         counted = samples.crossing_paths & (samples.pet <= s.pet) & np.isin(samples.first, frame.id.astype(np.int64))
         for sample in samples.take(np.flatnonzero(counted)):
-            if self._paths_met(sample.first, sample.second):
-                ev = self._event(sample.second, sample.first, t)
+            first, second = index[int(sample.first)], index[int(sample.second)]
+            if self._paths_met(sample.first, sample.second) and self._logged(frame.cls, np.array([second]),
+                                                                             np.array([first]))[0]:
+                e, f = _vehicle_first(frame.cls, second, first)
+                ev = self._event(frame, e, f, t)
                 if ev is not None:
                     _encroached(ev, t, sample)
         for key, ev in list(self._open.items()):
@@ -190,6 +204,12 @@ class ConflictTracker:
             self._met = {k: v for k, v in self._met.items() if t - v <= s.pet_memory_s}
         return map_pair_measures(frame, self.lane_map, on_map, s.range_m, s.ttc, s.max_partners, s.drac,
                                  s.course_share)
+
+    def _logged(self, cls: np.ndarray, a: np.ndarray, b: np.ndarray) -> np.ndarray:
+        """Which pairs of rows are logged: all but two pedestrians (unless ``pedestrian_pairs``)."""
+        if self.settings.pedestrian_pairs:
+            return np.ones(a.shape, bool)
+        return ~((cls[a] == CLASS_PEDESTRIAN) & (cls[b] == CLASS_PEDESTRIAN))
 
     def _paths_met(self, first: int, second: int) -> bool:
         """Without a map every PET counts; with one, the pair's paths met in a conflict area recently."""
@@ -229,14 +249,16 @@ class ConflictTracker:
             return None
         return self.lose_input()
 
-    def _event(self, ego: int, foe: int, t: float) -> Conflict | None:
-        key = (ego, foe)
+    def _event(self, frame: VehicleFrame, e: int, f: int, t: float) -> Conflict | None:
+        """The open event of the frame's rows ``e`` (ego) and ``f`` (foe), opened at ``t`` if there is none."""
+        key = (int(frame.id[e]), int(frame.id[f]))
         ev = self._open.get(key)
         if ev is None:
             if len(self._open) >= self.settings.max_open:
                 self.dropped += 1
                 return None
-            ev = self._open[key] = Conflict(ego, foe, t)
+            ev = self._open[key] = Conflict(*key, t, ego_class=class_name(int(frame.cls[e])),
+                                            foe_class=class_name(int(frame.cls[f])))
         ev.last_in_conflict = t
         ev.t_end = t
         return ev
@@ -265,10 +287,19 @@ def _measured(ev: Conflict, t: float, frame: VehicleFrame, e: int, f: int, ttc: 
             _typed(ev, angle)
 
 
+def _vehicle_first(cls: np.ndarray, ego: int, foe: int) -> tuple[int, int]:
+    """A pair's (ego, foe) with the pedestrian as the foe: the vehicle is the one that can yield."""
+    if cls[ego] == CLASS_PEDESTRIAN and cls[foe] != CLASS_PEDESTRIAN:
+        return foe, ego
+    return ego, foe
+
+
 def _typed(ev: Conflict, angle: float) -> None:
-    """The event's angle and SSAM type."""
+    """The event's angle and type (module docstring)."""
     ev.angle = angle
-    ev.type = KINDS[int(kind_of(np.array([angle]))[0])]
+    classes = (ev.ego_class, ev.foe_class)
+    ev.type = ("pedestrian" if "pedestrian" in classes else "cyclist" if "bicycle" in classes
+               else KINDS[int(kind_of(np.array([angle]))[0])])
 
 
 def _encroached(ev: Conflict, t: float, sample: PetSample) -> None:
@@ -298,8 +329,7 @@ def conflict_table(events: Sequence[Conflict]) -> dict[str, np.ndarray]:
     table: dict[str, np.ndarray] = {}
     for name in CONFLICT_COLUMNS:
         values = [getattr(ev, name) for ev in rows]
-        table[name] = np.array(values, dtype=object if name in ("type", "end_reason") else None)
+        table[name] = np.array(values, dtype=object if name in TEXT_COLUMNS else None)
     if not rows:
-        table = {name: np.array([], dtype=object if name in ("type", "end_reason") else np.float64)
-                 for name in CONFLICT_COLUMNS}
+        table = {name: np.array([], dtype=object if name in TEXT_COLUMNS else np.float64) for name in CONFLICT_COLUMNS}
     return table

@@ -15,7 +15,7 @@ leader of a rear-end pair, the one that left the conflict area), the *second* af
 | DR | ``first_decel``: the second's acceleration at its first braking frame | m/s^2 |
 | MaxD | ``-max_decel``: the second's strongest deceleration | m/s^2 |
 | ConflictAngle | ``angle`` | degrees |
-| ConflictType | ``type``: rear end, crossing, lane change | |
+| ConflictType | ``type``: rear end, crossing, lane change (a pedestrian's or cyclist's event by its angle) | |
 | FirstVID, SecondVID | ``foe_id``, ``ego_id`` | |
 
 Measures SSAM derives from a crash it would simulate (MaxDeltaV, PostCrashV) and link and lane ids are not
@@ -28,9 +28,19 @@ from collections.abc import Mapping
 
 import numpy as np
 
+from drs_ros.model.encroachment import KINDS, kind_of
+
 SSAM_TYPES = {"rear_end": "rear end", "crossing": "crossing", "lane_change": "lane change"}
 SSAM_COLUMNS = ("trjFile", "tMinTTC", "xMinPET", "yMinPET", "zMinPET", "TTC", "PET", "MaxS", "DeltaS", "DR", "MaxD",
                 "ConflictAngle", "ConflictType", "FirstVID", "SecondVID")
+
+
+def _ssam_types(conflicts: Mapping[str, np.ndarray]) -> np.ndarray:
+    """SSAM's type of each event; a pedestrian's or cyclist's event (no SSAM type) by its angle, as SSAM would."""
+    by_angle = np.array(KINDS, dtype=object)[kind_of(np.asarray(conflicts["angle"], np.float64))] \
+        if len(conflicts["angle"]) else np.array([], dtype=object)
+    return np.array([SSAM_TYPES.get(str(k), SSAM_TYPES.get(str(a), "unclassified"))
+                     for k, a in zip(conflicts["type"], by_angle, strict=True)], dtype=object)
 
 
 def ssam_table(conflicts: Mapping[str, np.ndarray], source: str) -> dict[str, np.ndarray]:
@@ -46,6 +56,6 @@ def ssam_table(conflicts: Mapping[str, np.ndarray], source: str) -> dict[str, np
         "MaxS": np.asarray(conflicts["max_speed"], np.float64), "DeltaS": np.asarray(conflicts["delta_v"], np.float64),
         "DR": np.asarray(conflicts["first_decel"], np.float64), "MaxD": -np.asarray(conflicts["max_decel"], np.float64),
         "ConflictAngle": np.asarray(conflicts["angle"], np.float64),
-        "ConflictType": np.array([SSAM_TYPES.get(str(k), "unclassified") for k in conflicts["type"]], dtype=object),
+        "ConflictType": _ssam_types(conflicts),
         "FirstVID": np.asarray(conflicts["foe_id"], np.int64), "SecondVID": np.asarray(conflicts["ego_id"], np.int64),
     }

@@ -29,6 +29,7 @@ from typing import Any
 
 import numpy as np
 
+from drs_ros.data.classes import class_codes, unknown_note
 from drs_ros.data.errors import DataError
 from drs_ros.data.tables import closest_header, header_fields, read_numeric_csv, read_text_column, require_file
 from drs_ros.data.tracks import (
@@ -41,7 +42,7 @@ from drs_ros.data.tracks import (
     resample,
 )
 from drs_ros.model import VehicleFrame
-from drs_ros.model.frame import CLASS_CAR, CLASS_MOTORCYCLE, CLASS_TRUCK, CLASS_UNKNOWN, heading_from_velocity
+from drs_ros.model.frame import heading_from_velocity
 from drs_ros.model.yamlio import load_yaml
 
 PAPER_COLUMNS = {"id": "id", "t": "time", "x": "x", "y": "y", "v": "speed", "a": "acceleration",
@@ -52,10 +53,6 @@ LENGTH_UNITS = {"m": 1.0, "ft": 0.3048}
 # Seconds per unit; "frame" takes its seconds from the mapping's dt (or --dt).
 TIME_UNITS = {"s": 1.0, "ms": 1e-3, "us": 1e-6, "frame": float("nan")}
 ANGLE_UNITS = {"rad": 1.0, "deg": np.pi / 180.0}
-# Class names (any case) as the datasets write them.
-CLASS_NAMES = {"car": CLASS_CAR, "auto": CLASS_CAR, "automobile": CLASS_CAR, "van": CLASS_CAR,
-               "passenger car": CLASS_CAR, "truck": CLASS_TRUCK, "bus": CLASS_TRUCK, "trailer": CLASS_TRUCK,
-               "heavy vehicle": CLASS_TRUCK, "motorcycle": CLASS_MOTORCYCLE, "motorbike": CLASS_MOTORCYCLE}
 
 
 @dataclass(frozen=True)
@@ -162,8 +159,9 @@ def _is_numeric(values: np.ndarray) -> bool:
     return True
 
 
-def _read_part(path: Path, mapping: ColumnMapping) -> dict[str, np.ndarray]:
-    """One file's canonical columns (``v``/``a`` NaN where the file has neither them nor ``vx``/``vy``)."""
+def _read_part(path: Path, mapping: ColumnMapping) -> tuple[dict[str, np.ndarray], tuple[str, ...]]:
+    """One file's canonical columns (``v``/``a`` NaN where the file has neither them nor ``vx``/``vy``), and the
+    class names it holds that no class knows (read as unknown)."""
     ls, angle = LENGTH_UNITS[mapping.length_unit], ANGLE_UNITS[mapping.angle_unit]
     require_file(path)
     header = set(header_fields(path))
@@ -194,16 +192,15 @@ def _read_part(path: Path, mapping: ColumnMapping) -> dict[str, np.ndarray]:
     yaw = y_sign * get["yaw"] * angle if "yaw" in get else nan
     if "yaw" not in get and "vx" in get and "vy" in get:
         yaw = heading_from_velocity(get["vx"] * ls, y_sign * get["vy"] * ls, np.nan)
+    cls, unknown = (class_codes(cls_text) if cls_names and cls_text is not None else
+                    (get["cls"].astype(np.int64) if "cls" in get else np.zeros(n, np.int64), ()))
     return {
         # ns: the clock's resolution, so that 1400 ms is 1.4 s and not 1.4000000000000001.
         "t": np.round(get["t"] * mapping.seconds_per_time_unit, 9), "id": get["id"].astype(np.int64),
         "x": get["x"] * ls, "y": y_sign * get["y"] * ls, "v": v, "a": get["a"] * ls if "a" in get else nan,
         "length": get["length"] * ls, "width": get["width"] * ls,
-        "cls": (np.array([CLASS_NAMES.get(name.lower(), CLASS_UNKNOWN) for name in cls_text], np.int64)
-                if cls_names and cls_text is not None else
-                get["cls"].astype(np.int64) if "cls" in get else np.zeros(n, np.int64)),
-        "lane": get["lane"].astype(np.int64) if "lane" in get else np.full(n, -1, np.int64), "yaw": yaw,
-    }
+        "cls": cls, "lane": get["lane"].astype(np.int64) if "lane" in get else np.full(n, -1, np.int64), "yaw": yaw,
+    }, unknown
 
 
 def estimate_from_positions(tracks: TrackTable) -> TrackTable:
@@ -240,14 +237,17 @@ def read_generic_tracks(paths: Sequence[str | Path], mapping: ColumnMapping | No
     Raises:
         DataError: Missing column, malformed cell, implausible values (wrong units), duplicate samples.
     """
-    tracks, _ = _read_generic_tracks(paths, mapping or ColumnMapping())
-    return tracks
+    return read_generic_tracks_noted(paths, mapping or ColumnMapping())[0]
 
 
-def _read_generic_tracks(paths: Sequence[str | Path], mapping: ColumnMapping) -> tuple[TrackTable, tuple[str, ...]]:
-    """The tracks and the fields estimated from positions."""
-    parts = [_read_part(Path(path), mapping) for path in paths]
+def read_generic_tracks_noted(paths: Sequence[str | Path], mapping: ColumnMapping
+                              ) -> tuple[TrackTable, tuple[str, ...], tuple[str, ...]]:
+    """:func:`read_generic_tracks`, with the fields estimated from positions and the recording's notes (class
+    names not known)."""
+    read = [_read_part(Path(path), mapping) for path in paths]
+    parts = [columns for columns, _ in read]
     tracks = TrackTable({k: np.concatenate([p[k] for p in parts]) for k in parts[0]})
+    notes = unknown_note(tuple(sorted({u for _, unknown in read for u in unknown})), ", ".join(map(str, paths)))
     source = ", ".join(str(p) for p in paths)
     # Before estimating: a unit error is refused before it costs anything (NaN speeds pass the bounds).
     check_plausible(tracks, source, "set units.length / units.time in the mapping (--units, --time-unit, --dt)")
@@ -261,14 +261,15 @@ def _read_generic_tracks(paths: Sequence[str | Path], mapping: ColumnMapping) ->
     if mapping.position == "front":
         tracks.columns["x"] = tracks["x"] - 0.5 * tracks["length"] * np.cos(tracks["yaw"])
         tracks.columns["y"] = tracks["y"] - 0.5 * tracks["length"] * np.sin(tracks["yaw"])
-    return tracks, estimated
+    return tracks, estimated, notes
 
 
 def read_generic(paths: Sequence[str | Path], mapping: ColumnMapping | None = None,
                  rate_hz: float | None = None) -> Recording:
     """Generic trajectory CSV(s) as a recording (optionally resampled); the recording's ``estimated`` names
     the fields estimated from positions."""
-    tracks, estimated = _read_generic_tracks(paths, mapping or ColumnMapping())
+    tracks, estimated, notes = read_generic_tracks_noted(paths, mapping or ColumnMapping())
     if rate_hz is not None:
         tracks = resample(tracks, rate_hz)
-    return replace(recording_from_tracks(tracks, source=", ".join(str(p) for p in paths)), estimated=estimated)
+    recording = recording_from_tracks(tracks, source=", ".join(str(p) for p in paths))
+    return replace(recording, estimated=estimated, notes=recording.notes + notes)

@@ -20,22 +20,21 @@ marking of each carriageway is an ``edge``, the inner ones are ``dashed``.
 from __future__ import annotations
 
 import re
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from pathlib import Path
 
 import numpy as np
 
+from drs_ros.data.classes import class_codes, unknown_note
 from drs_ros.data.errors import DataError
 from drs_ros.data.tables import read_csv_table, read_numeric_csv
 from drs_ros.data.tracks import Recording, TrackTable, check_plausible, recording_from_tracks, resample
 from drs_ros.model import Road, RoadLine
-from drs_ros.model.frame import CLASS_CAR, CLASS_MOTORCYCLE, CLASS_TRUCK, CLASS_UNKNOWN, heading_from_velocity
+from drs_ros.model.frame import heading_from_velocity
 
 TRACK_FIELDS = ("frame", "id", "x", "y", "width", "height", "xVelocity", "yVelocity",
                 "xAcceleration", "yAcceleration", "laneId")
 OPTIONAL_TRACK_FIELDS = ("precedingId",)
-CLASS_MAP = {"car": CLASS_CAR, "truck": CLASS_TRUCK, "bus": CLASS_TRUCK, "van": CLASS_CAR,
-             "motorcycle": CLASS_MOTORCYCLE, "trailer": CLASS_TRUCK}
 
 
 def highd_paths(tracks_csv: str | Path) -> tuple[Path, Path, Path]:
@@ -99,6 +98,7 @@ class HighDTracks:
     road: Road
     frame_rate: float
     preceding_id: np.ndarray | None
+    unknown_classes: tuple[str, ...] = ()    # class names of tracksMeta read as unknown
 
 
 def read_highd_tracks(tracks_csv: str | Path) -> HighDTracks:
@@ -133,8 +133,8 @@ def read_highd_tracks(tracks_csv: str | Path) -> HighDTracks:
         raise DataError(f"{tracks_path}: line {k + 2}, column 'id': track {ids[k]} is not in {meta_path.name}")
     lookup = order[lookup]
     direction = meta["drivingDirection"].astype(np.int64)[lookup]
-    cls = np.array([CLASS_MAP.get(str(c).strip().lower(), CLASS_UNKNOWN) for c in meta["class"]],
-                   dtype=np.int64)[lookup]
+    codes, unknown_classes = class_codes(meta["class"])
+    cls = codes[lookup]
 
     length, width = cols["width"], cols["height"]
     x = cols["x"] + 0.5 * length
@@ -154,7 +154,7 @@ def read_highd_tracks(tracks_csv: str | Path) -> HighDTracks:
                              float(np.floor(cols["x"].min())), float(np.ceil((cols["x"] + length).max())))
     preceding = cols["precedingId"].astype(np.int64) if "precedingId" in cols else None
     check_plausible(tracks, str(tracks_path), "highD positions are in m, frames at recordingMeta's frameRate")
-    return HighDTracks(tracks, road, frame_rate, preceding)
+    return HighDTracks(tracks, road, frame_rate, preceding, unknown_classes)
 
 
 def read_highd(tracks_csv: str | Path, rate_hz: float | None = 10.0) -> Recording:
@@ -170,4 +170,5 @@ def read_highd(tracks_csv: str | Path, rate_hz: float | None = 10.0) -> Recordin
     """
     data = read_highd_tracks(tracks_csv)
     tracks = data.tracks if rate_hz is None else resample(data.tracks, rate_hz)
-    return recording_from_tracks(tracks, data.road, source=str(tracks_csv))
+    recording = recording_from_tracks(tracks, data.road, source=str(tracks_csv))
+    return replace(recording, notes=recording.notes + unknown_note(data.unknown_classes, str(tracks_csv)))

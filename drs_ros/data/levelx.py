@@ -13,8 +13,8 @@ Their conventions (the datasets' format descriptions, and the ika drone-dataset-
 
 The recording's local frame is where its Lanelet2 map belongs: projected about the geodetic point of
 (``xUtmOrigin``, ``yUtmOrigin``) (:attr:`Recording.utm_origin`; :func:`drs_ros.maps.origin_of_utm`), a map's
-nodes land in the tracks' frame. Pedestrians and cyclists are kept, as objects of unknown class (a road user of
-their own is the issue "Pedestrians and cyclists"), with a size by class where the dataset gives none.
+nodes land in the tracks' frame. Pedestrians and cyclists are road users of their own classes, with a size by class
+where the dataset gives none (``drs_ros.model.frame.CLASS_SIZE``).
 """
 
 from __future__ import annotations
@@ -24,21 +24,18 @@ from pathlib import Path
 
 import numpy as np
 
+from drs_ros.data.classes import class_codes, unknown_note
 from drs_ros.data.errors import DataError
 from drs_ros.data.tables import read_csv_table, read_numeric_csv
 from drs_ros.data.tracks import Recording, TrackTable, check_plausible, recording_from_tracks, resample
 from drs_ros.maps import UtmOrigin
-from drs_ros.model.frame import CLASS_CAR, CLASS_MOTORCYCLE, CLASS_TRUCK, CLASS_UNKNOWN
+from drs_ros.model.frame import VULNERABLE_CLASSES, class_size
 
 DATASETS = ("ind", "round", "exid")
 TRACK_FIELDS = ("trackId", "frame", "xCenter", "yCenter", "heading", "width", "length", "xVelocity", "yVelocity",
                 "xAcceleration", "yAcceleration")
 OPTIONAL_TRACK_FIELDS = ("lonVelocity", "lonAcceleration")
 RECORDING_FIELDS = ("frameRate", "xUtmOrigin", "yUtmOrigin", "latLocation", "lonLocation")
-CLASS_MAP = {"car": CLASS_CAR, "van": CLASS_CAR, "truck": CLASS_TRUCK, "bus": CLASS_TRUCK, "truck_bus": CLASS_TRUCK,
-             "trailer": CLASS_TRUCK, "motorcycle": CLASS_MOTORCYCLE}
-# Sizes (length, width in m) where the dataset gives none (its pedestrians): a person, a bicycle with its rider.
-DEFAULT_SIZE = {"pedestrian": (0.5, 0.5), "bicycle": (1.8, 0.6)}
 
 
 def levelx_paths(tracks_csv: str | Path) -> tuple[Path, Path, Path]:
@@ -71,8 +68,9 @@ def _table(path: Path, required: tuple[str, ...]) -> dict[str, np.ndarray]:
     return table
 
 
-def _classes(meta: dict[str, np.ndarray], ids: np.ndarray, path: Path) -> tuple[np.ndarray, np.ndarray]:
-    """Per row, the class name and number, from tracksMeta."""
+def _classes(meta: dict[str, np.ndarray], ids: np.ndarray, path: Path
+             ) -> tuple[np.ndarray, np.ndarray, tuple[str, ...]]:
+    """Per row, the class name and code, from tracksMeta, and the names no class knows (read as unknown)."""
     meta_ids = meta["trackId"].astype(np.int64)
     order = np.argsort(meta_ids)
     at = np.clip(np.searchsorted(meta_ids[order], ids), 0, meta_ids.shape[0] - 1)
@@ -80,11 +78,13 @@ def _classes(meta: dict[str, np.ndarray], ids: np.ndarray, path: Path) -> tuple[
     if unknown.any():
         raise DataError(f"{path}: track {ids[np.flatnonzero(unknown)[0]]} of the tracks is not in it")
     names = np.array([str(c).strip().lower() for c in meta["class"]], dtype=object)[order][at]
-    return names, np.array([CLASS_MAP.get(n, CLASS_UNKNOWN) for n in names], dtype=np.int64)
+    codes, unknown = class_codes(meta["class"])
+    return names, codes[order][at], unknown
 
 
-def read_levelx_tracks(tracks_csv: str | Path, dataset: str) -> tuple[TrackTable, float, UtmOrigin]:
-    """A levelX recording as recorded: the track table (local ENU frame), its frame rate and its UTM origin.
+def read_levelx_tracks(tracks_csv: str | Path, dataset: str) -> tuple[TrackTable, float, UtmOrigin, tuple[str, ...]]:
+    """A levelX recording as recorded: the track table (local ENU frame), its frame rate, its UTM origin and the
+    class names no class knows (read as unknown).
 
     Raises:
         DataError: Missing file or column, malformed values, unknown track ids, implausible values.
@@ -101,11 +101,10 @@ def read_levelx_tracks(tracks_csv: str | Path, dataset: str) -> tuple[TrackTable
     meta = _table(meta_path, ("trackId", "class"))
     cols = read_numeric_csv(tracks_path, TRACK_FIELDS, OPTIONAL_TRACK_FIELDS, non_negative=("frame", "width", "length"))
     ids = cols["trackId"].astype(np.int64)
-    names, cls = _classes(meta, ids, meta_path)
+    names, cls, unknown = _classes(meta, ids, meta_path)
     length, width = cols["length"].copy(), cols["width"].copy()
-    for name, (l_default, w_default) in DEFAULT_SIZE.items():
-        unsized = (names == name) & ((length <= 0) | (width <= 0))
-        length[unsized], width[unsized] = l_default, w_default
+    unsized = np.isin(cls, VULNERABLE_CLASSES) & ((length <= 0) | (width <= 0))
+    length[unsized], width[unsized] = (size[unsized] for size in class_size(cls))
     if np.any((length <= 0) | (width <= 0)):
         k = int(np.flatnonzero((length <= 0) | (width <= 0))[0])
         raise DataError(f"{tracks_path}: line {k + 2}: track {ids[k]} ({names[k]}) has no size")
@@ -118,7 +117,7 @@ def read_levelx_tracks(tracks_csv: str | Path, dataset: str) -> tuple[TrackTable
                          "yaw": yaw, "v": speed, "a": a_long, "length": length, "width": width, "cls": cls,
                          "lane": np.full(ids.shape[0], -1, np.int64)})
     check_plausible(tracks, str(tracks_path), "levelX positions are in m, frames at recordingMeta's frameRate")
-    return tracks, frame_rate, origin
+    return tracks, frame_rate, origin, unknown
 
 
 def read_levelx(tracks_csv: str | Path, dataset: str, rate_hz: float | None = 10.0) -> Recording:
@@ -130,11 +129,8 @@ def read_levelx(tracks_csv: str | Path, dataset: str, rate_hz: float | None = 10
     """
     from dataclasses import replace
 
-    tracks, _, origin = read_levelx_tracks(tracks_csv, dataset)
+    tracks, _, origin, unknown = read_levelx_tracks(tracks_csv, dataset)
     if rate_hz is not None:
         tracks = resample(tracks, rate_hz)
     recording = recording_from_tracks(tracks, None, source=str(tracks_csv))
-    n_vru = len({int(i) for i, c in zip(tracks["id"], tracks["cls"], strict=True) if c == CLASS_UNKNOWN})
-    notes = (f"{n_vru} tracks of pedestrians, cyclists or unknown class kept as objects of unknown class",) \
-        if n_vru else ()
-    return replace(recording, utm_origin=origin, notes=recording.notes + notes)
+    return replace(recording, utm_origin=origin, notes=recording.notes + unknown_note(unknown, str(tracks_csv)))

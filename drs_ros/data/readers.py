@@ -11,7 +11,7 @@ from drs_ros.data.tables import header_fields
 from drs_ros.data.tracks import Recording, recording_from_tracks, resample
 from drs_ros.model import Pair
 
-FORMATS = ("highd", "ind", "round", "exid", "ngsim", "csv", "openacc", "scene", "cam")
+FORMATS = ("highd", "ind", "round", "exid", "ngsim", "csv", "interaction", "openacc", "scene", "cam")
 # What drs_pairs writes beside its pair CSVs.
 PAIRS_SUMMARY = "summary.csv"
 PAIRS_SUMMARY_COLUMNS = ("pair", "follower_id", "leader_id", "lane", "t_start", "t_end", "duration", "steps")
@@ -68,8 +68,8 @@ def layout_signatures() -> tuple[tuple[set[str], str, str], ...]:
          "--format ind, round or exid (with --map the location's Lanelet2 map)"),
         (lower(NGSIM_COLUMNS[:4]), "NGSIM trajectories", "--format ngsim"),
         (lower(("Time", "Speed1", "IVS1")), "an OpenACC platoon", "--format openacc"),
-        (lower(("track_id", "timestamp_ms", "x", "y", "vx", "vy")), "INTERACTION/levelX track files",
-         f"--format csv --mapping {INTERACTION_MAPPING}"),
+        (lower(("track_id", "timestamp_ms", "x", "y", "vx", "vy")), "INTERACTION track files",
+         "--format interaction (vehicle_tracks_NNN.csv first, its pedestrian file found beside it)"),
         (lower(SCENE_COLUMNS), "the project's scene CSV", "--format scene"),
         (lower([PAPER_COLUMNS[f] for f in REQUIRED_FIELDS]), "the paper's generic layout", "--format csv"),
         (lower(PAIR_COLUMNS), "a car-following pair CSV", "drs_simulate or drs_calibrate (a pair, not a recording)"),
@@ -146,7 +146,7 @@ def layout_hint(path: str | Path, fmt: str, mapped: bool) -> str:
     header = {f.lower() for f in fields}
     for signature, name, options in layout_signatures():
         if signature <= header:
-            same = options == f"--format {fmt}" or (fmt == "csv" and mapped and options.startswith("--format csv"))
+            same = options.split(" (")[0] == f"--format {fmt}" or (fmt == "csv" and mapped)
             return "" if same else f"the header looks like {name}: try {options}"
     return ""
 
@@ -186,6 +186,10 @@ def _load_recording(fmt: str, inputs: Sequence[str | Path], rate_hz: float | Non
         return read_ngsim(inputs, units or "ft", rate_hz, location, period)
     if fmt == "openacc":
         return read_openacc(inputs[0], rate_hz)
+    if fmt == "interaction":
+        from drs_ros.data.interaction import read_interaction
+
+        return read_interaction([Path(p) for p in inputs], mapping_path(INTERACTION_MAPPING), rate_hz)
     if fmt == "scene":
         recording = read_scene(inputs[0])
         if rate_hz is None:

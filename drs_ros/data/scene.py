@@ -13,6 +13,7 @@ from drs_ros.data.tables import check_increasing, read_numeric_csv
 from drs_ros.data.tracks import Recording, TrackTable, check_plausible, recording_from_tracks
 from drs_ros.files import atomic_path
 from drs_ros.model import RiskFrame
+from drs_ros.model.frame import class_name
 from drs_ros.model.risk import RISK_SCHEMA
 
 SCENE_COLUMNS = ("t", "id", "x", "y", "yaw", "v", "a", "length", "width")
@@ -101,8 +102,10 @@ def risk_table(times: Sequence[float] | np.ndarray, risks: Sequence[RiskFrame], 
     source = np.round(t - time_offset, TIME_DECIMALS) if time_offset is not None else np.full(t.shape, np.nan)
     out: dict[str, np.ndarray] = {"t": t, "t_source": source}
     for col in RISK_COLUMNS[2:]:
-        parts = list(speeds) if col == "v" else [getattr(r, col) for r in risks]
+        parts = list(speeds) if col == "v" else [r.column(col) for r in risks]
         out[col] = np.concatenate(parts) if parts else np.empty(0)
+    # Classes by name, as a person reads them (the wire carries the code).
+    out["class"] = np.array([class_name(int(c)) for c in out["class"]], dtype=object)
     return out
 
 

@@ -22,8 +22,15 @@ FRAME_DTYPES: dict[str, np.dtype] = {
     "lane": np.dtype(np.int16),
 }
 
-# Vehicle classes (cls), shared by readers and the DRPFM mass table.
-CLASS_UNKNOWN, CLASS_CAR, CLASS_TRUCK, CLASS_MOTORCYCLE = 0, 1, 2, 3
+# Road-user classes (cls), shared by every reader and writer: the code is the index into CLASS_NAMES.
+CLASS_UNKNOWN, CLASS_CAR, CLASS_TRUCK, CLASS_MOTORCYCLE, CLASS_PEDESTRIAN, CLASS_BICYCLE = 0, 1, 2, 3, 4, 5
+CLASS_NAMES = ("unknown", "car", "truck", "motorcycle", "pedestrian", "bicycle")
+# Vulnerable road users: not in a car body (docs/design.md, Road users).
+VULNERABLE_CLASSES = (CLASS_PEDESTRIAN, CLASS_BICYCLE)
+# A footprint (length, width in m) by class, for inputs that give none (a pedestrian's body ellipse, a bicycle
+# with its rider; the vehicles' are typical European sizes).
+CLASS_SIZE = {CLASS_UNKNOWN: (4.5, 1.8), CLASS_CAR: (4.5, 1.8), CLASS_TRUCK: (12.0, 2.5),
+              CLASS_MOTORCYCLE: (2.2, 0.8), CLASS_PEDESTRIAN: (0.5, 0.5), CLASS_BICYCLE: (1.8, 0.6)}
 # Below this speed (m/s) the direction of a velocity is noise: the heading comes from elsewhere.
 HEADING_MIN_SPEED = 0.5
 
@@ -54,6 +61,18 @@ def implausible(x: np.ndarray, y: np.ndarray, length: np.ndarray, width: np.ndar
     return out
 
 
+def class_name(code: int) -> str:
+    """The name of a class code (``unknown`` for a code no class has)."""
+    return CLASS_NAMES[code] if 0 <= code < len(CLASS_NAMES) else CLASS_NAMES[CLASS_UNKNOWN]
+
+
+def class_size(cls: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The footprint (length, width) of each class code, for road users whose input gives none."""
+    table = np.array([CLASS_SIZE.get(k, CLASS_SIZE[CLASS_UNKNOWN]) for k in range(len(CLASS_NAMES))])
+    code = np.where((cls >= 0) & (cls < len(CLASS_NAMES)), cls, CLASS_UNKNOWN).astype(np.intp)
+    return table[code, 0], table[code, 1]
+
+
 def heading_from_velocity(vx: np.ndarray, vy: np.ndarray, fallback: np.ndarray | float) -> np.ndarray:
     """The heading of travel atan2(vy, vx) where the speed exceeds ``HEADING_MIN_SPEED``, else ``fallback``."""
     return np.where(np.hypot(vx, vy) > HEADING_MIN_SPEED, np.arctan2(vy, vx), fallback)
@@ -70,7 +89,7 @@ class VehicleFrame:
         v: Speed along the heading (m/s, >= 0).
         a: Longitudinal acceleration (m/s^2, signed).
         length, width: Body size (m, > 0).
-        cls: Vehicle class (uint8, see ``CLASS_*``).
+        cls: Road-user class (uint8, see ``CLASS_NAMES``).
         lane: Lane index (int16, -1 unknown).
     """
 

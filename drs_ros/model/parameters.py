@@ -205,6 +205,12 @@ class Guards:
     accel_max: float = 4.0                    # m/s^2: acceleration limit of the advice
     exponent_clip: float = 700.0              # bound of every exponent (float64 exp overflows near 709.8)
     level_thresholds: tuple[float, float, float] = (-1.5, -3.0, -6.0)   # m/s^2: caution, warning, critical
+    # Pedestrians (drs_ros.model.vulnerable): how fast a walking person's velocity can turn toward a vehicle's path
+    # (m/s^2: the reach set's growth), over how long (s), and the speed above which a "pedestrian" is a
+    # misclassified track, modelled by its motion as a vehicle (m/s).
+    pedestrian_reach: float = 0.5
+    pedestrian_horizon: float = 4.0
+    pedestrian_max_speed: float = 7.0
 
     SIGNED: ClassVar[tuple[str, ...]] = ("accel_min", "level_thresholds")
 

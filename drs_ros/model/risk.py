@@ -12,9 +12,10 @@ LEVEL_NONE, LEVEL_CAUTION, LEVEL_WARNING, LEVEL_CRITICAL = 0, 1, 2, 3
 LEVEL_NAMES = ("none", "caution", "warning", "critical")
 
 
-def _wire(dtype: str) -> dict[str, np.dtype]:
-    """Field metadata: the type of a published RiskFrame field on the wire."""
-    return {"wire": np.dtype(dtype)}
+def _wire(dtype: str, column: str | None = None) -> dict[str, object]:
+    """Field metadata: the type of a published RiskFrame field on the wire, and its column name where that is not
+    the attribute's (``class``, a Python keyword)."""
+    return {"wire": np.dtype(dtype), "column": column}
 
 
 @dataclass(frozen=True)
@@ -51,6 +52,8 @@ class RiskFrame:
     level: np.ndarray = dataclasses.field(metadata=_wire("u1"))
     # The probability of danger within the parameter file's horizon (drs_ros.model.danger); NaN without its model.
     danger_probability: np.ndarray = dataclasses.field(metadata=_wire("<f4"))
+    # The road user's class (drs_ros.model.frame.CLASS_NAMES), as the input gave it.
+    cls: np.ndarray = dataclasses.field(metadata=_wire("u1", "class"))
     # More than guards.max_field_sources vehicles within range: only the nearest acted (node diagnostics).
     capped: np.ndarray
 
@@ -61,13 +64,20 @@ class RiskFrame:
         """Subset or permutation of the vehicles (a slice gives views)."""
         return RiskFrame(**{name: getattr(self, name)[index] for name in RISK_FIELDS})
 
+    def column(self, name: str) -> np.ndarray:
+        """The values of a column of :data:`RISK_SCHEMA` (``class`` is :attr:`cls`)."""
+        return getattr(self, RISK_ATTRIBUTE[name])
+
 
 # RiskFrame's fields, in order (dataclasses.fields() costs more than the take of a small frame).
 RISK_FIELDS: tuple[str, ...] = tuple(f.name for f in fields(RiskFrame))
 # The one output schema of a RiskFrame: the published fields and their wire types, in order. The
 # ``/drs/risk`` PointCloud2 and the risk.csv / risk.parquet / drs_assess tables (after ``t``) use it.
 RISK_SCHEMA: tuple[tuple[str, np.dtype], ...] = tuple(
-    (f.name, f.metadata["wire"]) for f in fields(RiskFrame) if "wire" in f.metadata)
+    (f.metadata["column"] or f.name, f.metadata["wire"]) for f in fields(RiskFrame) if "wire" in f.metadata)
+# Column -> attribute of the published fields.
+RISK_ATTRIBUTE: dict[str, str] = {f.metadata["column"] or f.name: f.name
+                                  for f in fields(RiskFrame) if "wire" in f.metadata}
 
 
 def leader_rows(leader_id: np.ndarray, ids: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -97,4 +107,5 @@ def empty_risk() -> RiskFrame:
                      field_restriction=f, field_speed=f, accel=f, accel_lat=f,
                      accel_vehicle=f, accel_restriction=f, accel_speed=f,
                      leader_id=np.empty(0, np.int64), gap=f, ttc=f, thw=f, drac=f,
-                     level=np.empty(0, np.uint8), danger_probability=f, capped=np.empty(0, bool))
+                     level=np.empty(0, np.uint8), danger_probability=f, cls=np.empty(0, np.uint8),
+                     capped=np.empty(0, bool))

@@ -51,10 +51,15 @@ from drs_ros.model.parameters import Guards, ParameterFile, Restrictions, Stoppi
 from drs_ros.model.risk import RiskFrame, empty_risk, risk_level
 from drs_ros.model.road import Road, nearest_points
 from drs_ros.model.ttc import bumper_gap_between, deceleration_to_avoid_crash, time_headway, time_to_collision
+from drs_ros.model.vulnerable import PathEntries, danger_to_people, path_entries, walking
+from drs_ros.model.vulnerable import virtual_leaders as pedestrian_leaders
 
 # Heading cosines within this of a threshold count as at it (a 90-degree tolerance keeps exactly
 # perpendicular headings although cos(pi/2) rounds to 6e-17).
 COS_TOLERANCE = 1e-12
+# A walking pedestrian's DRS outputs: none (drs_ros.model.vulnerable).
+PEOPLE_NAN = ("field", "field_vehicle", "field_restriction", "field_speed", "accel", "accel_lat", "accel_vehicle",
+              "accel_restriction", "accel_speed", "danger_probability")
 
 
 
@@ -76,10 +81,17 @@ class _Pairs:
     capped: np.ndarray      # (N,) bool: i had more than max_field_sources within range
 
 
-def _pairs(frame: VehicleFrame, hx: np.ndarray, hy: np.ndarray, g: Guards, group: np.ndarray | None = None
-           ) -> _Pairs:
+def _pairs(frame: VehicleFrame, hx: np.ndarray, hy: np.ndarray, g: Guards, group: np.ndarray | None = None,
+           people: np.ndarray | None = None) -> _Pairs:
     """Pairs within the interaction range whose headings differ by at most max_heading_difference (with
-    ``group``, of several frames at once: pairs only within a frame)."""
+    ``group``, of several frames at once: pairs only within a frame), none of them with one of the walking
+    ``people`` (they act through :mod:`drs_ros.model.vulnerable`)."""
+    if people is not None and people.any():
+        keep = np.flatnonzero(~people)
+        sub = _pairs(frame.take(keep), hx.take(keep), hy.take(keep), g, None if group is None else group.take(keep))
+        capped = np.zeros(len(frame), bool)
+        capped[keep] = sub.capped
+        return replace(sub, i=keep.take(sub.i), j=keep.take(sub.j), capped=capped)
     found = candidate_pairs(frame.x, frame.y, g.interaction_range, hx, hy,
                             math.cos(math.radians(g.max_heading_difference)) - COS_TOLERANCE,
                             g.max_field_sources, group)
@@ -277,7 +289,7 @@ def leaders(frame: VehicleFrame, guards: Guards | None = None) -> np.ndarray:
     if len(frame) < 2:
         return np.full(len(frame), -1, dtype=np.intp)
     hx, hy = np.cos(frame.yaw), np.sin(frame.yaw)
-    return _leaders(frame, _pairs(frame, hx, hy, g), g)[0]
+    return _leaders(frame, _pairs(frame, hx, hy, g, people=walking(frame, g)), g)[0]
 
 
 @dataclass(frozen=True)
@@ -331,6 +343,8 @@ class AssessmentGeometry:
     follow: _Following
     road: _RoadGeometry | None
     relations: RoadRelations | None = None
+    people: np.ndarray | None = None            # the walking pedestrians (None: none)
+    entries: PathEntries | None = None          # pedestrians in or entering the vehicles' paths
 
     def __len__(self) -> int:
         return len(self.frame)
@@ -349,14 +363,16 @@ def _prepare(frame: VehicleFrame, g: Guards, distance: str, road: Road | None, g
     """The geometry of a non-empty frame; with ``group``, of several frames at once (pairs only within one); with
     a lane map's ``relations``, the leaders of the vehicles on the map are the map's (:func:`_map_leaders`)."""
     hx, hy = np.cos(frame.yaw), np.sin(frame.yaw)
-    pairs = _pairs(frame, hx, hy, g, group)
+    people = walking(frame, g)
+    pairs = _pairs(frame, hx, hy, g, group, people)
     leader, lead_lon = _leaders(frame, pairs, g)
     if relations is not None:
         leader, lead_lon = _map_leaders(relations, leader, lead_lon)
     follow = _following(frame, hx, hy, leader, lead_lon)
     road_geo = _road_geometry(frame, hx, hy, g, road) if road is not None and road.lines else None
+    entries = path_entries(frame, people, g, group) if people.any() else None
     return AssessmentGeometry(frame, hx, hy, g, distance, pairs, _source_geometry(frame, pairs, distance, g), follow,
-                              road_geo, relations)
+                              road_geo, relations, people if people.any() else None, entries)
 
 
 def _map_leaders(rel: RoadRelations, leader: np.ndarray, lead_lon: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -472,6 +488,11 @@ def _evaluate(geo: AssessmentGeometry, config: ParameterFile) -> RiskFrame:
     # Interactive vehicle risk surrogate (Eq. 2-8), with the variant's virtual leaders (ours) where it has some.
     variant = config.interaction
     virtual = variant.virtual_leaders(geo.subject_frame) if variant is not None else None
+    with_leaders = virtual is not None and virtual.binding is not None
+    if geo.entries is not None and geo.entries.vehicle.size:     # pedestrians as binding leaders (vulnerable.py)
+        standing = pedestrian_leaders(frame, geo.entries)
+        virtual = standing if virtual is None else VirtualLeaders.concatenate([virtual, standing], geo.pairs.i,
+                                                                              geo.pairs.j)
     field_vehicle, avx, avy = _vehicle_fields(geo, config, size_l, virtual)
     has_leader = follow.leader >= 0
     # Speed risk surrogate (Eq. 12-17).
@@ -480,7 +501,7 @@ def _evaluate(geo: AssessmentGeometry, config: ParameterFile) -> RiskFrame:
         v_interaction = _with_virtual_leader(v_interaction, virtual.subjects(geo.pairs.i), virtual)
     v_d = desired_speed(p.v0, p.gamma, v_interaction, g.v_cap)
     term = config.safety
-    stops = _binding_stops(geo, virtual) if term is not None else None
+    stops = _binding_stops(geo, virtual, with_leaders) if term is not None else None
     if stops is not None and term is not None:
         # The queue rule (ours, for a variant with binding leaders): no desired speed from which the vehicle
         # cannot stop behind what it must stop behind.
@@ -511,10 +532,28 @@ def _evaluate(geo: AssessmentGeometry, config: ParameterFile) -> RiskFrame:
         accel_vehicle=np.clip(avx * hx + avy * hy, -FINITE_MAX, FINITE_MAX),
         accel_restriction=awx * hx + awy * hy, accel_speed=a_speed,
         leader_id=leader_id, gap=follow.gap, ttc=follow.ttc, thw=follow.thw, drac=follow.drac,
-        level=risk_level(accel, g.level_thresholds), danger_probability=np.full(n, np.nan), capped=geo.pairs.capped,
-    )
+        level=risk_level(accel, g.level_thresholds), danger_probability=np.full(n, np.nan), cls=frame.cls.copy(),
+        capped=geo.pairs.capped)
     a_leader = np.where(has_leader, frame.a[np.where(has_leader, follow.leader, 0)], 0.0)
-    return _with_danger(risk, config.danger, frame, a_leader)
+    return _for_people(_with_danger(risk, config.danger, frame, a_leader), geo)
+
+
+def _for_people(risk: RiskFrame, geo: AssessmentGeometry) -> RiskFrame:
+    """The rows of walking pedestrians: no DRS output (NaN), no leader; TTC, DRAC and the level of the danger they
+    are in from the vehicles whose paths they may enter (drs_ros.model.vulnerable)."""
+    if geo.people is None:
+        return risk
+    at = np.flatnonzero(geo.people)
+    drac, ttc = danger_to_people(geo.frame, geo.entries) if geo.entries is not None else (
+        np.zeros(len(geo)), np.full(len(geo), np.inf))
+    out = {name: getattr(risk, name).copy()
+           for name in (*PEOPLE_NAN, "leader_id", "gap", "thw", "ttc", "drac", "level")}
+    for name in PEOPLE_NAN:
+        out[name][at] = np.nan
+    out["leader_id"][at], out["gap"][at], out["thw"][at] = -1, np.inf, np.inf
+    out["ttc"][at], out["drac"][at] = ttc[at], drac[at]
+    out["level"][at] = risk_level(-drac[at], geo.guards.level_thresholds)
+    return replace(risk, **out)
 
 
 def _with_danger(risk: RiskFrame, danger: DangerModel | None, frame: VehicleFrame, a_leader: np.ndarray) -> RiskFrame:
@@ -537,13 +576,15 @@ class _Stops:
     a: np.ndarray
 
 
-def _binding_stops(geo: AssessmentGeometry, virtual: VirtualLeaders | None) -> _Stops | None:
-    """The variant's binding leaders with each vehicle's leader (``None`` for a variant that marks none)."""
+def _binding_stops(geo: AssessmentGeometry, virtual: VirtualLeaders | None, with_leaders: bool = True
+                   ) -> _Stops | None:
+    """The binding virtual leaders, with each vehicle's leader where the variant marks binding ones
+    (``with_leaders``; otherwise the binding ones are pedestrians only); ``None`` with none."""
     if virtual is None or virtual.binding is None:
         return None
     b = np.flatnonzero(virtual.binding)
     follow = geo.follow
-    has = np.flatnonzero(follow.leader >= 0)
+    has = np.flatnonzero(follow.leader >= 0) if with_leaders else np.zeros(0, np.intp)
     return _Stops(np.concatenate([virtual.subjects(geo.pairs.i).take(b), has]),
                   np.concatenate([virtual.gap.take(b), follow.gap.take(has)]),
                   np.concatenate([virtual.v.take(b), follow.v_leader.take(has)]),

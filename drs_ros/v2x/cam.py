@@ -20,14 +20,23 @@ import numpy as np
 from drs_ros.defaults import CAR_LENGTH_M as CAR_LENGTH
 from drs_ros.defaults import CAR_WIDTH_M as CAR_WIDTH
 from drs_ros.model import VehicleFrame
-from drs_ros.model.frame import CLASS_CAR, CLASS_MOTORCYCLE, CLASS_TRUCK, CLASS_UNKNOWN
+from drs_ros.model.frame import (
+    CLASS_BICYCLE,
+    CLASS_CAR,
+    CLASS_MOTORCYCLE,
+    CLASS_PEDESTRIAN,
+    CLASS_SIZE,
+    CLASS_TRUCK,
+    CLASS_UNKNOWN,
+)
 from drs_ros.v2x import codec, units
 from drs_ros.v2x.errors import V2XError
 from drs_ros.v2x.site import SiteFrame
 
-# ETSI station types -> drs_ros vehicle classes (drs_ros.model.frame); the rest are CLASS_UNKNOWN.
-STATION_CLASS = {3: CLASS_MOTORCYCLE, 4: CLASS_MOTORCYCLE, 5: CLASS_CAR, 6: CLASS_TRUCK, 7: CLASS_TRUCK,
-                 8: CLASS_TRUCK, 9: CLASS_TRUCK}
+# ETSI station types (TS 102 894-2 StationType: pedestrian 1, cyclist 2, moped 3, motorcycle 4, passengerCar 5, bus
+# 6, lightTruck 7, heavyTruck 8, trailer 9) -> drs_ros road-user classes (drs_ros.model.frame); the rest unknown.
+STATION_CLASS = {1: CLASS_PEDESTRIAN, 2: CLASS_BICYCLE, 3: CLASS_MOTORCYCLE, 4: CLASS_MOTORCYCLE, 5: CLASS_CAR,
+                 6: CLASS_TRUCK, 7: CLASS_TRUCK, 8: CLASS_TRUCK, 9: CLASS_TRUCK}
 
 # Why a datagram gave no state (counted; v2x_bridge reports them on /diagnostics as cam_<reason>).
 REFUSALS = ("undecodable", "wrong_message_id", "unsupported_version", "not_a_vehicle", "unavailable_position",
@@ -123,8 +132,12 @@ def state_from_cam(cam: dict[str, Any], site: SiteFrame, reference_its_ms: int) 
         return "unavailable_speed"
     length_value = hf["vehicleLength"]["vehicleLengthValue"]
     width_value = hf["vehicleWidth"]
-    length = CAR_LENGTH if length_value == units.UNAVAILABLE["length"] else length_value / units.SIZE_UNITS
-    width = CAR_WIDTH if width_value == units.UNAVAILABLE["width"] else width_value / units.SIZE_UNITS
+    # Unstated sizes: a car's (the docs' assumption), or the footprint of a person or a bicycle.
+    assumed_length, assumed_width = (CLASS_SIZE[STATION_CLASS[station_type]]
+                                     if STATION_CLASS.get(station_type) in (CLASS_PEDESTRIAN, CLASS_BICYCLE)
+                                     else (CAR_LENGTH, CAR_WIDTH))
+    length = assumed_length if length_value == units.UNAVAILABLE["length"] else length_value / units.SIZE_UNITS
+    width = assumed_width if width_value == units.UNAVAILABLE["width"] else width_value / units.SIZE_UNITS
     accel_value = hf["longitudinalAcceleration"]["longitudinalAccelerationValue"]
     yaw = units.heading_from_etsi(heading)
     front_x, front_y = site.to_local(pos["latitude"] / units.MICRODEGREE_TENTHS,

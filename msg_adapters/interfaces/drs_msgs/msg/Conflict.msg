@@ -5,6 +5,8 @@
 uint8 REAR_END = 0
 uint8 LANE_CHANGE = 1
 uint8 CROSSING = 2
+uint8 PEDESTRIAN = 3
+uint8 CYCLIST = 4
 
 uint8 OPEN = 0
 uint8 CLEAR = 1
@@ -15,7 +17,10 @@ uint8 INPUT_LOST = 5
 
 uint32 ego_id                  # the road user on the collision course (the follower of a rear-end pair)
 uint32 foe_id
-uint8 type                     # REAR_END, LANE_CHANGE or CROSSING, by SSAM's rule on the angle
+uint8 type                     # REAR_END, LANE_CHANGE or CROSSING by SSAM's rule on the angle; PEDESTRIAN or
+                               # CYCLIST where one takes part (the pedestrian is never the ego)
+uint8 ego_class                # the road users' classes: 0 unknown, 1 car, 2 truck, 3 motorcycle, 4 pedestrian,
+uint8 foe_class                # 5 bicycle
 float64 t_begin                # s: first frame in conflict
 float64 t_end                  # s: last frame in conflict (so far)
 float64 min_ttc                # s, +inf if no TTC was measured
