@@ -427,7 +427,7 @@ class RiskAssessment:
         if on_map is not None and s.config.uses_map:
             assert self.on_map is not None
             relations = road_relations(self.on_map.map, on_map, item.frame.yaw, item.frame.v, item.frame.width)
-        risk = assess(item.frame, s.config, s.road, relations)
+        risk = assess(item.frame, s.config, s.road, relations, s.lane_map.crosswalks if s.lane_map else None)
         keep = settled(item, risk)
         self.last_capped = int(risk.capped.sum())
         self.last_withheld = int((~keep).sum())

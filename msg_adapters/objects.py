@@ -3,7 +3,8 @@
 Input layout: one point per object; required ``id`` UINT32, ``x`` ``y`` FLOAT64
 (FLOAT32 accepted), ``length`` ``width`` FLOAT32 (FLOAT64 accepted); optional
 FLOAT32 ``yaw``, ``vx``, ``vy`` (map frame), ``ax``, ``ay``; optional ``class``
-UINT8 and ``lane`` INT16. Also accepted: a MarkerArray of CUBE markers.
+UINT8 (``drs_ros.model.frame.CLASS_NAMES``: 0 unknown, 1 car, 2 truck, 3 motorcycle, 4 pedestrian, 5 bicycle; other
+codes are read as unknown) and ``lane`` INT16. Also accepted: a MarkerArray of CUBE markers.
 """
 
 from __future__ import annotations
@@ -18,7 +19,7 @@ from typing import Any, cast
 import numpy as np
 
 from drs_ros.model import VehicleFrame
-from drs_ros.model.frame import heading_from_velocity, implausible
+from drs_ros.model.frame import CLASS_NAMES, CLASS_UNKNOWN, heading_from_velocity, implausible
 from msg_adapters.errors import AdapterError
 from msg_adapters.pointcloud import cloud_to_array, packed_dtype
 
@@ -206,8 +207,13 @@ def _frames(p: np.ndarray, names: Sequence[str], flags: dict[str, Any]) -> Vehic
         else np.zeros(p.shape[0])
     return VehicleFrame.from_arrays(
         id=p["id"], x=p["x"], y=p["y"], yaw=yaw, v=speed, a=accel, length=p["length"], width=p["width"],
-        cls_=p["class"] if "class" in names else None, lane=p["lane"] if "lane" in names else None,
+        cls_=_known_classes(p["class"]) if "class" in names else None, lane=p["lane"] if "lane" in names else None,
         validate=False)
+
+
+def _known_classes(cls: np.ndarray) -> np.ndarray:
+    """The class codes, those no class has (``drs_ros.model.frame.CLASS_NAMES``) read as unknown."""
+    return np.where(cls < len(CLASS_NAMES), cls, CLASS_UNKNOWN)
 
 
 def cloud_to_frame(msg: Any, max_objects: int = 5000) -> DecodedObjects:

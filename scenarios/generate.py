@@ -105,7 +105,8 @@ class Scene:
     extra_options: tuple[str, ...] = ()
     walks: tuple[Flow, ...] = ()                # pedestrians: Poisson arrivals walking these edges' sidewalks
     cyclist_share: float = 0.0                  # of each vehicle flow, bicycles
-    network_options: tuple[str, ...] = ()       # more netconvert options (sidewalks, crossings)
+    network_options: tuple[str, ...] = ()       # more netconvert options (sidewalks)
+    crossings: tuple[tuple[str, str], ...] = () # zebra crossings (pedestrians have priority): node, edges crossed
 
     @property
     def end_s(self) -> float:
@@ -232,17 +233,33 @@ _scene(Scene(
     junction_minor_gap_s=0.6))
 
 
-_PEDESTRIAN_JUNCTION = _junction(1, 13.89, (220.0, 160.0), (60.0, 50.0))
+def _pedestrian_junction(through: tuple[float, float], turns: tuple[float, float], walking: float) -> dict:
+    """A priority junction (one lane per direction, 50 km/h) with sidewalks and a zebra crossing (pedestrians have
+    priority) on every arm, and ``walking`` pedestrians per hour on each of eight walks across it."""
+    walks = (("WC", "CE"), ("CE", "WC"), ("NC", "CS"), ("CS", "NC"), ("WC", "CN"), ("EC", "CS"), ("NC", "CE"),
+             ("SC", "CW"))
+    return {**_junction(1, 13.89, through, turns), "walks": tuple(Flow(walk, walking) for walk in walks),
+            "crossings": (("C", "CN NC"), ("C", "CE EC"), ("C", "CS SC"), ("C", "CW WC")),
+            "network_options": ("--sidewalks.guess", "true", "--walkingareas", "true")}
+
+
 _scene(Scene(
     name="intersection_pedestrians", family="intersection_pedestrians",
-    description="Four-arm priority junction, one lane per direction, 50 km/h, sidewalks and a zebra crossing on "
-                "every arm; IDM cars, 8 % bicycles on the road, crossing and turning traffic; 400 pedestrians/h "
-                "walking across the junction (held out of every fit)",
-    **_PEDESTRIAN_JUNCTION, car_model="IDM", truck_model="IDM", lane_change_model="LC2013", warmup_s=60.0,
-    record_s=360.0, seed=2209, junction_minor_gap_s=0.6, impatience=0.5, cyclist_share=0.08,
-    walks=tuple(Flow((a, b), 50.0) for a, b in (("WC", "CE"), ("CE", "WC"), ("NC", "CS"), ("CS", "NC"),
-                                                 ("WC", "CN"), ("EC", "CS"), ("NC", "CE"), ("SC", "CW"))),
-    network_options=("--sidewalks.guess", "true", "--crossings.guess", "true", "--walkingareas", "true")))
+    description="Four-arm priority junction, one lane per direction, 50 km/h, sidewalks and a zebra crossing "
+                "(pedestrians have priority) on every arm; IDM cars, 8 % bicycles on the road, crossing and turning "
+                "traffic; 400 pedestrians/h walking across the junction (the scene the pedestrian rule's settings "
+                "were chosen on)",
+    **_pedestrian_junction((220.0, 160.0), (60.0, 50.0), 50.0), car_model="IDM", truck_model="IDM",
+    lane_change_model="LC2013", warmup_s=60.0, record_s=360.0, seed=2209, junction_minor_gap_s=0.6, impatience=0.5,
+    cyclist_share=0.08))
+
+_scene(Scene(
+    name="intersection_pedestrians_b", family="intersection_pedestrians_b",
+    description="The junction of intersection_pedestrians with other demand and seeds: 260/150 veh/h through, "
+                "10 % bicycles, 560 pedestrians/h (held out of every fit and of the pedestrian rule's choice)",
+    **_pedestrian_junction((260.0, 150.0), (70.0, 60.0), 70.0), car_model="IDM", truck_model="IDM",
+    lane_change_model="LC2013", warmup_s=60.0, record_s=360.0, seed=2210, junction_minor_gap_s=0.6, impatience=0.5,
+    cyclist_share=0.10))
 
 
 # ---------------------------------------------------------------------------------------------------------
@@ -263,6 +280,7 @@ def build_network(scene: Scene, folder: Path) -> Path:
                     f'width="{LANE_WIDTH}"/>' for e, a, b, lanes, speed, prio in scene.edges)
     cons = "".join(f'<connection from="{a}" to="{b}" fromLane="{fl}" toLane="{tl}"/>'
                    for a, b, fl, tl in scene.connections)
+    cons += "".join(f'<crossing node="{node}" edges="{edges}" priority="true"/>' for node, edges in scene.crossings)
     (folder / "n.nod.xml").write_text(f"<nodes>{nodes}</nodes>\n")
     (folder / "e.edg.xml").write_text(f"<edges>{edges}</edges>\n")
     (folder / "c.con.xml").write_text(f"<connections>{cons}</connections>\n")

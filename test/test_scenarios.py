@@ -18,9 +18,8 @@ from test.helpers import ROOT
 
 SCENES = ROOT / "scenarios"
 NAMES = sorted(p.parent.name for p in SCENES.glob("*/meta.json"))
-INTERSECTIONS = ("intersection", "intersection_allway", "intersection_krauss", "intersection_pedestrians")
-# SUMO's own collision count per scene at most (the pedestrian scene's two are SUMO's, not analysed here).
-MAX_COLLISIONS = {"intersection_pedestrians": 2}
+INTERSECTIONS = ("intersection", "intersection_allway", "intersection_krauss", "intersection_pedestrians",
+                 "intersection_pedestrians_b")
 
 
 def test_every_generated_scene_is_committed():
@@ -44,7 +43,7 @@ def test_scene_files_are_those_of_its_record_and_read(name):
     lanes = rec.to_tracks()["lane"]
     assert (lanes == -1).all() if name in INTERSECTIONS else (lanes >= 0).all()
     assert rec.road is not None and load_road(folder / "road.yaml").lines
-    assert meta["collisions"] <= MAX_COLLISIONS.get(name, 1)
+    assert meta["collisions"] <= 1
 
 
 @pytest.mark.skipif(importlib.util.find_spec("libsumo") is None,

@@ -301,11 +301,13 @@ def test_the_denm_life_cycle_new_updates_cancellation_one_action_id_per_conflict
     low = _conflict(2)
     assert service.update(t, [low], [], {}) == []                         # below denm_min_level: silent
     crossing = _conflict(3, 201, 202, "crossing")
+    pedestrian = _conflict(3, 301, 302, "pedestrian")
     sent = []
     for k in range(1, 8):
         low.max_level = 3 if k >= 2 else 2
-        sent += service.update(t + 0.1 * k, [low, crossing], [], {FOLLOWER: (3.0 + k, 0.0), 201: (50.0, 50.0)})
-    sent += service.update(t + 0.8, [crossing], [_closed(low)], {FOLLOWER: (9.0, 0.0)})
+        sent += service.update(t + 0.1 * k, [low, crossing, pedestrian], [],
+                               {FOLLOWER: (3.0 + k, 0.0), 201: (50.0, 50.0), 301: (-40.0, 20.0)})
+    sent += service.update(t + 0.8, [crossing], [_closed(low), _closed(pedestrian)], {FOLLOWER: (9.0, 0.0)})
     sent += service.update(t + 0.9, [], [], {})                            # gone without a close: cancelled
     by_pair: dict = {}
     for d in sent:
@@ -316,11 +318,12 @@ def test_the_denm_life_cycle_new_updates_cancellation_one_action_id_per_conflict
         assert len({d.sequence for d in denms}) == 1                       # one actionID per conflict
         gaps = np.diff([d.t for d in denms[:-1]])
         assert np.all(gaps >= 0.3 - 1e-6)
-    assert by_pair[(201, 202)][0].sequence == 0 and by_pair[(FOLLOWER, LEADER)][0].sequence == 1
+    assert by_pair[(201, 202)][0].sequence == 0 and by_pair[(301, 302)][0].sequence == 1
+    assert by_pair[(FOLLOWER, LEADER)][0].sequence == 2
     decoded = [codec.decode("DENM", d.uper)["denm"] for d in by_pair[(FOLLOWER, LEADER)]]
     first = decoded[0]
     assert first["situation"]["eventType"] == {"causeCode": 97, "subCauseCode": 1}
-    assert first["management"]["actionID"] == {"originatingStationID": 77, "sequenceNumber": 1}
+    assert first["management"]["actionID"] == {"originatingStationID": 77, "sequenceNumber": 2}
     assert first["management"]["stationType"] == 15 and first["management"]["relevanceDistance"] == "lessThan200m"
     assert first["management"]["relevanceTrafficDirection"] == "upstreamTraffic"
     lat, lon = SITE.to_geodetic(5.0, 0.0)                                  # the ego's position at its new DENM
@@ -330,6 +333,9 @@ def test_the_denm_life_cycle_new_updates_cancellation_one_action_id_per_conflict
     crossing_denm = codec.decode("DENM", by_pair[(201, 202)][0].uper)["denm"]
     assert crossing_denm["situation"]["eventType"]["subCauseCode"] == 2
     assert crossing_denm["management"]["relevanceTrafficDirection"] == "allTrafficDirections"
+    vru_denm = codec.decode("DENM", by_pair[(301, 302)][0].uper)["denm"]     # vulnerableRoadUser (4)
+    assert vru_denm["situation"]["eventType"] == {"causeCode": 97, "subCauseCode": 4}
+    assert vru_denm["management"]["relevanceTrafficDirection"] == "allTrafficDirections"
     assert service.active == 0
 
 

@@ -168,3 +168,97 @@ def test_interaction_people_files_that_do_not_belong_are_refused(tmp_path):
     _interaction(far, people_x=5000.0)
     with pytest.raises(DataError, match="no person within 100 m"):
         load_recording("interaction", [vehicles, far / "pedestrian_tracks_000.csv"], None)
+
+
+def test_a_pedestrian_at_vehicle_speed_is_reported_on_diagnostics_and_the_cloud_keeps_classes():
+    from drs_ros.assessment import FROM_PARAMETER_FILE, PARAMETERS, Log, RiskAssessment
+    from msg_adapters import array_to_cloud, frame_to_objects, rosbags_types
+    from msg_adapters.pointcloud import cloud_to_array
+
+    values = {name: (None if default is FROM_PARAMETER_FILE else default) for name, (default, _) in PARAMETERS.items()}
+    warnings: list[str] = []
+    node = RiskAssessment(values, rosbags_types(), now_ns=0, log=Log(warn=warnings.append))
+    scene = _frame([(1, 0.0, 0.0, 0.0, 10.0, CAR), (2, 30.0, 20.0, 0.0, 15.0, PED), (3, 60.0, 5.0, 0.0, 1.2, PED)])
+    stamp = 100_000_000
+    assert node.take(array_to_cloud(frame_to_objects(scene), stamp, "map", rosbags_types()), stamp)
+    points = cloud_to_array(node.assess(stamp).risk)
+    by_id = {int(i): k for k, i in enumerate(points["id"])}
+    assert points["class"][[by_id[1], by_id[2], by_id[3]]].tolist() == [CAR, PED, PED]
+    assert np.isfinite(points["accel"][by_id[2]]) and np.isnan(points["accel"][by_id[3]])
+    assert node.diagnostics(stamp)[2]["pedestrian_frames_at_vehicle_speed"] == "1"
+    assert any("classed as pedestrians move faster than 7 m/s" in w for w in warnings)
+
+
+def test_class_names_no_class_knows_are_named_once_in_the_notes(tmp_path):
+    vehicles = _interaction(tmp_path)
+    text = vehicles.read_text().splitlines()
+    text[1:3] = [line.replace(",car,", ",hoverboard,") for line in text[1:3]]
+    vehicles.write_text("\n".join(text) + "\n")
+    rec = load_recording("interaction", [vehicles], None)
+    assert [n for n in rec.notes if "hoverboard" in n] == [
+        f"{vehicles}: class name 'hoverboard' not known, read as unknown"]
+
+
+# --- crossings of the maps --------------------------------------------------------------------------------
+
+def test_the_maps_give_their_pedestrian_crossings_with_their_right_of_way():
+    from drs_ros.maps import load_map
+    from test.helpers import ROOT
+
+    net = load_map(ROOT / "scenarios" / "intersection_pedestrians" / "net.net.xml").crosswalks
+    # netconvert's four crossings of the junction arms, 4 m wide, written with priority (zebra crossings).
+    assert len(net) == 4 and net.priority.all() and np.allclose(net.half_width, 2.0)
+    np.testing.assert_allclose(np.hypot(net.bx - net.ax, net.by - net.ay), 7.5)
+    plain = load_map(ROOT / "scenarios" / "intersection" / "net.net.xml")
+    assert not len(plain.crosswalks) and "pedestrian crossings" not in plain.summary()
+
+
+def test_the_lanelet2_example_map_has_its_crosswalks():
+    from drs_ros.maps import load_map
+    from test.helpers import SHARED_DATA
+
+    path = SHARED_DATA / "lanelet2_example" / "mapping_example.osm"
+    if not path.is_file():
+        pytest.skip(f"needs ../shared: {path} is absent")
+    walks = load_map(path, origin=(49.0, 8.4)).crosswalks
+    assert len(walks) == 8 and walks.priority.all() and (walks.half_width > 0.3).all()
+
+
+def test_a_pedestrian_waiting_at_a_zebra_crossing_is_expected_to_step_onto_it():
+    from drs_ros.model.vulnerable import Crosswalks
+
+    g = Guards()
+    # A car at 8 m/s, 14 m from a crossing of its road (axis across it, x = 16); a pedestrian standing at its
+    # kerb 1.5 m beyond the corridor edge (y = -2.9: D = 2.9 - 0.9 - 0.25 = 1.75 m). By the reach set it
+    # could be there in sqrt(2 * 1.75 / 0.5) = 2.65 s, after the car's rear has passed at (16 + 2.5) / 8 = 2.31 s;
+    # waiting at a zebra crossing it steps on at 1.3 m/s: 1.35 s.
+    frame = _frame([(1, 0.0, 0.0, 0.0, 8.0, CAR), (2, 16.0, -2.9, 0.0, 0.0, PED)])
+    people = walking(frame, g)
+    assert not path_entries(frame, people, g).vehicle.size
+    zebra = Crosswalks(*(np.array([v]) for v in (16.0, -4.0, 16.0, 4.0, 1.5)), priority=np.array([True]))
+    assert path_entries(frame, people, g, crosswalks=zebra).vehicle.tolist() == [0]
+    # At a crossing without priority a waiting pedestrian lets the car pass.
+    plain = Crosswalks(*(np.array([v]) for v in (16.0, -4.0, 16.0, 4.0, 1.5)), priority=np.array([False]))
+    assert not path_entries(frame, people, g, crosswalks=plain).vehicle.size
+    assert assess(frame, default_drs_parameters(), crosswalks=zebra).accel[0] < \
+        assess(frame, default_drs_parameters()).accel[0]
+
+
+def test_every_input_keeps_the_classes_of_pedestrians_and_cyclists():
+    from drs_ros.v2x.cam import STATION_CLASS
+    from msg_adapters import array_to_cloud, frame_to_objects, rosbags_types
+    from msg_adapters.autoware import BICYCLE, PEDESTRIAN, TO_MODEL_CLASS
+    from msg_adapters.derived_objects import CLASSIFICATION_BIKE, CLASSIFICATION_PEDESTRIAN
+    from msg_adapters.derived_objects import TO_MODEL_CLASS as DERIVED
+    from msg_adapters.objects import cloud_to_frame
+
+    # The published label numbers: Autoware's ObjectClassification, derived_object_msgs' Object, ETSI StationType.
+    assert (BICYCLE, PEDESTRIAN, CLASSIFICATION_PEDESTRIAN, CLASSIFICATION_BIKE) == (6, 7, 4, 5)
+    assert (TO_MODEL_CLASS[PEDESTRIAN], TO_MODEL_CLASS[BICYCLE]) == (PED, BIKE)
+    assert (DERIVED[CLASSIFICATION_PEDESTRIAN], DERIVED[CLASSIFICATION_BIKE]) == (PED, BIKE)
+    assert (STATION_CLASS[1], STATION_CLASS[2]) == (PED, BIKE)
+    scene = _frame([(1, 0.0, 0.0, 0.0, 10.0, CAR), (2, 30.0, 20.0, 0.0, 1.0, PED), (3, 60.0, 5.0, 0.0, 5.0, BIKE)])
+    points = frame_to_objects(scene)
+    points["class"][0] = 42                                       # no class has it: unknown
+    decoded = cloud_to_frame(array_to_cloud(points, 0, "map", rosbags_types())).frame
+    assert decoded.cls.tolist() == [CLASS_UNKNOWN, PED, BIKE]

@@ -343,7 +343,8 @@ class _Output:
                 relations = [road_relations(self.lane_map, m, f.yaw, f.v, f.width)
                              for m, f in zip(matched, frames, strict=True)]
             on_maps = list(matched)
-        risks = assess_frames(frames, self.config, self.road, relations)
+        crosswalks = self.lane_map.crosswalks if self.lane_map is not None else None
+        risks = assess_frames(frames, self.config, self.road, relations, crosswalks)
         for (bag_stamp, msg, item), risk, on_map in zip(pending, risks, on_maps, strict=True):
             self._write(bag_stamp, msg, item, risk, on_map)
 

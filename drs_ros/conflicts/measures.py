@@ -102,7 +102,7 @@ def pair_measures(frame: VehicleFrame, range_m: float = 50.0, horizon_s: float =
         t_hit = _first_overlap(frame, e[other], f[other], horizon_s)
         ttc[other] = t_hit
         hit = np.isfinite(t_hit)
-        with np.errstate(divide="ignore"):
+        with np.errstate(divide="ignore", invalid="ignore"):     # t_hit 0 (0/0 for one standing): inf below
             drac[other[hit]] = np.where(t_hit[hit] > 0, frame.v[e[other[hit]]] / (2.0 * t_hit[hit]), np.inf)
     return PairMeasures(e, f, angle, ttc, drac)
 

@@ -8,6 +8,7 @@ adjacent otherwise) and conflicting lanelets. Right of way comes from the regula
 element names the lanelets that yield and those with priority, usually the approaches to an intersection, so
 both sets are carried downstream along successors for :data:`DOWNSTREAM_DEPTH` lanelets, into the junction
 where the conflicts are. AllWayStop makes both sides of its lanelets' conflicts yield; TrafficLight is a flag.
+Lanelets of subtype ``crosswalk`` are the map's pedestrian crossings (priority unless a traffic light governs one).
 """
 
 from __future__ import annotations
@@ -21,7 +22,7 @@ import numpy as np
 from drs_ros.extras import require
 from drs_ros.maps import geometry
 from drs_ros.maps.errors import MapError
-from drs_ros.maps.lanemap import ConflictSpec, LaneMap, LaneSpec, StopLineSpec, compile_map
+from drs_ros.maps.lanemap import ConflictSpec, CrosswalkSpec, LaneMap, LaneSpec, StopLineSpec, compile_map
 
 # How far (in lanelets along successors) a regulatory element's lanelets govern: the approach, the lanelet
 # inside the junction and the one after it.
@@ -70,7 +71,19 @@ def load_lanelet2(path: str | Path, origin: tuple[float, float] = (0.0, 0.0), fr
              for ll in lanelets]
     successors = {lane_key(ll): [lane_key(f) for f in graph.following(ll)] for ll in lanelets}
     conflicts = _conflicts(lanelets, conflicting, successors, report)
-    return compile_map(lanes, conflicts, _stop_lines(lanelets), source, frame_id, report)
+    crossings = [_crosswalk(ll) for ll in lmap.laneletLayer
+                 if "subtype" in ll.attributes and ll.attributes["subtype"] == "crosswalk"]
+    return compile_map(lanes, conflicts, _stop_lines(lanelets), source, frame_id, report, crossings)
+
+
+def _crosswalk(ll: Any) -> CrosswalkSpec:
+    """A ``crosswalk`` lanelet as a crossing: its centreline's ends are the axis (a straight one: a curved crosswalk
+    is taken as its chord), its width the mean distance between its bounds; pedestrians have priority unless a
+    traffic light governs it."""
+    centre, left, right = _xy(ll.centerline), _xy(ll.leftBound), _xy(ll.rightBound)
+    width = float(np.mean([np.hypot(*(left[0] - right[0])), np.hypot(*(left[-1] - right[-1]))]))
+    return CrosswalkSpec(str(ll.id), (float(centre[0, 0]), float(centre[0, 1])),
+                         (float(centre[-1, 0]), float(centre[-1, 1])), width, not len(ll.trafficLights()))
 
 
 def lane_key(lanelet: Any) -> str:

@@ -17,6 +17,7 @@ from drs_ros.defaults import CAR_WIDTH_M
 from drs_ros.maps import geometry
 from drs_ros.maps.errors import MapError
 from drs_ros.model.road import Road, RoadLine
+from drs_ros.model.vulnerable import Crosswalks
 
 # Line types of lane bounds, as codes: "virtual" is no marking (inside junctions, a map's open sides); "edge"
 # is a kerb, barrier, wall or road border.
@@ -79,6 +80,18 @@ class StopLineSpec:
 
 
 @dataclass(frozen=True)
+class CrosswalkSpec:
+    """A marked pedestrian crossing: its axis across the road (from ``a`` to ``b``), its width, and whether a
+    pedestrian on it has priority over the vehicles (a zebra crossing)."""
+
+    id: str
+    a: tuple[float, float]
+    b: tuple[float, float]
+    width: float
+    priority: bool
+
+
+@dataclass(frozen=True)
 class LaneMap:
     """A compiled map. Lanes are numbered 0..L-1 (``ids`` holds the map's own ids); centrelines are stored
     resampled and concatenated, lane ``k``'s vertices being ``points[offsets[k]:offsets[k + 1]]``; relations
@@ -124,6 +137,19 @@ class LaneMap:
     left_bound: np.ndarray
     right_bound: np.ndarray
     report: tuple[str, ...] = field(default=())
+    crosswalk_specs: tuple[CrosswalkSpec, ...] = ()
+
+    @functools.cached_property
+    def crosswalks(self) -> Crosswalks:
+        """The map's pedestrian crossings for the assessment (:class:`drs_ros.model.vulnerable.Crosswalks`)."""
+        specs = self.crosswalk_specs
+
+        def column(values: list[float]) -> np.ndarray:
+            return np.array(values, dtype=np.float64)
+
+        return Crosswalks(column([c.a[0] for c in specs]), column([c.a[1] for c in specs]),
+                          column([c.b[0] for c in specs]), column([c.b[1] for c in specs]),
+                          column([0.5 * c.width for c in specs]), np.array([c.priority for c in specs], dtype=bool))
 
     @functools.cached_property
     def mean_half_widths(self) -> tuple[np.ndarray, np.ndarray]:
@@ -173,12 +199,16 @@ class LaneMap:
         """One line: what the map holds."""
         kinds = np.bincount(self.stop_kind, minlength=len(STOP_KINDS))
         stops = ", ".join(f"{n} {k}" for k, n in zip(STOP_KINDS, kinds, strict=True) if n)
+        zebra = sum(c.priority for c in self.crosswalk_specs)
+        crossings = (f", {len(self.crosswalk_specs)} pedestrian crossings ({zebra} with priority)"
+                     if self.crosswalk_specs else "")
         return (f"{self.n_lanes} lanes ({int(self.internal.sum())} in junctions), {self.n_conflicts} conflict areas, "
-                f"{self.stop_lane.shape[0]} stop lines{' (' + stops + ')' if stops else ''}")
+                f"{self.stop_lane.shape[0]} stop lines{' (' + stops + ')' if stops else ''}{crossings}")
 
 
 def compile_map(lanes: Sequence[LaneSpec], conflicts: Sequence[ConflictSpec], stops: Sequence[StopLineSpec],
-                source: str, frame_id: str = "map", report: Sequence[str] = ()) -> LaneMap:
+                source: str, frame_id: str = "map", report: Sequence[str] = (),
+                crosswalks: Sequence[CrosswalkSpec] = ()) -> LaneMap:
     """Check the specs and compile them into a :class:`LaneMap`.
 
     Raises:
@@ -207,8 +237,11 @@ def compile_map(lanes: Sequence[LaneSpec], conflicts: Sequence[ConflictSpec], st
     notes += _unrelated_overlaps(lanes, centrelines, polygons, relations, conflict_arrays["conflict_lanes"])
     notes += _dead_ends(ids, relations["succ_offsets"])
     stop_arrays = _compile_stops(stops, index, centrelines, source)
+    for c in crosswalks:
+        if not (np.isfinite([*c.a, *c.b, c.width]).all() and c.width > 0 and c.a != c.b):
+            raise MapError(f"{source}: crossing {c.id} has no axis or width")
     return LaneMap(source=source, frame_id=frame_id, ids=ids, **geometry_arrays, **relations, **conflict_arrays,
-                   **stop_arrays, **_unique_bounds(lanes), report=tuple(notes))
+                   **stop_arrays, **_unique_bounds(lanes), report=tuple(notes), crosswalk_specs=tuple(crosswalks))
 
 
 def _checked_line(points: np.ndarray, source: str, what: str) -> np.ndarray:

@@ -6,6 +6,7 @@ internal lane of each of its connections, an internal lane's the next internal l
 Conflict areas come from the junctions' foe tables: the internal lanes of two links that are foes, where
 their outlines overlap; who yields from the response table (``forbids``); traffic-light junctions are flagged.
 A link that is not major (state ``m``, ``s``, ``w`` or a signal) has a stop line where its internal lane begins.
+Pedestrian crossings (edges of function ``crossing``) are the map's crosswalks, with priority where SUMO gives it.
 """
 
 from __future__ import annotations
@@ -18,7 +19,7 @@ import numpy as np
 from drs_ros.extras import require
 from drs_ros.maps import geometry
 from drs_ros.maps.errors import MapError
-from drs_ros.maps.lanemap import ConflictSpec, LaneMap, LaneSpec, StopLineSpec, compile_map
+from drs_ros.maps.lanemap import ConflictSpec, CrosswalkSpec, LaneMap, LaneSpec, StopLineSpec, compile_map
 
 VEHICLE_CLASS = "passenger"
 # Link states (SUMO's linkState) and the stop line each means; "M" (major) and "=" / "Z" (zipper) have none.
@@ -49,7 +50,17 @@ def load_sumo(path: str | Path, frame_id: str = "map") -> LaneMap:
     for node in net.getNodes():
         conflicts += _junction_conflicts(node, known)
         stops += _junction_stops(node, known)
-    return compile_map(specs, conflicts, stops, source, frame_id)
+    crossings = [_crossing(edge) for edge in net.getEdges() if edge.getFunction() == "crossing"]
+    return compile_map(specs, conflicts, stops, source, frame_id, crosswalks=crossings)
+
+
+def _crossing(edge: Any) -> CrosswalkSpec:
+    """A pedestrian crossing: its lane's shape is the axis; pedestrians have priority where the link onto it from
+    the walking area is major (``M``: SUMO's crossings with ``priority="true"``)."""
+    lane = edge.getLanes()[0]
+    shape = lane.getShape()
+    states = {c.getState() for links in edge.getIncoming().values() for c in links}
+    return CrosswalkSpec(edge.getID(), tuple(shape[0]), tuple(shape[-1]), float(lane.getWidth()), states == {"M"})
 
 
 def _successor(connection: Any) -> str:

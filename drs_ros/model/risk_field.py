@@ -51,7 +51,7 @@ from drs_ros.model.parameters import Guards, ParameterFile, Restrictions, Stoppi
 from drs_ros.model.risk import RiskFrame, empty_risk, risk_level
 from drs_ros.model.road import Road, nearest_points
 from drs_ros.model.ttc import bumper_gap_between, deceleration_to_avoid_crash, time_headway, time_to_collision
-from drs_ros.model.vulnerable import PathEntries, danger_to_people, path_entries, walking
+from drs_ros.model.vulnerable import Crosswalks, PathEntries, danger_to_people, path_entries, walking
 from drs_ros.model.vulnerable import virtual_leaders as pedestrian_leaders
 
 # Heading cosines within this of a threshold count as at it (a 90-degree tolerance keeps exactly
@@ -359,9 +359,10 @@ class AssessmentGeometry:
 
 
 def _prepare(frame: VehicleFrame, g: Guards, distance: str, road: Road | None, group: np.ndarray | None,
-             relations: RoadRelations | None = None) -> AssessmentGeometry:
+             relations: RoadRelations | None = None, crosswalks: Crosswalks | None = None) -> AssessmentGeometry:
     """The geometry of a non-empty frame; with ``group``, of several frames at once (pairs only within one); with
-    a lane map's ``relations``, the leaders of the vehicles on the map are the map's (:func:`_map_leaders`)."""
+    a lane map's ``relations``, the leaders of the vehicles on the map are the map's (:func:`_map_leaders`); with
+    its ``crosswalks``, the pedestrians on them walk along them (drs_ros.model.vulnerable)."""
     hx, hy = np.cos(frame.yaw), np.sin(frame.yaw)
     people = walking(frame, g)
     pairs = _pairs(frame, hx, hy, g, group, people)
@@ -370,7 +371,7 @@ def _prepare(frame: VehicleFrame, g: Guards, distance: str, road: Road | None, g
         leader, lead_lon = _map_leaders(relations, leader, lead_lon)
     follow = _following(frame, hx, hy, leader, lead_lon)
     road_geo = _road_geometry(frame, hx, hy, g, road) if road is not None and road.lines else None
-    entries = path_entries(frame, people, g, group) if people.any() else None
+    entries = path_entries(frame, people, g, group, crosswalks) if people.any() else None
     return AssessmentGeometry(frame, hx, hy, g, distance, pairs, _source_geometry(frame, pairs, distance, g), follow,
                               road_geo, relations, people if people.any() else None, entries)
 
@@ -400,8 +401,8 @@ def merge_frames(frames: Sequence[VehicleFrame]) -> tuple[VehicleFrame, np.ndarr
 
 
 def prepare_frames(frames: Sequence[VehicleFrame], guards: Guards, distance: str = "centroid",
-                   road: Road | None = None, relations: Sequence[RoadRelations] | None = None
-                   ) -> AssessmentGeometry:
+                   road: Road | None = None, relations: Sequence[RoadRelations] | None = None,
+                   crosswalks: Crosswalks | None = None) -> AssessmentGeometry:
     """The :class:`AssessmentGeometry` of several frames at once (vehicles interact only within their frame), with
     each frame's lane-map ``relations`` where given.
 
@@ -412,11 +413,11 @@ def prepare_frames(frames: Sequence[VehicleFrame], guards: Guards, distance: str
     if not len(merged):
         raise ParameterError("no vehicle to assess")
     rel = (RoadRelations.merged(list(relations), [len(f) for f in frames]) if relations is not None else None)
-    return _prepare(merged, guards, distance, road, group, rel)
+    return _prepare(merged, guards, distance, road, group, rel, crosswalks)
 
 
 def assess(frame: VehicleFrame, config: ParameterFile, road: Road | None = None,
-           relations: RoadRelations | None = None) -> RiskFrame:
+           relations: RoadRelations | None = None, crosswalks: Crosswalks | None = None) -> RiskFrame:
     """DRS assessment of every vehicle of one frame: Eq. 1's three surrogates, summed.
 
     Args:
@@ -425,6 +426,7 @@ def assess(frame: VehicleFrame, config: ParameterFile, road: Road | None = None,
             distance variant, the safety term, restriction strengths and guards.
         road: Restriction lines, or ``None`` for none.
         relations: What a lane map says of the frame (:func:`drs_ros.maps.road_relations`), or ``None``.
+        crosswalks: A lane map's pedestrian crossings (:attr:`drs_ros.maps.LaneMap.crosswalks`), or ``None``.
 
     Returns:
         One :class:`RiskFrame` row per vehicle, in the frame's order.
@@ -435,11 +437,12 @@ def assess(frame: VehicleFrame, config: ParameterFile, road: Road | None = None,
     _require_drs(config)
     if not len(frame):
         return empty_risk()
-    return _evaluate(_prepare(frame, config.guards, config.distance, road, None, relations), config)
+    return _evaluate(_prepare(frame, config.guards, config.distance, road, None, relations, crosswalks), config)
 
 
 def assess_frames(frames: Sequence[VehicleFrame], config: ParameterFile, road: Road | None = None,
-                  relations: Sequence[RoadRelations] | None = None) -> list[RiskFrame]:
+                  relations: Sequence[RoadRelations] | None = None, crosswalks: Crosswalks | None = None
+                  ) -> list[RiskFrame]:
     """:func:`assess` of each frame, in one vectorised pass over all their vehicles (offline work: one call
     per frame costs more in per-call overhead than in arithmetic for frames of tens of vehicles).
 
@@ -453,7 +456,7 @@ def assess_frames(frames: Sequence[VehicleFrame], config: ParameterFile, road: R
     sizes = np.array([len(f) for f in frames], dtype=np.int64)
     if not sizes.any():
         return [empty_risk() for _ in frames]
-    risk = _evaluate(prepare_frames(frames, config.guards, config.distance, road, relations), config)
+    risk = _evaluate(prepare_frames(frames, config.guards, config.distance, road, relations, crosswalks), config)
     bounds = np.concatenate([[0], np.cumsum(sizes)])
     return [risk.take(slice(int(a), int(b))) if b > a else empty_risk() for a, b in itertools.pairwise(bounds)]
 

@@ -21,6 +21,11 @@ left) a person at (s, l) with velocity (u_s, u_l) and footprint radius r reaches
 t_pass = (s + L_i / 2 + r) / v_i, and its far side is ahead of the vehicle's front (s + r > L_i / 2; the gap
 s - L_i / 2 - r, at least 0). The vehicle's virtual leader then stands there (speed 0), less the buffer.
 
+With a lane map's crossings (:class:`Crosswalks`), a pedestrian on or waiting at one (within ``CROSSWALK_KERB`` of
+its ends) may also walk along its axis: at its own speed toward the path where it walks along it, at
+``WALKING_SPEED`` where it waits at a zebra crossing (it has priority and may step on at any moment; at another
+crossing a waiting pedestrian lets the vehicle pass); t_enter is then the earlier of that and the reach set's.
+
 The pedestrian's own level is the danger it is in: the deceleration the nearest such vehicle would need to stop
 short of it, v_i^2 / (2 gap), against the file's level thresholds (the advice's); its TTC is the time until that
 vehicle's front gets there, its DRAC that deceleration. Never from another pedestrian.
@@ -28,6 +33,7 @@ vehicle's front gets there, its DRAC that deceleration. Never from another pedes
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -43,6 +49,12 @@ MIN_ROOM = 0.1
 # A vehicle keeps this much more room to a person than to a vehicle (m): the queue rule lets a vehicle creep up to
 # what stands ahead, and nobody should creep to within centimetres of a person.
 PEDESTRIAN_BUFFER = 1.0
+# How far beyond a crossing's ends a pedestrian counts as at it (waiting at the kerb), m.
+CROSSWALK_KERB = 1.5
+# The walking speed at which a pedestrian waiting at a zebra crossing is expected to step onto it (m/s).
+WALKING_SPEED = 1.3
+# Slower than this along a crossing's axis, a pedestrian on it is waiting (m/s).
+ALONG_SPEED_MIN = 0.3
 
 
 def walking(frame: VehicleFrame, g: Guards) -> np.ndarray:
@@ -56,6 +68,39 @@ def implausible_pedestrians(frame: VehicleFrame, g: Guards) -> int:
 
 
 @dataclass(frozen=True)
+class Crosswalks:
+    """A map's marked pedestrian crossings as rectangles (arrays over the crossings): the axis from ``a`` to ``b``
+    across the road, the half width, and whether a pedestrian on it has priority (a zebra crossing; not at a
+    signal or where the map gives way to vehicles)."""
+
+    ax: np.ndarray
+    ay: np.ndarray
+    bx: np.ndarray
+    by: np.ndarray
+    half_width: np.ndarray
+    priority: np.ndarray
+
+    def __len__(self) -> int:
+        return int(self.ax.shape[0])
+
+    def at(self, x: np.ndarray, y: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """For points, the crossing each is on or waiting at (within ``CROSSWALK_KERB`` of its ends, -1 none) and
+        the unit axis of that crossing (zeros for none)."""
+        index = np.full(x.shape, -1, np.intp)
+        ux, uy = np.zeros(x.shape), np.zeros(x.shape)
+        for c in range(len(self)):
+            dx, dy = self.bx[c] - self.ax[c], self.by[c] - self.ay[c]
+            length = math.hypot(dx, dy)
+            ex, ey = dx / length, dy / length
+            along = (x - self.ax[c]) * ex + (y - self.ay[c]) * ey
+            across = -(x - self.ax[c]) * ey + (y - self.ay[c]) * ex
+            on = ((along >= -CROSSWALK_KERB) & (along <= length + CROSSWALK_KERB)
+                  & (np.abs(across) <= self.half_width[c]) & (index < 0))
+            index[on], ux[on], uy[on] = c, ex, ey
+        return index, ux, uy
+
+
+@dataclass(frozen=True)
 class PathEntries:
     """(vehicle, pedestrian) pairs where the pedestrian is in or entering the vehicle's path."""
 
@@ -65,10 +110,11 @@ class PathEntries:
     t_front: np.ndarray     # s: until the vehicle's front gets there at its present speed
 
 
-def path_entries(frame: VehicleFrame, people: np.ndarray, g: Guards, group: np.ndarray | None = None
-                 ) -> PathEntries:
+def path_entries(frame: VehicleFrame, people: np.ndarray, g: Guards, group: np.ndarray | None = None,
+                 crosswalks: Crosswalks | None = None) -> PathEntries:
     """Every vehicle against its ``MAX_PEDESTRIANS`` nearest walking pedestrians (module docstring); with ``group``
-    (several frames at once), only within a frame."""
+    (several frames at once), only within a frame; with a map's ``crosswalks``, a pedestrian on or at one walks
+    along it."""
     from scipy.spatial import cKDTree
 
     person_at, vehicle_at = np.flatnonzero(people), np.flatnonzero(~people)
@@ -85,10 +131,11 @@ def path_entries(frame: VehicleFrame, people: np.ndarray, g: Guards, group: np.n
     found = np.isfinite(dist)
     i = np.repeat(vehicle_at, k)[found.ravel()]
     j = person_at[near[found]]
-    return _entering(frame, i, j, g)
+    return _entering(frame, i, j, g, crosswalks)
 
 
-def _entering(frame: VehicleFrame, i: np.ndarray, j: np.ndarray, g: Guards) -> PathEntries:
+def _entering(frame: VehicleFrame, i: np.ndarray, j: np.ndarray, g: Guards, crosswalks: Crosswalks | None
+              ) -> PathEntries:
     """The pairs (i vehicle, j person) whose person is in or entering i's path before i has passed."""
     hx, hy = np.cos(frame.yaw), np.sin(frame.yaw)
     dx, dy = frame.x[j] - frame.x[i], frame.y[j] - frame.y[i]
@@ -101,6 +148,8 @@ def _entering(frame: VehicleFrame, i: np.ndarray, j: np.ndarray, g: Guards) -> P
     toward = -np.sign(lat) * u_l                                   # q: speed toward the path
     a = g.pedestrian_reach
     t_enter = np.where(room <= 0, 0.0, (-toward + np.sqrt(toward * toward + 2.0 * a * np.maximum(room, 0.0))) / a)
+    if crosswalks is not None and len(crosswalks):
+        t_enter = _along_crosswalks(frame, i, j, crosswalks, room, toward, t_enter)
     gap = s - 0.5 * frame.length[i] - r
     v = np.maximum(frame.v[i], 1e-9)
     t_pass = (s + 0.5 * frame.length[i] + r) / v
@@ -108,6 +157,25 @@ def _entering(frame: VehicleFrame, i: np.ndarray, j: np.ndarray, g: Guards) -> P
     hit = np.flatnonzero((gap > -2.0 * r) & (t_enter <= g.pedestrian_horizon) & (t_enter <= t_pass))
     gap = np.maximum(gap.take(hit), 0.0)
     return PathEntries(i.take(hit), j.take(hit), gap, gap / v.take(hit))
+
+
+def _along_crosswalks(frame: VehicleFrame, i: np.ndarray, j: np.ndarray, crosswalks: Crosswalks, room: np.ndarray,
+                      toward: np.ndarray, t_enter: np.ndarray) -> np.ndarray:
+    """``t_enter`` of the pedestrians on or at a crossing: they walk along its axis, at their speed where they walk
+    along it, at ``WALKING_SPEED`` where they wait at a zebra crossing (they may step onto it at any moment; at
+    another crossing a waiting pedestrian lets the vehicles pass)."""
+    at, ex, ey = crosswalks.at(frame.x[j], frame.y[j])
+    on = at >= 0
+    if not on.any():
+        return t_enter
+    hx, hy = np.cos(frame.yaw[i]), np.sin(frame.yaw[i])
+    axis_lat = np.abs(-ex * hy + ey * hx)                          # how much of a step along the axis nears the path
+    u_axis = frame.v[j] * (np.cos(frame.yaw[j]) * ex + np.sin(frame.yaw[j]) * ey)
+    walking_on = np.abs(u_axis) > ALONG_SPEED_MIN
+    waiting = ~walking_on & crosswalks.priority[np.maximum(at, 0)]
+    speed = np.where(walking_on, np.maximum(toward, 0.0), WALKING_SPEED * axis_lat)
+    along = np.where(walking_on | waiting, np.where(speed > 1e-6, room / np.maximum(speed, 1e-6), np.inf), np.inf)
+    return np.where(on, np.minimum(t_enter, np.where(room <= 0, 0.0, along)), t_enter)
 
 
 def virtual_leaders(frame: VehicleFrame, entries: PathEntries) -> VirtualLeaders:

@@ -11,16 +11,16 @@ into DENMs, the same in ``v2x_bridge`` and in ``drs_bag replay --v2x-origin``:
 - when it ends (closed, or gone from the open events), a **cancellation** (``termination: isCancellation``).
 
 Contents: cause ``collisionRisk`` (97), sub-cause by the conflict's type (rear_end: longitudinal, crossing:
-crossing, lane_change: lateral collision risk), event position = the ego's position in the frame; the location
-container's trace = the ego's path before it (:func:`trace`: its positions of the last ``TRACE_S`` at
-``TRACE_SPACING_S``, newest first, each point relative to the one before it, the first to the event position),
-and the event's speed and heading from the ego's displacement over the last ``MOTION_BASE_S`` (confidences
-*unavailable*: they are the roadside unit's estimates from the positions, not measured), station
-type roadSideUnit, relevance distance ``relevance_distance``, traffic direction upstream for rear-end and
-lane-change conflicts (the traffic coming up behind the event) and all directions for crossing ones,
-information quality 1 + 2 x the ego's level (7 at critical), ``transmissionInterval`` and a
-``validityDuration`` of three intervals (at least 1 s), so receivers drop a warning whose updates stopped.
-Times are the frames' stamps as ``TimestampIts`` (:func:`drs_ros.v2x.units.timestamp_its`).
+crossing, lane_change: lateral collision risk, pedestrian and cyclist: vulnerableRoadUser), event position = the
+ego's position in the frame; the location container's trace = the ego's path before it (:func:`trace`: its positions
+of the last ``TRACE_S`` at ``TRACE_SPACING_S``, newest first, each point relative to the one before it, the first to
+the event position), and the event's speed and heading from the ego's displacement over the last ``MOTION_BASE_S``
+(confidences *unavailable*: they are the roadside unit's estimates from the positions, not measured), station type
+roadSideUnit, relevance distance ``relevance_distance``, traffic direction upstream for rear-end and lane-change
+conflicts (the traffic coming up behind the event) and all directions for crossing, pedestrian and cyclist ones,
+information quality 1 + 2 x the ego's level (7 at critical), ``transmissionInterval`` and a ``validityDuration`` of
+three intervals (at least 1 s), so receivers drop a warning whose updates stopped. Times are the frames' stamps as
+``TimestampIts`` (:func:`drs_ros.v2x.units.timestamp_its`).
 """
 
 from __future__ import annotations
@@ -37,7 +37,10 @@ from drs_ros.v2x.errors import V2XError
 from drs_ros.v2x.site import SiteFrame
 
 CAUSE_COLLISION_RISK = 97
-SUB_CAUSE = {"rear_end": 1, "crossing": 2, "lane_change": 3}     # CollisionRiskSubCauseCode
+# CollisionRiskSubCauseCode: longitudinal 1, crossing 2, lateral 3, vulnerableRoadUser 4.
+SUB_CAUSE = {"rear_end": 1, "crossing": 2, "lane_change": 3, "pedestrian": 4, "cyclist": 4}
+# The conflicts whose warning concerns every direction of traffic (the others: the traffic coming up behind).
+ALL_DIRECTIONS = ("crossing", "pedestrian", "cyclist")
 RELEVANCE_DISTANCES = ("lessThan50m", "lessThan100m", "lessThan200m", "lessThan500m", "lessThan1000m",
                        "lessThan5km", "lessThan10km", "over10km")
 ACTIONS = ("new", "update", "cancel")
@@ -197,7 +200,7 @@ class DenmService:
             "detectionTime": units.timestamp_its(active.detected), "referenceTime": units.timestamp_its(t),
             "eventPosition": self._event_position(active.position),
             "relevanceDistance": s.relevance_distance,
-            "relevanceTrafficDirection": "allTrafficDirections" if ev.type == "crossing" else "upstreamTraffic",
+            "relevanceTrafficDirection": "allTrafficDirections" if ev.type in ALL_DIRECTIONS else "upstreamTraffic",
             "validityDuration": s.validity_s,
             "transmissionInterval": round(1000 * s.transmission_interval),
             "stationType": codec.STATION_TYPE_ROAD_SIDE_UNIT,
