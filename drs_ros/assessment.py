@@ -27,12 +27,13 @@ from drs_ros.kernels import warm_up
 from drs_ros.maps import LaneMap, MapError, MapSource, misfit, parse_origin
 from drs_ros.maps.frame import MapFrame, MapTracker
 from drs_ros.maps.relations import road_relations
-from drs_ros.model import ParameterFile, Road, assess, load_parameters, load_road
+from drs_ros.model import ParameterFile, RiskFrame, Road, assess, load_parameters, load_road
 from drs_ros.model.danger import LEVEL_SOURCES, DangerModel
 from drs_ros.model.field_map import field_grid
 from drs_ros.model.vulnerable import implausible_pedestrians
 from drs_ros.node_parameters import UNSET, ParameterTable, number, text
 from drs_ros.paths import default_parameters_for, shipped
+from drs_ros.v2x.fusion import LiveCams
 from msg_adapters import lane_map_to_markers, risk_to_cloud, risk_to_markers
 from msg_adapters.conflicts import conflicts_to_message
 from msg_adapters.grid import field_to_occupancy_grid
@@ -111,6 +112,11 @@ PARAMETERS: ParameterTable = {
         "the time a frame's outputs may take (ms; 0: one tick, 1000 / rate_hz); past it the optional outputs are "
         "shed, the field map first, then the markers, then the mirror (counted in /diagnostics: "
         "outputs_shed_<name>); the risk and the conflicts always go out", 0.0, 60000.0)),
+    "fuse_cams": (False, text("also take v2x_bridge's stations on cam_objects (PointCloud2) and join each with the "
+                              "object the sensors track, one object per vehicle (docs/v2x.md, Fusion); risk then "
+                              "carries each row's station_id (NaN where none)", read_only=True)),
+    "cam_timeout": (1.0, number("fuse_cams: stations stamped further than this (s) from a frame are not joined",
+                                0.05, 10.0)),
     "levels_from": ("", text("what the levels come from: probability (the probability of danger at the parameter "
                              "file's danger.thresholds; the file needs a danger model), advice (the advised "
                              "acceleration at the level thresholds below: the paper's way); empty: the parameter "
@@ -144,6 +150,8 @@ class Settings:
     conflicts: ConflictSettings | None
     max_conflict_objects: int
     output_budget_s: float      # past it, the optional outputs are shed (OPTIONAL_OUTPUTS)
+    fuse_cams: bool = False
+    cam_timeout: float = 1.0
 
     @classmethod
     def from_parameters(cls, p: dict[str, Any]) -> Settings:
@@ -165,7 +173,8 @@ class Settings:
                    min_existence_probability=float(p["min_existence_probability"]), field_map=field_map,
                    conflicts=_conflict_settings(p) if p["publish_conflicts"] else None,
                    max_conflict_objects=int(p["max_conflict_objects"]),
-                   output_budget_s=float(p["output_budget_ms"]) / 1000.0 or 1.0 / float(p["rate_hz"]))
+                   output_budget_s=float(p["output_budget_ms"]) / 1000.0 or 1.0 / float(p["rate_hz"]),
+                   fuse_cams=bool(p["fuse_cams"]), cam_timeout=float(p["cam_timeout"]))
 
 
 def _road(road_file: str, lane_map: LaneMap | None, frame_id: str) -> Road | None:
@@ -325,6 +334,7 @@ class RiskAssessment:
         self.on_map = MapTracker(settings.lane_map) if settings.lane_map is not None else None
         self.map_state = "off" if settings.lane_map is None else f"on: {settings.lane_map.summary()}"
         self._fit = [0, 0]      # vehicle-frames off the map, and in all, over the first MAP_FIT_FRAMES frames
+        self.cams = LiveCams(settings.frame_id, settings.cam_timeout) if settings.fuse_cams else None
         self.apply(settings)
 
     # --- parameters -----------------------------------------------------------------------------
@@ -337,6 +347,9 @@ class RiskAssessment:
         self.pipeline.max_objects = settings.max_objects
         self.pipeline.estimator.timeout = settings.track_timeout
         self.pipeline.min_existence_probability = settings.min_existence_probability
+        cams: LiveCams | None = getattr(self, "cams", None)
+        if cams is not None:
+            cams.timeout_ns = int(settings.cam_timeout * NS_PER_S)
         if previous is None or previous.rate_hz != settings.rate_hz:
             self.stamp_slots = RateSlots(int(NS_PER_S / settings.rate_hz))    # message time: the arrival path
             self.clock_slots = RateSlots(int(NS_PER_S / settings.rate_hz))    # node time: the tick path
@@ -422,6 +435,9 @@ class RiskAssessment:
             return None
         s = self.settings
         t0 = time.perf_counter()
+        stations = None
+        if self.cams is not None:       # one object per vehicle: the stations joined with the frame
+            item, stations = self.cams.fuse(item)
         on_map = self._on_map(item.frame)
         relations = None
         if on_map is not None and s.config.uses_map:
@@ -429,20 +445,13 @@ class RiskAssessment:
             relations = road_relations(self.on_map.map, on_map, item.frame.yaw, item.frame.v, item.frame.width)
         risk = assess(item.frame, s.config, s.road, relations, s.lane_map.crosswalks if s.lane_map else None)
         keep = settled(item, risk)
-        self.last_capped = int(risk.capped.sum())
-        self.last_withheld = int((~keep).sum())
-        self.counters["vehicles_withheld_estimating"] += self.last_withheld
-        self.counters["frames_with_capped_sources"] += int(self.last_capped > 0)
-        fast = implausible_pedestrians(item.frame, s.config.guards)
-        if fast and not self.counters["pedestrian_frames_at_vehicle_speed"]:
-            self.log.warn(f"{fast} objects classed as pedestrians move faster than "
-                          f"{s.config.guards.pedestrian_max_speed:g} m/s: modelled by their motion, as vehicles")
-        self.counters["pedestrian_frames_at_vehicle_speed"] += fast
+        self._count(item, risk, keep)
         published, frame = (risk, item.frame) if keep.all() else (risk.take(keep), item.frame.take(keep))
         if on_map is not None and not keep.all():
             on_map = on_map.take(keep)
         out = Outputs(risk_to_cloud(published, item.stamp_ns, s.frame_id, self.types,
-                                    None if on_map is None else on_map.matches.lane))
+                                    None if on_map is None else on_map.matches.lane,
+                                    None if stations is None else stations[keep]))
         elapsed_s = time.perf_counter() - t0
         self._window.assess_ms.append(1000.0 * elapsed_s)
         self._window.objects.append(len(item.frame))
@@ -455,8 +464,8 @@ class RiskAssessment:
             out.conflicts = self._conflicts(item, frame, published, on_map)
         fm = s.field_map
         makers: dict[str, Callable[[], Any] | None] = {
-            "mirror": (lambda: type(message)(header=message.header, objects=[
-                message.objects[i] for i in item.source_index[keep][published.level >= s.mirror_min_level]]))
+            "mirror": (lambda: type(message)(header=message.header, objects=[   # CAM-only rows have no object
+                message.objects[i] for i in item.source_index[keep][published.level >= s.mirror_min_level] if i >= 0]))
             if s.publish_mirror else None,
             "markers": (lambda: risk_to_markers(published, frame, item.stamp_ns, s.frame_id, self.types,
                                                 lifetime_ns=int(NS_PER_S * s.stale_timeout)))
@@ -465,6 +474,24 @@ class RiskAssessment:
             else None}
         self._optional_outputs(out, makers, t0)
         return out
+
+    def _count(self, item: InputFrame, risk: RiskFrame, keep: np.ndarray) -> None:
+        """A frame's counters of /diagnostics: withheld, capped, pedestrians at vehicle speed (warned of once)."""
+        self.last_capped = int(risk.capped.sum())
+        self.last_withheld = int((~keep).sum())
+        self.counters["vehicles_withheld_estimating"] += self.last_withheld
+        self.counters["frames_with_capped_sources"] += int(self.last_capped > 0)
+        guards = self.settings.config.guards
+        fast = implausible_pedestrians(item.frame, guards)
+        if fast and not self.counters["pedestrian_frames_at_vehicle_speed"]:
+            self.log.warn(f"{fast} objects classed as pedestrians move faster than {guards.pedestrian_max_speed:g} "
+                          "m/s: modelled by their motion, as vehicles")
+        self.counters["pedestrian_frames_at_vehicle_speed"] += fast
+
+    def take_cams(self, msg: Any) -> None:
+        """The newest stations of v2x_bridge (``cam_objects``, with ``fuse_cams``)."""
+        if self.cams is not None:
+            self.cams.take(msg)
 
     def _optional_outputs(self, out: Outputs, makers: dict[str, Callable[[], Any] | None], t0: float) -> None:
         """The optional outputs asked for this frame (a maker each; ``None``: not asked), in the order they are kept
@@ -588,6 +615,8 @@ class RiskAssessment:
         }
         for reason, count in sorted(self.pipeline.rejected.items()):
             values[f"rejected_{reason}"] = str(count)
+        if self.cams is not None:
+            values.update({name: str(count) for name, count in sorted(self.cams.counters.items())})
         level, message = OK, "assessing"
         if self.stale(now_ns):
             level, message = WARN, f"no valid input for more than {self.settings.stale_timeout:g} s"

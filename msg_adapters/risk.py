@@ -17,18 +17,25 @@ RISK_DTYPE = packed_dtype(RISK_SCHEMA)
 # With a lane map, each vehicle's lane (the map's lane number, the id of its marker in /drs/map's
 # map/centrelines; -1 off the map) is one more field, after the others.
 LANE_FIELD = ("lane", "<i4")
-RISK_LANE_DTYPE = packed_dtype((*RISK_SCHEMA, LANE_FIELD))
+# With fused CAMs (risk_node's fuse_cams), each row's station id (NaN: no station), after the others: FLOAT64, which
+# holds every uint32 station id exactly (a PointCloud2 field has no 64-bit integer type).
+STATION_FIELD = ("station_id", "<f8")
 # Marker colours by level: none, caution, warning, critical.
 LEVEL_RGBA = ((0.1, 0.8, 0.2, 0.8), (1.0, 0.9, 0.0, 0.85), (1.0, 0.5, 0.0, 0.9), (0.9, 0.0, 0.0, 0.95))
 CUBE, TEXT_VIEW_FACING, ADD, DELETEALL = 1, 9, 0, 3
 
 
-def risk_to_array(risk: RiskFrame, lanes: np.ndarray | None = None) -> np.ndarray:
+def risk_to_array(risk: RiskFrame, lanes: np.ndarray | None = None, stations: np.ndarray | None = None
+                  ) -> np.ndarray:
     """The ``/drs/risk`` points of a risk frame (leader ids beyond INT32 become -1), with each vehicle's map lane
-    where ``lanes`` is given (:data:`LANE_FIELD`)."""
-    out = np.zeros(len(risk), dtype=RISK_DTYPE if lanes is None else RISK_LANE_DTYPE)
+    where ``lanes`` is given (:data:`LANE_FIELD`) and its station id where ``stations`` is (-1: none;
+    :data:`STATION_FIELD`)."""
+    extra = ((LANE_FIELD,) if lanes is not None else ()) + ((STATION_FIELD,) if stations is not None else ())
+    out = np.zeros(len(risk), dtype=packed_dtype((*RISK_SCHEMA, *extra)) if extra else RISK_DTYPE)
     if lanes is not None:
         out["lane"] = lanes
+    if stations is not None:
+        out["station_id"] = np.where(stations >= 0, stations, np.nan)
     for name, _ in RISK_SCHEMA:
         if name == "leader_id":
             lid = risk.leader_id
@@ -39,9 +46,9 @@ def risk_to_array(risk: RiskFrame, lanes: np.ndarray | None = None) -> np.ndarra
 
 
 def risk_to_cloud(risk: RiskFrame, stamp_ns: int, frame_id: str, types: MessageTypes,
-                  lanes: np.ndarray | None = None) -> Any:
+                  lanes: np.ndarray | None = None, stations: np.ndarray | None = None) -> Any:
     """``/drs/risk`` PointCloud2 of a risk frame (:func:`risk_to_array`)."""
-    return array_to_cloud(risk_to_array(risk, lanes), stamp_ns, frame_id, types)
+    return array_to_cloud(risk_to_array(risk, lanes, stations), stamp_ns, frame_id, types)
 
 
 def risk_to_markers(risk: RiskFrame, frame: VehicleFrame, stamp_ns: int, frame_id: str,

@@ -8,6 +8,8 @@ import numpy as np
 from drs_ros.conflicts import ConflictTracker
 from drs_ros.model import VehicleFrame
 from drs_ros.v2x.fusion import CAM_ID_BASE, NO_SOURCE, CamFusion
+from test.helpers import frame, risk_outputs
+from test.netns import requires_netns, run_in_netns
 
 LANES, PER_LANE = 4, 25
 
@@ -109,3 +111,102 @@ def test_without_cams_the_sensors_frame_is_the_output():
     for name in ("id", "x", "y", "yaw", "v", "a", "length", "width", "cls", "lane"):
         np.testing.assert_array_equal(getattr(fused.frame, name), getattr(sensors, name))
     assert np.all(fused.station_id == NO_SOURCE) and np.array_equal(fused.sensor_row, np.arange(100))
+
+
+def test_risk_node_joins_the_stations_of_v2x_bridge_with_its_objects_in_process():
+    """fuse_cams: the objects and the stations of cam_objects (0.2 s older, 1.5 m off) give one object per vehicle,
+    the station ids in risk, and no conflict of a vehicle with itself."""
+    from drs_ros.assessment import FROM_PARAMETER_FILE, PARAMETERS, RiskAssessment
+    from msg_adapters import array_to_cloud, frame_to_objects, rosbags_types
+    from msg_adapters.conflicts import message_to_conflict
+    from msg_adapters.pointcloud import cloud_to_array
+
+    values = {name: (None if default is FROM_PARAMETER_FILE else default) for name, (default, _) in PARAMETERS.items()}
+    node = RiskAssessment({**values, "fuse_cams": True}, rosbags_types(), now_ns=0)
+    car = {"yaw": 0.0, "a": 0.0, "length": 4.5, "width": 1.8, "v": 10.0}
+    types = rosbags_types()
+    ms = 1_000_000
+    for k in range(12):
+        t_ns = (1000 + 100 * k) * ms
+        sensors = frame([{**car, "id": 1, "x": 1.0 * k, "y": 0.0}, {**car, "id": 2, "x": 40.0 + 1.0 * k, "y": 0.0},
+                         {**car, "id": 3, "x": 80.0 + 1.0 * k, "y": 3.5}])
+        # Stations 501, 502 are cars 1 and 2, stamped 0.2 s earlier (moved on at 10 m/s they are 1.5 m off);
+        # 900 is a car the sensors do not see.
+        stations = frame([{**car, "id": 501, "x": 1.0 * k - 2.0 + 1.5, "y": 0.0},
+                          {**car, "id": 502, "x": 40.0 + 1.0 * k - 2.0 - 1.5, "y": 0.0},
+                          {**car, "id": 900, "x": -60.0 + 1.0 * k - 2.0, "y": -3.5}])
+        node.take_cams(array_to_cloud(frame_to_objects(stations), t_ns - 200 * ms, "map", types))
+        assert node.take(array_to_cloud(frame_to_objects(sensors), t_ns, "map", types), t_ns)
+        out = node.assess(t_ns)
+    points = cloud_to_array(out.risk)
+    by_id = {int(i): k for k, i in enumerate(points["id"])}
+    assert len(points) == 4 and {1, 2, 3} <= set(by_id)
+    assert points["station_id"][by_id[1]] == 501 and points["station_id"][by_id[2]] == 502
+    assert np.isnan(points["station_id"][by_id[3]])
+    alone = [k for i, k in by_id.items() if i not in (1, 2, 3)]
+    assert points["station_id"][alone].tolist() == [900.0]
+    events = [message_to_conflict(c) for c in (*out.conflicts.open, *out.conflicts.closed)]
+    assert not [ev for ev in events if ev.ego_id == ev.foe_id]
+    assert node.diagnostics(t_ns)[2]["cam_objects_taken"] == "12"
+    # Stations older than cam_timeout are not joined: the sensors' three, no station ids.
+    node.take_cams(array_to_cloud(frame_to_objects(stations), t_ns - 1500 * ms, "map", types))
+    t_ns += 100 * ms
+    node.take(array_to_cloud(frame_to_objects(sensors.with_values(x=sensors.x + 1.0)), t_ns, "map", types), t_ns)
+    late = cloud_to_array(node.assess(t_ns).risk)
+    assert len(late) == 3 and np.isnan(late["station_id"]).all()
+
+
+def _fusion_bag(path) -> int:
+    """Cars 1-3 on /drs/objects at 10 Hz for 6 s, stations 501 (car 1), 502 (car 2) and 900 (unseen) on
+    /drs/cam_objects, each stamped 0.2 s before the frame it precedes; returns the number of frames."""
+    from drs_ros.bag.io import write_bag
+    from drs_ros.bag.layout import OBJECTS_TOPIC
+    from msg_adapters import array_to_cloud, frame_to_objects, rosbags_types
+
+    types, car, n = rosbags_types(), {"yaw": 0.0, "a": 0.0, "length": 4.5, "width": 1.8, "v": 10.0}, 60
+    with write_bag(path) as bag:
+        bag.add_topic(OBJECTS_TOPIC)
+        bag.add_topic("/drs/cam_objects", "sensor_msgs/msg/PointCloud2")
+        for k in range(n):
+            t = 1_000_000_000 + 100_000_000 * k
+            x = 1.0 * k
+            stations = frame([{**car, "id": 501, "x": x - 0.5, "y": 0.0},
+                              {**car, "id": 502, "x": 40 + x - 3.5, "y": 0.0},
+                              {**car, "id": 900, "x": -60 + x, "y": -3.5}])
+            sensors = frame([{**car, "id": 1, "x": x, "y": 0.0}, {**car, "id": 2, "x": 40.0 + x, "y": 0.0},
+                             {**car, "id": 3, "x": 80.0 + x, "y": 3.5}])
+            bag.write("/drs/cam_objects", t - 50_000_000, array_to_cloud(frame_to_objects(stations), t - 200_000_000,
+                                                                        "map", types))
+            bag.write(OBJECTS_TOPIC, t, array_to_cloud(frame_to_objects(sensors), t, "map", types))
+    return n
+
+
+@requires_netns
+def test_risk_node_takes_both_inputs_live_and_publishes_one_object_per_vehicle(tmp_path):
+    """Real processes in a private network namespace: drs_bag play (objects and cam_objects) -> risk_node with
+    fuse_cams -> drs_bag record of /drs/risk."""
+    bag, out = tmp_path / "bag", tmp_path / "out"
+    frames = _fusion_bag(bag)
+    res = run_in_netns(f"""
+$PY -m drs_ros.ros.node --ros-args -p fuse_cams:=true > {out}.node.log 2>&1 &
+NODE=$!
+$PY -m drs_ros.cli.bag record --topics /drs/risk --out {out} --ready-file {out}.ready &
+REC=$!
+while [ ! -f {out}.ready ]; do sleep 0.05; done
+$PY -m drs_ros.cli.bag play {bag} --topics /drs/objects /drs/cam_objects --wait-for-subscribers 30 \\
+    --wait-for-topics /drs/risk --wait-for-input-of risk_node
+sleep 1.5
+kill -0 $NODE || {{ echo "risk_node died"; cat {out}.node.log; exit 3; }}
+kill -INT $REC; wait $REC
+kill -INT $NODE; wait $NODE
+echo "node_rc=$?"
+""", timeout=300, logs=tmp_path)
+    assert res.returncode == 0 and "node_rc=0" in res.stdout, res.stdout + res.stderr
+    risk, _ = risk_outputs(out, "/drs/risk")
+    joined = [rows for rows in risk.values() if "station_id" in rows.dtype.names
+              and {int(s) for s in rows["station_id"][np.isfinite(rows["station_id"])]} == {501, 502, 900}]
+    # Each assessed frame after the first CAMs: one object per vehicle (3 tracked, one CAM-only), both joined.
+    assert len(joined) >= 0.4 * frames, (len(joined), frames)
+    for rows in joined:
+        by_station = {int(s): int(i) for s, i in zip(rows["station_id"], rows["id"]) if np.isfinite(s)}
+        assert len(rows) == 4 and by_station[501] == 1 and by_station[502] == 2

@@ -81,6 +81,7 @@ NAMESPACE = "/drs"        # the default; -r __ns:=... moves every topic below
 OBJECTS_TOPIC, RISK_TOPIC, MARKERS_TOPIC, MIRROR_TOPIC = "objects", "risk", "markers", "risk_objects"
 FIELD_MAP_TOPIC = "field_map"
 CONFLICTS_TOPIC = "conflicts"
+CAM_OBJECTS_TOPIC = "cam_objects"
 MAP_TOPIC = "map"
 DIAGNOSTICS_TOPIC = "/diagnostics"
 # Parameters of earlier releases that remapping replaced: name -> the topic to remap.
@@ -120,6 +121,7 @@ class RiskNode(Node):
         self.taking_input = False
         self.assessment: RiskAssessment | None = None
         self.input_subscription: Any = None
+        self.cam_subscription: Any = None
         self.shell_timers: list[Any] = []
         self.outputs: dict[str, Any] = {}
         watch_parameters(self, PARAMETERS, self._apply_changes)
@@ -148,6 +150,8 @@ class RiskNode(Node):
                                          conflicts_available)                  # validates the parameters first
         msg_type = rclpy_class(INPUT_MSGTYPES[str(self.parameter_values["input_format"])])    # AdapterError: not built
         self._subscribe_input(msg_type)
+        if self.assessment.settings.fuse_cams:      # v2x_bridge's stations, joined with the objects
+            self.cam_subscription = self.create_subscription(PointCloud2, CAM_OBJECTS_TOPIC, self._on_cams, INPUT_QOS)
         self.outputs = {RISK_TOPIC: self._create_output(PointCloud2, RISK_TOPIC, OUTPUT_QOS),
                         DIAGNOSTICS_TOPIC: self._create_output(DiagnosticArray, DIAGNOSTICS_TOPIC, OUTPUT_QOS)}
         self.shell_timers.append(self.create_timer(1.0, self._on_diagnostics,
@@ -196,8 +200,10 @@ class RiskNode(Node):
     def stop_assessment(self) -> None:
         """Remove what :meth:`start_assessment` created, also after a start that failed half way."""
         self.taking_input = False
-        if self.input_subscription is not None:
-            self.destroy_subscription(self.input_subscription)
+        for subscription in (self.input_subscription, self.cam_subscription):
+            if subscription is not None:
+                self.destroy_subscription(subscription)
+        self.cam_subscription = None
         for timer in self.shell_timers:
             self.destroy_timer(timer)
         for pub in self.outputs.values():
@@ -246,6 +252,16 @@ class RiskNode(Node):
         except Exception as exc:  # noqa: BLE001  (nothing the input does may stop the node)
             self.assessment.failed()
             self.get_logger().error(f"input callback failed: {type(exc).__name__}: {exc}",
+                                    throttle_duration_sec=LOG_THROTTLE_S)
+
+    def _on_cams(self, msg: Any) -> None:
+        if not self.taking_input or self.assessment is None:
+            return
+        try:
+            self.assessment.take_cams(msg)
+        except Exception as exc:  # noqa: BLE001  (nothing the input does may stop the node)
+            self.assessment.failed()
+            self.get_logger().error(f"cam_objects callback failed: {type(exc).__name__}: {exc}",
                                     throttle_duration_sec=LOG_THROTTLE_S)
 
     def _on_tick(self) -> None:
@@ -333,6 +349,8 @@ def usage(prog: str = NODE_NAME) -> str:
                        for name, (default, descriptor) in PARAMETERS.items())
     topics = "\n".join(f"  {name:<26} {what}" for name, what in (
         (OBJECTS_TOPIC, "input (subscribed, sensor-data QoS): the type input_format names"),
+        (CAM_OBJECTS_TOPIC, "with fuse_cams (subscribed, sensor-data QoS): v2x_bridge's stations as objects "
+                            "(sensor_msgs/PointCloud2), joined with the input's"),
         (RISK_TOPIC, "per-vehicle risk (sensor_msgs/PointCloud2, reliable)"),
         (MARKERS_TOPIC, "risk boxes (visualization_msgs/MarkerArray) with publish_markers"),
         (MIRROR_TOPIC, "the assessed Autoware objects (the input's type) with publish_mirror"),

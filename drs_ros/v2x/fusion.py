@@ -15,18 +15,26 @@ The joined id is the first id the vehicle had in the output: a track's id, or fo
 ``CAM_ID_BASE`` plus its station id modulo ``CAM_ID_BASE``; it is kept while either source goes on (a CAM that stops
 arriving hands its vehicle back to the sensor track under the same id). Without CAMs the output is the sensors'
 frame, unchanged.
+
+Live (:class:`LiveCams`, risk_node's ``fuse_cams``), the stations are v2x_bridge's objects (``cam_objects``), each
+moved on at its speed from their stamp to the frame's; offline, ``drs_bag replay --cam-log`` reads them from a CAM
+log (:class:`drs_ros.data.cam_log.CamFeed`).
 """
 
 from __future__ import annotations
 
 import math
+from collections import Counter
 from dataclasses import dataclass, field
+from typing import Any
 
 import numpy as np
 
 from drs_ros.model import VehicleFrame
 from drs_ros.model.frame import FRAME_DTYPES, HEADING_MIN_SPEED
-from msg_adapters.pipeline import InputFrame
+from msg_adapters.objects import cloud_to_frame
+from msg_adapters.pipeline import InputFrame, message_frame_id, message_stamp_ns
+from msg_adapters.types import NS_PER_S
 
 CAM_ID_BASE = 1 << 31        # the ids of CAM-only vehicles: the upper half of the uint32 ids
 NO_SOURCE = -1               # a vehicle without a track (CAM-only) or without a station (sensor-only)
@@ -176,3 +184,44 @@ def fused_input(item: InputFrame, fused: Fused) -> InputFrame:
     alone = rows < 0
     return InputFrame(item.stamp_ns, fused.frame, np.where(alone, False, item.estimating[at]),
                       np.where(alone, -1, item.source_index[at]))
+
+
+class LiveCams:
+    """risk_node's fusion: the newest stations v2x_bridge published (a ``/drs/objects`` PointCloud2, ids the station
+    ids, in the node's frame), moved on to each frame's stamp at their speed and heading, and joined with it;
+    stations stamped more than ``timeout_ns`` from the frame are left out. Refused messages are counted."""
+
+    def __init__(self, frame_id: str, timeout_s: float) -> None:
+        self.frame_id, self.timeout_ns = frame_id, int(timeout_s * NS_PER_S)
+        self.fusion = CamFusion()
+        self.stamp_ns: int | None = None
+        self.stations = VehicleFrame.empty()
+        self.counters: Counter[str] = Counter()
+
+    def take(self, msg: Any) -> None:
+        """The stations of a message, replacing the ones before (a message holds every station heard)."""
+        if message_frame_id(msg) != self.frame_id:
+            self.counters["cam_objects_wrong_frame_id"] += 1
+            return
+        decoded = cloud_to_frame(msg)
+        if decoded.error is not None:
+            self.counters["cam_objects_refused"] += 1
+            return
+        self.stamp_ns, self.stations = message_stamp_ns(msg), decoded.frame
+        self.counters["cam_objects_taken"] += 1
+
+    def at(self, stamp_ns: int) -> VehicleFrame:
+        """The stations moved on to ``stamp_ns`` (none when they are too old, or too new, for it)."""
+        if self.stamp_ns is None:
+            return VehicleFrame.empty()
+        if abs(stamp_ns - self.stamp_ns) > self.timeout_ns:
+            self.counters["cam_frames_out_of_time"] += 1
+            return VehicleFrame.empty()
+        dt = (stamp_ns - self.stamp_ns) / NS_PER_S
+        s = self.stations
+        return s.with_values(x=s.x + s.v * np.cos(s.yaw) * dt, y=s.y + s.v * np.sin(s.yaw) * dt)
+
+    def fuse(self, item: InputFrame) -> tuple[InputFrame, np.ndarray]:
+        """The frame joined with the stations, and each row's station id (-1: none)."""
+        fused = self.fusion.fuse(item.stamp_ns / NS_PER_S, item.frame, self.at(item.stamp_ns))
+        return fused_input(item, fused), fused.station_id
