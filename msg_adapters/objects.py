@@ -28,6 +28,9 @@ OBJECT_DTYPE = packed_dtype([
     ("yaw", np.float32), ("vx", np.float32), ("vy", np.float32), ("ax", np.float32), ("ay", np.float32),
     ("lane", np.int16), ("class", np.uint8),
 ])
+# v2x_bridge's stations also carry their CAMs' stated 95 % confidences (FLOAT32: position m, speed m/s, heading
+# degree; NaN: not stated), which risk_node's fusion widens its gates by; other readers ignore them.
+CONFIDENCE_FIELDS = ("position_confidence", "speed_confidence", "heading_confidence")
 REQUIRED = {"id": ("u4",), "x": ("f8", "f4"), "y": ("f8", "f4"), "length": ("f4", "f8"), "width": ("f4", "f8")}
 OPTIONAL_FLOAT = ("yaw", "vx", "vy", "ax", "ay")
 
@@ -60,6 +63,17 @@ class DecodedObjects:
     error: str | None = None
     # Row k of ``frame`` is the message's object source_index[k] (a MarkerArray's: among its ADD cubes).
     source_index: np.ndarray = field(default_factory=lambda: np.empty(0, np.intp))
+
+
+def with_confidences(points: np.ndarray, confidence: np.ndarray) -> np.ndarray:
+    """``/drs/objects`` points with the :data:`CONFIDENCE_FIELDS` after the others (a row per point)."""
+    out = np.zeros(points.shape[0], dtype=packed_dtype([*((name, points.dtype[name]) for name in points.dtype.names),
+                                                        *((f, np.float32) for f in CONFIDENCE_FIELDS)]))
+    for name in points.dtype.names:
+        out[name] = points[name]
+    for k, name in enumerate(CONFIDENCE_FIELDS):
+        out[name] = confidence[:, k]
+    return out
 
 
 def frame_to_objects(frame: VehicleFrame) -> np.ndarray:

@@ -210,3 +210,28 @@ echo "node_rc=$?"
     for rows in joined:
         by_station = {int(s): int(i) for s, i in zip(rows["station_id"], rows["id"]) if np.isfinite(s)}
         assert len(rows) == 4 and by_station[501] == 1 and by_station[502] == 2
+
+
+def test_a_cams_stated_confidences_travel_and_widen_its_gates_up_to_their_bounds():
+    import math
+
+    from drs_ros.v2x import SiteFrame
+    from drs_ros.v2x.cam import VehicleState, encode_cam, state_from_cam
+    from drs_ros.v2x.codec import decode
+
+    site = SiteFrame(48.0, 11.0)
+    stated = VehicleState(7, 1000, 10.0, 5.0, 0.3, 12.0, 0.0, position_confidence=6.5, speed_confidence=0.4,
+                          heading_confidence=3.0)
+    back = state_from_cam(decode("CAM", encode_cam(stated, site)), site, 1000)
+    assert not isinstance(back, str)
+    assert (back.position_confidence, back.speed_confidence, back.heading_confidence) == (6.5, 0.4, 3.0)
+    plain = state_from_cam(decode("CAM", encode_cam(VehicleState(7, 1000, 10.0, 5.0, 0.3, 12.0, 0.0), site)), site,
+                           1000)
+    assert not isinstance(plain, str) and math.isnan(plain.position_confidence)
+    # A CAM 6 m from its track: outside the 4 m gate unless it says its position is only 6.5 m sure (95 %); one
+    # that says 50 m is held to the 10 m bound, and a CAM 12 m off stays alone.
+    track = frame([{"id": 1, "x": 0.0, "y": 0.0, "yaw": 0.0, "v": 12.0, "a": 0.0, "length": 4.5, "width": 1.8}])
+    for off, position, joined in ((6.0, math.nan, False), (6.0, 6.5, True), (12.0, 50.0, False), (9.0, 50.0, True)):
+        cam = track.with_values(id=np.array([77]), x=track.x + off)
+        fused = CamFusion().fuse(0.0, track, cam, np.array([[position, math.nan, math.nan]]))
+        assert bool(fused.station_id[0] == 77) == joined, (off, position)

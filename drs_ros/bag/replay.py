@@ -284,7 +284,8 @@ class _Stations:
         t = item.stamp_ns / NS_PER_S
         if not self._waiting and not self.rows:
             self.feed.check_overlap(t, t + self.duration_s)
-        fused = self.fusion.fuse(t, item.frame, self.feed.cams_at(t))
+        cams = self.feed.cams_at(t)
+        fused = self.fusion.fuse(t, item.frame, cams, self.feed.receiver.confidences(cams.id))
         self._waiting[item.stamp_ns] = fused.station_id
         return fused_input(item, fused)
 

@@ -40,6 +40,7 @@ from drs_ros.v2x.bridge import PARAMETERS, DenmBridge
 from drs_ros.v2x.denm import Denm
 from msg_adapters import array_to_cloud, frame_to_objects, rclpy_types
 from msg_adapters.conflicts import CONFLICT_ARRAY, message_to_conflict
+from msg_adapters.objects import with_confidences
 from msg_adapters.pipeline import message_stamp_ns
 from msg_adapters.pointcloud import cloud_to_array
 from msg_adapters.types import NS_PER_S, rclpy_class
@@ -117,8 +118,8 @@ class V2XBridge(Node):
         self._last_stamp_ns = stamp_ns
         frame = self.bridge.frame(stamp_ns)
         if len(frame):
-            self.objects_pub.publish(array_to_cloud(frame_to_objects(frame), stamp_ns, self.bridge.frame_id,
-                                                    self.types))
+            points = with_confidences(frame_to_objects(frame), self.bridge.receiver.confidences(frame.id))
+            self.objects_pub.publish(array_to_cloud(points, stamp_ns, self.bridge.frame_id, self.types))
             self.bridge.counters["objects_published"] += 1
 
     # --- DENMs out -----------------------------------------------------------------------------

@@ -65,6 +65,11 @@ class VehicleState:
     width: float = CAR_WIDTH
     station_type: int = codec.STATION_TYPE_PASSENGER_CAR
     size_assumed: bool = False      # the CAM's length or width was unavailable: the default car's is used
+    # The CAM's stated 95 % confidences: the position ellipse's semi-major axis (m), speed (m/s), heading (degree);
+    # NaN where unavailable, +inf where out of range.
+    position_confidence: float = math.nan
+    speed_confidence: float = math.nan
+    heading_confidence: float = math.nan
 
     def at(self, its_ms: int) -> tuple[float, float]:
         """The centroid moved on to ``its_ms`` at constant velocity."""
@@ -73,15 +78,17 @@ class VehicleState:
 
 
 def cam_value(state: VehicleState, site: SiteFrame) -> dict[str, Any]:
-    """The CAM (asn1tools' form) of a state: basic and basic-vehicle high-frequency containers; the
-    confidences drs_ros does not know are *unavailable*."""
+    """The CAM (asn1tools' form) of a state: basic and basic-vehicle high-frequency containers, with the state's
+    position, speed and heading confidences (*unavailable* where NaN) and the others *unavailable*."""
     front_x = state.x + 0.5 * state.length * math.cos(state.yaw)
     front_y = state.y + 0.5 * state.length * math.sin(state.yaw)
     lat, lon = site.to_geodetic(front_x, front_y)
     a = 0.0 if math.isnan(state.a) else state.a
     vehicle = {
-        "heading": {"headingValue": units.heading_to_etsi(state.yaw), "headingConfidence": 127},
-        "speed": {"speedValue": units.speed_to_etsi(state.v), "speedConfidence": 127},
+        "heading": {"headingValue": units.heading_to_etsi(state.yaw),
+                    "headingConfidence": units.confidence_to_etsi("heading", state.heading_confidence)},
+        "speed": {"speedValue": units.speed_to_etsi(state.v),
+                  "speedConfidence": units.confidence_to_etsi("speed", state.speed_confidence)},
         "driveDirection": "backward" if state.v < 0 else "forward",
         "vehicleLength": {"vehicleLengthValue": units.length_to_etsi(state.length),
                           "vehicleLengthConfidenceIndication": "unavailable"},
@@ -98,7 +105,8 @@ def cam_value(state: VehicleState, site: SiteFrame) -> dict[str, Any]:
         "header": codec.pdu_header("cam", state.station_id),
         "cam": {"generationDeltaTime": units.generation_delta_time(state.its_ms), "camParameters": {
             "basicContainer": {"stationType": state.station_type,
-                               "referencePosition": codec.reference_position(float(lat), float(lon))},
+                               "referencePosition": codec.reference_position(float(lat), float(lon),
+                                                                             state.position_confidence)},
             "highFrequencyContainer": ("basicVehicleContainerHighFrequency", vehicle)}},
     }
 
@@ -150,7 +158,11 @@ def state_from_cam(cam: dict[str, Any], site: SiteFrame, reference_its_ms: int) 
         yaw=yaw, v=v, a=(math.nan if accel_value == units.UNAVAILABLE["acceleration"]
                          else accel_value / units.ACCELERATION_UNITS),
         length=length, width=width, station_type=int(station_type),
-        size_assumed=units.UNAVAILABLE["length"] == length_value or units.UNAVAILABLE["width"] == width_value)
+        size_assumed=units.UNAVAILABLE["length"] == length_value or units.UNAVAILABLE["width"] == width_value,
+        position_confidence=units.confidence_from_etsi(
+            "semi_axis", int(pos["positionConfidenceEllipse"]["semiMajorConfidence"])),
+        speed_confidence=units.confidence_from_etsi("speed", int(hf["speed"]["speedConfidence"])),
+        heading_confidence=units.confidence_from_etsi("heading", int(hf["heading"]["headingConfidence"])))
 
 
 @dataclass
@@ -250,6 +262,17 @@ class CamReceiver:
     def _note_assumptions(self, state: VehicleState) -> str:
         self.counts["size_assumed"] += state.size_assumed
         return "accepted"
+
+    def confidences(self, ids: np.ndarray) -> np.ndarray:
+        """The stated confidences of the stations ``ids`` (rows: position m, speed m/s, heading degree; NaN where
+        unavailable or the station unknown), for the fusion's gates."""
+        out = np.full((len(ids), 3), np.nan)
+        for k, sid in enumerate(ids.tolist()):
+            station = self._stations.get(int(sid))
+            if station is not None:
+                st = station.state
+                out[k] = (st.position_confidence, st.speed_confidence, st.heading_confidence)
+        return out
 
     def frame(self, now_its_ms: int) -> VehicleFrame:
         """The stations heard within ``cam_timeout`` of ``now_its_ms``, moved on to it at constant velocity

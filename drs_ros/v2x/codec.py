@@ -30,14 +30,14 @@ def pdu_header(message: str, station_id: int) -> dict[str, int]:
     return {"protocolVersion": PROTOCOL_VERSION, "messageID": MESSAGE_ID[message], "stationID": station_id}
 
 
-def reference_position(lat: float, lon: float) -> dict[str, Any]:
+def reference_position(lat: float, lon: float, semi_axis: float = math.nan) -> dict[str, Any]:
     """A ``ReferencePosition`` at a latitude and longitude (degree; *unavailable* where not finite), its
-    confidence ellipse and altitude *unavailable* (drs_ros knows neither)."""
+    confidence ellipse a circle of ``semi_axis`` (m; *unavailable* where NaN) and its altitude *unavailable*."""
     known = math.isfinite(lat) and math.isfinite(lon)
+    axis = units.confidence_to_etsi("semi_axis", semi_axis)
     return {"latitude": units.degrees_to_etsi(lat) if known else units.UNAVAILABLE["latitude"],
             "longitude": units.degrees_to_etsi(lon) if known else units.UNAVAILABLE["longitude"],
-            "positionConfidenceEllipse": {"semiMajorConfidence": units.UNAVAILABLE["semi_axis"],
-                                          "semiMinorConfidence": units.UNAVAILABLE["semi_axis"],
+            "positionConfidenceEllipse": {"semiMajorConfidence": axis, "semiMinorConfidence": axis,
                                           "semiMajorOrientation": units.UNAVAILABLE["heading"]},
             "altitude": {"altitudeValue": units.UNAVAILABLE["altitude"], "altitudeConfidence": "unavailable"}}
 

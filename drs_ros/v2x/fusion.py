@@ -23,7 +23,6 @@ log (:class:`drs_ros.data.cam_log.CamFeed`).
 
 from __future__ import annotations
 
-import math
 from collections import Counter
 from dataclasses import dataclass, field
 from typing import Any
@@ -32,8 +31,9 @@ import numpy as np
 
 from drs_ros.model import VehicleFrame
 from drs_ros.model.frame import FRAME_DTYPES, HEADING_MIN_SPEED
-from msg_adapters.objects import cloud_to_frame
+from msg_adapters.objects import CONFIDENCE_FIELDS, cloud_to_frame
 from msg_adapters.pipeline import InputFrame, message_frame_id, message_stamp_ns
+from msg_adapters.pointcloud import cloud_to_array
 from msg_adapters.types import NS_PER_S
 
 CAM_ID_BASE = 1 << 31        # the ids of CAM-only vehicles: the upper half of the uint32 ids
@@ -49,6 +49,10 @@ class FusionSettings:
     speed_gate: float = 3.0                 # m/s
     heading_gate_deg: float = 30.0
     keep_m: float = 1.0                     # a pair joined in the frame before is this much nearer
+    # A CAM's stated 95 % confidence widens its gates up to these (a CAM that says it is 50 m off is no match).
+    max_gate_m: float = 10.0
+    max_speed_gate: float = 6.0             # m/s
+    max_heading_gate_deg: float = 60.0
     forget_s: float = 2.0                   # a joined id unused this long is forgotten
 
 
@@ -76,9 +80,11 @@ class CamFusion:
         self.settings = settings or FusionSettings()
         self._memory = _Memory()
 
-    def fuse(self, t: float, sensors: VehicleFrame, cams: VehicleFrame) -> Fused:
-        """The fused frame at ``t`` (s) of the sensors' frame and the CAM frame at that time."""
-        rows, cols = self._associate(sensors, cams)
+    def fuse(self, t: float, sensors: VehicleFrame, cams: VehicleFrame, confidence: np.ndarray | None = None
+             ) -> Fused:
+        """The fused frame at ``t`` (s) of the sensors' frame and the CAM frame at that time; ``confidence``: the
+        CAMs' stated confidences, a row per CAM (position m, speed m/s, heading degree; NaN: not stated)."""
+        rows, cols = self._associate(sensors, cams, confidence)
         tracks, stations = sensors.id.astype(np.int64), cams.id.astype(np.int64)
         lone = np.setdiff1d(np.arange(len(cams)), cols)
         station_of = np.full(len(sensors), NO_SOURCE, np.int64)
@@ -120,31 +126,43 @@ class CamFusion:
         mem.by_track = {k: v for k, v in mem.by_track.items() if t - v[1] <= limit}
         mem.by_station = {k: v for k, v in mem.by_station.items() if t - v[1] <= limit}
 
-    def _associate(self, sensors: VehicleFrame, cams: VehicleFrame) -> tuple[np.ndarray, np.ndarray]:
-        """The (sensor row, CAM row) pairs: the least-distance one-to-one pairing among the gated candidates."""
+    def gates(self, n: int, confidence: np.ndarray | None) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Per CAM, the position (m), speed (m/s) and heading (rad) gates: the settings', widened to a CAM's
+        stated confidence where it states a larger one, up to the settings' bounds."""
+        s = self.settings
+        conf = np.full((n, 3), np.nan) if confidence is None else np.asarray(confidence, np.float64).reshape(n, 3)
+        return (np.minimum(np.fmax(s.gate_m, conf[:, 0]), s.max_gate_m),
+                np.minimum(np.fmax(s.speed_gate, conf[:, 1]), s.max_speed_gate),
+                np.radians(np.minimum(np.fmax(s.heading_gate_deg, conf[:, 2]), s.max_heading_gate_deg)))
+
+    def _associate(self, sensors: VehicleFrame, cams: VehicleFrame, confidence: np.ndarray | None
+                   ) -> tuple[np.ndarray, np.ndarray]:
+        """The (sensor row, CAM row) pairs: the one-to-one pairing of the least total distance, in units of each
+        CAM's position gate, among the gated candidates."""
         from scipy.optimize import linear_sum_assignment
 
-        s = self.settings
         empty = np.zeros(0, np.int64)
         if not len(sensors) or not len(cams):
             return empty, empty
         from scipy.spatial import cKDTree
 
+        position, speed, heading = self.gates(len(cams), confidence)
         near = cKDTree(np.column_stack([cams.x, cams.y])).query_ball_point(np.column_stack([sensors.x, sensors.y]),
-                                                                         s.gate_m)
+                                                                         float(position.max()))
         r = np.repeat(np.arange(len(sensors)), [len(c) for c in near])
         c = np.fromiter((j for cands in near for j in cands), np.int64, r.size)
-        ok = np.abs(sensors.v[r] - cams.v[c]) <= s.speed_gate
+        distance = np.hypot(sensors.x[r] - cams.x[c], sensors.y[r] - cams.y[c])
+        ok = (distance <= position[c]) & (np.abs(sensors.v[r] - cams.v[c]) <= speed[c])
         moving = (sensors.v[r] >= HEADING_MIN_SPEED) & (cams.v[c] >= HEADING_MIN_SPEED)
         turn = np.abs(np.angle(np.exp(1j * (sensors.yaw[r] - cams.yaw[c]))))
-        ok &= ~moving | (turn <= math.radians(s.heading_gate_deg))
+        ok &= ~moving | (turn <= heading[c])
         r, c = r[ok], c[ok]
         if not r.size:
             return empty, empty
-        cost = np.hypot(sensors.x[r] - cams.x[c], sensors.y[r] - cams.y[c])
         kept = np.array([(int(a), int(b)) in self._memory.pairs for a, b in
                          zip(sensors.id[r].tolist(), cams.id[c].tolist())], bool)
-        cost = np.maximum(cost - s.keep_m * kept, 0.0)
+        # In gate units: a track alone costs 1 (its gate), a pair joined in the frame before keep_m less.
+        cost = np.maximum(distance[ok] - self.settings.keep_m * kept, 0.0) / position[c]
         # Only the rows and columns with a candidate enter the assignment (a frame's 1,000 tracks meet 300 CAMs).
         ur, ri = np.unique(r, return_inverse=True)
         uc, ci = np.unique(c, return_inverse=True)
@@ -152,7 +170,7 @@ class CamFusion:
         # total, never forced (a lone CAM is not pulled onto the car in the next lane).
         matrix = np.full((ur.size, uc.size + ur.size), UNPAIRED)
         matrix[ri, ci] = cost
-        matrix[np.arange(ur.size), uc.size + np.arange(ur.size)] = s.gate_m
+        matrix[np.arange(ur.size), uc.size + np.arange(ur.size)] = 1.0
         a, b = linear_sum_assignment(matrix)
         real = b < uc.size
         return ur[a[real]].astype(np.int64), uc[b[real]].astype(np.int64)
@@ -176,6 +194,14 @@ def _concatenate(a: VehicleFrame, b: VehicleFrame) -> VehicleFrame:
                            for name, dtype in FRAME_DTYPES.items()})
 
 
+def stated_confidences(points: np.ndarray, rows: np.ndarray) -> np.ndarray:
+    """The CAMs' stated confidences of the objects ``rows`` of a cloud of v2x_bridge (its
+    :data:`~msg_adapters.objects.CONFIDENCE_FIELDS`; NaN where a cloud has none)."""
+    names = points.dtype.names or ()
+    return np.column_stack([points[f].astype(np.float64)[rows] if f in names else np.full(rows.size, np.nan)
+                            for f in CONFIDENCE_FIELDS]).reshape(rows.size, 3)
+
+
 def fused_input(item: InputFrame, fused: Fused) -> InputFrame:
     """The pipeline's frame after fusion: a joined or sensor-only row keeps its track's estimation state and
     message index; a CAM-only row carries its own kinematics (never estimating) and no message index (-1)."""
@@ -196,6 +222,7 @@ class LiveCams:
         self.fusion = CamFusion()
         self.stamp_ns: int | None = None
         self.stations = VehicleFrame.empty()
+        self.confidence = np.zeros((0, 3))
         self.counters: Counter[str] = Counter()
 
     def take(self, msg: Any) -> None:
@@ -208,6 +235,7 @@ class LiveCams:
             self.counters["cam_objects_refused"] += 1
             return
         self.stamp_ns, self.stations = message_stamp_ns(msg), decoded.frame
+        self.confidence = stated_confidences(cloud_to_array(msg), decoded.source_index)
         self.counters["cam_objects_taken"] += 1
 
     def at(self, stamp_ns: int) -> VehicleFrame:
@@ -223,5 +251,7 @@ class LiveCams:
 
     def fuse(self, item: InputFrame) -> tuple[InputFrame, np.ndarray]:
         """The frame joined with the stations, and each row's station id (-1: none)."""
-        fused = self.fusion.fuse(item.stamp_ns / NS_PER_S, item.frame, self.at(item.stamp_ns))
+        stations = self.at(item.stamp_ns)
+        confidence = self.confidence if len(stations) else None
+        fused = self.fusion.fuse(item.stamp_ns / NS_PER_S, item.frame, stations, confidence)
         return fused_input(item, fused), fused.station_id

@@ -24,6 +24,11 @@ TIMESTAMP_ITS_MAX = 4398046511103
 UNAVAILABLE = {"latitude": 900000001, "longitude": 1800000001, "heading": 3601, "speed": 16383,
                "length": 1023, "width": 62, "acceleration": 161, "semi_axis": 4095, "altitude": 800001}
 OUT_OF_RANGE = {"length": 1022, "width": 61, "semi_axis": 4094}
+# Confidences (95 %): SpeedConfidence (0.01 m/s) and HeadingConfidence (0.1 degree) say "out of range" at 126 and
+# "unavailable" at 127, SemiAxisLength (0.01 m) at 4094 and 4095.
+CONFIDENCE_UNAVAILABLE = {"speed": 127, "heading": 127, "semi_axis": 4095}
+CONFIDENCE_OUT_OF_RANGE = {"speed": 126, "heading": 126, "semi_axis": 4094}
+CONFIDENCE_UNITS = {"speed": 100.0, "heading": 10.0, "semi_axis": 100.0}     # per m/s, degree, m
 MICRODEGREE_TENTHS = 1e7              # latitude, longitude: units of 0.1 microdegree per degree
 HEADING_UNITS = 10.0                  # 0.1 degree, clockwise from north
 SPEED_UNITS = 100.0                   # 0.01 m/s
@@ -101,3 +106,20 @@ def width_to_etsi(width: float) -> int:
 def acceleration_to_etsi(a: float) -> int:
     """Acceleration (m/s^2) in 0.1 m/s^2, -160..160."""
     return _units(a, ACCELERATION_UNITS, -160, 160)
+
+
+def confidence_to_etsi(kind: str, value: float) -> int:
+    """A confidence in SI units as its ETSI value (unavailable where NaN, out of range above the type's range)."""
+    if math.isnan(value):
+        return CONFIDENCE_UNAVAILABLE[kind]
+    top = CONFIDENCE_OUT_OF_RANGE[kind]
+    return int(min(max(round(value * CONFIDENCE_UNITS[kind]), 1), top))
+
+
+def confidence_from_etsi(kind: str, value: int) -> float:
+    """A stated confidence in SI units (m/s, degree, m); NaN where it is unavailable, +inf where out of range."""
+    if value == CONFIDENCE_UNAVAILABLE[kind]:
+        return math.nan
+    if value == CONFIDENCE_OUT_OF_RANGE[kind]:
+        return math.inf
+    return value / CONFIDENCE_UNITS[kind]
