@@ -92,10 +92,16 @@ def default_drs_parameters() -> ParameterFile:
 def sumo_conflict_window(out: Path, start_s: float = 40.0, end_s: float = 60.0) -> int:
     """A bag of the SUMO highway bag's [start_s, end_s) (its first conflicts, at the default window), stamps as
     recorded; returns its number of frames."""
+    return bag_window("sumo_highway", out, start_s, end_s)
+
+
+def bag_window(name: str, out: Path, start_s: float, end_s: float) -> int:
+    """A bag of the shipped bag ``name``'s [start_s, end_s) after its first frame, stamps as recorded; returns its
+    number of frames."""
     from drs_ros.bag import read_bag_recording, recording_to_bag
     from drs_ros.data import Recording
 
-    recording = read_bag_recording(ROOT / "bags" / "sumo_highway")
+    recording = read_bag_recording(ROOT / "bags" / name)
     t0 = recording.times[0]
     keep = np.flatnonzero((recording.times >= t0 + start_s) & (recording.times < t0 + end_s))
     recording_to_bag(Recording(recording.times[keep], tuple(recording.frames[k] for k in keep), recording.road),

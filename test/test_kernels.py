@@ -17,7 +17,7 @@ from drs_ros.conflicts import pet as pet_module
 from drs_ros.conflicts.headings import HeadingHistory
 from drs_ros.kernels import BACKEND, body_cells, body_points, keep_nearest, numba_available
 from drs_ros.kernels.footprints import CELL_OFFSET, CELL_ROW
-from test.helpers import default_drs_parameters
+from test.helpers import bag_window, default_drs_parameters
 
 ROOT = Path(__file__).resolve().parents[1]
 needs_numba = pytest.mark.skipif(not numba_available(), reason="numba is not installed (the fast extra)")
@@ -136,12 +136,17 @@ def test_heading_history_equals_the_per_vehicle_lists(seed):
 
 
 @needs_numba
-@pytest.mark.parametrize("bag", ["sumo_highway", "openacc_platoon"])
-def test_both_shipped_bags_replay_the_same_on_the_compiled_and_the_numpy_path(bag, tmp_path, monkeypatch):
+@pytest.mark.parametrize(("bag", "window"), [("sumo_highway", None), ("openacc_platoon", (1930.0, 1970.0))])
+def test_both_shipped_bags_replay_the_same_on_the_compiled_and_the_numpy_path(bag, window, tmp_path, monkeypatch):
+    # The platoon's one conflict event is in its 40 s window (the whole bag is 19,840 frames, slow on numpy).
     config = default_drs_parameters()
+    source = ROOT / "bags" / bag
+    if window is not None:
+        source = tmp_path / "window"
+        bag_window(bag, source, *window)
     for backend in ("numba", "numpy"):
         monkeypatch.setattr(pet_module, "body_cells", functools.partial(body_cells, backend=backend))
-        replay_bag(ROOT / "bags" / bag, tmp_path / backend / "out", config)
+        replay_bag(source, tmp_path / backend / "out", config)
     for name in ("conflicts.csv", "risk.csv", "risk.parquet", "out.mcap"):
         a, b = (tmp_path / "numba" / "out" / name).read_bytes(), (tmp_path / "numpy" / "out" / name).read_bytes()
         assert a == b, name
