@@ -262,3 +262,29 @@ def test_every_input_keeps_the_classes_of_pedestrians_and_cyclists():
     points["class"][0] = 42                                       # no class has it: unknown
     decoded = cloud_to_frame(array_to_cloud(points, 0, "map", rosbags_types())).frame
     assert decoded.cls.tolist() == [CLASS_UNKNOWN, PED, BIKE]
+
+
+def test_with_a_lane_map_a_pedestrians_pet_counts_where_the_footprints_cross():
+    """The map knows no pedestrian's path: a car on its lane passing 1 s ahead of a pedestrian crossing it is a
+    PET event with the map as without it."""
+    from drs_ros.maps import load_map
+    from drs_ros.maps.frame import MapTracker
+    from test.helpers import ROOT
+
+    lane_map = load_map(ROOT / "scenarios" / "intersection_pedestrians" / "net.net.xml")
+    pets = []
+    for with_map in (False, True):
+        tracker = ConflictTracker(lane_map=lane_map if with_map else None)
+        matcher = MapTracker(lane_map)
+        events = []
+        for k in range(60):
+            t = 0.1 * k
+            # The car at 10 m/s on WC_1 (y = -1.88) passes x = -40 at t = 2.5 s; the pedestrian walks north across
+            # the lane at x = -40 at 1.4 m/s and reaches the car's path about 1 s later.
+            scene = _frame([(1, -65.0 + 10.0 * t, -1.88, 0.0, 10.0, CAR),
+                            (2, -40.0, -8.0 + 1.4 * t, math.pi / 2, 1.4, PED)])
+            on_map = matcher.update(scene.id, scene.x, scene.y, scene.yaw, scene.v, scene.width) if with_map else None
+            events += tracker.update(t, scene, assess(scene, default_drs_parameters()), on_map).closed
+        events += tracker.finish()
+        pets.append([ev.pet for ev in events if ev.type == "pedestrian" and math.isfinite(ev.pet)])
+    assert pets[0] and pets[1] == pets[0] and 0.0 < pets[0][0] <= 2.0, pets

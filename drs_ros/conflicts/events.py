@@ -33,7 +33,8 @@ the same frames give the same events.
 
 With a lane map (:class:`drs_ros.maps.LaneMap`, and each frame's :class:`drs_ros.maps.frame.MapFrame`), the
 pairs and their TTC and DRAC come from the map (:mod:`drs_ros.conflicts.map_measures`), and a PET counts only
-for a pair whose predicted paths met in one of the map's conflict areas within the last ``pet_memory_s``.
+for a pair whose predicted paths met in one of the map's conflict areas within the last ``pet_memory_s`` (or one
+with a pedestrian, whose path the map does not know).
 """
 
 from __future__ import annotations
@@ -177,8 +178,10 @@ class ConflictTracker:
         counted = samples.crossing_paths & (samples.pet <= s.pet) & np.isin(samples.first, frame.id.astype(np.int64))
         for sample in samples.take(np.flatnonzero(counted)):
             first, second = index[int(sample.first)], index[int(sample.second)]
-            if self._paths_met(sample.first, sample.second) and self._logged(frame.cls, np.array([second]),
-                                                                             np.array([first]))[0]:
+            # A pedestrian has no path on the map: its PET counts wherever the footprints cross.
+            walker = CLASS_PEDESTRIAN in (int(frame.cls[first]), int(frame.cls[second]))
+            if (walker or self._paths_met(sample.first, sample.second)) and \
+                    self._logged(frame.cls, np.array([second]), np.array([first]))[0]:
                 e, f = _vehicle_first(frame.cls, second, first)
                 ev = self._event(frame, e, f, t)
                 if ev is not None:
