@@ -28,7 +28,7 @@ class RiskFrame:
     three sources before the limits, for research use. ``gap``, ``ttc`` and ``thw``
     may be +inf (no leader, not closing, standing still); ``drac`` is +inf only
     for touching bodies that still close; nothing is NaN but ``danger_probability`` where the parameter file has
-    no model of it.
+    no model of it, and every DRS output of a walking pedestrian (it gets no advice: drs_ros.model.vulnerable).
     """
 
     # The published fields carry their wire type (``/drs/risk``); RISK_SCHEMA derives from them.
