@@ -347,9 +347,8 @@ class RiskAssessment:
         self.pipeline.max_objects = settings.max_objects
         self.pipeline.estimator.timeout = settings.track_timeout
         self.pipeline.min_existence_probability = settings.min_existence_probability
-        cams: LiveCams | None = getattr(self, "cams", None)
-        if cams is not None:
-            cams.timeout_ns = int(settings.cam_timeout * NS_PER_S)
+        if self.cams is not None:
+            self.cams.timeout_ns = int(settings.cam_timeout * NS_PER_S)
         if previous is None or previous.rate_hz != settings.rate_hz:
             self.stamp_slots = RateSlots(int(NS_PER_S / settings.rate_hz))    # message time: the arrival path
             self.clock_slots = RateSlots(int(NS_PER_S / settings.rate_hz))    # node time: the tick path

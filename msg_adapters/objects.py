@@ -19,7 +19,7 @@ from typing import Any, cast
 import numpy as np
 
 from drs_ros.model import VehicleFrame
-from drs_ros.model.frame import CLASS_NAMES, CLASS_UNKNOWN, heading_from_velocity, implausible
+from drs_ros.model.frame import heading_from_velocity, implausible, known_class
 from msg_adapters.errors import AdapterError
 from msg_adapters.pointcloud import cloud_to_array, packed_dtype
 
@@ -221,13 +221,9 @@ def _frames(p: np.ndarray, names: Sequence[str], flags: dict[str, Any]) -> Vehic
         else np.zeros(p.shape[0])
     return VehicleFrame.from_arrays(
         id=p["id"], x=p["x"], y=p["y"], yaw=yaw, v=speed, a=accel, length=p["length"], width=p["width"],
-        cls_=_known_classes(p["class"]) if "class" in names else None, lane=p["lane"] if "lane" in names else None,
+        cls_=known_class(p["class"]) if "class" in names else None, lane=p["lane"] if "lane" in names else None,
         validate=False)
 
-
-def _known_classes(cls: np.ndarray) -> np.ndarray:
-    """The class codes, those no class has (``drs_ros.model.frame.CLASS_NAMES``) read as unknown."""
-    return np.where(cls < len(CLASS_NAMES), cls, CLASS_UNKNOWN)
 
 
 def cloud_to_frame(msg: Any, max_objects: int = 5000) -> DecodedObjects:

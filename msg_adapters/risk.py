@@ -3,6 +3,7 @@ and roads)."""
 
 from __future__ import annotations
 
+import functools
 from typing import Any
 
 import numpy as np
@@ -25,13 +26,19 @@ LEVEL_RGBA = ((0.1, 0.8, 0.2, 0.8), (1.0, 0.9, 0.0, 0.85), (1.0, 0.5, 0.0, 0.9),
 CUBE, TEXT_VIEW_FACING, ADD, DELETEALL = 1, 9, 0, 3
 
 
+@functools.cache
+def _risk_dtype(with_lanes: bool, with_stations: bool) -> np.dtype:
+    """The ``/drs/risk`` point layout, with the lane and station fields where asked for (built once each)."""
+    return packed_dtype((*RISK_SCHEMA, *((LANE_FIELD,) if with_lanes else ()),
+                         *((STATION_FIELD,) if with_stations else ())))
+
+
 def risk_to_array(risk: RiskFrame, lanes: np.ndarray | None = None, stations: np.ndarray | None = None
                   ) -> np.ndarray:
     """The ``/drs/risk`` points of a risk frame (leader ids beyond INT32 become -1), with each vehicle's map lane
     where ``lanes`` is given (:data:`LANE_FIELD`) and its station id where ``stations`` is (-1: none;
     :data:`STATION_FIELD`)."""
-    extra = ((LANE_FIELD,) if lanes is not None else ()) + ((STATION_FIELD,) if stations is not None else ())
-    out = np.zeros(len(risk), dtype=packed_dtype((*RISK_SCHEMA, *extra)) if extra else RISK_DTYPE)
+    out = np.zeros(len(risk), dtype=_risk_dtype(lanes is not None, stations is not None))
     if lanes is not None:
         out["lane"] = lanes
     if stations is not None:

@@ -42,6 +42,7 @@ from __future__ import annotations
 import dataclasses
 from collections.abc import Sequence
 from dataclasses import dataclass, field
+from typing import Any
 
 import numpy as np
 
@@ -180,8 +181,7 @@ class ConflictTracker:
             first, second = index[int(sample.first)], index[int(sample.second)]
             # A pedestrian has no path on the map: its PET counts wherever the footprints cross.
             walker = CLASS_PEDESTRIAN in (int(frame.cls[first]), int(frame.cls[second]))
-            if (walker or self._paths_met(sample.first, sample.second)) and \
-                    self._logged(frame.cls, np.array([second]), np.array([first]))[0]:
+            if (walker or self._paths_met(sample.first, sample.second)) and self._logged(frame.cls, second, first):
                 e, f = _vehicle_first(frame.cls, second, first)
                 ev = self._event(frame, e, f, t)
                 if ev is not None:
@@ -208,11 +208,10 @@ class ConflictTracker:
         return map_pair_measures(frame, self.lane_map, on_map, s.range_m, s.ttc, s.max_partners, s.drac,
                                  s.course_share)
 
-    def _logged(self, cls: np.ndarray, a: np.ndarray, b: np.ndarray) -> np.ndarray:
-        """Which pairs of rows are logged: all but two pedestrians (unless ``pedestrian_pairs``)."""
-        if self.settings.pedestrian_pairs:
-            return np.ones(a.shape, bool)
-        return ~((cls[a] == CLASS_PEDESTRIAN) & (cls[b] == CLASS_PEDESTRIAN))
+    def _logged(self, cls: np.ndarray, a: np.ndarray | int, b: np.ndarray | int) -> Any:
+        """Which pairs of rows (arrays, or one pair) are logged: all but two pedestrians (unless
+        ``pedestrian_pairs``)."""
+        return self.settings.pedestrian_pairs | ~((cls[a] == CLASS_PEDESTRIAN) & (cls[b] == CLASS_PEDESTRIAN))
 
     def _paths_met(self, first: int, second: int) -> bool:
         """Without a map every PET counts; with one, the pair's paths met in a conflict area recently."""

@@ -37,8 +37,7 @@ SSAM_COLUMNS = ("trjFile", "tMinTTC", "xMinPET", "yMinPET", "zMinPET", "TTC", "P
 
 def _ssam_types(conflicts: Mapping[str, np.ndarray]) -> np.ndarray:
     """SSAM's type of each event; a pedestrian's or cyclist's event (no SSAM type) by its angle, as SSAM would."""
-    by_angle = np.array(KINDS, dtype=object)[kind_of(np.asarray(conflicts["angle"], np.float64))] \
-        if len(conflicts["angle"]) else np.array([], dtype=object)
+    by_angle = np.array(KINDS, dtype=object)[kind_of(np.asarray(conflicts["angle"], np.float64))]
     return np.array([SSAM_TYPES.get(str(k), SSAM_TYPES.get(str(a), "unclassified"))
                      for k, a in zip(conflicts["type"], by_angle, strict=True)], dtype=object)
 

@@ -271,5 +271,5 @@ def read_generic(paths: Sequence[str | Path], mapping: ColumnMapping | None = No
     tracks, estimated, notes = read_generic_tracks_noted(paths, mapping or ColumnMapping())
     if rate_hz is not None:
         tracks = resample(tracks, rate_hz)
-    recording = recording_from_tracks(tracks, source=", ".join(str(p) for p in paths))
-    return replace(recording, estimated=estimated, notes=recording.notes + notes)
+    recording = recording_from_tracks(tracks, source=", ".join(str(p) for p in paths), notes=notes)
+    return replace(recording, estimated=estimated)

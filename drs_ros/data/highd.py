@@ -20,7 +20,7 @@ marking of each carriageway is an ``edge``, the inner ones are ``dashed``.
 from __future__ import annotations
 
 import re
-from dataclasses import dataclass, replace
+from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
@@ -170,5 +170,5 @@ def read_highd(tracks_csv: str | Path, rate_hz: float | None = 10.0) -> Recordin
     """
     data = read_highd_tracks(tracks_csv)
     tracks = data.tracks if rate_hz is None else resample(data.tracks, rate_hz)
-    recording = recording_from_tracks(tracks, data.road, source=str(tracks_csv))
-    return replace(recording, notes=recording.notes + unknown_note(data.unknown_classes, str(tracks_csv)))
+    return recording_from_tracks(tracks, data.road, source=str(tracks_csv),
+                                 notes=unknown_note(data.unknown_classes, str(tracks_csv)))

@@ -89,8 +89,7 @@ def read_interaction(inputs: list[Path], mapping: Path, rate_hz: float | None) -
     if rate_hz is not None:
         tracks = resample(tracks, rate_hz)
     sources = ", ".join(str(p) for p in (vehicles_csv, people_csv) if p is not None)
-    recording = recording_from_tracks(tracks, source=sources)
-    return replace(recording, estimated=estimated, notes=recording.notes + notes)
+    return replace(recording_from_tracks(tracks, source=sources, notes=notes), estimated=estimated)
 
 
 def read_pedestrian_tracks(path: Path) -> tuple[TrackTable, tuple[str, ...]]:
@@ -137,9 +136,8 @@ def _person_classes(agent_type: np.ndarray, ids: np.ndarray, speed: np.ndarray
     names = np.array([str(a).strip().lower() for a in agent_type], dtype=object)
     shared = names == SHARED_AGENT_TYPE
     codes, unknown = class_codes(np.where(shared, "pedestrian", names))
-    fast = {int(i) for i in np.unique(ids[shared]) if np.percentile(speed[shared & (ids == i)], 85) > BICYCLE_SPEED}
-    codes[shared & np.isin(ids, list(fast))] = CLASS_BICYCLE
-    codes[shared & ~np.isin(ids, list(fast))] = CLASS_PEDESTRIAN
+    fast = [int(i) for i in np.unique(ids[shared]) if np.percentile(speed[shared & (ids == i)], 85) > BICYCLE_SPEED]
+    codes[shared] = np.where(np.isin(ids[shared], fast), CLASS_BICYCLE, CLASS_PEDESTRIAN)
     return codes, unknown
 
 

@@ -132,5 +132,6 @@ def read_levelx(tracks_csv: str | Path, dataset: str, rate_hz: float | None = 10
     tracks, _, origin, unknown = read_levelx_tracks(tracks_csv, dataset)
     if rate_hz is not None:
         tracks = resample(tracks, rate_hz)
-    recording = recording_from_tracks(tracks, None, source=str(tracks_csv))
-    return replace(recording, utm_origin=origin, notes=recording.notes + unknown_note(unknown, str(tracks_csv)))
+    recording = recording_from_tracks(tracks, None, source=str(tracks_csv),
+                                      notes=unknown_note(unknown, str(tracks_csv)))
+    return replace(recording, utm_origin=origin)

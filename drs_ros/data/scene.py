@@ -13,7 +13,7 @@ from drs_ros.data.tables import check_increasing, read_numeric_csv
 from drs_ros.data.tracks import Recording, TrackTable, check_plausible, recording_from_tracks
 from drs_ros.files import atomic_path
 from drs_ros.model import RiskFrame
-from drs_ros.model.frame import class_name
+from drs_ros.model.frame import class_names
 from drs_ros.model.risk import RISK_SCHEMA
 
 SCENE_COLUMNS = ("t", "id", "x", "y", "yaw", "v", "a", "length", "width")
@@ -105,7 +105,7 @@ def risk_table(times: Sequence[float] | np.ndarray, risks: Sequence[RiskFrame], 
         parts = list(speeds) if col == "v" else [r.column(col) for r in risks]
         out[col] = np.concatenate(parts) if parts else np.empty(0)
     # Classes by name, as a person reads them (the wire carries the code).
-    out["class"] = np.array([class_name(int(c)) for c in out["class"]], dtype=object)
+    out["class"] = class_names(out["class"])
     return out
 
 

@@ -101,8 +101,8 @@ class Recording:
 
 
 def recording_from_tracks(tracks: TrackTable, road: Road | None = None, source: str = "",
-                          validate: bool = True) -> Recording:
-    """Group a track table into frames, one per distinct time.
+                          validate: bool = True, notes: tuple[str, ...] = ()) -> Recording:
+    """Group a track table into frames, one per distinct time (``notes``: the recording's, :class:`Recording`).
 
     Raises:
         DataError: If a frame would be invalid (duplicate ids, non-finite values, bad sizes).
@@ -124,7 +124,7 @@ def recording_from_tracks(tracks: TrackTable, road: Road | None = None, source: 
                 validate=validate))
         except FrameError as exc:
             raise DataError(f"{source or 'recording'}: frame at t = {times[f]:g} s: {exc}") from None
-    return Recording(times, tuple(frames), road, source)
+    return Recording(times, tuple(frames), road, source, notes=notes)
 
 
 def resample(tracks: TrackTable, rate_hz: float) -> TrackTable:

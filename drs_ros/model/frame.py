@@ -6,6 +6,7 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
+from drs_ros.defaults import CAR_LENGTH_M, CAR_WIDTH_M
 from drs_ros.model.errors import FrameError
 
 # Field name -> dtype of a vehicle frame.
@@ -29,8 +30,9 @@ CLASS_NAMES = ("unknown", "car", "truck", "motorcycle", "pedestrian", "bicycle")
 VULNERABLE_CLASSES = (CLASS_PEDESTRIAN, CLASS_BICYCLE)
 # A footprint (length, width in m) by class, for inputs that give none (a pedestrian's body ellipse, a bicycle
 # with its rider; the vehicles' are typical European sizes).
-CLASS_SIZE = {CLASS_UNKNOWN: (4.5, 1.8), CLASS_CAR: (4.5, 1.8), CLASS_TRUCK: (12.0, 2.5),
-              CLASS_MOTORCYCLE: (2.2, 0.8), CLASS_PEDESTRIAN: (0.5, 0.5), CLASS_BICYCLE: (1.8, 0.6)}
+CLASS_SIZE = {CLASS_UNKNOWN: (CAR_LENGTH_M, CAR_WIDTH_M), CLASS_CAR: (CAR_LENGTH_M, CAR_WIDTH_M),
+              CLASS_TRUCK: (12.0, 2.5), CLASS_MOTORCYCLE: (2.2, 0.8), CLASS_PEDESTRIAN: (0.5, 0.5),
+              CLASS_BICYCLE: (1.8, 0.6)}
 # Below this speed (m/s) the direction of a velocity is noise: the heading comes from elsewhere.
 HEADING_MIN_SPEED = 0.5
 
@@ -61,15 +63,26 @@ def implausible(x: np.ndarray, y: np.ndarray, length: np.ndarray, width: np.ndar
     return out
 
 
+def known_class(cls: np.ndarray) -> np.ndarray:
+    """The class codes, a code no class has read as ``CLASS_UNKNOWN`` (an index into ``CLASS_NAMES``)."""
+    cls = np.asarray(cls)
+    return np.where((cls >= 0) & (cls < len(CLASS_NAMES)), cls, CLASS_UNKNOWN).astype(np.intp)
+
+
 def class_name(code: int) -> str:
     """The name of a class code (``unknown`` for a code no class has)."""
-    return CLASS_NAMES[code] if 0 <= code < len(CLASS_NAMES) else CLASS_NAMES[CLASS_UNKNOWN]
+    return CLASS_NAMES[int(known_class(np.array(code)))]
+
+
+def class_names(cls: np.ndarray) -> np.ndarray:
+    """The name of each class code (an object array; ``unknown`` for a code no class has)."""
+    return np.array(CLASS_NAMES, dtype=object)[known_class(cls)]
 
 
 def class_size(cls: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """The footprint (length, width) of each class code, for road users whose input gives none."""
-    table = np.array([CLASS_SIZE.get(k, CLASS_SIZE[CLASS_UNKNOWN]) for k in range(len(CLASS_NAMES))])
-    code = np.where((cls >= 0) & (cls < len(CLASS_NAMES)), cls, CLASS_UNKNOWN).astype(np.intp)
+    table = np.array([CLASS_SIZE[k] for k in range(len(CLASS_NAMES))])
+    code = known_class(cls)
     return table[code, 0], table[code, 1]
 
 

@@ -344,7 +344,7 @@ class AssessmentGeometry:
     road: _RoadGeometry | None
     relations: RoadRelations | None = None
     people: np.ndarray | None = None            # the walking pedestrians (None: none)
-    entries: PathEntries | None = None          # pedestrians in or entering the vehicles' paths
+    entries: PathEntries | None = None          # pedestrians in or entering the vehicles' paths (with people)
 
     def __len__(self) -> int:
         return len(self.frame)
@@ -371,9 +371,10 @@ def _prepare(frame: VehicleFrame, g: Guards, distance: str, road: Road | None, g
         leader, lead_lon = _map_leaders(relations, leader, lead_lon)
     follow = _following(frame, hx, hy, leader, lead_lon)
     road_geo = _road_geometry(frame, hx, hy, g, road) if road is not None and road.lines else None
-    entries = path_entries(frame, people, g, group, crosswalks) if people.any() else None
+    walkers = people.any()
+    entries = path_entries(frame, people, g, group, crosswalks) if walkers else None
     return AssessmentGeometry(frame, hx, hy, g, distance, pairs, _source_geometry(frame, pairs, distance, g), follow,
-                              road_geo, relations, people if people.any() else None, entries)
+                              road_geo, relations, people if walkers else None, entries)
 
 
 def _map_leaders(rel: RoadRelations, leader: np.ndarray, lead_lon: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -546,9 +547,9 @@ def _for_people(risk: RiskFrame, geo: AssessmentGeometry) -> RiskFrame:
     are in from the vehicles whose paths they may enter (drs_ros.model.vulnerable)."""
     if geo.people is None:
         return risk
+    assert geo.entries is not None      # prepared with the people
     at = np.flatnonzero(geo.people)
-    drac, ttc = danger_to_people(geo.frame, geo.entries) if geo.entries is not None else (
-        np.zeros(len(geo)), np.full(len(geo), np.inf))
+    drac, ttc = danger_to_people(geo.frame, geo.entries)
     out = {name: getattr(risk, name).copy()
            for name in (*PEOPLE_NAN, "leader_id", "gap", "thw", "ttc", "drac", "level")}
     for name in PEOPLE_NAN:

@@ -41,6 +41,7 @@ import numpy as np
 from drs_ros.model.frame import CLASS_PEDESTRIAN, POSITION_LIMIT, VehicleFrame
 from drs_ros.model.interaction.base import VirtualLeaders
 from drs_ros.model.parameters import Guards
+from drs_ros.model.ttc import deceleration_to_avoid_crash
 
 # The nearest pedestrians each vehicle is checked against.
 MAX_PEDESTRIANS = 8
@@ -64,7 +65,7 @@ def walking(frame: VehicleFrame, g: Guards) -> np.ndarray:
 
 def implausible_pedestrians(frame: VehicleFrame, g: Guards) -> int:
     """How many road users classed as pedestrians move at vehicle speed (a misclassified track)."""
-    return int(np.count_nonzero((frame.cls == CLASS_PEDESTRIAN) & (frame.v > g.pedestrian_max_speed)))
+    return int(np.count_nonzero((frame.cls == CLASS_PEDESTRIAN) & ~walking(frame, g)))
 
 
 @dataclass(frozen=True)
@@ -192,8 +193,7 @@ def danger_to_people(frame: VehicleFrame, entries: PathEntries) -> tuple[np.ndar
     """Per road user, the deceleration the most pressed vehicle needs to stop short of it (0 for none) and the
     time until the soonest one's front gets there (+inf for none)."""
     n = len(frame)
-    v = frame.v.take(entries.vehicle)
-    need = v * v / (2.0 * np.maximum(entries.gap, MIN_ROOM))
+    need = deceleration_to_avoid_crash(np.maximum(entries.gap, MIN_ROOM), frame.v.take(entries.vehicle))
     drac = np.zeros(n)
     np.maximum.at(drac, entries.person, need)
     ttc = np.full(n, np.inf)

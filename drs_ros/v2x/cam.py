@@ -28,6 +28,7 @@ from drs_ros.model.frame import (
     CLASS_SIZE,
     CLASS_TRUCK,
     CLASS_UNKNOWN,
+    VULNERABLE_CLASSES,
 )
 from drs_ros.v2x import codec, units
 from drs_ros.v2x.errors import V2XError
@@ -142,7 +143,7 @@ def state_from_cam(cam: dict[str, Any], site: SiteFrame, reference_its_ms: int) 
     width_value = hf["vehicleWidth"]
     # Unstated sizes: a car's (the docs' assumption), or the footprint of a person or a bicycle.
     assumed_length, assumed_width = (CLASS_SIZE[STATION_CLASS[station_type]]
-                                     if STATION_CLASS.get(station_type) in (CLASS_PEDESTRIAN, CLASS_BICYCLE)
+                                     if STATION_CLASS.get(station_type) in VULNERABLE_CLASSES
                                      else (CAR_LENGTH, CAR_WIDTH))
     length = assumed_length if length_value == units.UNAVAILABLE["length"] else length_value / units.SIZE_UNITS
     width = assumed_width if width_value == units.UNAVAILABLE["width"] else width_value / units.SIZE_UNITS
