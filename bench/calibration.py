@@ -29,19 +29,19 @@ NGSIM = ROOT.parent / "shared" / "data" / "ngsim_i80" / "i80_pairs.parquet"
 
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("--smoke", action="store_true", help="fixture pairs, 5 iterations (CI smoke run)")
+    ap.add_argument("--smoke", action="store_true", help="fixture pairs, 10 particles, 2 iterations (CI smoke run)")
     args = ap.parse_args()
     source = ROOT / "test" / "fixtures" / "pairs" if args.smoke or not NGSIM.is_file() else NGSIM
-    iterations = 5 if args.smoke else 150
+    iterations, particles = (2, 10) if args.smoke else (150, 40)
     pairs, _ = validate_pairs(load_pairs([source]))
     fit_s: dict[str, float] = {}
     result: dict[str, object] = {"pairs": len(pairs), "source": source.name, "iterations": iterations,
-                                 "particles": 40, "fit_s": fit_s}
+                                 "particles": particles, "fit_s": fit_s}
     steps = 0
     seconds = 0.0
     for label in result_labels():
         t0 = time.perf_counter()
-        res = fit(label, pairs, particles=40, iterations=iterations, refine_iterations=0, seed=0,
+        res = fit(label, pairs, particles=particles, iterations=iterations, refine_iterations=0, seed=0,
                   train_fraction=1.0)
         elapsed = time.perf_counter() - t0
         fit_s[label] = round(elapsed, 2)

@@ -13,7 +13,7 @@ from drs_ros.data import read_scene
 from drs_ros.data.openacc import read_openacc
 from drs_ros.model import assess
 from msg_adapters import cloud_to_array
-from test.helpers import FIXTURES, ROOT, SHARED_DATA
+from test.helpers import FIXTURES, ROOT, SHARED_DATA, bag_window
 
 BAGS = ROOT / "bags"
 SAMPLE_BAGS = [BAGS / "sumo_highway", BAGS / "openacc_platoon"]
@@ -175,8 +175,10 @@ def test_batched_replay_is_identical_to_frame_by_frame(tmp_path, paper_drs, kind
     from test.helpers import bad_input_bag
 
     recording = read_bag_recording(BAGS / "sumo_highway")
-    bag = BAGS / "sumo_highway"
-    if kind == "positions_only":
+    bag = tmp_path / "sumo_highway"
+    if kind == "sumo_highway":       # 40-100 s: its first conflict events
+        bag_window("sumo_highway", bag, 40.0, 100.0)
+    elif kind == "positions_only":
         bag = tmp_path / "positions_only"
         _positions_only_bag(bag, recording.frames[:300])
     elif kind == "faults":

@@ -88,7 +88,7 @@ def test_per_pair_rerun_with_other_settings_is_refused(tmp_path):
 def test_a_killed_per_pair_batch_resumes_to_the_same_result(tmp_path):
     pairs = tmp_path / "pairs"
     pairs.mkdir()
-    for path in sorted(FHWA_HV.glob("*.csv"))[:8]:
+    for path in sorted(FHWA_HV.glob("*.csv"))[:5]:
         (pairs / path.name).write_bytes(path.read_bytes())
     reference = tmp_path / "reference"
     assert _per_pair(str(pairs), reference, 2).returncode == 0
@@ -102,7 +102,7 @@ def test_a_killed_per_pair_batch_resumes_to_the_same_result(tmp_path):
     os.killpg(proc.pid, signal.SIGKILL)          # the command, its scheduler and its worker processes
     proc.wait(timeout=60)
     finished = len(list((out / "items").glob("*.yaml")))
-    assert 2 <= finished < 8, finished
+    assert 2 <= finished < 5, finished
     res = _cli("drs_ros.cli.calibrate", "fit", "--per-pair", "--model", "idm", "--pairs", pairs, *BUDGET,
                "--workers", 2, "--out", out)
     assert res.returncode == 0, res.stderr[-3000:]

@@ -4,10 +4,11 @@ its parameter list), each make target against the Makefile."""
 
 from __future__ import annotations
 
+import contextlib
 import functools
+import importlib
+import io
 import re
-import subprocess
-import sys
 from pathlib import Path
 
 import pytest
@@ -37,9 +38,17 @@ def command_lines(text: str) -> list[str]:
 
 @functools.cache
 def help_text(script: str, sub: str | None) -> str:
-    cmd = [sys.executable, "-m", MODULES[script], *([sub] if sub else []), "--help"]
-    res = subprocess.run(cmd, capture_output=True, text=True, timeout=120, cwd=ROOT)
-    return res.stdout if res.returncode == 0 else ""
+    """The command's --help, from its own ``main`` in this process (the same argparse text as a real run, which
+    test_packaging's installed-wheel test makes for every script, for a fraction of a process start each)."""
+    module = importlib.import_module(MODULES[script])
+    argv = [*([sub] if sub else []), "--help"]
+    out = io.StringIO()
+    with contextlib.redirect_stdout(out), contextlib.redirect_stderr(io.StringIO()):
+        try:
+            code = module.main([script, *argv] if script in NODES else argv)   # a node's argv has its name first
+        except SystemExit as exc:
+            code = exc.code
+    return out.getvalue() if code in (0, None) else ""
 
 
 def _checked(line: str) -> list[str]:

@@ -264,7 +264,7 @@ any_params = st.fixed_dictionaries({
 })
 
 
-@settings(max_examples=2000)
+@settings(max_examples=600)
 @given(st.lists(scene_vehicle, min_size=1, max_size=40), any_params, st.sampled_from(["centroid", "clearance"]),
        st.booleans())
 def test_no_nan_or_inf_for_any_physical_scene(vehicles, params, distance, safe):

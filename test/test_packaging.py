@@ -70,8 +70,8 @@ set +eu   # colcon's setup.bash reads unset variables
 source {colcon_install}/setup.bash
 {exe} --ros-args --params-file {params} -r objects:=/tracker/objects > {tmp_path}/node.log 2>&1 &
 NODE=$!
-for i in $(seq 100); do grep -q "risk_node:" {tmp_path}/node.log && break; sleep 0.1; done
-sleep 0.5
+# Its start-up line is logged once it has subscribed (60 s: a loaded CI machine took over 10 s to get there).
+for i in $(seq 600); do grep -q "risk_node:" {tmp_path}/node.log && break; sleep 0.1; done
 kill -TERM $NODE
 # It stops on SIGTERM by itself (a node that ignored it would still run after 20 s, a hang, not slowness).
 for i in $(seq 400); do kill -0 $NODE 2>/dev/null || break; sleep 0.05; done
@@ -155,7 +155,8 @@ def test_the_wheel_installs_into_a_fresh_venv_and_every_command_runs(tmp_path):
     wheel = next(wheels.glob("drs_ros-*.whl"))
     venv = tmp_path / "venv"
     subprocess.run([sys.executable, "-m", "venv", str(venv)], check=True, timeout=120)
-    res = subprocess.run([str(venv / "bin" / "python"), "-m", "pip", "install", "-q", "-c",
+    # --no-compile: the venv's modules are compiled as they are imported, not all of them (half of pip's time).
+    res = subprocess.run([str(venv / "bin" / "python"), "-m", "pip", "install", "-q", "--no-compile", "-c",
                           str(ROOT / "requirements.txt"), f"{wheel}[ros]"], capture_output=True, text=True,
                          timeout=900)
     assert res.returncode == 0, res.stdout[-3000:] + res.stderr[-3000:]
@@ -220,7 +221,7 @@ def _bare_then_extras(bin_: Path, tmp_path: Path, elsewhere: Path, wheel: Path, 
     for extra, res in wants.items():
         assert res.returncode == 1 and f"pip install 'drs_ros[{extra}]'" in res.stderr, (extra, res.stderr[-2000:])
         assert "Traceback" not in res.stderr
-    res = run(bin_ / "python", "-m", "pip", "install", "-q", "-c", ROOT / "requirements.txt",
+    res = run(bin_ / "python", "-m", "pip", "install", "-q", "--no-compile", "-c", ROOT / "requirements.txt",
               f"{wheel}[ros,science,batch,v2x]")
     assert res.returncode == 0, res.stdout[-3000:] + res.stderr[-3000:]
     res = run(*fit, "--out", tmp_path / "fit")

@@ -474,12 +474,13 @@ $PY -m drs_ros.cli.bag record --topics /drs/objects /drs/risk --out {objects} \
   --type /drs/objects=sensor_msgs/msg/PointCloud2 --type /drs/risk=sensor_msgs/msg/PointCloud2 \
   --ready-file {objects}.ready &
 REC=$!
-$PY -m test.v2x_peer listen --port {denm_port} --out {denms} --timeout 90 &
+$PY -m test.v2x_peer listen --port {denm_port} --out {denms} --timeout 90 --sent {denms}.sent &
 LISTEN=$!
 $PY -m test.ros_client '[{{"matched": ["/drs/objects=2", "/drs/risk", "/drs/conflicts"]}}, \
   {{"diagnostics": {{"input_publishers": 1}}}}]'
 while [ ! -f {denms}.ready ] || [ ! -f {objects}.ready ]; do sleep 0.05; done
 $PY -m test.v2x_peer send --port {cam_port} --seconds {seconds}
+touch {denms}.sent
 wait $LISTEN
 kill -INT $REC; wait $REC
 kill -INT $BRIDGE; wait $BRIDGE || {{ echo "bridge failed"; cat {tmp_path}/bridge.log; exit 3; }}
@@ -490,9 +491,12 @@ kill -INT $NODE; wait $NODE
     live = denms.read_text().split()
     decoded = [codec.decode("DENM", bytes.fromhex(h))["denm"] for h in live]
     assert decoded and decoded[0]["situation"]["eventType"] == {"causeCode": 97, "subCauseCode": 1}
-    assert decoded[-1]["management"]["termination"] == "isCancellation"
-    assert len({(d["management"]["actionID"]["originatingStationID"], d["management"]["actionID"]["sequenceNumber"])
-                for d in decoded}) == 1
+    # One event (one actionID) as a rule; under load a CAM refused as stale can end it and a second begin. Each
+    # is cancelled, and the last DENM is a cancellation.
+    actions = [(d["management"]["actionID"]["originatingStationID"], d["management"]["actionID"]["sequenceNumber"])
+               for d in decoded]
+    cancelled = {a for a, d in zip(actions, decoded) if d["management"].get("termination") == "isCancellation"}
+    assert cancelled == set(actions) and decoded[-1]["management"]["termination"] == "isCancellation"
     out = tmp_path / "offline"
     rep = _drs_bag("replay", _assessed_objects(objects, tmp_path / "assessed"), "--out", out, "--v2x-origin", ORIGIN)
     assert rep.returncode == 0, rep.stderr

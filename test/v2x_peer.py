@@ -3,8 +3,9 @@
     python -m test.v2x_peer send --port P [--seconds S]    CAMs of a closing pair (:func:`closing_pair`) at 10 Hz,
                                                             generated now
     python -m test.v2x_peer listen --port P --out FILE     writes each datagram received as a hex line; touches
-                                                            FILE.ready once bound; ends after a DENM cancellation
-                                                            or --timeout seconds
+                                                            FILE.ready once bound; ends once --sent FILE exists
+                                                            and every event of its DENMs was cancelled, or after
+                                                            --timeout seconds
 """
 
 from __future__ import annotations
@@ -41,22 +42,28 @@ def send(port: int, seconds: float) -> None:
             out.sendto(encode_cam(state, SITE), ("127.0.0.1", port))
 
 
-def listen(port: int, out: Path, timeout: float) -> None:
+def listen(port: int, out: Path, timeout: float, sent: Path) -> None:
+    """Until the sender is done (``sent`` exists) and every event it heard of is cancelled: under load an event
+    may end (a CAM refused as stale leaves a frame without its vehicle) and a second begin, so the first
+    cancellation is not the end."""
     sock = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
     sock.bind(("127.0.0.1", port))
-    sock.settimeout(0.5)
+    sock.settimeout(0.2)
     Path(f"{out}.ready").touch()
     deadline = time.monotonic() + timeout
+    heard, open_ = False, set()
     with open(out, "w") as f:
-        while time.monotonic() < deadline:
+        while time.monotonic() < deadline and not (heard and not open_ and sent.exists()):
             try:
                 data = sock.recv(65535)
             except TimeoutError:
                 continue
             f.write(data.hex() + "\n")
             f.flush()
-            if "termination" in codec.decode("DENM", data)["denm"]["management"]:
-                return
+            management = codec.decode("DENM", data)["denm"]["management"]
+            action = (management["actionID"]["originatingStationID"], management["actionID"]["sequenceNumber"])
+            heard = True
+            (open_.discard if "termination" in management else open_.add)(action)
 
 
 def main() -> None:
@@ -69,11 +76,12 @@ def main() -> None:
     p.add_argument("--port", type=int, required=True)
     p.add_argument("--out", type=Path, required=True)
     p.add_argument("--timeout", type=float, default=60.0)
+    p.add_argument("--sent", type=Path, required=True, help="a file the test touches once the CAMs are sent")
     args = ap.parse_args()
     if args.command == "send":
         send(args.port, args.seconds)
     else:
-        listen(args.port, args.out, args.timeout)
+        listen(args.port, args.out, args.timeout, args.sent)
 
 
 if __name__ == "__main__":

@@ -234,9 +234,14 @@ def run_node(prog: str, argv: Sequence[str], node_class: Callable[[], Any], usag
     try:
         node = node_class()
     except Exception as exc:  # noqa: BLE001  (start-up errors: one clear line, no traceback)
-        print(f"{prog}: error: {rcl_message(exc)}", file=sys.stderr, flush=True)
+        # A SIGINT/SIGTERM during start-up shuts the context down under the node being built, and rclpy then
+        # fails its next subscription ("rcl node's context is invalid", seen in CI on a loaded machine): that is
+        # the stop that was asked for, not a start-up error.
+        stopped = not rclpy.ok()
+        if not stopped:
+            print(f"{prog}: error: {rcl_message(exc)}", file=sys.stderr, flush=True)
         rclpy.try_shutdown()
-        return 1
+        return 0 if stopped else 1
     try:
         _spin(node)
     except (KeyboardInterrupt, ExternalShutdownException):
