@@ -437,3 +437,38 @@ def test_pacing_never_exceeds_the_rate_over_any_stretch(gaps):
     for k in range(len(got)):
         span = got[k:] - got[k]
         assert np.all(np.arange(1, span.shape[0] + 1) <= (span + 0.25 * 10**8) / 10**8 + 1 + 1e-9)
+
+
+_START_UP_PROBE = """
+import sys
+import rclpy
+from rclpy.node import Node
+from sensor_msgs.msg import PointCloud2
+from drs_ros.ros.util import run_node
+
+class Probe(Node):
+    def __init__(self):
+        super().__init__("probe")
+        if sys.argv[1] == "signal":
+            rclpy.shutdown()        # what rclpy's SIGINT/SIGTERM handler does to the context mid-start-up
+        else:
+            raise ValueError("a bad value")
+        self.create_subscription(PointCloud2, "objects", lambda msg: None, 10)
+
+sys.exit(run_node("probe", ["probe"], Probe, lambda: "usage"))
+"""
+
+
+@requires_netns
+@pytest.mark.parametrize("case", ["signal", "error"])
+def test_a_stop_during_start_up_is_clean_and_an_error_is_one_line(tmp_path, case):
+    # A signal while the node is built makes rclpy fail its next call ("context is invalid", seen in CI): the
+    # stop that was asked for, rc 0 and no error; a real start-up error stays one line and rc 1.
+    (tmp_path / "probe.py").write_text(_START_UP_PROBE)
+    res = run_in_netns(f"set +e; $PY {tmp_path / 'probe.py'} {case} 2> {tmp_path}/err.log; echo rc=$?; "
+                       f"cat {tmp_path}/err.log", timeout=120, logs=tmp_path)
+    if case == "signal":
+        assert "rc=0" in res.stdout and "error" not in res.stdout, res.stdout + res.stderr
+    else:
+        assert "rc=1" in res.stdout and "probe: error: a bad value" in res.stdout, res.stdout + res.stderr
+        assert "Traceback" not in res.stdout
