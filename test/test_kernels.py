@@ -15,7 +15,7 @@ from hypothesis import strategies as st
 from drs_ros.bag import replay_bag
 from drs_ros.conflicts import pet as pet_module
 from drs_ros.conflicts.headings import HeadingHistory
-from drs_ros.kernels import BACKEND, body_cells, body_points, keep_nearest, numba_available
+from drs_ros.kernels import BACKEND, body_cells, body_points, first_overlap, keep_nearest, numba_available
 from drs_ros.kernels.footprints import CELL_OFFSET, CELL_ROW
 from test.helpers import bag_window, default_drs_parameters
 
@@ -79,6 +79,40 @@ def test_body_cells_are_the_cells_of_the_body_points_with_first_and_last_times()
     assert set(cells) == {(cx, cy) for cx in (-2, -1, 0, 1, 2) for cy in (-1, 0)}
     assert cells[(2, 0)] == (2.0, 2.0) and cells[(-2, 0)] == (1.0, 1.0) and cells[(0, 0)] == (1.0, 2.0)
     assert set(vid.tolist()) == {7} and np.all(np.diff(key) >= 0)
+
+
+def _moving_boxes(rng: np.random.Generator, n: int) -> tuple[np.ndarray, ...]:
+    """``n`` vehicles within 60 m of each other, any heading and speed, and every ordered pair of them."""
+    columns = (rng.uniform(-30, 30, n), rng.uniform(-30, 30, n), rng.uniform(-4, 4, n), rng.uniform(0, 25, n),
+               rng.choice([0.5, 1.8, 4.5, 12.0], n), rng.choice([0.5, 1.8, 2.5], n))
+    e, f = (a.ravel() for a in np.meshgrid(np.arange(n), np.arange(n), indexing="ij"))
+    return (*columns, e[e != f], f[e != f])
+
+
+TAU = np.arange(0.0, 3.0 + 0.5 * 0.05, 0.05)       # the conflict log's samples (conflicts.measures.TTC_STEP_S)
+
+
+@needs_numba
+@settings(max_examples=40, deadline=None)
+@given(seed=st.integers(0, 2**32 - 1), n=st.integers(2, 14))
+def test_first_overlap_compiled_equals_numpy_bit_for_bit(seed, n):
+    boxes = _moving_boxes(np.random.default_rng(seed), n)
+    numpy_ttc = first_overlap(*boxes, TAU, 3.0, backend="numpy")
+    compiled = first_overlap(*boxes, TAU, 3.0, backend="numba")
+    assert np.array_equal(numpy_ttc, compiled)
+
+
+@pytest.mark.parametrize("backend", ["numpy", pytest.param("numba", marks=needs_numba)])
+def test_first_overlap_by_hand(backend):
+    # A (4 m x 2 m) at the origin heading east at 10 m/s; B (4 x 2) at (20, -20.2) heading north at 10 m/s. Their
+    # x extents overlap once 10 t + 2 > 19 (t > 1.7), their y extents once -20.2 + 10 t + 2 > -1 (t > 1.72): the
+    # first sample after, 1.75 s. C, 5 m beside A's path and parallel to it, never overlaps it.
+    x, y = np.array([0.0, 20.0, 0.0]), np.array([0.0, -20.2, 5.0])
+    yaw, v = np.array([0.0, np.pi / 2, 0.0]), np.array([10.0, 10.0, 10.0])
+    length, width = np.full(3, 4.0), np.full(3, 2.0)
+    ttc = first_overlap(x, y, yaw, v, length, width, np.array([0, 1, 0]), np.array([1, 0, 2]), TAU, 3.0,
+                        backend=backend)
+    assert ttc[0] == ttc[1] == TAU[35] and np.isclose(TAU[35], 1.75) and ttc[2] == np.inf
 
 
 class _ListHeadings:

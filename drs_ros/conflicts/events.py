@@ -169,28 +169,39 @@ class ConflictTracker:
                       if key[0] not in index or key[1] not in index)
         m = self._measures(t, frame, on_map)
         hit = np.flatnonzero(((m.ttc <= s.ttc) | (m.drac >= s.drac)) & self._logged(frame.cls, m.ego, m.foe))
-        for k in hit:
-            e, f = _vehicle_first(frame.cls, int(m.ego[k]), int(m.foe[k]))
+        # The hits' columns at once (the same numbers as one by one), then one pass of plain floats over them.
+        ego, foe = _vehicle_first(frame.cls, m.ego[hit], m.foe[hit])
+        columns = (ego, foe, m.ttc[hit], m.drac[hit], m.angle[hit], kind_of(m.angle[hit]),
+                   _speed_difference(frame, ego, foe))
+        for e, f, ttc, drac, angle, kind, delta_v in zip(*(c.tolist() for c in columns), strict=True):
             ev = self._event(frame, e, f, t)
             if ev is not None:
-                _measured(ev, t, frame, e, f, float(m.ttc[k]), float(m.drac[k]), float(m.angle[k]))
-        samples = self._pet.update(t, frame)
-        # The second of a sample is in this frame (its footprint entered the cell); the first may be gone.
-        counted = samples.crossing_paths & (samples.pet <= s.pet) & np.isin(samples.first, frame.id.astype(np.int64))
-        for sample in samples.take(np.flatnonzero(counted)):
-            first, second = index[int(sample.first)], index[int(sample.second)]
-            # A pedestrian has no path on the map: its PET counts wherever the footprints cross.
-            walker = CLASS_PEDESTRIAN in (int(frame.cls[first]), int(frame.cls[second]))
-            if (walker or self._paths_met(sample.first, sample.second)) and self._logged(frame.cls, second, first):
-                e, f = _vehicle_first(frame.cls, second, first)
-                ev = self._event(frame, e, f, t)
-                if ev is not None:
-                    _encroached(ev, t, sample)
+                _measured(ev, t, frame, e, f, ttc, drac, angle, kind, delta_v)
+        self._encroachments(t, frame, index)
         for key, ev in list(self._open.items()):
             _observed(ev, frame, risk, index[key[0]], index[key[1]])
             if t - ev.last_in_conflict >= s.hold_s and ev.last_in_conflict < t:
                 closed.append(self._close(key, "clear"))
         return TickConflicts(t, self.open_events, tuple(closed))
+
+    def _encroachments(self, t: float, frame: VehicleFrame, index: dict[int, int]) -> None:
+        """The frame's PET samples where paths cross into their events (``index``: row of each id)."""
+        samples = self._pet.update(t, frame)
+        # The second of a sample is in this frame (its footprint entered the cell); the first may be gone.
+        counted = samples.take(np.flatnonzero(samples.crossing_paths & (samples.pet <= self.settings.pet)
+                                              & np.isin(samples.first, frame.id.astype(np.int64))))
+        first = np.array([index[v] for v in counted.first.tolist()], np.int64)
+        second = np.array([index[v] for v in counted.second.tolist()], np.int64)
+        # A pedestrian has no path on the map: its PET counts wherever the footprints cross.
+        walker = (frame.cls[first] == CLASS_PEDESTRIAN) | (frame.cls[second] == CLASS_PEDESTRIAN)
+        logged = self._logged(frame.cls, second, first)
+        ego, foe = _vehicle_first(frame.cls, second, first)
+        columns = (walker, logged, ego, foe, kind_of(counted.angle))
+        for sample, w, ok, e, f, kind in zip(counted, *(c.tolist() for c in columns), strict=True):
+            if (w or self._paths_met(sample.first, sample.second)) and ok:
+                ev = self._event(frame, e, f, t)
+                if ev is not None:
+                    _encroached(ev, t, sample, kind)
 
     def _measures(self, t: float, frame: VehicleFrame, on_map: MapFrame | None) -> PairMeasures:
         s = self.settings
@@ -273,43 +284,46 @@ class ConflictTracker:
 
 
 def _measured(ev: Conflict, t: float, frame: VehicleFrame, e: int, f: int, ttc: float, drac: float,
-              angle: float) -> None:
-    """A frame's TTC and DRAC (of a frame in conflict) into the event."""
+              angle: float, kind: int, delta_v: float) -> None:
+    """A frame's TTC and DRAC (of a frame in conflict) into the event; ``kind`` indexes :data:`KINDS` by the
+    angle, ``delta_v`` is the pair's speed difference (m/s, of the velocity vectors)."""
     if ttc < ev.min_ttc:
         ev.min_ttc, ev.t_min_ttc = ttc, t
-        _typed(ev, angle)
+        _typed(ev, angle, kind)
         ev.ego_x, ev.ego_y, ev.foe_x, ev.foe_y = (float(frame.x[e]), float(frame.y[e]), float(frame.x[f]),
                                                   float(frame.y[f]))
-        ve = frame.v[e] * np.array([np.cos(frame.yaw[e]), np.sin(frame.yaw[e])])
-        vf = frame.v[f] * np.array([np.cos(frame.yaw[f]), np.sin(frame.yaw[f])])
-        ev.delta_v = float(np.hypot(*(ve - vf)))
+        ev.delta_v = delta_v
     if drac > ev.max_drac:
         ev.max_drac, ev.t_max_drac = drac, t
         if not np.isfinite(ev.angle):
-            _typed(ev, angle)
+            _typed(ev, angle, kind)
 
 
-def _vehicle_first(cls: np.ndarray, ego: int, foe: int) -> tuple[int, int]:
-    """A pair's (ego, foe) with the pedestrian as the foe: the vehicle is the one that can yield."""
-    if cls[ego] == CLASS_PEDESTRIAN and cls[foe] != CLASS_PEDESTRIAN:
-        return foe, ego
-    return ego, foe
+def _speed_difference(frame: VehicleFrame, e: np.ndarray, f: np.ndarray) -> np.ndarray:
+    """|v_e - v_f| of the velocity vectors of rows ``e`` and ``f``."""
+    return np.hypot(frame.v[e] * np.cos(frame.yaw[e]) - frame.v[f] * np.cos(frame.yaw[f]),
+                    frame.v[e] * np.sin(frame.yaw[e]) - frame.v[f] * np.sin(frame.yaw[f]))
 
 
-def _typed(ev: Conflict, angle: float) -> None:
-    """The event's angle and type (module docstring)."""
+def _vehicle_first(cls: np.ndarray, ego: np.ndarray, foe: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Pairs' (ego, foe) rows with the pedestrian as the foe: the vehicle is the one that can yield."""
+    swap = (cls[ego] == CLASS_PEDESTRIAN) & (cls[foe] != CLASS_PEDESTRIAN)
+    return np.where(swap, foe, ego), np.where(swap, ego, foe)
+
+
+def _typed(ev: Conflict, angle: float, kind: int) -> None:
+    """The event's angle and type (module docstring; ``kind``: SSAM's by the angle, index into KINDS)."""
     ev.angle = angle
     classes = (ev.ego_class, ev.foe_class)
-    ev.type = ("pedestrian" if "pedestrian" in classes else "cyclist" if "bicycle" in classes
-               else KINDS[int(kind_of(np.array([angle]))[0])])
+    ev.type = "pedestrian" if "pedestrian" in classes else "cyclist" if "bicycle" in classes else KINDS[kind]
 
 
-def _encroached(ev: Conflict, t: float, sample: PetSample) -> None:
-    """A PET sample (the ego entered where the foe had been) into the event."""
+def _encroached(ev: Conflict, t: float, sample: PetSample, kind: int) -> None:
+    """A PET sample (the ego entered where the foe had been) into the event; ``kind`` by its angle."""
     if not np.isfinite(ev.pet) or sample.pet < ev.pet:
         ev.pet, ev.t_pet = sample.pet, t
         if not np.isfinite(ev.min_ttc):
-            _typed(ev, sample.angle)
+            _typed(ev, sample.angle, kind)
             ev.ego_x, ev.ego_y = sample.x, sample.y
 
 

@@ -23,7 +23,8 @@ conflicts between crossing and merging road users need the pair. For an ordered 
   ``TTC_STEP_S`` up to ``horizon_s``; +inf if they do not), and DRAC = ``v_e / (2 TTC)``, the ego's
   deceleration that stops it before the point it would reach at TTC.
 
-Pure numpy (and scipy's KD-tree for the pairs within range), vectorised over the pairs.
+Vectorised over the pairs (numpy; the crossing pairs' overlap test compiled where numba is installed,
+:func:`drs_ros.kernels.overlap.first_overlap`).
 """
 
 from __future__ import annotations
@@ -32,6 +33,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from drs_ros.kernels.overlap import first_overlap
 from drs_ros.maps.frame import CUT_IN_CLEARANCE_M
 from drs_ros.model import VehicleFrame
 from drs_ros.model.encroachment import KINDS as KINDS  # re-exported: its one definition
@@ -70,8 +72,9 @@ def _pairs_within(frame: VehicleFrame, range_m: float, partners: int) -> tuple[n
     model's neighbour search), sorted by ego then foe: the cost of a frame grows with its vehicles, not with
     their square."""
     pairs = candidate_pairs(frame.x, frame.y, range_m, max_neighbours=partners)
-    order = np.lexsort((pairs.j, pairs.i))
-    return pairs.i.take(order).astype(np.int64), pairs.j.take(order).astype(np.int64)
+    i, j = pairs.i.astype(np.int64), pairs.j.astype(np.int64)
+    order = np.argsort(i * len(frame) + j)     # by ego then foe: one key (the pairs are unique), not a lexsort
+    return i.take(order), j.take(order)
 
 
 def pair_measures(frame: VehicleFrame, range_m: float = 50.0, horizon_s: float = 3.0,
@@ -99,7 +102,9 @@ def pair_measures(frame: VehicleFrame, range_m: float = 50.0, horizon_s: float =
     # Crossing and lane-change angles on the predicted paths.
     other = np.flatnonzero(~same_way)
     if other.size:
-        t_hit = _first_overlap(frame, e[other], f[other], horizon_s)
+        tau = np.arange(0.0, horizon_s + 0.5 * TTC_STEP_S, TTC_STEP_S)
+        t_hit = first_overlap(frame.x, frame.y, frame.yaw, frame.v, frame.length, frame.width, e[other], f[other],
+                              tau, horizon_s)
         ttc[other] = t_hit
         hit = np.isfinite(t_hit)
         with np.errstate(divide="ignore", invalid="ignore"):     # t_hit 0 (0/0 for one standing): inf below
@@ -122,45 +127,3 @@ def following_measures(gap: np.ndarray, closing: np.ndarray, ahead: np.ndarray, 
     drac[ahead] = closing[ahead] ** 2 / (2.0 * gap[ahead])
     ttc[touching], drac[touching] = 0.0, np.inf
     return ttc, drac
-
-
-def _first_overlap(frame: VehicleFrame, e: np.ndarray, f: np.ndarray, horizon_s: float) -> np.ndarray:
-    """First sampled time in [0, horizon_s] at which the rectangles of e and f, moving at constant velocity,
-    overlap (separating axis test on their four edge normals); +inf if never. Pairs whose bounding circles
-    never meet within the horizon are not sampled."""
-    out = np.full(e.shape[0], np.inf)
-    d0 = np.stack([frame.x[f] - frame.x[e], frame.y[f] - frame.y[e]], -1)
-    dv = (np.stack([np.cos(frame.yaw[f]), np.sin(frame.yaw[f])], -1) * frame.v[f][:, None]
-          - np.stack([np.cos(frame.yaw[e]), np.sin(frame.yaw[e])], -1) * frame.v[e][:, None])
-    speed2 = np.einsum("pk,pk->p", dv, dv)
-    with np.errstate(divide="ignore", invalid="ignore"):
-        t_closest = np.clip(np.where(speed2 > 0, -np.einsum("pk,pk->p", d0, dv) / speed2, 0.0), 0.0, horizon_s)
-    closest = np.hypot(*(d0 + dv * t_closest[:, None]).T)
-    reach = 0.5 * (np.hypot(frame.length[e], frame.width[e]) + np.hypot(frame.length[f], frame.width[f]))
-    near = np.flatnonzero(closest < reach)
-    if near.size:
-        out[near] = _sampled_overlap(frame, e[near], f[near], horizon_s)
-    return out
-
-
-def _sampled_overlap(frame: VehicleFrame, e: np.ndarray, f: np.ndarray, horizon_s: float) -> np.ndarray:
-    """:func:`_first_overlap` of pairs that may meet, by sampling the predicted paths."""
-    tau = np.arange(0.0, horizon_s + 0.5 * TTC_STEP_S, TTC_STEP_S)
-    he = np.stack([np.cos(frame.yaw[e]), np.sin(frame.yaw[e])], -1)          # (P, 2) unit headings
-    hf = np.stack([np.cos(frame.yaw[f]), np.sin(frame.yaw[f])], -1)
-    # Centre offset of f from e over time: (P, T, 2).
-    d0 = np.stack([frame.x[f] - frame.x[e], frame.y[f] - frame.y[e]], -1)
-    dv = hf * frame.v[f][:, None] - he * frame.v[e][:, None]
-    d = d0[:, None, :] + dv[:, None, :] * tau[None, :, None]
-    axes = np.stack([he, he[:, ::-1] * [-1.0, 1.0], hf, hf[:, ::-1] * [-1.0, 1.0]], 1)   # (P, 4, 2)
-    half_e = np.stack([0.5 * frame.length[e], 0.5 * frame.width[e]], -1)
-    half_f = np.stack([0.5 * frame.length[f], 0.5 * frame.width[f]], -1)
-    # Projected half extent of each box on each axis (P, 4).
-    ext_e = (np.abs(np.einsum("pak,pk->pa", axes, he)) * half_e[:, :1]
-             + np.abs(np.einsum("pak,pk->pa", axes, he[:, ::-1] * [-1.0, 1.0])) * half_e[:, 1:])
-    ext_f = (np.abs(np.einsum("pak,pk->pa", axes, hf)) * half_f[:, :1]
-             + np.abs(np.einsum("pak,pk->pa", axes, hf[:, ::-1] * [-1.0, 1.0])) * half_f[:, 1:])
-    centre = np.abs(np.einsum("pak,ptk->pta", axes, d))                        # (P, T, 4)
-    overlap = np.all(centre < (ext_e + ext_f)[:, None, :], axis=-1)           # (P, T)
-    first = np.argmax(overlap, axis=1)
-    return np.where(overlap.any(axis=1), tau[first], np.inf)

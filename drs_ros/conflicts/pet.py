@@ -76,14 +76,14 @@ class EncroachmentTracker:
 
     def __init__(self, cell: float = 1.0, max_pet: float = MAX_PET_S, lookback_s: float = LOOKBACK_S) -> None:
         self.cell, self.max_pet, self.lookback_s = cell, max_pet, lookback_s
-        self._pose: dict[int, tuple[float, float, float, float, float, float]] = {}   # id -> t, x, y, yaw, l, w
+        self._poses = LastPoses()
         self._headings = HeadingHistory(lookback_s + SEGMENT_GAP_S)
         self.reset()
         warm_up()       # the compiled footprints now, not in the first frame's time
 
     def reset(self) -> None:
         """Forget everything (a track reset: stamps went back or jumped)."""
-        self._pose.clear()
+        self._poses.clear()
         self._headings.clear()
         # Per cell (sorted by key): its last occupant, when it last occupied it and its heading then.
         self._keys: np.ndarray = np.zeros(0, np.int64)
@@ -99,12 +99,12 @@ class EncroachmentTracker:
         yaw = frame.yaw[by_id][np.searchsorted(frame.id[by_id], vid)] if vid.size else np.zeros(0)
         # The occupant before each footprint group: the previous group of its cell in this frame, else the state's.
         same = np.concatenate(([False], key[1:] == key[:-1])) if key.size else np.zeros(0, bool)
-        state = self._padded()
-        pos = np.searchsorted(state[0], key)
-        known = state[0][pos] == key
-        prev_owner = np.where(same, np.concatenate(([-1], vid[:-1])), np.where(known, state[1][pos], -1))
-        prev_out = np.where(same, np.concatenate(([np.nan], t_out[:-1])), np.where(known, state[2][pos], np.nan))
-        prev_yaw = np.where(same, np.concatenate(([0.0], yaw[:-1])), np.where(known, state[3][pos], 0.0))
+        pos, known = self._find(key)
+        owner, out, turned = (np.where(known, state[pos], fill) if state.size else np.full(key.shape, fill)
+                              for state, fill in ((self._owner, -1), (self._t_out, np.nan), (self._yaw, 0.0)))
+        prev_owner = np.where(same, np.concatenate(([-1], vid[:-1])), owner)
+        prev_out = np.where(same, np.concatenate(([np.nan], t_out[:-1])), out)
+        prev_yaw = np.where(same, np.concatenate(([0.0], yaw[:-1])), turned)
         with np.errstate(invalid="ignore"):
             hit = np.flatnonzero((prev_owner >= 0) & (prev_owner != vid) & (t_in - prev_out <= self.max_pet))
         out = self._samples(hit, key, vid, t_in, prev_owner, prev_out, yaw - prev_yaw)
@@ -112,10 +112,11 @@ class EncroachmentTracker:
         self._remember(t, frame, pruned)
         return out
 
-    def _padded(self) -> tuple[np.ndarray, ...]:
-        """The cell state with a sentinel key after the last (so that every search lands on an entry)."""
-        return (np.concatenate((self._keys, [np.iinfo(np.int64).max])), np.concatenate((self._owner, [-1])),
-                np.concatenate((self._t_out, [np.nan])), np.concatenate((self._yaw, [0.0])))
+    def _find(self, key: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Each key's index in the cell state (clipped to the last), and whether the state has it (a search in
+        place: a copy of the state with a sentinel cost more than the search)."""
+        pos = np.minimum(np.searchsorted(self._keys, key), max(self._keys.size - 1, 0))
+        return pos, (self._keys[pos] == key) if self._keys.size else np.zeros(key.shape, bool)
 
     def _samples(self, hit: np.ndarray, key: np.ndarray, vid: np.ndarray, t_in: np.ndarray, first: np.ndarray,
                  t_first: np.ndarray, turn: np.ndarray) -> PetSamples:
@@ -160,31 +161,27 @@ class EncroachmentTracker:
     def _footprints(self, t: float, frame: VehicleFrame) -> tuple[np.ndarray, ...]:
         """(cell key, id, first and last time in the cell) of the footprints since each vehicle's previous pose,
         by cell key and time of entry."""
-        prev = [(vid, self._pose[vid]) for vid in frame.id.tolist()
-                if vid in self._pose and 0 < t - self._pose[vid][0] <= SEGMENT_GAP_S]
-        before = np.array([pose for _, pose in prev], np.float64).reshape(-1, 6)    # t, x, y, yaw, length, width
+        if not len(frame):
+            return np.zeros(0, np.int64), np.zeros(0, np.int64), np.zeros(0), np.zeros(0)
+        ids = frame.id.astype(np.int64)
+        before = self._poses.recent(ids, t, SEGMENT_GAP_S)       # (k, 6): t, x, y, yaw, length, width
         now = (np.full(len(frame), t), frame.x, frame.y, frame.yaw, frame.length, frame.width)
         cols = {name: np.concatenate((before[:, k], now[k]))
                 for k, name in enumerate(("t", "x", "y", "yaw", "length", "width"))}
-        cols["id"] = np.concatenate((np.array([vid for vid, _ in prev], np.int64), frame.id.astype(np.int64)))
-        if not len(frame):
-            return np.zeros(0, np.int64), np.zeros(0, np.int64), np.zeros(0), np.zeros(0)
+        known = ids[self._poses.recent_rows]
+        cols["id"] = np.concatenate((known, ids))
         px, py, pt, yaw, length, width, pid = footprint_poses(cols, self.cell)
         # The previous pose was sampled at its own tick; a vehicle first seen now has only this one.
-        new = pt > _previous_time(pid, {vid: pose[0] for vid, pose in prev}) + 1e-9
+        new = pt > _previous_time(pid, known, before[:, 0]) + 1e-9
         return body_cells(px[new], py[new], pt[new], yaw[new], length[new], width[new], pid[new], self.cell)
 
     def _remember(self, t: float, frame: VehicleFrame, prune: bool) -> None:
-        horizon = self.lookback_s + SEGMENT_GAP_S
-        for k, vid in enumerate(frame.id.tolist()):
-            self._pose[vid] = (t, float(frame.x[k]), float(frame.y[k]), float(frame.yaw[k]), float(frame.length[k]),
-                               float(frame.width[k]))
-        self._headings.append(t, frame.id.astype(np.int64), frame.yaw)
+        ids = frame.id.astype(np.int64)
+        self._poses.put(ids, np.stack((np.full(len(frame), t), frame.x, frame.y, frame.yaw, frame.length,
+                                       frame.width), 1).astype(np.float64))
+        self._headings.append(t, ids, frame.yaw)
         if prune:                                 # with the cells, the vehicles gone
-            gone = [v for v, pose in self._pose.items() if t - pose[0] > horizon]
-            for vid in gone:
-                del self._pose[vid]
-            self._headings.forget(np.array(gone, np.int64))
+            self._headings.forget(self._poses.drop_older(t, self.lookback_s + SEGMENT_GAP_S))
 
     def _came_apart(self, first: np.ndarray, t_out: np.ndarray, second: np.ndarray, t_in: np.ndarray) -> np.ndarray:
         """Whether, ``lookback_s`` before, each two headed more than 30 degrees apart (other approaches)."""
@@ -193,7 +190,52 @@ class EncroachmentTracker:
         return known_a & known_b & (np.degrees(np.abs(np.angle(np.exp(1j * (a - b))))) > REAR_END_MAX_DEG)
 
 
-def _previous_time(pid: np.ndarray, known: dict[int, float]) -> np.ndarray:
-    """Each sample's vehicle's previous pose time (-inf for a vehicle first seen now)."""
-    ids, inverse = np.unique(pid, return_inverse=True)
-    return np.array([known.get(int(v), -np.inf) for v in ids])[inverse]
+def _previous_time(pid: np.ndarray, known: np.ndarray, t_known: np.ndarray) -> np.ndarray:
+    """Each sample's vehicle's previous pose time: ``t_known`` of its id in ``known`` (-inf for a vehicle first
+    seen now)."""
+    if not known.size:
+        return np.full(pid.shape, -np.inf)
+    order = np.argsort(known, kind="stable")
+    ids, times = known[order], t_known[order]
+    pos = np.minimum(np.searchsorted(ids, pid), ids.size - 1)
+    return np.where(ids[pos] == pid, times[pos], -np.inf)
+
+
+class LastPoses:
+    """Each vehicle's last pose (t, x, y, yaw, length, width), in arrays sorted by id: a frame's look-ups and
+    updates are a few vectorised passes, not a dictionary access per vehicle."""
+
+    def __init__(self) -> None:
+        self.clear()
+
+    def clear(self) -> None:
+        self._ids: np.ndarray = np.zeros(0, np.int64)
+        self._pose: np.ndarray = np.zeros((0, 6))
+        self.recent_rows: np.ndarray = np.zeros(0, np.int64)
+
+    def recent(self, ids: np.ndarray, t: float, gap_s: float) -> np.ndarray:
+        """The last poses of those of ``ids`` seen at most ``gap_s`` before ``t`` (and before it), in the order of
+        ``ids``; their rows in ``ids`` are left in :attr:`recent_rows`."""
+        if not self._ids.size:
+            self.recent_rows = np.zeros(0, np.int64)
+            return np.zeros((0, 6))
+        pos = np.minimum(np.searchsorted(self._ids, ids), self._ids.size - 1)
+        age = t - self._pose[pos, 0]
+        self.recent_rows = np.flatnonzero((self._ids[pos] == ids) & (age > 0) & (age <= gap_s))
+        return self._pose[pos[self.recent_rows]]
+
+    def put(self, ids: np.ndarray, poses: np.ndarray) -> None:
+        """The poses of ``ids`` (unique) replace their last ones."""
+        every = np.concatenate((self._ids, ids))
+        order = np.argsort(every, kind="stable")         # an id's old pose, then its new one
+        every = every[order]
+        last = np.concatenate((every[1:] != every[:-1], [True]))
+        self._ids = every[last]
+        self._pose = np.concatenate((self._pose, poses))[order[last]]
+
+    def drop_older(self, t: float, horizon: float) -> np.ndarray:
+        """Forget the vehicles last seen more than ``horizon`` before ``t``; returns their ids."""
+        gone = t - self._pose[:, 0] > horizon
+        dropped = self._ids[gone]
+        self._ids, self._pose = self._ids[~gone], self._pose[~gone]
+        return dropped
