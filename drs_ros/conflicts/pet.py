@@ -100,10 +100,10 @@ class EncroachmentTracker:
         # The occupant before each footprint group: the previous group of its cell in this frame, else the state's.
         same = np.concatenate(([False], key[1:] == key[:-1])) if key.size else np.zeros(0, bool)
         pos, known = self._find(key)
-        owner, out, turned = (np.where(known, state[pos], fill) if state.size else np.full(key.shape, fill)
+        owner, left, turned = (np.where(known, state[pos], fill) if state.size else np.full(key.shape, fill)
                               for state, fill in ((self._owner, -1), (self._t_out, np.nan), (self._yaw, 0.0)))
         prev_owner = np.where(same, np.concatenate(([-1], vid[:-1])), owner)
-        prev_out = np.where(same, np.concatenate(([np.nan], t_out[:-1])), out)
+        prev_out = np.where(same, np.concatenate(([np.nan], t_out[:-1])), left)
         prev_yaw = np.where(same, np.concatenate(([0.0], yaw[:-1])), turned)
         with np.errstate(invalid="ignore"):
             hit = np.flatnonzero((prev_owner >= 0) & (prev_owner != vid) & (t_in - prev_out <= self.max_pet))

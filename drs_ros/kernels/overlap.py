@@ -79,12 +79,12 @@ def first_overlap(x: np.ndarray, y: np.ndarray, yaw: np.ndarray, v: np.ndarray, 
     out = np.full(e.shape[0], np.inf)
     if not e.size:
         return out
-    columns = [np.ascontiguousarray(c, dtype=np.float64) for c in (x, y, yaw, v, length, width)]
+    x, y, yaw, v, length, width = (np.ascontiguousarray(c, dtype=np.float64) for c in (x, y, yaw, v, length, width))
     e, f = np.asarray(e, np.int64), np.asarray(f, np.int64)
-    near = np.flatnonzero(_may_meet(*columns, e, f, horizon))
+    near = np.flatnonzero(_may_meet(x, y, yaw, v, length, width, e, f, horizon))
     if near.size:
         run = _compiled() if backend == "numba" else _sampled_numpy
-        out[near] = run(*columns, e[near], f[near], np.ascontiguousarray(tau, dtype=np.float64))
+        out[near] = run(x, y, yaw, v, length, width, e[near], f[near], np.ascontiguousarray(tau, dtype=np.float64))
     return out
 
 
