@@ -285,8 +285,9 @@ def test_silent_input_ends_the_open_events_at_the_last_stamp_plus_the_timeout():
 
 
 def test_an_empty_frame_closes_every_open_event_as_lost():
+    # Empty frames first too (nothing remembered yet, nothing in the frame: a bag's leading empty frames).
     frames = closing_pair(2.0)
-    (ev,), _ = run([*frames, (2.1, [])])
+    (ev,), _ = run([(-0.2, []), (-0.1, []), *frames, (2.1, [])])
     assert ev.end_reason == "track_lost"
 
 

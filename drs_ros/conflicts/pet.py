@@ -229,7 +229,7 @@ class LastPoses:
         every = np.concatenate((self._ids, ids))
         order = np.argsort(every, kind="stable")         # an id's old pose, then its new one
         every = every[order]
-        last = np.concatenate((every[1:] != every[:-1], [True]))
+        last = np.concatenate((every[1:] != every[:-1], [True])) if every.size else np.zeros(0, bool)
         self._ids = every[last]
         self._pose = np.concatenate((self._pose, poses))[order[last]]
 
