@@ -78,9 +78,10 @@ def test_per_pair_fits_do_not_depend_on_the_number_of_workers(tmp_path):
 
 
 def test_per_pair_rerun_with_other_settings_is_refused(tmp_path):
-    out = tmp_path / "pp"
-    assert _per_pair(str(FIXTURES / "pairs"), out, 1).returncode == 0
-    res = _per_pair(str(FIXTURES / "pairs"), out, 1, "--seed", "7")
+    # The first batch's budget is the least there is (the refusal is about its recorded settings, not its fits).
+    out, least = tmp_path / "pp", ["--particles", "2", "--iterations", "1"]
+    assert _per_pair(str(FIXTURES / "pairs"), out, 1, *least).returncode == 0
+    res = _per_pair(str(FIXTURES / "pairs"), out, 1, *least, "--seed", "7")
     assert res.returncode == 1 and "other settings" in res.stderr and "Traceback" not in res.stderr
 
 
