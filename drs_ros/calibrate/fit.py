@@ -12,7 +12,7 @@ import numpy as np
 
 from drs_ros.calibrate.bounds import Bounds, load_bounds, model_for
 from drs_ros.calibrate.errors import CalibrationError
-from drs_ros.calibrate.objective import INFEASIBLE, Objective, check_properties
+from drs_ros.calibrate.objective import INFEASIBLE, WORKER_MIN_ITERATIONS, Objective, check_properties
 from drs_ros.calibrate.pso import CONVERGENCE_RULE, OptimizationResult, differential_evolution, pso
 from drs_ros.calibrate.refine import refine
 from drs_ros.calibrate.validate import PairIssue
@@ -115,7 +115,9 @@ def fit(label: str, pairs: Sequence[Pair], optimizer: str = "pso", particles: in
         raise CalibrationError(f"--refine-iterations must be >= 0, got {refine_iterations}")
     train, test = split_pairs([p.name for p in pairs], train_fraction, split_seed)
     by_name, cases = {p.name: p for p in pairs}, safety_properties.calibration_cases()
-    with Objective(model, bounds.names, [by_name[n] for n in train], properties=cases) as objective:
+    # The scenarios' worker process only where the fit is long enough to repay its start (objective.py).
+    worker = None if iterations + refine_iterations >= WORKER_MIN_ITERATIONS else False
+    with Objective(model, bounds.names, [by_name[n] for n in train], properties=cases, worker=worker) as objective:
         started = time.perf_counter()
         global_result = _global_phase(objective, bounds, optimizer, particles, iterations, seed, callback)
         global_seconds = time.perf_counter() - started

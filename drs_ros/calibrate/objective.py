@@ -5,9 +5,10 @@ All particles of an optimiser iteration are simulated together (parameter set
 x pair x step, :func:`drs_ros.model.simulate`). A step costs more in per-call
 overhead than in arithmetic until thousands of pairs run at once, so the pairs
 are simulated in one batch padded to the longest, and only a large set is cut
-into batches of similar length. Where the machine has a second core, the safety
-scenarios run in a worker process beside the pairs (the same numbers; a call of 40
-DRS sets on the 114 NGSIM training pairs took 0.72 s instead of 1.03 s in one run).
+into batches of similar length. Where the machine has a second core and the fit is
+long enough (``WORKER_MIN_ITERATIONS``), the safety scenarios run in a worker process
+beside the pairs (the same numbers; a call of 40 DRS sets on the 114 NGSIM training
+pairs took 0.72 s instead of 1.03 s in one run).
 
 A parameter set whose simulated follower collides on any training pair, or in any
 scenario of the safety properties (:mod:`drs_ros.model.safety`, when given), is
@@ -36,6 +37,10 @@ INFEASIBLE = 1e4            # m: far above any mean RMSE of a feasible set
 # A batch holds at least this many pairs before a pair of less than half its longest starts a new one (below,
 # padding is cheaper than another step loop).
 BATCH_MIN_PAIRS = 500
+# A fit of fewer iterations (global and refinement) computes its scenarios in its own process: the worker's start
+# (about 2 s of CPU, the mean of 74 spawned processes in one run of the test suite) is more than a short fit saves
+# by it (0.3 s a call at 40 sets on the 114 NGSIM training pairs, above). The model defaults (150) keep it.
+WORKER_MIN_ITERATIONS = 30
 # The safety scenarios are run for collisions only, over a shorter horizon than the tests' (the
 # uniform-stop approach plus this settling time, not the slow roll-up to a standing queue).
 PROPERTY_SETTLE_S = 30.0
