@@ -2,9 +2,12 @@
 
 from __future__ import annotations
 
+import importlib
 import importlib.util
 import os
 import sys
+from collections.abc import Callable
+from typing import Any
 
 ENVIRONMENT_VARIABLE = "DRS_ROS_KERNELS"
 
@@ -26,3 +29,9 @@ def _choose() -> str:
 
 
 BACKEND = _choose()
+
+
+def compiled(module: str, name: str) -> Callable[..., Any]:
+    """The numba kernel ``name`` of ``drs_ros.kernels.<module>``: its import compiles it, or loads it from numba's
+    cache, on first use (the import system keeps it after)."""
+    return getattr(importlib.import_module(f"drs_ros.kernels.{module}"), name)

@@ -10,11 +10,9 @@ do the same floating-point operations in the same order, so that their cells and
 
 from __future__ import annotations
 
-from collections.abc import Callable
-
 import numpy as np
 
-from drs_ros.kernels.backend import BACKEND
+from drs_ros.kernels.backend import BACKEND, compiled
 
 # Cells (ix, iy) as one int64 key, ix * CELL_ROW + iy + CELL_OFFSET: iy within +-2^23 cells of the origin
 # (8,000 km at 1 m), so that divmod(key, CELL_ROW) gives ix and iy + CELL_OFFSET back.
@@ -69,21 +67,9 @@ def _body_cells_numba(px: np.ndarray, py: np.ndarray, pt: np.ndarray, yaw: np.nd
     first = np.flatnonzero(np.concatenate(([True], pid[1:] != pid[:-1])))
     per = n_long * n_lat
     most = int(np.add.reduceat(per, first).max())
-    return _compiled()(px, py, pt, np.cos(yaw), np.sin(yaw), inner_l, inner_w, n_long, n_lat, pid,
-                       np.concatenate((first, [pid.size])).astype(np.int64), most, int(per.sum()), float(cell))
-
-
-_kernel: Callable[..., tuple[np.ndarray, ...]] | None = None
-
-
-def _compiled() -> Callable[..., tuple[np.ndarray, ...]]:
-    """The numba kernel, compiled (or loaded from numba's cache) on first use."""
-    global _kernel
-    if _kernel is None:
-        from drs_ros.kernels._footprints_numba import body_cells_kernel
-
-        _kernel = body_cells_kernel
-    return _kernel
+    kernel = compiled("_footprints_numba", "body_cells_kernel")
+    return kernel(px, py, pt, np.cos(yaw), np.sin(yaw), inner_l, inner_w, n_long, n_lat, pid,
+                  np.concatenate((first, [pid.size])).astype(np.int64), most, int(per.sum()), float(cell))
 
 
 def body_cells(px: np.ndarray, py: np.ndarray, pt: np.ndarray, yaw: np.ndarray, length: np.ndarray,

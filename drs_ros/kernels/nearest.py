@@ -9,11 +9,9 @@ which keeps the same pairs.
 
 from __future__ import annotations
 
-from collections.abc import Callable
-
 import numpy as np
 
-from drs_ros.kernels.backend import BACKEND
+from drs_ros.kernels.backend import BACKEND, compiled
 
 
 def _keep_nearest_numpy(i: np.ndarray, d2: np.ndarray, capped: np.ndarray, k: int) -> np.ndarray:
@@ -24,27 +22,15 @@ def _keep_nearest_numpy(i: np.ndarray, d2: np.ndarray, capped: np.ndarray, k: in
     return np.sort(np.concatenate([np.flatnonzero(~capped.take(i)), order[rank < k]]))
 
 
-_kernel: Callable[..., np.ndarray] | None = None
-
-
-def _compiled() -> Callable[..., np.ndarray]:
-    """The numba kernel, compiled (or loaded from numba's cache) on first use."""
-    global _kernel
-    if _kernel is None:
-        from drs_ros.kernels._nearest_numba import keep_nearest_kernel
-
-        _kernel = keep_nearest_kernel
-    return _kernel
-
-
 def keep_nearest(i: np.ndarray, d2: np.ndarray, capped: np.ndarray, k: int, backend: str = BACKEND) -> np.ndarray:
     """Indices (ascending: the pairs' order is kept) of the pairs to keep: all of the uncapped vehicles', the
     ``k`` nearest of each capped one (equal distances: the earlier pair). ``i``: each pair's vehicle, ``d2`` its
     squared distance, ``capped``: per vehicle, whether it has more than ``k`` pairs. ``backend``:
     :data:`drs_ros.kernels.BACKEND` (``numba`` or ``numpy``; the results are equal)."""
     if backend == "numba":
-        return _compiled()(np.ascontiguousarray(i, dtype=np.int64), np.ascontiguousarray(d2, dtype=np.float64),
-                           np.ascontiguousarray(capped, dtype=np.bool_), int(k))
+        kernel = compiled("_nearest_numba", "keep_nearest_kernel")
+        return kernel(np.ascontiguousarray(i, dtype=np.int64), np.ascontiguousarray(d2, dtype=np.float64),
+                      np.ascontiguousarray(capped, dtype=np.bool_), int(k))
     return _keep_nearest_numpy(i, d2, capped, k)
 
 

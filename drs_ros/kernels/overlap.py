@@ -12,11 +12,9 @@ same order (products summed as written, no ``einsum``), so that their times are 
 
 from __future__ import annotations
 
-from collections.abc import Callable
-
 import numpy as np
 
-from drs_ros.kernels.backend import BACKEND
+from drs_ros.kernels.backend import BACKEND, compiled
 
 
 def _headings(yaw: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -57,19 +55,6 @@ def _sampled_numpy(x: np.ndarray, y: np.ndarray, yaw: np.ndarray, v: np.ndarray,
     return np.where(overlap.any(axis=1), tau[first], np.inf)
 
 
-_kernel: Callable[..., np.ndarray] | None = None
-
-
-def _compiled() -> Callable[..., np.ndarray]:
-    """The numba kernel, compiled (or loaded from numba's cache) on first use."""
-    global _kernel
-    if _kernel is None:
-        from drs_ros.kernels._overlap_numba import first_overlap_kernel
-
-        _kernel = first_overlap_kernel
-    return _kernel
-
-
 def first_overlap(x: np.ndarray, y: np.ndarray, yaw: np.ndarray, v: np.ndarray, length: np.ndarray,
                   width: np.ndarray, e: np.ndarray, f: np.ndarray, tau: np.ndarray, horizon: float,
                   backend: str = BACKEND) -> np.ndarray:
@@ -83,7 +68,7 @@ def first_overlap(x: np.ndarray, y: np.ndarray, yaw: np.ndarray, v: np.ndarray, 
     e, f = np.asarray(e, np.int64), np.asarray(f, np.int64)
     near = np.flatnonzero(_may_meet(x, y, yaw, v, length, width, e, f, horizon))
     if near.size:
-        run = _compiled() if backend == "numba" else _sampled_numpy
+        run = compiled("_overlap_numba", "first_overlap_kernel") if backend == "numba" else _sampled_numpy
         out[near] = run(x, y, yaw, v, length, width, e[near], f[near], np.ascontiguousarray(tau, dtype=np.float64))
     return out
 
@@ -92,4 +77,5 @@ def warm_up(backend: str = BACKEND) -> None:
     """Compile (or load from numba's cache) the compiled path now, not on the first frame."""
     if backend == "numba":
         one = np.ones(2)
-        _compiled()(one, one, one, one, one, one, np.zeros(1, np.int64), np.ones(1, np.int64), np.zeros(1))
+        kernel = compiled("_overlap_numba", "first_overlap_kernel")
+        kernel(one, one, one, one, one, one, np.zeros(1, np.int64), np.ones(1, np.int64), np.zeros(1))
