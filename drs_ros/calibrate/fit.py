@@ -115,8 +115,7 @@ def fit(label: str, pairs: Sequence[Pair], optimizer: str = "pso", particles: in
         raise CalibrationError(f"--refine-iterations must be >= 0, got {refine_iterations}")
     train, test = split_pairs([p.name for p in pairs], train_fraction, split_seed)
     by_name, cases = {p.name: p for p in pairs}, safety_properties.calibration_cases()
-    # The scenarios' worker process only where the fit is long enough to repay its start (objective.py).
-    worker = None if iterations + refine_iterations >= WORKER_MIN_ITERATIONS else False
+    worker = None if iterations + refine_iterations >= WORKER_MIN_ITERATIONS else False     # repays its start
     with Objective(model, bounds.names, [by_name[n] for n in train], properties=cases, worker=worker) as objective:
         started = time.perf_counter()
         global_result = _global_phase(objective, bounds, optimizer, particles, iterations, seed, callback)
