@@ -164,11 +164,11 @@ class EncroachmentTracker:
         if not len(frame):
             return np.zeros(0, np.int64), np.zeros(0, np.int64), np.zeros(0), np.zeros(0)
         ids = frame.id.astype(np.int64)
-        before = self._poses.recent(ids, t, SEGMENT_GAP_S)       # (k, 6): t, x, y, yaw, length, width
+        rows, before = self._poses.recent(ids, t, SEGMENT_GAP_S)       # before: (k, 6) t, x, y, yaw, length, width
         now = (np.full(len(frame), t), frame.x, frame.y, frame.yaw, frame.length, frame.width)
         cols = {name: np.concatenate((before[:, k], now[k]))
                 for k, name in enumerate(("t", "x", "y", "yaw", "length", "width"))}
-        known = ids[self._poses.recent_rows]
+        known = ids[rows]
         cols["id"] = np.concatenate((known, ids))
         px, py, pt, yaw, length, width, pid = footprint_poses(cols, self.cell)
         # The previous pose was sampled at its own tick; a vehicle first seen now has only this one.
@@ -211,18 +211,16 @@ class LastPoses:
     def clear(self) -> None:
         self._ids: np.ndarray = np.zeros(0, np.int64)
         self._pose: np.ndarray = np.zeros((0, 6))
-        self.recent_rows: np.ndarray = np.zeros(0, np.int64)
 
-    def recent(self, ids: np.ndarray, t: float, gap_s: float) -> np.ndarray:
-        """The last poses of those of ``ids`` seen at most ``gap_s`` before ``t`` (and before it), in the order of
-        ``ids``; their rows in ``ids`` are left in :attr:`recent_rows`."""
+    def recent(self, ids: np.ndarray, t: float, gap_s: float) -> tuple[np.ndarray, np.ndarray]:
+        """Of ``ids``, those seen at most ``gap_s`` before ``t`` (and before it): their rows in ``ids`` (ascending)
+        and their last poses."""
         if not self._ids.size:
-            self.recent_rows = np.zeros(0, np.int64)
-            return np.zeros((0, 6))
+            return np.zeros(0, np.int64), np.zeros((0, 6))
         pos = np.minimum(np.searchsorted(self._ids, ids), self._ids.size - 1)
         age = t - self._pose[pos, 0]
-        self.recent_rows = np.flatnonzero((self._ids[pos] == ids) & (age > 0) & (age <= gap_s))
-        return self._pose[pos[self.recent_rows]]
+        rows = np.flatnonzero((self._ids[pos] == ids) & (age > 0) & (age <= gap_s))
+        return rows, self._pose[pos[rows]]
 
     def put(self, ids: np.ndarray, poses: np.ndarray) -> None:
         """The poses of ``ids`` (unique) replace their last ones."""
