@@ -36,10 +36,16 @@ def pytest_configure(config):
     config.addinivalue_line("markers", "slow: over 15 s in CI (SLOW in test/conftest.py); make test runs them too")
 
 
+# The longest test (the installed wheel, 2.5 min in CI) runs first: pytest-xdist's worksteal gives each worker a
+# stretch of the collection, and a test that long started in the middle of one can hold the end of the suite.
+FIRST = "test_packaging.py::test_the_wheel_installs_into_a_fresh_venv_and_every_command_runs"
+
+
 def pytest_collection_modifyitems(config, items):
     for item in items:
         if any(key in item.nodeid for key in SLOW):
             item.add_marker(pytest.mark.slow)
+    items.sort(key=lambda item: FIRST not in item.nodeid)       # stable: the others keep their order
 
 
 @pytest.fixture
