@@ -36,39 +36,18 @@ def pytest_configure(config):
     config.addinivalue_line("markers", "slow: over 15 s in CI (SLOW in test/conftest.py); make test runs them too")
 
 
-# The longest tests (a clean-clone CI run, 2026-12-24: 26-148 s each), longest first. Each pytest-xdist worker
-# starts with its share of them: worksteal gives the workers equal stretches of the collection and steals from the
-# end of a stretch, so a long test in the middle of one can start late and hold the end of the suite.
-LONGEST = (
-    "test_packaging.py::test_the_wheel_installs_into_a_fresh_venv_and_every_command_runs",
-    "test_batch.py::test_a_killed_replay_batch_resumes", "test_batch.py::test_a_killed_per_pair_batch_resumes",
-    "test_node.py::test_live_conflicts_equal_the_offline_conflict_log", "test_batch.py::test_seeded_fits_on_dask",
-    "test_node.py::test_live_replay_equals_offline_replay[sumo-5x]", "test_lint.py::test_type_check_clean",
-    "test_bench_smoke.py::test_bench_smoke[bench/scale.py", "test_batch.py::test_per_pair_fits_do_not_depend",
-)
+# The longest test (the installed wheel, 2.5 min in CI) runs first: pytest-xdist's worksteal gives each worker a
+# stretch of the collection, and a test that long started in the middle of one can hold the end of the suite.
+FIRST = "test_packaging.py::test_the_wheel_installs_into_a_fresh_venv_and_every_command_runs"
 
 
 def pytest_collection_modifyitems(config, items):
     for item in items:
         if any(key in item.nodeid for key in SLOW):
             item.add_marker(pytest.mark.slow)
-    items[:] = _longest_first_in_each_stretch(items, int(os.environ.get("PYTEST_XDIST_WORKER_COUNT", "1")))
+    items.sort(key=lambda item: FIRST not in item.nodeid)       # stable: the others keep their order
 
 
-def _longest_first_in_each_stretch(items: list, workers: int) -> list:
-    """The collection laid out so that each of ``workers`` equal stretches (as worksteal deals them: the first
-    gets n // workers, the next the rest's share, ...) begins with every workers-th of :data:`LONGEST`; the
-    other tests keep their order."""
-    longest = list(dict.fromkeys(item for key in LONGEST for item in items if key in item.nodeid))
-    rest = [item for item in items if item not in longest]
-    out, left = [], len(items)
-    for k in range(workers):
-        size = left // (workers - k)
-        share = longest[k::workers]
-        out += share + rest[:max(0, size - len(share))]
-        rest = rest[max(0, size - len(share)):]
-        left -= size
-    return out + rest
 @pytest.fixture
 def paper_drs():
     from drs_ros.model import load_parameters
