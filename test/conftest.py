@@ -36,7 +36,7 @@ def pytest_configure(config):
     config.addinivalue_line("markers", "slow: over 15 s in CI (SLOW in test/conftest.py); make test runs them too")
 
 
-# The longest test (the installed wheel, 2.5 min in CI) runs first: pytest-xdist's worksteal gives each worker a
+# The longest test (the installed wheel, 101-171 s in clean-clone CI runs) runs first: pytest-xdist's worksteal gives each worker a
 # stretch of the collection, and a test that long started in the middle of one can hold the end of the suite.
 FIRST = "test_packaging.py::test_the_wheel_installs_into_a_fresh_venv_and_every_command_runs"
 
