@@ -36,8 +36,9 @@ def pytest_configure(config):
     config.addinivalue_line("markers", "slow: over 15 s in CI (SLOW in test/conftest.py); make test runs them too")
 
 
-# The longest test (the installed wheel, 101-171 s in clean-clone CI runs) runs first: pytest-xdist's worksteal gives each worker a
-# stretch of the collection, and a test that long started in the middle of one can hold the end of the suite.
+# The longest test (the installed wheel, 101-171 s in clean-clone CI runs) runs first: pytest-xdist's worksteal
+# gives each worker a stretch of the collection, and a test that long started in the middle of one can hold the
+# end of the suite.
 FIRST = "test_packaging.py::test_the_wheel_installs_into_a_fresh_venv_and_every_command_runs"
 
 
