@@ -42,9 +42,10 @@ BRIDGE = "drs/v2x_bridge"
 # and reply topics are rq/NODE/NAMERequest and rr/NODE/NAMEReply); every node logs and announces parameters.
 PUBLISHED = ("rt/drs/risk", "rt/drs/markers", "rt/drs/risk_objects", "rt/drs/field_map", "rt/drs/conflicts",
              "rt/drs/map", "rt/diagnostics", "rt/rosout", "rt/parameter_events", f"rr/{NODE}/*Reply")
-SUBSCRIBED = ("rt/drs/objects", "rt/clock", f"rq/{NODE}/*Request")
+SUBSCRIBED = ("rt/drs/objects", "rt/drs/cam_objects", "rt/clock", f"rq/{NODE}/*Request")
 BRIDGE_PUBLISHED = ("rt/drs/objects", "rt/diagnostics", "rt/rosout", "rt/parameter_events", f"rr/{BRIDGE}/*Reply")
-BRIDGE_SUBSCRIBED = ("rt/drs/risk", "rt/drs/conflicts", "rt/clock", f"rq/{BRIDGE}/*Request")
+BRIDGE_SUBSCRIBED = ("rt/drs/risk", "rt/drs/conflicts", "rt/drs/perceived_objects", "rt/clock",
+                     f"rq/{BRIDGE}/*Request")
 # Enclave -> (published, subscribed) grants: the nodes a keystore is made for.
 ENCLAVES: dict[str, tuple[tuple[str, ...], tuple[str, ...]]] = {
     f"/{NODE}": (PUBLISHED, SUBSCRIBED), f"/{BRIDGE}": (BRIDGE_PUBLISHED, BRIDGE_SUBSCRIBED)}

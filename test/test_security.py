@@ -84,7 +84,8 @@ def _dds(ros_topic: str) -> str:
 NODE_COMMANDS = {
     ENCLAVE: "$PY -m drs_ros.ros.node --ros-args -p publish_markers:=true -p use_sim_time:=true "
              "-p input_format:=autoware_tracked -p publish_mirror:=true -p publish_field_map:=true "
-             "-p publish_conflicts:=true -p map_file:=" + str(ROOT / "scenarios" / "intersection" / "net.net.xml"),
+             "-p publish_conflicts:=true -p fuse_cams:=true -p map_file:="
+             + str(ROOT / "scenarios" / "intersection" / "net.net.xml"),
     BRIDGE_ENCLAVE: "$PY -m drs_ros.ros.v2x_bridge --ros-args -p use_sim_time:=true -p origin_lat:=48.1 "
                     "-p origin_lon:=11.5",
 }

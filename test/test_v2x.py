@@ -630,9 +630,11 @@ def _check_each(lines: list[str], values: dict, refused: set[str]) -> None:
 BRIDGE_LIVE = {"origin_lat": 48.5, "origin_lon": 11.5, "station_id": 7, "cam_port": 37011, "bind_address": "0.0.0.0",
                "denm_destination": "127.0.0.1:37099", "btp_header": True, "denm_min_level": 2,
                "transmission_interval": 0.5, "relevance_distance": "lessThan50m", "cam_timeout": 2.0, "rate_hz": 5.0,
-               "frame_id": "site", "max_stations": 10}
+               "frame_id": "site", "max_stations": 10, "cpm_destination": "127.0.0.1:37098", "cpm_interval": 0.5,
+               "cpm_sensor_type": "lidar", "cpm_sensor_range": 80.0, "cpm_max_bytes": 1200, "cpm_objects": True}
 BRIDGE_READ_ONLY = {"origin_lat", "origin_lon", "station_id", "cam_port", "bind_address", "rate_hz"}
-BRIDGE_BAD = {"relevance_distance": "far", "denm_destination": "nowhere", "denm_min_level": 7, "cam_timeout": -1.0}
+BRIDGE_BAD = {"relevance_distance": "far", "denm_destination": "nowhere", "denm_min_level": 7, "cam_timeout": -1.0,
+              "cpm_sensor_type": "sonar", "cpm_destination": "here", "cpm_interval": 5.0}
 
 
 def _risk_node_live() -> tuple[dict, set[str]]:
@@ -658,6 +660,9 @@ def _risk_node_live() -> tuple[dict, set[str]]:
 def test_every_parameter_of_both_nodes_is_applied_or_refused_live(tmp_path):
     """ros2 param set on each parameter: applied (and read back) or refused with the reason, for risk_node and
     v2x_bridge alike."""
+    from drs_ros.v2x.bridge import PARAMETERS
+
+    assert set(BRIDGE_LIVE) == set(PARAMETERS)          # every parameter of the bridge is set
     cam_port, = _free_udp_ports(1)
     node_values, node_read_only = _risk_node_live()
     res = run_in_netns(f"""
@@ -686,6 +691,7 @@ kill -INT $NODE; wait $NODE
     _check_each(lines["bad"], BRIDGE_BAD, set(BRIDGE_BAD))
     reasons = [json.loads(line)["results"][0]["reason"] for line in lines["bad"][:-1]]
     assert "far" in reasons[0] and "nowhere" in reasons[1], reasons
+    assert "sonar" in reasons[4] and "cpm_destination must be host:port" in reasons[5], reasons
     # A name the node does not have is refused by name (rclpy's own refusal says "undeclared parameter(s): []").
     typo = (tmp_path / "typo.jsonl").read_text().splitlines()
     _check_each(typo, {"rate_Hz": 5.0}, {"rate_Hz"})

@@ -6,6 +6,8 @@
                                                             FILE.ready once bound; ends once --sent FILE exists
                                                             and every event of its DENMs was cancelled, or after
                                                             --timeout seconds
+    python -m test.v2x_peer listen-cpm --port P --out FILE  the same for CPMs; ends once the CPM of reference time
+        --until ITS_MS                                       --until has come (the last one expected)
 """
 
 from __future__ import annotations
@@ -66,6 +68,28 @@ def listen(port: int, out: Path, timeout: float, sent: Path) -> None:
             (open_.discard if "termination" in management else open_.add)(action)
 
 
+def listen_cpm(port: int, out: Path, timeout: float, until_its: int) -> None:
+    """Until the CPM (each segment) of reference time ``until_its`` has come, or ``timeout`` s."""
+    from drs_ros.v2x.cpm import PDU
+
+    sock = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
+    sock.bind(("127.0.0.1", port))
+    sock.settimeout(0.2)
+    Path(f"{out}.ready").touch()
+    deadline, done = time.monotonic() + timeout, False
+    with open(out, "w") as f:
+        while time.monotonic() < deadline and not done:
+            try:
+                data = sock.recv(65535)
+            except TimeoutError:
+                continue
+            f.write(data.hex() + "\n")
+            f.flush()
+            management = codec.decode(PDU, data, codec.CPM_TYPES_DIR)["payload"]["managementContainer"]
+            info = management.get("segmentationInfo", {"totalMsgNo": 1, "thisMsgNo": 1})
+            done = management["referenceTime"] == until_its and info["thisMsgNo"] == info["totalMsgNo"]
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(prog="v2x_peer")
     sub = ap.add_subparsers(dest="command", required=True)
@@ -77,9 +101,16 @@ def main() -> None:
     p.add_argument("--out", type=Path, required=True)
     p.add_argument("--timeout", type=float, default=60.0)
     p.add_argument("--sent", type=Path, required=True, help="a file the test touches once the CAMs are sent")
+    p = sub.add_parser("listen-cpm")
+    p.add_argument("--port", type=int, required=True)
+    p.add_argument("--out", type=Path, required=True)
+    p.add_argument("--timeout", type=float, default=60.0)
+    p.add_argument("--until", type=int, required=True, help="the reference time (TimestampIts) of the last CPM")
     args = ap.parse_args()
     if args.command == "send":
         send(args.port, args.seconds)
+    elif args.command == "listen-cpm":
+        listen_cpm(args.port, args.out, args.timeout, args.until)
     else:
         listen(args.port, args.out, args.timeout, args.sent)
 

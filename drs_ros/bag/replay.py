@@ -103,6 +103,7 @@ class ReplaySummary:
     withheld: int = 0           # vehicle rows not written: advice resting on estimator warm-up transients
     conflicts: dict[str, int] = field(default_factory=dict)   # events by type, and those dropped (max_open)
     denm: dict[str, int] = field(default_factory=dict)        # DENMs by action (with a V2X origin)
+    cpm: dict[str, int] = field(default_factory=dict)         # CPMs, segments and objects sent, objects left out
     time_offset_s: float | None = None      # added to the source's times at conversion (None: not recorded)
     map: str | None = None                  # the lane map's file, where one was used
     off_map: int | None = None              # with a lane map: vehicle-frames matched to no lane
@@ -125,6 +126,7 @@ class ReplaySummary:
             "min_conflict_ttc_s": _finite_or_none(self.min_conflict_ttc_s),
             "rejected": self.rejected, "withheld_estimating": self.withheld, "conflicts": self.conflicts,
             **({"denm": self.denm} if self.denm else {}),
+            **({"cpm": self.cpm} if self.cpm else {}),
             **({"map": self.map, "off_map": self.off_map} if self.map is not None else {}),
             "time_offset_s": self.time_offset_s, "duration_s": round(self.duration_s, 3),
             "wall_s": round(self.wall_s, 3), "frames_per_s": round(self.frames_per_s, 1),
@@ -159,7 +161,7 @@ def replay_bag(bag_path: str | Path, out: str | Path, config: ParameterFile | No
                batch_frames: int = BATCH_FRAMES, conflicts: ConflictSettings | None = None,
                ssam: bool = False, figures: bool = False, with_conflicts: bool = True,
                denm: Any = None, overwrite: bool = False, lane_map: LaneMap | None = None,
-               use_bag_map: bool = True, cams: Any = None) -> ReplaySummary:
+               use_bag_map: bool = True, cams: Any = None, cpm: Any = None) -> ReplaySummary:
     """Assess every input frame of a bag and write the outputs of the module docstring into ``out``.
 
     Args:
@@ -179,6 +181,8 @@ def replay_bag(bag_path: str | Path, out: str | Path, config: ParameterFile | No
         ssam, figures: Also write ``conflicts_ssam.csv``, draw ``conflicts.png`` (needs matplotlib).
         with_conflicts: Extract the conflict events (``False``: no ``conflicts.csv``; most of a replay's time).
         denm: A :class:`drs_ros.v2x.DenmService`: also write ``denm.jsonl`` (docs/v2x.md).
+        cpm: A :class:`drs_ros.v2x.cpm.CpmService`: also write ``cpm.jsonl``, the CPMs of the bag's objects (the
+            sensors' objects, before any fusion with ``cams``).
         cams: A :class:`drs_ros.data.cam_log.CamFeed` whose CAMs are fused with the objects (:class:`_Stations`).
         lane_map: A lane map (:mod:`drs_ros.maps`); default: the map kept with the bag, if ``use_bag_map``.
 
@@ -201,7 +205,8 @@ def replay_bag(bag_path: str | Path, out: str | Path, config: ParameterFile | No
                     writer.add_topic(name)
             output = _Output(writer, config, road, markers, frame_id, summary,
                              ConflictTracker(conflicts, lane_map) if with_conflicts else None, ssam, figures, denm,
-                             lane_map, _Stations(cams, (bag.end_ns - bag.start_ns) / NS_PER_S) if cams else None)
+                             lane_map, _Stations(cams, (bag.end_ns - bag.start_ns) / NS_PER_S) if cams else None,
+                             cpm)
             messages: Iterable = bag.messages([topic], clouds_direct=True)
             start = time.perf_counter()
             summary.frames_skipped = _assess_all(progress(messages, count) if progress else messages, pipeline,
@@ -311,7 +316,8 @@ class _Output:
 
     def __init__(self, writer: Any, config: ParameterFile, road: Road | None, markers: bool, frame_id: str,
                  summary: ReplaySummary, tracker: ConflictTracker | None, ssam: bool, figures: bool,
-                 denm: Any = None, lane_map: LaneMap | None = None, stations: _Stations | None = None) -> None:
+                 denm: Any = None, lane_map: LaneMap | None = None, stations: _Stations | None = None,
+                 cpm: Any = None) -> None:
         self.writer, self.config, self.road, self.markers = writer, config, road, markers
         self.stations = stations
         self.lane_map = lane_map
@@ -319,6 +325,8 @@ class _Output:
         self.map_lanes: list[np.ndarray] = []
         self.denm = denm
         self.denms: list[Any] = []
+        self.cpm = cpm
+        self.cpms: list[Any] = []
         self.frame_id, self.summary, self.tracker, self.ssam = frame_id, summary, tracker, ssam
         self.events: list[Conflict] = []
         self.lanes: list[np.ndarray] | None = [] if figures else None     # for the figure's time-space panels
@@ -333,6 +341,9 @@ class _Output:
         in order."""
         if not pending:
             return
+        if self.cpm is not None:        # the sensors' objects, as v2x_bridge's perceived_objects
+            for _, _, item in pending:
+                self.cpms.extend(self.cpm.update(item.stamp_ns / NS_PER_S, item.frame))
         if self.stations is not None:
             pending = [(stamp, msg, self.stations.fuse(item)) for stamp, msg, item in pending]
         frames = [item.frame for _, _, item in pending]
@@ -411,6 +422,11 @@ class _Output:
         summary.min_leader_ttc_s = float(np.min(table["ttc"])) if summary.rows else float("inf")
         if self.tracker is not None:
             self._finish_conflicts(path)
+        if self.cpm is not None:
+            from drs_ros.v2x.log import CPM_LOG_NAME, write_message_log
+
+            write_message_log(self.cpms, path / CPM_LOG_NAME)
+            summary.cpm = dict(self.cpm.sent)
         (path / SUMMARY_NAME).write_text(yaml.safe_dump(summary.to_mapping(), sort_keys=False))
 
     def _finish_conflicts(self, path: Path) -> None:
@@ -419,11 +435,11 @@ class _Output:
         summary = self.summary
         self.events.extend(self.tracker.finish())
         if self.denm is not None:
-            from drs_ros.v2x.log import DENM_LOG_NAME, write_denm_log
+            from drs_ros.v2x.log import DENM_LOG_NAME, write_message_log
 
             # The warnings still active are cancelled when risk_node would end them: its input silent at the end.
             self.denms.extend(self.denm.finish(self.times[-1] + self.tracker.settings.input_timeout_s))
-            write_denm_log(self.denms, path / DENM_LOG_NAME)
+            write_message_log(self.denms, path / DENM_LOG_NAME)
             summary.denm = dict(self.denm.sent)
         conflicts = conflict_table(self.events)
         if self.stations is not None:

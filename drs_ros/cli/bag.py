@@ -28,6 +28,7 @@ from drs_ros.cli.common import add_force, dispatch, progress, refuse_existing, r
 from drs_ros.cli.inputs import FORMAT_HELP, add_input_options, add_map_options, load_input, map_source
 from drs_ros.conflicts import ConflictSettings
 from drs_ros.maps import MAX_OFF_MAP_SHARE
+from drs_ros.v2x.cpm import SENSOR_TYPES, CpmSettings
 from msg_adapters.pipeline import INPUT_FORMATS
 from msg_adapters.writers import OBJECT_TYPES
 
@@ -102,12 +103,13 @@ def _replay(args) -> int:
                          progress=lambda it, total: progress(it, total=total, desc="replaying", unit="frame"),
                          conflicts=_conflict_settings(args), ssam=args.ssam, figures=args.figures,
                          with_conflicts=not args.no_conflicts, denm=_denm_service(args), overwrite=args.force,
-                         cams=_cam_feed(args))
+                         cams=_cam_feed(args), cpm=_cpm_service(args))
     m = summary.to_mapping()
     print(f"{PROG}: {m['frames']} frames ({m['frames_skipped']} skipped), {m['vehicles']} vehicles, "
           f"{m['rows']} rows -> {args.out}\nlevels: {m['levels']}\nleast TTC: {m['min_leader_ttc_s']} s to a leader, "
           f"{m['min_conflict_ttc_s']} s in a conflict\n"
           f"conflicts: {m['conflicts']}\n" + (f"DENMs: {m['denm']}\n" if "denm" in m else "") +
+          (f"CPMs: {m['cpm']}\n" if "cpm" in m else "") +
           (f"map: {m['map']}; {m['off_map']} of {m['rows']} vehicle-frames off the map\n" if "map" in m else "") +
           f"speed: {m['frames_per_s']} frames/s ({m['x_realtime']}x real time)")
     if "map" in m and m["off_map"] > MAX_OFF_MAP_SHARE * m["rows"]:
@@ -143,6 +145,18 @@ def _denm_service(args) -> object:
     require_v2x()
     return DenmService(SiteFrame.parse(args.v2x_origin),
                        DenmSettings(args.v2x_station_id, args.denm_min_level, args.transmission_interval))
+
+
+def _cpm_service(args) -> object:
+    """The CPMs of ``--v2x-origin``, as v2x_bridge's parameters make them; else ``None``."""
+    from drs_ros.v2x import SiteFrame
+    from drs_ros.v2x.cpm import CpmService
+
+    if args.v2x_origin is None:
+        return None
+    return CpmService(SiteFrame.parse(args.v2x_origin), CpmSettings(args.v2x_station_id, args.cpm_interval,
+                                                                    args.cpm_sensor_type, args.cpm_sensor_range,
+                                                                    args.cpm_max_bytes))
 
 
 def _play(args) -> int:
@@ -273,8 +287,9 @@ def _add_replay(sub: argparse._SubParsersAction[argparse.ArgumentParser], ap: ar
     p.add_argument("--figures", action="store_true", help="also draw conflicts.png: a time-space diagram per lane "
                    "with the conflicts marked, and the distribution of minimum TTC")
     p.add_argument("--v2x-origin", default=None, metavar="LAT,LON",
-                   help="also write denm.jsonl: the DENMs v2x_bridge sends for the conflicts, positions placed "
-                        "around this site origin (degree; docs/v2x.md; the v2x extra)")
+                   help="also write denm.jsonl: the DENMs v2x_bridge sends for the conflicts, and cpm.jsonl: the "
+                        "Collective Perception Messages it sends of the bag's objects, positions placed around this "
+                        "site origin (degree; docs/v2x.md; the v2x extra)")
     p.add_argument("--cam-log", type=Path, default=None, metavar="LOG.jsonl",
                    help="fuse a recorded CAM log (the JSON lines 'convert --format cam' reads) with the bag's objects: "
                         "one object per vehicle seen by both (docs/v2x.md, Fusion), its station in risk.csv's "
@@ -286,6 +301,17 @@ def _add_replay(sub: argparse._SubParsersAction[argparse.ArgumentParser], ap: ar
                    help="lowest level of the road user at risk that warns (v2x_bridge's denm_min_level, default 3)")
     p.add_argument("--transmission-interval", type=float, default=1.0, metavar="S",
                    help="seconds between a DENM's updates (v2x_bridge's transmission_interval, default 1)")
+    p.add_argument("--cpm-interval", type=float, default=CpmSettings.interval_s, metavar="S",
+                   help=f"seconds between CPMs at least (v2x_bridge's cpm_interval, default {CpmSettings.interval_s})")
+    p.add_argument("--cpm-sensor-type", default=CpmSettings.sensor_type, choices=SENSOR_TYPES, metavar="TYPE",
+                   help=f"the CPMs' sensor type, an ETSI SensorType name (v2x_bridge's cpm_sensor_type, default "
+                        f"{CpmSettings.sensor_type})")
+    p.add_argument("--cpm-sensor-range", type=float, default=CpmSettings.sensor_range_m, metavar="M",
+                   help=f"radius of the CPMs' perception region (v2x_bridge's cpm_sensor_range, default "
+                        f"{CpmSettings.sensor_range_m:g})")
+    p.add_argument("--cpm-max-bytes", type=int, default=CpmSettings.max_bytes, metavar="N",
+                   help=f"longest CPM before it is segmented (v2x_bridge's cpm_max_bytes, default "
+                        f"{CpmSettings.max_bytes})")
     add_force(p, "several bags: starts the batch folder afresh")
     p.set_defaults(func=_replay)
 

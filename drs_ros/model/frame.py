@@ -178,6 +178,11 @@ class VehicleFrame:
         """The sub-frame (or permutation) selected by an index, a boolean mask or a slice (views)."""
         return VehicleFrame(**{name: getattr(self, name)[index] for name in FRAME_DTYPES})
 
+    def concat(self, other: VehicleFrame) -> VehicleFrame:
+        """This frame's rows, then ``other``'s."""
+        return VehicleFrame(**{name: np.concatenate([getattr(self, name), getattr(other, name)]).astype(dtype)
+                               for name, dtype in FRAME_DTYPES.items()})
+
     def with_values(self, **changes: np.ndarray) -> VehicleFrame:
         """A copy with some fields replaced (cast to the canonical dtypes)."""
         cast = {k: np.ascontiguousarray(v, dtype=FRAME_DTYPES[k]) for k, v in changes.items()}

@@ -7,12 +7,17 @@ stations heard within ``cam_timeout`` on ``objects`` in the package's PointCloud
 period's grid, so that ``risk_node`` assesses connected vehicles with no other change. It subscribes to
 ``risk`` and ``conflicts`` and sends DENMs (EN 302 637-3, cause collisionRisk) for the conflicts whose road user
 at risk reaches ``denm_min_level`` to ``denm_destination`` (:class:`drs_ros.v2x.DenmService`: new, updates
-every ``transmission_interval``, cancellation; cancellations of what is active when the bridge stops).
+every ``transmission_interval``, cancellation; cancellations of what is active when the bridge stops). It
+subscribes to ``perceived_objects`` (the unit's own sensors' objects, in the package's PointCloud2 layout) and
+sends Collective Perception Messages (TS 103 324 V2.1.1) of them to ``cpm_destination``
+(:class:`drs_ros.v2x.cpm.CpmService`); with ``cpm_objects``, CPMs of other stations arriving on the CAM socket
+become objects as CAMs do.
 
 Topic names are relative (namespace ``/drs``). The sockets bind to ``bind_address`` (127.0.0.1: a V2X stack
 on this computer) unless told otherwise; messages are not signed here (SECURITY.md). Bad datagrams never stop
 the bridge: they are counted by reason on ``/diagnostics``. Where perception also publishes objects, remap
-this output (``-r objects:=v2x_objects``): merging the two streams is not done here.
+this output onto risk_node's second input (``-r objects:=cam_objects``, risk_node's ``fuse_cams``) and the
+perception onto ``perceived_objects``.
 """
 
 from __future__ import annotations
@@ -37,17 +42,19 @@ from drs_ros.ros.util import (
 )
 from drs_ros.v2x import codec
 from drs_ros.v2x.bridge import PARAMETERS, DenmBridge
+from drs_ros.v2x.cpm import Cpm
 from drs_ros.v2x.denm import Denm
 from msg_adapters import array_to_cloud, frame_to_objects, rclpy_types
 from msg_adapters.conflicts import CONFLICT_ARRAY, message_to_conflict
 from msg_adapters.objects import with_confidences
-from msg_adapters.pipeline import message_stamp_ns
+from msg_adapters.pipeline import ObjectPipeline, message_stamp_ns
 from msg_adapters.pointcloud import cloud_to_array
 from msg_adapters.types import NS_PER_S, rclpy_class
 
 NODE_NAME = "v2x_bridge"
 NAMESPACE = "/drs"
 OBJECTS_TOPIC, RISK_TOPIC, CONFLICTS_TOPIC, DIAGNOSTICS_TOPIC = "objects", "risk", "conflicts", "/diagnostics"
+PERCEIVED_TOPIC = "perceived_objects"
 DATAGRAM_MAX = 65535
 LOG_THROTTLE_S = 5.0
 Callback = TypeVar("Callback", bound=Callable[..., None])
@@ -86,16 +93,19 @@ class V2XBridge(Node):
         self.cam_socket.setblocking(False)
         self.cam_socket.bind((str(p["bind_address"]), int(p["cam_port"])))
         self.denm_socket = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
+        self.perceived = ObjectPipeline(frame_id=self.bridge.frame_id, input_format="cloud")
         qos = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=10, reliability=ReliabilityPolicy.RELIABLE)
         self.objects_pub = self.create_publisher(PointCloud2, OBJECTS_TOPIC, qos)
         self.diag_pub = self.create_publisher(DiagnosticArray, DIAGNOSTICS_TOPIC, qos)
         self.create_subscription(PointCloud2, RISK_TOPIC, self._on_risk, qos)
         self.create_subscription(conflict_type, CONFLICTS_TOPIC, self._on_conflicts, qos)
+        self.create_subscription(PointCloud2, PERCEIVED_TOPIC, self._on_perceived, qos)
         self.create_timer(self.bridge.period_ns / NS_PER_S, self._on_tick)
         self.create_timer(1.0, self._on_diagnostics)
         watch_parameters(self, PARAMETERS, self.bridge.change)
         self.get_logger().info(f"{NODE_NAME}: site {self.bridge.site}, CAMs on {p['bind_address']}:{p['cam_port']}, "
-                               f"DENMs to {p['denm_destination'] or 'nowhere'}, objects on "
+                               f"DENMs to {p['denm_destination'] or 'nowhere'}, CPMs to "
+                               f"{p['cpm_destination'] or 'nowhere'}, objects on "
                                f"{self.objects_pub.topic_name}")
 
     def _now_ns(self) -> int:
@@ -137,17 +147,32 @@ class V2XBridge(Node):
                                          [message_to_conflict(c) for c in msg.closed]))
 
     def _send(self, denms: Sequence[Denm]) -> None:
-        destination = self.bridge.destination
         for denm in denms:
-            if destination is None:
-                continue
-            try:
-                self.denm_socket.sendto(self.bridge.datagram(denm), destination)
-                self.bridge.counters[f"denm_{denm.action}"] += 1
-            except OSError as exc:
-                self.bridge.counters["denm_send_errors"] += 1
-                self.get_logger().warn(f"DENM not sent to {destination}: {exc}",
-                                       throttle_duration_sec=LOG_THROTTLE_S)
+            self._sendto(self.bridge.datagram(denm), self.bridge.destination, "denm", denm.action)
+
+    def _sendto(self, datagram: bytes, destination: tuple[str, int] | None, kind: str, what: str) -> None:
+        """One ``kind`` datagram out (counted as ``{kind}_{what}``), or nowhere where the destination is empty; a
+        failed send is counted and logged."""
+        if destination is None:
+            return
+        try:
+            self.denm_socket.sendto(datagram, destination)
+            self.bridge.counters[f"{kind}_{what}"] += 1
+        except OSError as exc:
+            self.bridge.counters[f"{kind}_send_errors"] += 1
+            self.get_logger().warn(f"{kind.upper()} not sent to {destination}: {exc}",
+                                   throttle_duration_sec=LOG_THROTTLE_S)
+
+    # --- CPMs out ------------------------------------------------------------------------------
+
+    @_guarded
+    def _on_perceived(self, msg: Any) -> None:
+        self.perceived.frame_id = self.bridge.frame_id
+        item = self.perceived.process(msg)
+        if item is not None:
+            cpms: list[Cpm] = self.bridge.perceived(item.stamp_ns, item.frame)
+            for cpm in cpms:
+                self._sendto(self.bridge.cpm_datagram(cpm), self.bridge.cpm_destination, "cpm", "sent")
 
     def _on_diagnostics(self) -> None:
         message, values = self.bridge.diagnostics()
@@ -169,6 +194,7 @@ def usage() -> str:
             f"  {OBJECTS_TOPIC:<22} published: the stations as objects (sensor_msgs/PointCloud2)\n"
             f"  {RISK_TOPIC:<22} subscribed: risk_node's per-vehicle risk (positions of the DENMs)\n"
             f"  {CONFLICTS_TOPIC:<22} subscribed: risk_node's conflict events (drs_msgs/ConflictArray)\n"
+            f"  {PERCEIVED_TOPIC:<22} subscribed: the unit's perceived objects, sent as CPMs (PointCloud2)\n"
             f"  {DIAGNOSTICS_TOPIC:<22} published at 1 Hz: counts by reason\n\nparameters:\n{params}\n")
 
 

@@ -1,6 +1,6 @@
-"""``v2x_bridge`` without rclpy: its parameters, the CAM receiver and the DENM service, and the pairing of each
-conflicts frame with the risk frame of the same stamp (the positions its DENMs carry). The rclpy shell
-(:mod:`drs_ros.ros.v2x_bridge`) owns the sockets and the topics and hands this class what arrives."""
+"""``v2x_bridge`` without rclpy: its parameters, the CAM (and CPM) receivers, the DENM and CPM services, and the
+pairing of each conflicts frame with the risk frame of the same stamp (the positions its DENMs carry). The rclpy
+shell (:mod:`drs_ros.ros.v2x_bridge`) owns the sockets and the topics and hands this class what arrives."""
 
 from __future__ import annotations
 
@@ -13,6 +13,7 @@ from drs_ros.model import VehicleFrame
 from drs_ros.node_parameters import UNSET, ParameterTable, number, text
 from drs_ros.v2x import codec, units
 from drs_ros.v2x.cam import CamReceiver
+from drs_ros.v2x.cpm import SENSOR_TYPES, Cpm, CpmReceiver, CpmService, CpmSettings
 from drs_ros.v2x.denm import Denm, DenmService, DenmSettings
 from drs_ros.v2x.errors import V2XError
 from drs_ros.v2x.site import SiteFrame
@@ -43,11 +44,22 @@ PARAMETERS: ParameterTable = {
     "frame_id": ("map", text("frame id of the objects (the site frame)")),
     "max_stations": (1000, number("stations kept at most (more are counted as cam_too_many_stations)", 1,
                                   1000000)),
+    "cpm_destination": ("", text("host:port the Collective Perception Messages of perceived_objects are sent to "
+                                 "(empty: none sent)")),
+    "cpm_interval": (CpmSettings.interval_s, number("seconds between CPMs at least (T_GenCpm)", 0.1, 1.0)),
+    "cpm_sensor_type": (CpmSettings.sensor_type, text("the CPMs' sensor type (ETSI SensorType name: "
+                                                 + ", ".join(SENSOR_TYPES) + ")")),
+    "cpm_sensor_range": (CpmSettings.sensor_range_m, number("radius of the CPMs' perception region (m)", 0.1, 409.5)),
+    "cpm_max_bytes": (CpmSettings.max_bytes, number("longest CPM (bytes) before it is segmented", 200, 65535)),
+    "cpm_objects": (False, text("CPMs of other stations, arriving on the CAM socket, become objects as CAMs do "
+                                "(not joined with the CAM stations: a connected car another unit perceives is two "
+                                "objects, docs/v2x.md)")),
 }
 
 
-def destination(value: str) -> tuple[str, int] | None:
-    """``denm_destination`` as (host, port); ``None`` for empty (no DENMs sent).
+def destination(value: str, name: str = "denm_destination") -> tuple[str, int] | None:
+    """A destination parameter (``denm_destination``, ``cpm_destination``) as (host, port); ``None`` for empty
+    (nothing sent).
 
     Raises: V2XError unless it is ``host:port``.
     """
@@ -55,7 +67,7 @@ def destination(value: str) -> tuple[str, int] | None:
         return None
     host, sep, port = value.rpartition(":")
     if not sep or not host or not port.isdigit() or not 0 < int(port) < 65536:
-        raise V2XError(f"denm_destination must be host:port, got {value!r}")
+        raise V2XError(f"{name} must be host:port, got {value!r}")
     return host, int(port)
 
 
@@ -71,6 +83,12 @@ def _denm_settings(values: Mapping[str, Any]) -> DenmSettings:
                         float(values["transmission_interval"]), str(values["relevance_distance"]))
 
 
+def cpm_settings(values: Mapping[str, Any]) -> CpmSettings:
+    """The CPM service's settings of the bridge's parameters (``drs_bag replay`` takes the same)."""
+    return CpmSettings(int(values["station_id"]), float(values["cpm_interval"]), str(values["cpm_sensor_type"]),
+                       float(values["cpm_sensor_range"]), int(values["cpm_max_bytes"]))
+
+
 class DenmBridge:
     """The bridge's state and rules (module docstring), driven by the shell's callbacks.
 
@@ -84,6 +102,9 @@ class DenmBridge:
                                     int(values["max_stations"]))
         self.denms = DenmService(self.site, _denm_settings(values))
         self.destination = destination(str(values["denm_destination"]))
+        self.cpms = CpmService(self.site, cpm_settings(values))
+        self.cpm_destination = destination(str(values["cpm_destination"]), "cpm_destination")
+        self.cpm_receiver = CpmReceiver(self.site, float(values["cam_timeout"]))
         self.period_ns = round(NS_PER_S / float(values["rate_hz"]))
         self.counters: Counter[str] = Counter()
         self._risk: dict[int, dict[int, tuple[float, float]]] = {}
@@ -97,20 +118,59 @@ class DenmBridge:
         """A live change of the parameters that are not read-only: checked all together, then applied."""
         values = {**self.values, **changes}
         settings, sent_to = _denm_settings(values), destination(str(values["denm_destination"]))
+        cpms, cpms_to = cpm_settings(values), destination(str(values["cpm_destination"]), "cpm_destination")
         # The last check: it applies the receiver's settings only once they are all valid.
         self.receiver.configure(float(values["cam_timeout"]), bool(values["btp_header"]), int(values["max_stations"]))
-        self.values, self.destination = values, sent_to
-        self.denms.settings = settings
+        self.values, self.destination, self.cpm_destination = values, sent_to, cpms_to
+        self.denms.settings, self.cpms.settings = settings, cpms
+        self.cpm_receiver.timeout_ms = self.receiver.timeout_ms
 
     # --- CAMs in ---------------------------------------------------------------------------------
 
     def receive(self, datagrams: Iterable[bytes], now_ns: int) -> None:
-        """Take the datagrams that arrived by ``now_ns`` (node time)."""
-        self.receiver.receive_many(datagrams, units.timestamp_its(now_ns / NS_PER_S))
+        """Take the datagrams that arrived by ``now_ns`` (node time): CAMs, and CPMs (ITS message id cpm)."""
+        now = units.timestamp_its(now_ns / NS_PER_S)
+        cams = []
+        for datagram in datagrams:
+            payload = self._cpm_payload(datagram)
+            if payload is None:
+                cams.append(datagram)
+            elif self.values["cpm_objects"]:
+                self.cpm_receiver.receive(payload, now)
+            else:
+                self.counters["cpm_ignored"] += 1
+        self.receiver.receive_many(cams, now)
+
+    def _cpm_payload(self, datagram: bytes) -> bytes | None:
+        """The CPM a datagram holds (behind the BTP-B header to the CPM port where ``btp_header``); ``None``: not
+        a CPM (the CAM receiver takes it, and refuses what it is not)."""
+        if self.values["btp_header"]:
+            if len(datagram) < codec.BTP_B.size or codec.BTP_B.unpack_from(datagram)[0] != codec.BTP_PORT["cpm"]:
+                return None
+            return codec.without_btp("cpm", datagram)
+        try:
+            return datagram if codec.header(datagram)["messageID"] == codec.MESSAGE_ID["cpm"] else None
+        except V2XError:
+            return None
 
     def frame(self, stamp_ns: int) -> VehicleFrame:
-        """The stations heard within ``cam_timeout``, moved on to ``stamp_ns``."""
-        return self.receiver.frame(units.timestamp_its(stamp_ns / NS_PER_S))
+        """The stations heard within ``cam_timeout``, moved on to ``stamp_ns``, then the objects of the CPMs heard
+        (``cpm_objects``)."""
+        now = units.timestamp_its(stamp_ns / NS_PER_S)
+        stations = self.receiver.frame(now)
+        if not self.values["cpm_objects"]:
+            return stations
+        return stations.concat(self.cpm_receiver.frame(now, stations.id))
+
+    # --- CPMs out --------------------------------------------------------------------------------
+
+    def perceived(self, stamp_ns: int, frame: VehicleFrame) -> list[Cpm]:
+        """A frame of the unit's perceived objects arrived: its CPMs, where due (:class:`CpmService`)."""
+        return self.cpms.update(stamp_ns / NS_PER_S, frame)
+
+    def cpm_datagram(self, cpm: Cpm) -> bytes:
+        """A CPM as it leaves (behind the BTP-B header where asked)."""
+        return codec.with_btp("cpm", cpm.uper) if self.values["btp_header"] else cpm.uper
 
     def on_grid(self, now_ns: int) -> int:
         """``now_ns`` down to the publishing period's grid (the objects' stamp)."""
@@ -158,6 +218,8 @@ class DenmBridge:
         """(message, values by key) for ``/diagnostics``."""
         values = {"stations": str(self.receiver.stations), "denm_active": str(self.denms.active),
                   **{f"cam_{k}": str(v) for k, v in sorted(self.receiver.counts.items())},
+                  **{f"cpm_in_{k}": str(v) for k, v in sorted(self.cpm_receiver.counts.items())},
+                  **{f"cpm_{k}": str(v) for k, v in sorted(self.cpms.sent.items())},
                   **{k: str(v) for k, v in sorted(self.counters.items())}}
         refused = sum(self.receiver.counts[k] for k in self.receiver.counts if k not in ("accepted",))
         return f"{self.receiver.stations} stations, {refused} datagrams refused or noted", values

@@ -1,7 +1,9 @@
-"""CAM and DENM in unaligned PER (asn1tools, the modules of ``asn1/``), and the BTP-B header.
+"""CAM, DENM and CPM in unaligned PER (asn1tools, the modules of ``asn1/``), and the BTP-B header.
 
-The ASN.1 modules are this package's own transcription of the standards (``asn1/*.asn``); they are compiled
-once per process, on first use.
+The ASN.1 modules are this package's own transcription of the standards: ``asn1/*.asn`` the release-1 data
+dictionary with the CAM and the DENM, ``asn1/cpm/*.asn`` the release-2 data dictionary with the Collective
+Perception Message (two databases: the two releases name some types alike). Each is compiled once per process,
+on first use.
 """
 
 from __future__ import annotations
@@ -18,10 +20,12 @@ from drs_ros.v2x.errors import V2XError
 
 ASN1_DIR = Path(__file__).with_name("asn1")
 PROTOCOL_VERSION = 2          # ITS-Container version 2: CAM EN 302 637-2 V1.4.1, DENM EN 302 637-3 V1.3.1
-MESSAGE_ID = {"denm": 1, "cam": 2}
+MESSAGE_ID = {"denm": 1, "cam": 2, "cpm": 14}
 # BTP-B (EN 302 636-5-1): destination port and destination port info, 2 bytes each; the well-known ports.
 BTP_B = struct.Struct(">HH")
-BTP_PORT = {"cam": 2001, "denm": 2002}
+BTP_PORT = {"cam": 2001, "denm": 2002, "cpm": 2009}
+# The ASN.1 types of each database: the release-2 CPM modules' (asn1/cpm), the rest release 1's (asn1).
+CPM_TYPES_DIR = ASN1_DIR / "cpm"
 STATION_TYPE_PASSENGER_CAR, STATION_TYPE_ROAD_SIDE_UNIT = 5, 15
 
 
@@ -43,8 +47,8 @@ def reference_position(lat: float, lon: float, semi_axis: float = math.nan) -> d
 
 
 @functools.cache
-def _database() -> Any:
-    return require("asn1tools", "v2x").compile_files(sorted(str(p) for p in ASN1_DIR.glob("*.asn")), "uper")
+def _database(directory: Path = ASN1_DIR) -> Any:
+    return require("asn1tools", "v2x").compile_files(sorted(str(p) for p in directory.glob("*.asn")), "uper")
 
 
 def _errors() -> tuple[type[Exception], ...]:
@@ -59,25 +63,26 @@ def require_v2x() -> None:
     require("pymap3d", "v2x")
 
 
-def encode(pdu: str, value: dict[str, Any]) -> bytes:
-    """``value`` (asn1tools' Python form) as the UPER bytes of ``pdu`` (``CAM`` or ``DENM``).
+def encode(pdu: str, value: Any, directory: Path = ASN1_DIR) -> bytes:
+    """``value`` (asn1tools' Python form) as the UPER bytes of ``pdu`` (``CAM``, ``DENM``; a CPM type with
+    ``directory`` :data:`CPM_TYPES_DIR`).
 
     Raises: V2XError on a value outside the type.
     """
     try:
-        return bytes(_database().encode(pdu, value, check_constraints=True))
+        return bytes(_database(directory).encode(pdu, value, check_constraints=True))
     except _errors() as exc:
         raise V2XError(f"cannot encode {pdu}: {exc}") from None
 
 
-def decode(pdu: str, data: bytes) -> dict[str, Any]:
-    """The value of UPER bytes of ``pdu``.
+def decode(pdu: str, data: bytes, directory: Path = ASN1_DIR) -> Any:
+    """The value of UPER bytes of ``pdu`` (of the database in ``directory``, as :func:`encode`).
 
     Raises: V2XError on bytes that are not one.
     """
-    errors: tuple[type[Exception], ...] = (*_errors(), ValueError, IndexError)
+    errors: tuple[type[Exception], ...] = (*_errors(), ValueError, IndexError, TypeError, KeyError)
     try:
-        return dict(_database().decode(pdu, data, check_constraints=True))
+        return _database(directory).decode(pdu, data, check_constraints=True)
     except errors as exc:
         raise V2XError(f"not a {pdu}: {exc}") from None
 

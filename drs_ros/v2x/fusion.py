@@ -30,7 +30,7 @@ from typing import Any
 import numpy as np
 
 from drs_ros.model import VehicleFrame
-from drs_ros.model.frame import FRAME_DTYPES, HEADING_MIN_SPEED
+from drs_ros.model.frame import HEADING_MIN_SPEED
 from msg_adapters.objects import CONFIDENCE_FIELDS, cloud_to_frame
 from msg_adapters.pipeline import InputFrame, message_frame_id, message_stamp_ns
 from msg_adapters.pointcloud import cloud_to_array
@@ -92,8 +92,7 @@ class CamFusion:
         own = np.r_[tracks, CAM_ID_BASE + stations[lone] % CAM_ID_BASE]
         ids = _unique_ids(self._remembered(tracks, station_of, stations[lone], own), own)
         self._remember(t, tracks, station_of, stations[lone], ids)
-        frame = _concatenate(sensors.with_values(id=ids[:len(sensors)]),
-                             cams.take(lone).with_values(id=ids[len(sensors):]))
+        frame = sensors.with_values(id=ids[:len(sensors)]).concat(cams.take(lone).with_values(id=ids[len(sensors):]))
         return Fused(frame, np.r_[tracks, np.full(lone.size, NO_SOURCE)], np.r_[station_of, stations[lone]],
                      np.r_[np.arange(len(sensors)), np.full(lone.size, NO_SOURCE)])
 
@@ -187,11 +186,6 @@ def _unique_ids(wanted: np.ndarray, own: np.ndarray) -> np.ndarray:
         for r in rows[rows != keeper[0]].tolist():
             out[r] = own[r]
     return out
-
-
-def _concatenate(a: VehicleFrame, b: VehicleFrame) -> VehicleFrame:
-    return VehicleFrame(**{name: np.concatenate([getattr(a, name), getattr(b, name)]).astype(dtype)
-                           for name, dtype in FRAME_DTYPES.items()})
 
 
 def stated_confidences(points: np.ndarray, rows: np.ndarray) -> np.ndarray:
