@@ -22,6 +22,7 @@ from test.netns import netns_available
     ("bench/conflicts_vs_sumo.py", {"scenes", "rear_end", "replay_frames_per_s"}),
     ("bench/conflicts.py", {"objects", "kernels"}),
     ("bench/fusion.py", {"fuse_ms", "joined_share"}),
+    ("bench/cpm.py", {"cpm_ms", "segments_per_cpm", "objects_per_cpm"}),
     pytest.param("bench/node_latency.py", {"latency_ms", "missed_ticks"},
                  marks=pytest.mark.skipif(not netns_available(), reason="needs a private network namespace")),
     pytest.param("bench/soak.py", {"frames_sent", "frames_answered", "latency_ms", "rss_mb"},

@@ -180,6 +180,22 @@ def test_every_value_is_sent_within_its_type_never_refused(x, y, yaw, v, a, leng
         assert back["objectDimensionX"]["value"] == max(min(round(length * 10), 255), 1)
 
 
+@settings(max_examples=100, deadline=None)
+@given(st.integers(0, 40), st.integers(0, 2**32 - 1), st.integers(0, 300))
+def test_the_numpy_bits_of_the_objects_are_asn1tools_encoding(n, seed, extra):
+    """The service's path (cpm_objects.object_bits, all objects at once) against the reference (asn1tools on
+    the modules of asn1/cpm), on random objects of every class, any subset, any total count."""
+    from drs_ros.v2x.cpm_objects import container_bytes, container_value, object_bits, object_values, quantise
+
+    rng = np.random.default_rng(seed)
+    q = quantise(rng.integers(0, 2**32, n), rng.uniform(-1310, 1310, n), rng.uniform(-1310, 1310, n),
+                 rng.uniform(-10, 10, n), rng.uniform(0, 300, n), rng.uniform(-30, 30, n), rng.uniform(0.01, 40, n),
+                 rng.uniform(0.01, 5, n), rng.integers(0, 6, n), rng.uniform(0, 5000, n))
+    rows = sorted(rng.choice(n, rng.integers(0, n + 1), replace=False).tolist()) if n else []
+    values = object_values(q)
+    assert container_bytes(object_bits(q), rows, n + extra) == container_value([values[k] for k in rows], n + extra)
+
+
 def test_objects_beyond_the_coordinates_range_are_left_out_and_counted():
     service = CpmService(SITE, CpmSettings(station_id=1))
     cpm, = service.update(T, _frame([_car(1, 1310.0), _car(2, 1311.0), _car(3, 0.0, -1400.0)]))

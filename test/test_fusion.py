@@ -235,3 +235,26 @@ def test_a_cams_stated_confidences_travel_and_widen_its_gates_up_to_their_bounds
         cam = track.with_values(id=np.array([77]), x=track.x + off)
         fused = CamFusion().fuse(0.0, track, cam, np.array([[position, math.nan, math.nan]]))
         assert bool(fused.station_id[0] == 77) == joined, (off, position)
+
+
+def test_the_assignment_by_groups_is_the_whole_assignment():
+    """:func:`_assign` decides the groups of one track and one CAM at once and the rest together: on random
+    candidate sets its pairing is the one linear_sum_assignment gives on the whole matrix (each track free to stay
+    alone at cost 1)."""
+    from scipy.optimize import linear_sum_assignment
+
+    from drs_ros.v2x.fusion import UNPAIRED, _assign
+
+    rng = np.random.default_rng(0)
+    for _ in range(500):
+        pairs = np.unique(np.c_[rng.integers(0, 30, 40), rng.integers(0, 30, 40)], axis=0)
+        ur, ri = np.unique(pairs[:, 0], return_inverse=True)
+        uc, ci = np.unique(pairs[:, 1], return_inverse=True)
+        cost = rng.uniform(0.0, 1.0, ri.size)
+        matrix = np.full((ur.size, uc.size + ur.size), UNPAIRED)
+        matrix[ri, ci] = cost
+        matrix[np.arange(ur.size), uc.size + np.arange(ur.size)] = 1.0
+        a, b = linear_sum_assignment(matrix)
+        whole = {(int(i), int(j)) for i, j in zip(a, b, strict=True) if j < uc.size}
+        rows, cols = _assign(ri, ci, cost, ur.size, uc.size)
+        assert set(zip(rows.tolist(), cols.tolist(), strict=True)) == whole

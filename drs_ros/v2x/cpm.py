@@ -29,7 +29,6 @@ from __future__ import annotations
 
 import math
 from collections import Counter
-from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import Any
 
@@ -39,6 +38,15 @@ from drs_ros.model import VehicleFrame
 from drs_ros.model.frame import CLASS_BICYCLE, CLASS_CAR, CLASS_MOTORCYCLE, CLASS_PEDESTRIAN, CLASS_SIZE, CLASS_TRUCK
 from drs_ros.precision import tidy_value
 from drs_ros.v2x import codec, units
+from drs_ros.v2x.cpm_objects import (
+    SENSOR_ID,
+    ObjectBits,
+    Quantised,
+    container_bytes,
+    object_bits,
+    object_value,
+    quantise,
+)
 from drs_ros.v2x.errors import V2XError
 from drs_ros.v2x.site import SiteFrame
 
@@ -49,7 +57,6 @@ CONTAINER_TYPES = {RSU_CONTAINER: "OriginatingRsuContainer", SENSOR_CONTAINER: "
                    OBJECT_CONTAINER: "PerceivedObjectContainer"}
 SENSOR_TYPES = ("undefined", "radar", "lidar", "monovideo", "stereovision", "nightvision", "ultrasonic", "pmd",
                 "inductionLoop", "sphericalCamera", "uwb", "acoustic", "localAggregation", "itsAggregation")
-SENSOR_ID = 1
 # Object inclusion (the generation rules): moved, speed and heading changes since the last inclusion, and its age.
 MOVED_M, SPEED_CHANGE, HEADING_CHANGE_DEG, INCLUDED_EVERY_S = 4.0, 0.5, 4.0, 1.0
 SENSOR_INFORMATION_EVERY_S = 1.0
@@ -57,19 +64,7 @@ INTERVAL_RANGE_S = (0.1, 1.0)
 TOLERANCE_S = 1e-6              # a frame this close to a due time is due (stamps are rounded to the ns)
 MAX_SEGMENTS, MAX_OBJECTS = 8, 255
 COORDINATE_MAX = 131070         # CartesianCoordinateLarge, 0.01 m: larger magnitudes are out of range
-VELOCITY_MIN, VELOCITY_MAX = -16383, 16382      # VelocityComponentValue (0.01 m/s) out-of-range values
-ACCELERATION_MAX = 160          # AccelerationValue (0.1 m/s^2): +-160 out of range
-DIMENSION_MAX = 255             # ObjectDimensionValue (0.1 m): 255 out of range
-AGE_MAX_MS = 1500
 SENSOR_RANGE_MAX_M = 409.5      # StandardLength12b (0.1 m)
-UNAVAILABLE = {"coordinate": 4096, "speed": 127, "acceleration": 102, "angle": 127, "dimension": 32,
-               "class": 101}
-# drs_ros classes -> ObjectClass: cars and trucks as vehicles (passengerCar 5, heavyTruck 8), the others as VRUs.
-OBJECT_CLASS: dict[int, tuple[str, Any]] = {
-    CLASS_CAR: ("vehicleSubClass", 5), CLASS_TRUCK: ("vehicleSubClass", 8),
-    CLASS_MOTORCYCLE: ("vruSubClass", ("motorcyclist", "motorcycle")),
-    CLASS_PEDESTRIAN: ("vruSubClass", ("pedestrian", "unavailable")),
-    CLASS_BICYCLE: ("vruSubClass", ("bicyclistAndLightVruVehicle", "bicyclist"))}
 
 
 @dataclass(frozen=True)
@@ -119,41 +114,12 @@ def _clip(value: float, lo: int, hi: int) -> int:
     return int(min(max(round(value), lo), hi))
 
 
-def _unavailable_angle(value: int) -> dict[str, int]:
-    return {"value": value, "confidence": UNAVAILABLE["angle"]}
-
-
-def object_value(oid: int, dx: float, dy: float, yaw: float, v: float, a: float, length: float, width: float,
-                 cls: int, age_ms: float) -> dict[str, Any]:
-    """The ``PerceivedObject`` of one object at the reference time: position (m) east and north of the reference
-    position, heading ``yaw`` (rad, counter-clockwise from east), speed and acceleration along it, size (m),
-    class (drs_ros's) and age (ms); every value within its type (module docstring, Limits)."""
-    c, s = math.cos(yaw), math.sin(yaw)
-    value: dict[str, Any] = {
-        "objectId": oid % 65536, "measurementDeltaTime": 0,
-        "position": {"xCoordinate": {"value": round(dx * 100.0), "confidence": UNAVAILABLE["coordinate"]},
-                     "yCoordinate": {"value": round(dy * 100.0), "confidence": UNAVAILABLE["coordinate"]}},
-        "velocity": ("cartesianVelocity", {
-            f"{axis}Velocity": {"value": _clip(v * k * 100.0, VELOCITY_MIN, VELOCITY_MAX),
-                                "confidence": UNAVAILABLE["speed"]} for axis, k in (("x", c), ("y", s))}),
-        "acceleration": ("cartesianAcceleration", {
-            f"{axis}Acceleration": {"value": _clip(a * k * 10.0, -ACCELERATION_MAX, ACCELERATION_MAX),
-                                    "confidence": UNAVAILABLE["acceleration"]} for axis, k in (("x", c), ("y", s))}),
-        "angles": {"zAngle": _unavailable_angle(round(math.degrees(yaw) % 360.0 * 10.0) % 3600)},
-        "objectDimensionY": {"value": _clip(width * 10.0, 1, DIMENSION_MAX), "confidence": UNAVAILABLE["dimension"]},
-        "objectDimensionX": {"value": _clip(length * 10.0, 1, DIMENSION_MAX), "confidence": UNAVAILABLE["dimension"]},
-        "objectAge": _clip(age_ms, 0, AGE_MAX_MS),
-        "sensorIdList": [SENSOR_ID],
-    }
-    if cls in OBJECT_CLASS:
-        value["classification"] = [{"objectClass": OBJECT_CLASS[cls], "confidence": UNAVAILABLE["class"]}]
-    return value
-
-
 def _container(container_id: int, value: Any) -> dict[str, Any]:
-    """A ``WrappedCpmContainer``: the container's own complete encoding behind its id (the open type)."""
-    return {"containerId": container_id,
-            "containerData": codec.encode(CONTAINER_TYPES[container_id], value, codec.CPM_TYPES_DIR)}
+    """A ``WrappedCpmContainer``: the container's own complete encoding (bytes as given, else encoded here) behind
+    its id (the open type)."""
+    data = value if isinstance(value, bytes) else codec.encode(CONTAINER_TYPES[container_id], value,
+                                                               codec.CPM_TYPES_DIR)
+    return {"containerId": container_id, "containerData": data}
 
 
 @dataclass
@@ -171,13 +137,25 @@ class CpmService:
     """The CPMs of successive frames of perceived objects (module docstring)."""
 
     def __init__(self, site: SiteFrame, settings: CpmSettings) -> None:
-        self.site, self.settings = site, settings
+        self.site = site
+        self.settings = settings
         self._last: dict[int, _Last] = {}
         self._first_seen: dict[int, float] = {}
         self._due_t = -math.inf
         self._sensor_t = -math.inf
-        self._sizes: dict[tuple[str, ...], int] = {}
         self.sent: Counter[str] = Counter()
+
+    @property
+    def settings(self) -> CpmSettings:
+        return self._settings
+
+    @settings.setter
+    def settings(self, settings: CpmSettings) -> None:
+        """New settings (v2x_bridge's live changes): the fixed containers and the room for objects follow them."""
+        self._settings = settings
+        self._fixed = {RSU_CONTAINER: _container(RSU_CONTAINER, {}),
+                       SENSOR_CONTAINER: _container(SENSOR_CONTAINER, [self._sensor()])}
+        self._rooms: dict[tuple[bool, bool], int] = {}
 
     def update(self, t: float, frame: VehicleFrame) -> list[Cpm]:
         """The CPM segments of the frame at ``t`` (s): none before the next generation time or when nothing is due."""
@@ -225,25 +203,23 @@ class CpmService:
         """East and north (m) of each object from the reference position: the site origin, the frame's origin."""
         return frame.x.astype(np.float64), frame.y.astype(np.float64)
 
-    def _objects(self, t: float, frame: VehicleFrame, rows: Sequence[int]) -> list[dict[str, Any]]:
+    def _quantised(self, t: float, frame: VehicleFrame, rows: list[int]) -> Quantised:
         dx, dy = self._offsets(frame)
-        return [object_value(int(frame.id[k]), float(dx[k]), float(dy[k]), float(frame.yaw[k]), float(frame.v[k]),
-                             float(frame.a[k]), float(frame.length[k]), float(frame.width[k]), int(frame.cls[k]),
-                             (t - self._first_seen[int(frame.id[k])]) * 1000.0) for k in rows]
+        age = np.array([(t - self._first_seen[int(frame.id[k])]) * 1000.0 for k in rows])
+        return quantise(frame.id[rows], dx[rows], dy[rows], frame.yaw[rows].astype(np.float64),
+                        frame.v[rows].astype(np.float64), frame.a[rows].astype(np.float64),
+                        frame.length[rows].astype(np.float64), frame.width[rows].astype(np.float64),
+                        frame.cls[rows], age.reshape(len(rows)))
 
     def _messages(self, t: float, frame: VehicleFrame, rows: list[int], with_sensor: bool) -> list[Cpm]:
         """The CPM, segmented to ``max_bytes`` (module docstring, Limits); the included objects are marked."""
-        objects = self._objects(t, frame, rows)
-        sizes = [self._object_size(o) for o in objects]
-        empty = self._encode(t, [] if objects else None, len(frame), with_sensor, 1, 1)
-        # Each object's own encoding is at most a byte longer than its bits in the message: the sum is an upper
-        # bound of the message's length (2 bytes more: the container's length determinant, the last padding).
-        if len(objects) <= MAX_OBJECTS and len(empty) + sum(sizes) + 2 <= self.settings.max_bytes:
-            chunks = [list(range(len(objects)))]
-        else:
-            chunks = self._segments(t, sizes, len(frame), with_sensor)
-        encoded = [self._encode(t, [objects[i] for i in chunk] if objects else None, len(frame),
+        objects = object_bits(self._quantised(t, frame, rows))
+        total = len(frame)
+        chunks = self._segments(t, objects, total, with_sensor)
+        encoded = [self._encode(t, container_bytes(objects, chunk, total) if rows else None, total,
                                 with_sensor and n == 1, n, len(chunks)) for n, chunk in enumerate(chunks, start=1)]
+        if any(len(e) > self.settings.max_bytes for e in encoded):     # the sizes below are exact: never
+            raise V2XError(f"a CPM segment came out longer than cpm_max_bytes ({self.settings.max_bytes})")
         taken = sum(len(c) for c in chunks)
         self.sent["objects_over_segment_limit"] += len(rows) - taken
         for k in rows[:taken]:
@@ -255,50 +231,54 @@ class CpmService:
         return [Cpm(t, n, len(chunks), tuple(int(frame.id[rows[i]]) for i in chunk), uper)
                 for n, (chunk, uper) in enumerate(zip(chunks, encoded, strict=True), start=1)]
 
-    def _segments(self, t: float, sizes: list[int], total: int, with_sensor: bool) -> list[list[int]]:
-        """The objects (indices, in order) of each segment: as many as fit in ``max_bytes`` by the upper bound of
-        :meth:`_messages`, at most :data:`MAX_SEGMENTS` segments of :data:`MAX_OBJECTS` objects."""
+    def _segments(self, t: float, objects: ObjectBits, total: int, with_sensor: bool) -> list[list[int]]:
+        """The objects (indices, in order) of each segment: all in one CPM where they fit in ``max_bytes``, else
+        as many as fit in each of at most :data:`MAX_SEGMENTS` segments, at most :data:`MAX_OBJECTS` each. The
+        lengths are exact: the container is its 18 bits of counts and the objects' bits, padded to octets."""
+        lengths = objects.lengths.tolist()
+        if len(lengths) <= MAX_OBJECTS and (18 + sum(lengths) + 7) // 8 <= self._room(t, total, with_sensor, 1):
+            return [list(range(len(lengths)))]
         chunks: list[list[int]] = []
         i = 0
-        while i < len(sizes) and len(chunks) < MAX_SEGMENTS:
-            empty = self._encode(t, [], total, with_sensor and not chunks, 1, MAX_SEGMENTS)
-            room = self.settings.max_bytes - len(empty) - 2
+        while i < len(lengths) and len(chunks) < MAX_SEGMENTS:
+            room, bits = self._room(t, total, with_sensor and not chunks, MAX_SEGMENTS), 18
             chunk: list[int] = []
-            while i < len(sizes) and len(chunk) < MAX_OBJECTS and sizes[i] <= room:
+            while i < len(lengths) and len(chunk) < MAX_OBJECTS and (bits + lengths[i] + 7) // 8 <= room:
                 chunk.append(i)
-                room -= sizes[i]
+                bits += lengths[i]
                 i += 1
             if not chunk:           # one object longer than a whole segment (max_bytes is at least 200: none is)
                 break
             chunks.append(chunk)
         return chunks
 
-    def _object_size(self, value: dict[str, Any]) -> int:
-        """The length (bytes) of an object's own encoding. Every field drs_ros sends has a fixed width in UPER, so
-        the length depends only on which optional fields are there: encoded once for each such layout."""
-        layout = tuple(value)
-        if layout not in self._sizes:
-            self._sizes[layout] = len(codec.encode("PerceivedObject", value, codec.CPM_TYPES_DIR))
-        return self._sizes[layout]
+    def _room(self, t: float, total: int, with_sensor: bool, segments: int) -> int:
+        """The longest perceived object container (bytes) a CPM of ``max_bytes`` holds: the CPM with a container
+        of 128 bytes, less those (from 128 bytes on, a container's length takes 2 bytes: one more below). Every
+        other field has a fixed width: the same for every CPM with the same containers and segmentation."""
+        key = (with_sensor, segments > 1)
+        if key not in self._rooms:
+            size = len(self._encode(t, bytes(128), total, with_sensor, 1, segments))
+            self._rooms[key] = self.settings.max_bytes - (size - 128)
+        return self._rooms[key]
 
-    def _encode(self, t: float, objects: list[dict[str, Any]] | None, total: int, with_sensor: bool, segment: int,
+    def _encode(self, t: float, objects: bytes | None, total: int, with_sensor: bool, segment: int,
                 segments: int) -> bytes:
         return codec.encode(PDU, self._value(t, objects, total, with_sensor, segment, segments), codec.CPM_TYPES_DIR)
 
-    def _value(self, t: float, objects: list[dict[str, Any]] | None, total: int, with_sensor: bool, segment: int,
+    def _value(self, t: float, objects: bytes | None, total: int, with_sensor: bool, segment: int,
                segments: int) -> dict[str, Any]:
-        """The CPM (asn1tools' form) of one segment; its perceived object container holds ``objects`` (none:
+        """The CPM (asn1tools' form) of one segment; ``objects``: its perceived object container's encoding (none:
         ``None``)."""
         management: dict[str, Any] = {"referenceTime": units.timestamp_its(t),
                                       "referencePosition": codec.reference_position(self.site.lat, self.site.lon)}
         if segments > 1:
             management["segmentationInfo"] = {"totalMsgNo": segments, "thisMsgNo": segment}
-        containers = [_container(RSU_CONTAINER, {})]
+        containers = [self._fixed[RSU_CONTAINER]]
         if with_sensor:
-            containers.append(_container(SENSOR_CONTAINER, [self._sensor()]))
+            containers.append(self._fixed[SENSOR_CONTAINER])
         if objects is not None:
-            containers.append(_container(OBJECT_CONTAINER, {"numberOfPerceivedObjects": min(total, MAX_OBJECTS),
-                                                            "perceivedObjects": objects}))
+            containers.append(_container(OBJECT_CONTAINER, objects))
         return {"header": {"protocolVersion": PROTOCOL_VERSION, "messageId": codec.MESSAGE_ID["cpm"],
                            "stationId": self.settings.station_id},
                 "payload": {"managementContainer": management, "cpmContainers": containers}}

@@ -137,9 +137,7 @@ class CamFusion:
     def _associate(self, sensors: VehicleFrame, cams: VehicleFrame, confidence: np.ndarray | None
                    ) -> tuple[np.ndarray, np.ndarray]:
         """The (sensor row, CAM row) pairs: the one-to-one pairing of the least total distance, in units of each
-        CAM's position gate, among the gated candidates."""
-        from scipy.optimize import linear_sum_assignment
-
+        CAM's position gate, among the gated candidates (:func:`_assign`)."""
         empty = np.zeros(0, np.int64)
         if not len(sensors) or not len(cams):
             return empty, empty
@@ -165,14 +163,39 @@ class CamFusion:
         # Only the rows and columns with a candidate enter the assignment (a frame's 1,000 tracks meet 300 CAMs).
         ur, ri = np.unique(r, return_inverse=True)
         uc, ci = np.unique(c, return_inverse=True)
-        # One "stays alone" column per track at the gate's price: a pairing is taken only where it lowers the
-        # total, never forced (a lone CAM is not pulled onto the car in the next lane).
+        a, b = _assign(ri, ci, cost, ur.size, uc.size)
+        return ur[a].astype(np.int64), uc[b].astype(np.int64)
+
+
+def _assign(ri: np.ndarray, ci: np.ndarray, cost: np.ndarray, n_rows: int, n_cols: int
+            ) -> tuple[np.ndarray, np.ndarray]:
+    """The (row, column) pairs of the least total cost among the candidates (``cost[k]`` of row ``ri[k]`` with
+    column ``ci[k]``), each row also free to stay alone at cost 1 (its gate): a pairing is taken only where it
+    lowers the total, never forced (a lone CAM is not pulled onto the car in the next lane). The candidates fall
+    apart into groups that share no row or column; a group of one row and one column is decided at once (pair
+    where it costs less than staying alone), the rest go to ``linear_sum_assignment`` together."""
+    from scipy.optimize import linear_sum_assignment
+    from scipy.sparse import coo_matrix
+    from scipy.sparse.csgraph import connected_components
+
+    graph = coo_matrix((np.ones(ri.size), (ri, n_rows + ci)), shape=(n_rows + n_cols,) * 2)
+    _, label = connected_components(graph, directed=False)
+    size = np.bincount(label)
+    single = (size[label[n_rows + ci]] == 2)            # the candidate is its group's only row and column
+    pick = single & (cost < 1.0)
+    rows, cols = [ri[pick]], [ci[pick]]
+    rest = ~single
+    if rest.any():
+        ur, rr = np.unique(ri[rest], return_inverse=True)
+        uc, cc = np.unique(ci[rest], return_inverse=True)
         matrix = np.full((ur.size, uc.size + ur.size), UNPAIRED)
-        matrix[ri, ci] = cost
+        matrix[rr, cc] = cost[rest]
         matrix[np.arange(ur.size), uc.size + np.arange(ur.size)] = 1.0
         a, b = linear_sum_assignment(matrix)
         real = b < uc.size
-        return ur[a[real]].astype(np.int64), uc[b[real]].astype(np.int64)
+        rows.append(ur[a[real]])
+        cols.append(uc[b[real]])
+    return np.concatenate(rows), np.concatenate(cols)
 
 
 def _unique_ids(wanted: np.ndarray, own: np.ndarray) -> np.ndarray:
