@@ -35,7 +35,7 @@ setup(
     packages=find_packages(include=["drs_ros", "drs_ros.*", "msg_adapters", "msg_adapters.*"]),
     # The interface packages' sources: rosbags reads the .msg files, msg_adapters.interfaces.build builds them.
     package_data={"msg_adapters.interfaces": ["*.cmake", "*/package.xml", "*/CMakeLists.txt", "*/msg/*.msg"],
-                  "drs_ros.v2x": ["asn1/*.asn"]},
+                  "drs_ros.v2x": ["asn1/*.asn", "asn1/cpm/*.asn"]},
     data_files=[
         ("share/ament_index/resource_index/packages", [f"resource/{PACKAGE}"]),
         (f"share/{PACKAGE}", ["package.xml"]),

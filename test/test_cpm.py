@@ -357,3 +357,9 @@ def test_the_bridge_takes_cpms_arriving_on_the_cam_socket_as_objects_where_asked
     assert bridge.cpm_receiver.counts["accepted"] == 2 and bridge.receiver.counts["wrong_message_id"] == 0
     _, values = bridge.diagnostics()
     assert values["cpm_in_accepted"] == "2" and values["cpm_ignored"] == "1"
+    # A flood: 500 CPMs in one tick; 200 are decoded (refused as too frequent but the first), the rest counted.
+    bridge.change({"btp_header": False})
+    flood, = service.update(T + 3.0, _frame([_car(3, 30.0, 4.0)]))
+    bridge.receive([flood.uper] * 500, round((T + 3.0) * 1e9))
+    counts = bridge.cpm_receiver.counts
+    assert counts["flood"] == 300 and counts["accepted"] == 3 and counts["duplicate"] == 199

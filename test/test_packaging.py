@@ -298,3 +298,24 @@ def test_launch_files_start_real_executables_with_their_real_parameters(launch):
         assert used in args, used
     default = next(a for a in root.iter("arg") if a.get("name") == "params_file").get("default")
     assert default == "$(find-pkg-share drs_ros)/config/risk_node.yaml"
+
+
+def test_every_data_file_of_the_packages_is_package_data():
+    """A file the code reads at run time (the ASN.1 modules, the interface definitions) is in the wheel only where
+    setup.py's package_data names it: every tracked file of the packages that is not Python must match."""
+    import ast
+    from pathlib import PurePosixPath
+
+    call = next(node for node in ast.walk(ast.parse((ROOT / "setup.py").read_text()))
+                if isinstance(node, ast.Call) and getattr(node.func, "id", None) == "setup")
+    package_data = ast.literal_eval(next(k.value for k in call.keywords if k.arg == "package_data"))
+    patterns = [f"{package.replace('.', '/')}/{pattern}" for package, globs in package_data.items()
+                for pattern in globs]
+    tracked = subprocess.run(["git", "ls-files", "drs_ros", "msg_adapters"], cwd=ROOT, capture_output=True, text=True,
+                             check=True).stdout.split()
+    data = [PurePosixPath(f) for f in tracked if not f.endswith(".py")]
+
+    def named(path: PurePosixPath, pattern: str) -> bool:     # a glob of setuptools: "*" stays within a folder
+        return len(path.parts) == len(PurePosixPath(pattern).parts) and path.match(pattern)
+
+    assert data and [str(f) for f in data if not any(named(f, p) for p in patterns)] == []

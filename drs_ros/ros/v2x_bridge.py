@@ -55,6 +55,7 @@ NODE_NAME = "v2x_bridge"
 NAMESPACE = "/drs"
 OBJECTS_TOPIC, RISK_TOPIC, CONFLICTS_TOPIC, DIAGNOSTICS_TOPIC = "objects", "risk", "conflicts", "/diagnostics"
 PERCEIVED_TOPIC = "perceived_objects"
+PERCEIVED_DEPTH = 100             # frames of perceived objects queued (10 s at 10 Hz)
 DATAGRAM_MAX = 65535
 LOG_THROTTLE_S = 5.0
 Callback = TypeVar("Callback", bound=Callable[..., None])
@@ -99,7 +100,10 @@ class V2XBridge(Node):
         self.diag_pub = self.create_publisher(DiagnosticArray, DIAGNOSTICS_TOPIC, qos)
         self.create_subscription(PointCloud2, RISK_TOPIC, self._on_risk, qos)
         self.create_subscription(conflict_type, CONFLICTS_TOPIC, self._on_conflicts, qos)
-        self.create_subscription(PointCloud2, PERCEIVED_TOPIC, self._on_perceived, qos)
+        # Deeper: a frame lost while the bridge is busy would be a CPM missing (each carries its own reference time).
+        perceived_qos = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=PERCEIVED_DEPTH,
+                                   reliability=ReliabilityPolicy.RELIABLE)
+        self.create_subscription(PointCloud2, PERCEIVED_TOPIC, self._on_perceived, perceived_qos)
         self.create_timer(self.bridge.period_ns / NS_PER_S, self._on_tick)
         self.create_timer(1.0, self._on_diagnostics)
         watch_parameters(self, PARAMETERS, self.bridge.change)

@@ -21,6 +21,7 @@ from msg_adapters.types import NS_PER_S
 
 RISK_FRAMES_KEPT = 50             # risk frames kept for the conflicts that arrive after them
 PAIRING_WAIT_NS = 2 * NS_PER_S    # a conflicts frame waits this long (frame time) for its risk frame
+CPM_MAX_PER_CALL = 200            # CPMs decoded in one tick at most (100 senders at twice the highest rate)
 
 # name: (default, what it is). Declared up front; the read-only ones take effect at start, the rest live.
 PARAMETERS: ParameterTable = {
@@ -130,15 +131,18 @@ class DenmBridge:
     def receive(self, datagrams: Iterable[bytes], now_ns: int) -> None:
         """Take the datagrams that arrived by ``now_ns`` (node time): CAMs, and CPMs (ITS message id cpm)."""
         now = units.timestamp_its(now_ns / NS_PER_S)
-        cams = []
+        cams, cpms = [], 0
         for datagram in datagrams:
             payload = self._cpm_payload(datagram)
             if payload is None:
                 cams.append(datagram)
-            elif self.values["cpm_objects"]:
-                self.cpm_receiver.receive(payload, now)
-            else:
+            elif not self.values["cpm_objects"]:
                 self.counters["cpm_ignored"] += 1
+            elif cpms >= CPM_MAX_PER_CALL:      # decoding is the costly part: a flood is counted, not decoded
+                self.cpm_receiver.counts["flood"] += 1
+            else:
+                self.cpm_receiver.receive(payload, now)
+                cpms += 1
         self.receiver.receive_many(cams, now)
 
     def _cpm_payload(self, datagram: bytes) -> bytes | None:

@@ -48,7 +48,10 @@ def reference_position(lat: float, lon: float, semi_axis: float = math.nan) -> d
 
 @functools.cache
 def _database(directory: Path = ASN1_DIR) -> Any:
-    return require("asn1tools", "v2x").compile_files(sorted(str(p) for p in directory.glob("*.asn")), "uper")
+    modules = sorted(str(p) for p in directory.glob("*.asn"))
+    if not modules:
+        raise V2XError(f"no ASN.1 modules in {directory}: the installation of drs_ros is incomplete")
+    return require("asn1tools", "v2x").compile_files(modules, "uper")
 
 
 def _errors() -> tuple[type[Exception], ...]:

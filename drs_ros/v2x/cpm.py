@@ -296,7 +296,7 @@ class CpmService:
 # of an accepted one left out.
 REFUSALS = ("undecodable", "unsupported_version", "generation_time_off", "duplicate", "out_of_order",
             "too_frequent", "impossible_segmentation", "impossible_object_count", "object_without_id",
-            "unknown_class", "too_many_senders", "segmentation_incomplete")
+            "unknown_class", "too_many_senders", "segmentation_incomplete", "flood")
 OBJECT_NOTES = ("objects_out_of_area", "objects_id_taken")
 MIN_INTERVAL_MS = 50            # a sender's CPMs closer in reference time are a flood (T_GenCpm is at least 100 ms)
 RELEVANCE_M = 1000.0            # objects farther from the site origin are not this site's (and not kept)
