@@ -12,6 +12,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from drs_ros.conflicts.lookup import find_sorted
+
 START_CAPACITY = 64
 
 
@@ -33,10 +35,8 @@ class HeadingHistory:
 
     def rows_of(self, ids: np.ndarray) -> np.ndarray:
         """Each id's row, -1 where it has none."""
-        if not self._ids.size:
-            return np.full(np.shape(ids), -1, np.int64)
-        pos = np.clip(np.searchsorted(self._ids, ids), 0, self._ids.size - 1)
-        return np.where(self._ids[pos] == ids, self._rows[pos], -1)
+        pos, found = find_sorted(self._ids, ids)
+        return np.where(found, self._rows[pos], -1) if self._ids.size else np.full(np.shape(ids), -1, np.int64)
 
     def append(self, t: float, ids: np.ndarray, yaw: np.ndarray) -> None:
         """One frame's headings (``ids`` unique)."""

@@ -23,6 +23,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from drs_ros.conflicts.headings import HeadingHistory
+from drs_ros.conflicts.lookup import find_sorted
 from drs_ros.kernels import body_cells, warm_up
 from drs_ros.kernels.footprints import CELL_OFFSET, CELL_ROW
 from drs_ros.model import VehicleFrame
@@ -115,8 +116,7 @@ class EncroachmentTracker:
     def _find(self, key: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """Each key's index in the cell state (clipped to the last), and whether the state has it (a search in
         place: a copy of the state with a sentinel cost more than the search)."""
-        pos = np.minimum(np.searchsorted(self._keys, key), max(self._keys.size - 1, 0))
-        return pos, (self._keys[pos] == key) if self._keys.size else np.zeros(key.shape, bool)
+        return find_sorted(self._keys, key)
 
     def _samples(self, hit: np.ndarray, key: np.ndarray, vid: np.ndarray, t_in: np.ndarray, first: np.ndarray,
                  t_first: np.ndarray, turn: np.ndarray) -> PetSamples:
@@ -197,8 +197,8 @@ def _previous_time(pid: np.ndarray, known: np.ndarray, t_known: np.ndarray) -> n
         return np.full(pid.shape, -np.inf)
     order = np.argsort(known, kind="stable")
     ids, times = known[order], t_known[order]
-    pos = np.minimum(np.searchsorted(ids, pid), ids.size - 1)
-    return np.where(ids[pos] == pid, times[pos], -np.inf)
+    pos, found = find_sorted(ids, pid)
+    return np.where(found, times[pos], -np.inf)
 
 
 class LastPoses:
@@ -217,9 +217,9 @@ class LastPoses:
         and their last poses."""
         if not self._ids.size:
             return np.zeros(0, np.int64), np.zeros((0, 6))
-        pos = np.minimum(np.searchsorted(self._ids, ids), self._ids.size - 1)
+        pos, found = find_sorted(self._ids, ids)
         age = t - self._pose[pos, 0]
-        rows = np.flatnonzero((self._ids[pos] == ids) & (age > 0) & (age <= gap_s))
+        rows = np.flatnonzero(found & (age > 0) & (age <= gap_s))
         return rows, self._pose[pos[rows]]
 
     def put(self, ids: np.ndarray, poses: np.ndarray) -> None:
