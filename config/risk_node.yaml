@@ -37,6 +37,7 @@
     max_open_conflicts: 1000
     max_conflict_objects: 5000     # denser frames are not plausible: no conflict extraction (counted)
     output_budget_ms: 0.0          # 0: one tick; past it the field map, then markers, then mirror are shed
+    max_input_age: 0.5             # s an input may wait in the queue and still be assessed (older: tracks only)
     levels_from: ""                # "": the parameter file's danger.levels_from; probability or advice
     # interaction_range, level_caution, level_warning, level_critical: unset, so that the parameter
     # file's own guards apply (its level thresholds were chosen from data, docs/risk_validation.md);

@@ -35,7 +35,7 @@ from drs_ros.node_parameters import UNSET, ParameterTable, number, text
 from drs_ros.paths import default_parameters_for, shipped
 from drs_ros.v2x.fusion import LiveCams
 from msg_adapters import lane_map_to_markers, risk_to_cloud, risk_to_markers
-from msg_adapters.conflicts import conflicts_to_message
+from msg_adapters.conflicts import conflicts_out
 from msg_adapters.grid import field_to_occupancy_grid
 from msg_adapters.pacing import RateSlots
 from msg_adapters.pipeline import InputFrame, ObjectPipeline, check_input_format, settled
@@ -81,6 +81,10 @@ PARAMETERS: ParameterTable = {
     "stale_timeout": (0.5, number("seconds without input after which nothing is published and "
                                   "/diagnostics warns", 0.01, 60.0)),
     "track_timeout": (1.0, number("seconds after which an unseen track is forgotten by the estimator", 0.05, 60.0)),
+    "max_input_age": (0.5, number("seconds an input message may wait in the node's queue and still be assessed; an "
+                                  "older one only updates the tracks (counted in /diagnostics: frames_too_old), so "
+                                  "that a node that falls behind answers the newest frames, not a growing queue",
+                                  0.01, 3600.0)),
     "max_objects": (5000, number("messages with more objects are dropped", 1, 100000)),
     "publish_markers": (False, text("also publish risk boxes on markers")),
     "publish_mirror": (False, text("Autoware input: also publish on risk_objects the input objects behind the "
@@ -141,6 +145,7 @@ class Settings:
     rate_hz: float
     stale_timeout: float
     track_timeout: float
+    max_input_age: float
     max_objects: int
     publish_markers: bool
     publish_mirror: bool
@@ -168,6 +173,7 @@ class Settings:
                    lane_map=lane_map, frame_id=str(p["frame_id"]),
                    rate_hz=float(p["rate_hz"]),
                    stale_timeout=float(p["stale_timeout"]), track_timeout=float(p["track_timeout"]),
+                   max_input_age=float(p["max_input_age"]),
                    max_objects=int(p["max_objects"]), publish_markers=bool(p["publish_markers"]),
                    publish_mirror=bool(p["publish_mirror"]), mirror_min_level=int(p["mirror_min_level"]),
                    min_existence_probability=float(p["min_existence_probability"]), field_map=field_map,
@@ -370,9 +376,10 @@ class RiskAssessment:
 
     # --- input ------------------------------------------------------------------------------------
 
-    def take(self, msg: Any, now_ns: int) -> bool:
+    def take(self, msg: Any, now_ns: int, waited_s: float = 0.0) -> bool:
         """Run an input message through the pipeline; ``True`` if its frame is due for assessment now (on
-        arrival: its stamp opens a new slot), else it waits for the tick (or is superseded, counted)."""
+        arrival: its stamp opens a new slot), else it waits for the tick (or is superseded, counted). A message
+        that ``waited_s`` longer than ``max_input_age`` in the node's queue only updates the tracks (counted)."""
         before = sum(self.pipeline.rejected.values())
         resets = self.pipeline.resets
         item = self.pipeline.process(msg)
@@ -384,6 +391,9 @@ class RiskAssessment:
         if item is None:
             return False
         self.last_input_ns = now_ns
+        if waited_s > self.settings.max_input_age:
+            self.counters["frames_too_old"] += 1
+            return False
         self.received += 1
         self._window.received.append(time.monotonic())
         if self._pending is not None:
@@ -551,8 +561,8 @@ class RiskAssessment:
         if self.conflicts is None or not self.conflicts.open_events or not self.stale(now_ns):
             return None
         tick = self.conflicts.lose_input()
-        return conflicts_to_message(tick, self.conflicts.dropped, round(tick.t * NS_PER_S), self.settings.frame_id,
-                                    self.types)
+        return conflicts_out(tick, self.conflicts.dropped, round(tick.t * NS_PER_S), self.settings.frame_id,
+                             self.types)
 
     def _conflicts(self, item: InputFrame, frame: Any, risk: Any, on_map: MapFrame | None) -> Any:
         """The frame through the conflict tracker, as a drs_msgs/ConflictArray; a frame of more than
@@ -563,7 +573,7 @@ class RiskAssessment:
             return None
         tick = self.conflicts.update(item.stamp_ns / NS_PER_S, frame, risk,
                                      on_map if self.conflicts.lane_map is not None else None)
-        return conflicts_to_message(tick, self.conflicts.dropped, item.stamp_ns, self.settings.frame_id, self.types)
+        return conflicts_out(tick, self.conflicts.dropped, item.stamp_ns, self.settings.frame_id, self.types)
 
     def _field_map_due(self, item: InputFrame, fm: FieldMapSettings) -> bool:
         """Whether the frame is due for a field map: at most once per ``period_ns`` of message time (time going
@@ -594,8 +604,9 @@ class RiskAssessment:
             "input_rate_hz": f"{rate:.2f}", "frames_received": str(self.received),
             "objects_per_frame": f"{np.mean(self._window.objects):.1f}" if self._window.objects else "0",
             "assess_ms_p50": f"{np.percentile(ms, 50):.3f}", "assess_ms_p99": f"{np.percentile(ms, 99):.3f}",
-            **{key: str(c[key]) for key in ("frames_assessed", "frames_superseded", "frames_over_budget",
-                                            "stale_frames_dropped", "vehicles_withheld_estimating",
+            **{key: str(c[key]) for key in ("frames_assessed", "frames_superseded", "frames_too_old",
+                                            "frames_over_budget", "stale_frames_dropped",
+                                            "vehicles_withheld_estimating",
                                             "frames_with_capped_sources", "internal_errors",
                                             "field_maps_published", "conflict_frames_skipped",
                                             "pedestrian_frames_at_vehicle_speed",

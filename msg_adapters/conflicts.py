@@ -8,10 +8,16 @@ the model's class codes (:data:`drs_ros.model.frame.CLASS_NAMES`).
 
 from __future__ import annotations
 
+import functools
+import struct
+from collections.abc import Sequence
 from typing import Any
+
+import numpy as np
 
 from drs_ros.conflicts import END_REASONS, TYPES, Conflict, TickConflicts
 from drs_ros.model.frame import CLASS_NAMES, class_name
+from msg_adapters.cdr import CDR_LE
 from msg_adapters.types import MessageTypes
 
 CONFLICT = "drs_msgs/msg/Conflict"
@@ -41,6 +47,75 @@ def conflicts_to_message(tick: TickConflicts, dropped: int, stamp_ns: int, frame
                                      open=[conflict_to_message(ev, types) for ev in tick.open],
                                      closed=[conflict_to_message(ev, types) for ev in tick.closed],
                                      dropped=int(dropped))
+
+
+# drs_msgs/Conflict's fields in CDR order (its two Points as their x, y, z).
+_WIRE = (("ego_id", "<u4"), ("foe_id", "<u4"), ("type", "u1"), ("ego_class", "u1"), ("foe_class", "u1"),
+         *((name, "<f8") for name in _FLOATS[:-1]), ("max_level", "u1"),
+         *((f"{who}_{axis}", "<f8") for who in ("ego", "foe") for axis in "xyz"), ("angle", "<f8"),
+         ("end_reason", "u1"))
+_U32, _STAMP = struct.Struct("<I"), struct.Struct("<iI")
+
+
+@functools.cache
+def _element(start_mod8: int) -> np.dtype:
+    """The CDR layout of one Conflict starting at an offset of ``start_mod8`` modulo 8 (alignment counts from
+    the end of the encapsulation header; each field aligned to its size): its fields' offsets and, as its
+    itemsize, the stride to the next element (aligned to 4, the alignment of its first field)."""
+    pos, offsets = start_mod8, []
+    for _, dtype in _WIRE:
+        size = np.dtype(dtype).itemsize
+        pos += -pos % size
+        offsets.append(pos - start_mod8)
+        pos += size
+    return np.dtype({"names": [n for n, _ in _WIRE], "formats": [d for _, d in _WIRE], "offsets": offsets,
+                     "itemsize": pos + -pos % 4 - start_mod8})
+
+
+def _rows(events: Sequence[Conflict]) -> np.ndarray:
+    """The events' wire fields, one row each (packed)."""
+    packed = np.dtype(list(_WIRE))
+    return np.array([(ev.ego_id, ev.foe_id, TYPES.index(ev.type), CLASS_NAMES.index(ev.ego_class or "unknown"),
+                      CLASS_NAMES.index(ev.foe_class or "unknown"), *(getattr(ev, n) for n in _FLOATS[:-1]),
+                      ev.max_level, ev.ego_x, ev.ego_y, 0.0, ev.foe_x, ev.foe_y, 0.0, ev.angle,
+                      REASONS.index(ev.end_reason)) for ev in events], dtype=packed)
+
+
+def _sequence(out: bytearray, events: Sequence[Conflict]) -> None:
+    """A ``Conflict[]`` at the end of ``out``: its count, then the elements. After a first element that starts
+    at 0 modulo 8, every element starts at 4 modulo 8 (184 bytes each): two layouts cover any sequence."""
+    out.extend(b"\x00" * (-(len(out) - 4) % 4))
+    out.extend(_U32.pack(len(events)))
+    rows = _rows(events)
+    first = (len(out) - 4) % 8
+    for part, mod in ((rows[:1], first), (rows[1:], 4)):
+        if part.size:
+            block = np.zeros(part.size, _element(mod))
+            for name in part.dtype.names or ():
+                block[name] = part[name]
+            out.extend(block.tobytes())
+
+
+def conflicts_to_cdr(tick: TickConflicts, dropped: int, stamp_ns: int, frame_id: str) -> bytes:
+    """The drs_msgs/ConflictArray of :func:`conflicts_to_message` as its CDR bytes (little endian), built as
+    arrays: rclpy publishes bytes as they are, and building then serializing a thousand rclpy Conflict objects
+    took 24 ms a frame (1.1 ms this way). Equal to rclpy's serialization (tested)."""
+    sec, nanosec = divmod(int(stamp_ns), 1_000_000_000)
+    name = frame_id.encode() + b"\x00"
+    out = bytearray(CDR_LE + _STAMP.pack(sec, nanosec) + _U32.pack(len(name)) + name)
+    _sequence(out, tick.open)
+    _sequence(out, tick.closed)
+    out.extend(b"\x00" * (-(len(out) - 4) % 4))
+    out.extend(_U32.pack(int(dropped)))
+    return bytes(out)
+
+
+def conflicts_out(tick: TickConflicts, dropped: int, stamp_ns: int, frame_id: str, types: MessageTypes) -> Any:
+    """What a publisher of ``types`` takes for the frame's ConflictArray: for rclpy its CDR bytes
+    (:func:`conflicts_to_cdr`), for rosbags the message (:func:`conflicts_to_message`)."""
+    if types.name == "rclpy":
+        return conflicts_to_cdr(tick, dropped, stamp_ns, frame_id)
+    return conflicts_to_message(tick, dropped, stamp_ns, frame_id, types)
 
 
 def message_to_conflict(msg: Any) -> Conflict:

@@ -86,6 +86,22 @@ def test_pacing_assesses_on_arrival_supersedes_between_ticks_and_the_tick_takes_
     assert a.assess(200 * MS) is None                          # assessed once
 
 
+def test_a_frame_that_waited_longer_than_max_input_age_only_updates_the_tracks():
+    """A node that fell behind: the frames that waited in its queue longer than max_input_age are counted and not
+    assessed (nor kept for the tick), the next fresh one is; the tracks took the old ones (the estimator knows
+    the vehicles: a fresh frame after them is assessed as settled)."""
+    a = RiskAssessment(_values(rate_hz=10.0, max_input_age=0.5), rosbags_types(), now_ns=0)
+    assert a.take(_cloud(100 * MS), 100 * MS, waited_s=0.2)           # within the age: due on arrival
+    assert a.assess(100 * MS) is not None
+    for k, waited in ((2, 0.9), (3, 0.8), (4, 0.6)):                   # a backlog: each older than 0.5 s
+        assert not a.take(_cloud(k * 100 * MS, x0=0.4 * k), 1000 * MS, waited_s=waited)
+    assert not a.due(1100 * MS) and a.counters["frames_too_old"] == 3
+    assert a.take(_cloud(500 * MS, x0=2.0), 1100 * MS, waited_s=0.3)  # caught up: assessed
+    out = a.assess(1100 * MS)
+    assert out is not None and _stamp(out.risk) == 500 * MS
+    assert a.diagnostics(1100 * MS)[2]["frames_too_old"] == "3"
+
+
 def test_stale_input_is_not_published_and_diagnostics_warn():
     a = RiskAssessment(_values(stale_timeout=0.5), rosbags_types(), now_ns=0)
     a.take(_cloud(100 * MS), 100 * MS)

@@ -67,3 +67,43 @@ def test_truncated_or_foreign_bytes_are_refused():
             decode_pointcloud2(raw[:cut])
     with pytest.raises(AdapterError, match="not little-endian CDR"):
         decode_pointcloud2(b"\x00\x00" + raw[2:])
+
+
+def test_the_conflict_arrays_cdr_bytes_are_rclpys_message():
+    """risk_node publishes its ConflictArray as bytes (msg_adapters.conflicts.conflicts_to_cdr): rclpy reads them
+    back as the events they were made of, and they are as long as rclpy's own serialization, over random frames
+    whose frame id and counts put the elements at every alignment (rclpy leaves its padding bytes unset: the
+    bytes themselves differ there)."""
+    import math
+
+    from rclpy.serialization import deserialize_message, serialize_message
+
+    from drs_ros.conflicts import END_REASONS, TYPES, Conflict, TickConflicts
+    from drs_ros.model.frame import CLASS_NAMES
+    from msg_adapters import rclpy_types
+    from msg_adapters.conflicts import CONFLICT_ARRAY, conflicts_to_cdr, conflicts_to_message, message_to_conflict
+
+    rng = np.random.default_rng(7)
+    types = rclpy_types()
+
+    def event() -> Conflict:
+        ev = Conflict(int(rng.integers(0, 2**32)), int(rng.integers(0, 2**32)), float(rng.normal()))
+        ev.type, ev.end_reason = TYPES[int(rng.integers(len(TYPES)))], ("", *END_REASONS)[int(rng.integers(6))]
+        ev.ego_class, ev.foe_class = (CLASS_NAMES[int(rng.integers(len(CLASS_NAMES)))] for _ in range(2))
+        ev.max_level, ev.min_ttc, ev.pet, ev.angle = int(rng.integers(4)), math.inf, math.nan, float(rng.normal())
+        ev.ego_x, ev.ego_y, ev.foe_x, ev.foe_y = (float(v) for v in rng.normal(size=4))
+        return ev
+
+    for _ in range(200):
+        frame_id = "m" * int(rng.integers(0, 9))
+        tick = TickConflicts(1.0, tuple(event() for _ in range(rng.integers(0, 5))),
+                             tuple(event() for _ in range(rng.integers(0, 5))))
+        raw = conflicts_to_cdr(tick, 3, 1_234_567_890_123, frame_id)
+        assert len(raw) == len(serialize_message(conflicts_to_message(tick, 3, 1_234_567_890_123, frame_id, types)))
+        msg = deserialize_message(raw, types.cls(CONFLICT_ARRAY))
+        assert (msg.header.frame_id, msg.header.stamp.sec, msg.header.stamp.nanosec, msg.dropped) == \
+            (frame_id, 1234, 567_890_123, 3)
+        for got, want in zip((*msg.open, *msg.closed), (*tick.open, *tick.closed), strict=True):
+            back = vars(message_to_conflict(got))
+            assert all(back[k] == v or (math.isnan(v) and math.isnan(back[k])) if isinstance(v, float) else back[k] == v
+                       for k, v in vars(want).items()), (back, vars(want))

@@ -128,8 +128,11 @@ def _chain(bag, out, rate, node_args="", play_args="", diagnostics=True, settle=
     types = "--type /diagnostics=diagnostic_msgs/msg/DiagnosticArray"
     if conflicts:
         topics, types = f"{topics} /drs/conflicts", f"{types} --type /drs/conflicts=drs_msgs/msg/ConflictArray"
+    # Every frame the node takes is compared with the offline replay: none may be skipped as too old, however
+    # long a loaded machine holds it in the queue (max_input_age; its own test: test_assessment.py).
     return run_in_netns(f"""
-$PY -m drs_ros.ros.node --ros-args --params-file config/risk_node.yaml {node_args} > {out}.node.log 2>&1 &
+$PY -m drs_ros.ros.node --ros-args --params-file config/risk_node.yaml -p max_input_age:=3600.0 {node_args} \
+    > {out}.node.log 2>&1 &
 NODE=$!
 $PY -m drs_ros.cli.bag record --topics {topics} --out {out} {types} --ready-file {out}.ready &
 REC=$!

@@ -35,6 +35,7 @@ read-only; unknown parameter names are refused, at start and live, by name.
 from __future__ import annotations
 
 import sys
+import time
 from collections.abc import Callable, Sequence
 from typing import Any
 
@@ -231,23 +232,27 @@ class RiskNode(Node):
         def lost(info: Any) -> None:
             assessment.messages_lost(int(info.total_count_change))
 
+        # rclpy hands a callback of two arguments the message's MessageInfo too (its annotation names one).
         try:
             self.input_subscription = self.create_subscription(
-                msg_type, OBJECTS_TOPIC, self._on_objects, INPUT_QOS,
+                msg_type, OBJECTS_TOPIC, self._on_objects, INPUT_QOS,  # type: ignore[arg-type]
                 event_callbacks=SubscriptionEventCallbacks(message_lost=lost))
         except UnsupportedEventTypeError:
-            self.input_subscription = self.create_subscription(msg_type, OBJECTS_TOPIC, self._on_objects,
+            self.input_subscription = self.create_subscription(msg_type, OBJECTS_TOPIC, self._on_objects,  # type: ignore[arg-type]
                                                                INPUT_QOS)
             assessment.lost_not_reported()
 
     def now_ns(self) -> int:
         return int(self.get_clock().now().nanoseconds)
 
-    def _on_objects(self, msg: Any) -> None:
+    def _on_objects(self, msg: Any, info: dict[str, Any]) -> None:
         if not self.taking_input or self.assessment is None:
             return      # an inactive lifecycle node takes nothing in
         try:
-            if self.assessment.take(msg, self.now_ns()):
+            # How long it waited in the queue: the middleware's reception time is system time (ns).
+            received = int(info.get("received_timestamp") or 0)
+            waited = (time.time_ns() - received) * 1e-9 if received > 0 else 0.0
+            if self.assessment.take(msg, self.now_ns(), waited):
                 self._publish(self.assessment.assess(self.now_ns()))
         except Exception as exc:  # noqa: BLE001  (nothing the input does may stop the node)
             self.assessment.failed()
