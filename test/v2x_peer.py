@@ -15,6 +15,7 @@ from __future__ import annotations
 import argparse
 import socket
 import time
+from collections.abc import Iterator
 from pathlib import Path
 
 from drs_ros.v2x import SiteFrame, VehicleState, codec, encode_cam, units
@@ -44,50 +45,52 @@ def send(port: int, seconds: float) -> None:
             out.sendto(encode_cam(state, SITE), ("127.0.0.1", port))
 
 
-def listen(port: int, out: Path, timeout: float, sent: Path) -> None:
-    """Until the sender is done (``sent`` exists) and every event it heard of is cancelled: under load an event
-    may end (a CAM refused as stale leaves a frame without its vehicle) and a second begin, so the first
-    cancellation is not the end."""
+def _heard(port: int, out: Path, timeout: float) -> Iterator[bytes]:
+    """Each datagram arriving on ``port`` (written to ``out`` as a hex line first), for ``timeout`` s at most;
+    ``out``.ready is touched once the socket is bound."""
     sock = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
     sock.bind(("127.0.0.1", port))
     sock.settimeout(0.2)
     Path(f"{out}.ready").touch()
     deadline = time.monotonic() + timeout
-    heard, open_ = False, set()
     with open(out, "w") as f:
-        while time.monotonic() < deadline and not (heard and not open_ and sent.exists()):
+        while time.monotonic() < deadline:
             try:
                 data = sock.recv(65535)
             except TimeoutError:
+                yield b""
                 continue
             f.write(data.hex() + "\n")
             f.flush()
+            yield data
+
+
+def listen(port: int, out: Path, timeout: float, sent: Path) -> None:
+    """Until the sender is done (``sent`` exists) and every event it heard of is cancelled: under load an event
+    may end (a CAM refused as stale leaves a frame without its vehicle) and a second begin, so the first
+    cancellation is not the end."""
+    heard, open_ = False, set()
+    for data in _heard(port, out, timeout):
+        if data:
             management = codec.decode("DENM", data)["denm"]["management"]
             action = (management["actionID"]["originatingStationID"], management["actionID"]["sequenceNumber"])
             heard = True
             (open_.discard if "termination" in management else open_.add)(action)
+        if heard and not open_ and sent.exists():
+            return
 
 
 def listen_cpm(port: int, out: Path, timeout: float, until_its: int) -> None:
     """Until the CPM (each segment) of reference time ``until_its`` has come, or ``timeout`` s."""
     from drs_ros.v2x.cpm import PDU
 
-    sock = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
-    sock.bind(("127.0.0.1", port))
-    sock.settimeout(0.2)
-    Path(f"{out}.ready").touch()
-    deadline, done = time.monotonic() + timeout, False
-    with open(out, "w") as f:
-        while time.monotonic() < deadline and not done:
-            try:
-                data = sock.recv(65535)
-            except TimeoutError:
-                continue
-            f.write(data.hex() + "\n")
-            f.flush()
-            management = codec.decode(PDU, data, codec.CPM_TYPES_DIR)["payload"]["managementContainer"]
-            info = management.get("segmentationInfo", {"totalMsgNo": 1, "thisMsgNo": 1})
-            done = management["referenceTime"] == until_its and info["thisMsgNo"] == info["totalMsgNo"]
+    for data in _heard(port, out, timeout):
+        if not data:
+            continue
+        management = codec.decode(PDU, data, codec.CPM_TYPES_DIR)["payload"]["managementContainer"]
+        info = management.get("segmentationInfo", {"totalMsgNo": 1, "thisMsgNo": 1})
+        if management["referenceTime"] == until_its and info["thisMsgNo"] == info["totalMsgNo"]:
+            return
 
 
 def main() -> None:

@@ -49,6 +49,12 @@ MIN_INTERVAL_MS = 50          # a station's CAMs closer in generation time are a
 JUMP_M, JUMP_SPEED = 5.0, 10.0   # a CAM farther than JUMP_M + JUMP_SPEED * dt from its prediction is a jump
 
 
+def counted(counts: Counter[str], outcome: str) -> str:
+    """A receiver's outcome for one message, counted (accepted, or why not)."""
+    counts[outcome] += 1
+    return outcome
+
+
 @dataclass(frozen=True)
 class VehicleState:
     """What one CAM says, in the site frame and SI units: a centroid (m), heading ``yaw`` (rad, ENU), speed
@@ -215,9 +221,7 @@ class CamReceiver:
 
     def receive(self, datagram: bytes, now_its_ms: int) -> str:
         """Take one datagram received at ``now_its_ms``; returns ``accepted`` or the refusal (counted)."""
-        outcome = self._take(datagram, now_its_ms)
-        self.counts[outcome] += 1
-        return outcome
+        return counted(self.counts, self._take(datagram, now_its_ms))
 
     def _take(self, datagram: bytes, now_its_ms: int) -> str:
         try:

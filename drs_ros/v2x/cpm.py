@@ -38,6 +38,7 @@ from drs_ros.model import VehicleFrame
 from drs_ros.model.frame import CLASS_BICYCLE, CLASS_CAR, CLASS_MOTORCYCLE, CLASS_PEDESTRIAN, CLASS_SIZE, CLASS_TRUCK
 from drs_ros.precision import tidy_value
 from drs_ros.v2x import codec, units
+from drs_ros.v2x.cam import counted
 from drs_ros.v2x.cpm_objects import (
     SENSOR_ID,
     ObjectBits,
@@ -385,9 +386,7 @@ class CpmReceiver:
 
     def receive(self, payload: bytes, now_its_ms: int) -> str:
         """Take one CPM received at ``now_its_ms``; returns ``accepted``, ``pending`` (a segment) or the refusal."""
-        outcome = self._take(payload, now_its_ms)
-        self.counts[outcome] += 1
-        return outcome
+        return counted(self.counts, self._take(payload, now_its_ms))
 
     def _take(self, payload: bytes, now_its_ms: int) -> str:
         try:
