@@ -296,6 +296,12 @@ def test_replay_writes_the_cpms_of_the_bags_objects(tmp_path):
     assert [r["segment"] for r in rows if r["t"] == times[0]] == list(range(1, rows[0]["segments"] + 1))
     first, _ = _decoded(bytes.fromhex(rows[0]["uper"]))
     assert first["header"]["stationId"] == 1 and "CPMs:" in res.stdout
+    # Without the conflict events: the CPMs all the same, no DENMs (they warn of the conflicts), said in one line.
+    res = _drs_bag("replay", tmp_path / "bag", "--out", tmp_path / "plain", "--v2x-origin", f"{SITE.lat},{SITE.lon}",
+                   "--cpm-interval", "0.5", "--no-conflicts")
+    assert res.returncode == 0 and "no denm.jsonl" in res.stderr, res.stderr
+    assert not (tmp_path / "plain" / "denm.jsonl").exists()
+    assert (tmp_path / "plain" / "cpm.jsonl").read_text() == (tmp_path / "out" / "cpm.jsonl").read_text()
 
 
 def _listen_for(port: int, out, last_its: int) -> str:

@@ -143,6 +143,10 @@ def _denm_service(args) -> object:
     if args.v2x_origin is None:
         return None
     require_v2x()
+    if args.no_conflicts:
+        print(f"{PROG}: --no-conflicts: no denm.jsonl (the DENMs warn of the conflict events); cpm.jsonl is written",
+              file=sys.stderr)
+        return None
     return DenmService(SiteFrame.parse(args.v2x_origin),
                        DenmSettings(args.v2x_station_id, args.denm_min_level, args.transmission_interval))
 
