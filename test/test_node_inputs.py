@@ -44,7 +44,14 @@ def _common(got: dict, want: dict) -> tuple[dict, dict]:
     return {s: got[s] for s in stamps}, {s: want[s] for s in stamps}
 
 
-def _run(bag, out, node_args, topics="/drs/risk", types=""):
+def _frames(bag) -> int:
+    with read_bag(bag) as b:
+        return sum(1 for _ in b.messages(["/drs/objects"]))
+
+
+def _run(bag, out, node_args, topics="/drs/risk", types="", node="/drs/risk_node"):
+    # After the playback: until the node has taken every frame (its /diagnostics), not a fixed sleep.
+    taken = json.dumps([{"diagnostics": {"frames_received": _frames(bag)}}])
     return run_in_netns(f"""
 $PY -m drs_ros.ros.node --ros-args {node_args} > {out}.node.log 2>&1 &
 NODE=$!
@@ -53,7 +60,7 @@ REC=$!
 while [ ! -f {out}.ready ]; do sleep 0.05; done     # the recorder has matched the node's outputs
 $PY -m drs_ros.cli.bag play {bag} --topics /drs/objects --rate {PLAY_RATE} --wait-for-subscribers 30 \
     --wait-for-topics {topics} --wait-for-input-of risk_node
-sleep 1.5
+DRS_CLIENT_NODE={node} $PY -m test.ros_client '{taken}' > /dev/null
 kill -0 $NODE || {{ echo "risk_node died"; cat {out}.node.log; exit 3; }}
 kill -INT $REC; wait $REC
 kill -INT $NODE; wait $NODE
@@ -90,7 +97,7 @@ def test_mirror_carries_the_input_objects_row_for_row_and_topics_remap(tmp_path,
                "-p output_budget_ms:=60000.0",     # every frame's mirror: none shed for load (a busy machine)
                topics="/site3/risk /site3/risk_objects",
                types="--type /site3/risk=sensor_msgs/msg/PointCloud2 "
-                     "--type /site3/risk_objects=autoware_perception_msgs/msg/TrackedObjects")
+                     "--type /site3/risk_objects=autoware_perception_msgs/msg/TrackedObjects", node="/site3/risk_node")
     assert res.returncode == 0 and "node_rc=0" in res.stdout, res.stdout + res.stderr
     risk = _risk(out, "/site3/risk")
     got, want = _common(risk, bags["cloud_replay"])
