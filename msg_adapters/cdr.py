@@ -25,8 +25,8 @@ from msg_adapters.errors import AdapterError
 from msg_adapters.pointcloud import point_fields
 
 CDR_LE = b"\x00\x01\x00\x00"
-_U32 = struct.Struct("<I")
-_STAMP = struct.Struct("<iI")
+U32 = struct.Struct("<I")
+STAMP = struct.Struct("<iI")
 
 
 @dataclass(frozen=True)
@@ -70,11 +70,11 @@ class _Reader:
         self.pos = 4
 
     def align(self, n: int) -> None:
-        self.pos += _padding(self.pos, n)
+        self.pos += padding(self.pos, n)
 
     def u32(self) -> int:
         self.align(4)
-        (value,) = _U32.unpack_from(self.raw, self.pos)
+        (value,) = U32.unpack_from(self.raw, self.pos)
         self.pos += 4
         return int(value)
 
@@ -108,7 +108,7 @@ def decode_pointcloud2(raw: bytes) -> PointCloud2:
         raise AdapterError(f"not little-endian CDR (encapsulation {raw[:4].hex()})", "cdr")
     r = _Reader(raw)
     try:
-        sec, nanosec = _STAMP.unpack_from(raw, 4)
+        sec, nanosec = STAMP.unpack_from(raw, 4)
         r.pos = 12
         header = Header(Stamp(sec, nanosec), r.string())
         height, width = r.u32(), r.u32()
@@ -143,7 +143,7 @@ def _fields(r: _Reader) -> tuple[tuple[PointField, ...], bool, int]:
     return parsed
 
 
-def _padding(pos: int, n: int) -> int:
+def padding(pos: int, n: int) -> int:
     """Bytes that align ``pos`` to ``n``; CDR counts alignment from the end of the encapsulation header."""
     return -(pos - 4) % n
 
@@ -155,26 +155,26 @@ def _layout(frame_id: str, fields: tuple[tuple[str, int, int], ...], point_step:
     out = bytearray()
 
     def put(data: bytes, align: int = 1) -> None:
-        out.extend(b"\x00" * _padding(12 + len(out), align))     # the stamp ends at byte 12
+        out.extend(b"\x00" * padding(12 + len(out), align))     # the stamp ends at byte 12
         out.extend(data)
 
     def put_string(text: str) -> None:
         data = text.encode() + b"\x00"
-        put(_U32.pack(len(data)), 4)
+        put(U32.pack(len(data)), 4)
         put(data)
 
     put_string(frame_id)
-    put(_U32.pack(1), 4)                                  # height
+    put(U32.pack(1), 4)                                  # height
     first = len(out)
-    put(_U32.pack(0), 4)                                  # width: a placeholder, written per message
-    put(_U32.pack(len(fields)), 4)
+    put(U32.pack(0), 4)                                  # width: a placeholder, written per message
+    put(U32.pack(len(fields)), 4)
     for name, offset, datatype in fields:
         put_string(name)
-        put(_U32.pack(offset), 4)
+        put(U32.pack(offset), 4)
         put(bytes([datatype]))
-        put(_U32.pack(1), 4)                              # count
+        put(U32.pack(1), 4)                              # count
     put(b"\x00")                                          # is_bigendian
-    put(_U32.pack(point_step), 4)
+    put(U32.pack(point_step), 4)
     return bytes(out[:first]), bytes(out[first + 4:])
 
 
@@ -190,5 +190,5 @@ def encode_pointcloud2(points: np.ndarray, stamp_ns: int, frame_id: str) -> byte
     sec, nanosec = divmod(int(stamp_ns), 1_000_000_000)
     data = np.ascontiguousarray(points).tobytes()
     # Both fixed parts end 4-aligned, so width, row_step and the data length need no padding.
-    return b"".join((CDR_LE, _STAMP.pack(sec, nanosec), first, _U32.pack(points.shape[0]), second,
-                     _U32.pack(dtype.itemsize * points.shape[0]), _U32.pack(len(data)), data, b"\x01"))
+    return b"".join((CDR_LE, STAMP.pack(sec, nanosec), first, U32.pack(points.shape[0]), second,
+                     U32.pack(dtype.itemsize * points.shape[0]), U32.pack(len(data)), data, b"\x01"))

@@ -9,7 +9,6 @@ the model's class codes (:data:`drs_ros.model.frame.CLASS_NAMES`).
 from __future__ import annotations
 
 import functools
-import struct
 from collections.abc import Sequence
 from typing import Any
 
@@ -17,7 +16,7 @@ import numpy as np
 
 from drs_ros.conflicts import END_REASONS, TYPES, Conflict, TickConflicts
 from drs_ros.model.frame import CLASS_NAMES, class_name
-from msg_adapters.cdr import CDR_LE
+from msg_adapters.cdr import CDR_LE, STAMP, U32, padding
 from msg_adapters.types import MessageTypes
 
 CONFLICT = "drs_msgs/msg/Conflict"
@@ -54,7 +53,6 @@ _WIRE = (("ego_id", "<u4"), ("foe_id", "<u4"), ("type", "u1"), ("ego_class", "u1
          *((name, "<f8") for name in _FLOATS[:-1]), ("max_level", "u1"),
          *((f"{who}_{axis}", "<f8") for who in ("ego", "foe") for axis in "xyz"), ("angle", "<f8"),
          ("end_reason", "u1"))
-_U32, _STAMP = struct.Struct("<I"), struct.Struct("<iI")
 
 
 @functools.cache
@@ -84,8 +82,8 @@ def _rows(events: Sequence[Conflict]) -> np.ndarray:
 def _sequence(out: bytearray, events: Sequence[Conflict]) -> None:
     """A ``Conflict[]`` at the end of ``out``: its count, then the elements. After a first element that starts
     at 0 modulo 8, every element starts at 4 modulo 8 (184 bytes each): two layouts cover any sequence."""
-    out.extend(b"\x00" * (-(len(out) - 4) % 4))
-    out.extend(_U32.pack(len(events)))
+    out.extend(b"\x00" * padding(len(out), 4))
+    out.extend(U32.pack(len(events)))
     rows = _rows(events)
     first = (len(out) - 4) % 8
     for part, mod in ((rows[:1], first), (rows[1:], 4)):
@@ -102,11 +100,11 @@ def conflicts_to_cdr(tick: TickConflicts, dropped: int, stamp_ns: int, frame_id:
     took 24 ms a frame (1.1 ms this way). Equal to rclpy's serialization (tested)."""
     sec, nanosec = divmod(int(stamp_ns), 1_000_000_000)
     name = frame_id.encode() + b"\x00"
-    out = bytearray(CDR_LE + _STAMP.pack(sec, nanosec) + _U32.pack(len(name)) + name)
+    out = bytearray(CDR_LE + STAMP.pack(sec, nanosec) + U32.pack(len(name)) + name)
     _sequence(out, tick.open)
     _sequence(out, tick.closed)
-    out.extend(b"\x00" * (-(len(out) - 4) % 4))
-    out.extend(_U32.pack(int(dropped)))
+    out.extend(b"\x00" * padding(len(out), 4))
+    out.extend(U32.pack(int(dropped)))
     return bytes(out)
 
 

@@ -148,13 +148,11 @@ class DenmBridge:
     def _cpm_payload(self, datagram: bytes) -> bytes | None:
         """The CPM a datagram holds (behind the BTP-B header to the CPM port where ``btp_header``); ``None``: not
         a CPM (the CAM receiver takes it, and refuses what it is not)."""
-        if self.values["btp_header"]:
-            if len(datagram) < codec.BTP_B.size or codec.BTP_B.unpack_from(datagram)[0] != codec.BTP_PORT["cpm"]:
-                return None
-            return codec.without_btp("cpm", datagram)
         try:
+            if self.values["btp_header"]:
+                return codec.without_btp("cpm", datagram)
             return datagram if codec.header(datagram)["messageID"] == codec.MESSAGE_ID["cpm"] else None
-        except V2XError:
+        except V2XError:        # too short, or to another port than the CPM's
             return None
 
     def frame(self, stamp_ns: int) -> VehicleFrame:

@@ -137,7 +137,8 @@ def state_from_cam(cam: dict[str, Any], site: SiteFrame, reference_its_ms: int) 
     if kind != "basicVehicleContainerHighFrequency" or station_type == codec.STATION_TYPE_ROAD_SIDE_UNIT:
         return "not_a_vehicle"
     pos = params["basicContainer"]["referencePosition"]
-    if pos["latitude"] == units.UNAVAILABLE["latitude"] or pos["longitude"] == units.UNAVAILABLE["longitude"]:
+    front = codec.site_point(pos, site)
+    if front is None:
         return "unavailable_position"
     heading = hf["heading"]["headingValue"]
     if heading == units.UNAVAILABLE["heading"]:
@@ -155,13 +156,12 @@ def state_from_cam(cam: dict[str, Any], site: SiteFrame, reference_its_ms: int) 
     width = assumed_width if width_value == units.UNAVAILABLE["width"] else width_value / units.SIZE_UNITS
     accel_value = hf["longitudinalAcceleration"]["longitudinalAccelerationValue"]
     yaw = units.heading_from_etsi(heading)
-    front_x, front_y = site.to_local(pos["latitude"] / units.MICRODEGREE_TENTHS,
-                                     pos["longitude"] / units.MICRODEGREE_TENTHS)
+    front_x, front_y = front
     v = speed / units.SPEED_UNITS * (-1.0 if hf["driveDirection"] == "backward" else 1.0)
     return VehicleState(
         station_id=int(cam["header"]["stationID"]),
         its_ms=units.generation_time(int(cam["cam"]["generationDeltaTime"]), reference_its_ms),
-        x=float(front_x) - 0.5 * length * math.cos(yaw), y=float(front_y) - 0.5 * length * math.sin(yaw),
+        x=front_x - 0.5 * length * math.cos(yaw), y=front_y - 0.5 * length * math.sin(yaw),
         yaw=yaw, v=v, a=(math.nan if accel_value == units.UNAVAILABLE["acceleration"]
                          else accel_value / units.ACCELERATION_UNITS),
         length=length, width=width, station_type=int(station_type),

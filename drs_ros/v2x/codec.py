@@ -17,6 +17,7 @@ from typing import Any
 from drs_ros.extras import require
 from drs_ros.v2x import units
 from drs_ros.v2x.errors import V2XError
+from drs_ros.v2x.site import SiteFrame
 
 ASN1_DIR = Path(__file__).with_name("asn1")
 PROTOCOL_VERSION = 2          # ITS-Container version 2: CAM EN 302 637-2 V1.4.1, DENM EN 302 637-3 V1.3.1
@@ -44,6 +45,16 @@ def reference_position(lat: float, lon: float, semi_axis: float = math.nan) -> d
             "positionConfidenceEllipse": {"semiMajorConfidence": axis, "semiMinorConfidence": axis,
                                           "semiMajorOrientation": units.UNAVAILABLE["heading"]},
             "altitude": {"altitudeValue": units.UNAVAILABLE["altitude"], "altitudeConfidence": "unavailable"}}
+
+
+def site_point(position: dict[str, Any], site: SiteFrame) -> tuple[float, float] | None:
+    """The point (east, north, m) of a ``ReferencePosition`` in the site frame; ``None`` where its latitude or
+    longitude is unavailable."""
+    if position["latitude"] == units.UNAVAILABLE["latitude"] or position["longitude"] == units.UNAVAILABLE["longitude"]:
+        return None
+    east, north = site.to_local(position["latitude"] / units.MICRODEGREE_TENTHS,
+                                position["longitude"] / units.MICRODEGREE_TENTHS)
+    return float(east), float(north)
 
 
 @functools.cache

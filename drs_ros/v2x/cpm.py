@@ -35,10 +35,10 @@ from typing import Any
 import numpy as np
 
 from drs_ros.model import VehicleFrame
-from drs_ros.model.frame import CLASS_BICYCLE, CLASS_CAR, CLASS_MOTORCYCLE, CLASS_PEDESTRIAN, CLASS_SIZE, CLASS_TRUCK
+from drs_ros.model.frame import CLASS_BICYCLE, CLASS_MOTORCYCLE, CLASS_PEDESTRIAN, CLASS_SIZE, CLASS_UNKNOWN
 from drs_ros.precision import tidy_value
 from drs_ros.v2x import codec, units
-from drs_ros.v2x.cam import counted
+from drs_ros.v2x.cam import STATION_CLASS, counted
 from drs_ros.v2x.cpm_objects import (
     SENSOR_ID,
     ObjectBits,
@@ -180,8 +180,8 @@ class CpmService:
     def _due_rows(self, t: float, frame: VehicleFrame) -> list[int]:
         """The rows to include (the generation rules), never-included and longest-unsent first; objects outside
         the coordinates' range are left out (counted)."""
-        dx, dy = self._offsets(frame)
-        inside = (np.abs(dx) * 100.0 <= COORDINATE_MAX) & (np.abs(dy) * 100.0 <= COORDINATE_MAX)
+        # Positions east and north of the reference position: the site origin, the frame's own origin.
+        inside = (np.abs(frame.x) * 100.0 <= COORDINATE_MAX) & (np.abs(frame.y) * 100.0 <= COORDINATE_MAX)
         self.sent["objects_out_of_range"] += int(np.count_nonzero(~inside))
         due: list[tuple[float, int]] = []
         for k in np.flatnonzero(inside).tolist():
@@ -199,15 +199,9 @@ class CpmService:
                     or abs(float(frame.v[k]) - last.v) > SPEED_CHANGE
                     or turned > math.radians(HEADING_CHANGE_DEG))
 
-    @staticmethod
-    def _offsets(frame: VehicleFrame) -> tuple[np.ndarray, np.ndarray]:
-        """East and north (m) of each object from the reference position: the site origin, the frame's origin."""
-        return frame.x.astype(np.float64), frame.y.astype(np.float64)
-
     def _quantised(self, t: float, frame: VehicleFrame, rows: list[int]) -> Quantised:
-        dx, dy = self._offsets(frame)
         age = np.array([(t - self._first_seen[int(frame.id[k])]) * 1000.0 for k in rows])
-        return quantise(frame.id[rows], dx[rows], dy[rows], frame.yaw[rows].astype(np.float64),
+        return quantise(frame.id[rows], frame.x[rows], frame.y[rows], frame.yaw[rows].astype(np.float64),
                         frame.v[rows].astype(np.float64), frame.a[rows].astype(np.float64),
                         frame.length[rows].astype(np.float64), frame.width[rows].astype(np.float64),
                         frame.cls[rows], age.reshape(len(rows)))
@@ -304,7 +298,6 @@ RELEVANCE_M = 1000.0            # objects farther from the site origin are not t
 ID_BITS = 16                    # an object's id in the bridge's frame: its sender's slot above its 16-bit id
 VRU_CLASS = {"pedestrian": CLASS_PEDESTRIAN, "bicyclistAndLightVruVehicle": CLASS_BICYCLE,
              "motorcyclist": CLASS_MOTORCYCLE}
-VEHICLE_CLASS = {5: CLASS_CAR, 6: CLASS_TRUCK, 7: CLASS_TRUCK, 8: CLASS_TRUCK, 9: CLASS_TRUCK}
 
 
 @dataclass(frozen=True)
@@ -344,16 +337,19 @@ def _kinematics(obj: dict[str, Any]) -> tuple[float, float, float]:
     if "velocity" in obj:
         kind, vel = obj["velocity"]
         if kind == "cartesianVelocity":
-            vx, vy = (_component(vel[k], 100.0, 16383) for k in ("xVelocity", "yVelocity"))
+            vx, vy = (_component(vel[k], units.SPEED_UNITS, units.UNAVAILABLE["speed"])
+                      for k in ("xVelocity", "yVelocity"))
             v, yaw = math.hypot(vx, vy), math.atan2(vy, vx)
         else:
-            v = _component({"value": vel["velocityMagnitude"]["speedValue"]}, 100.0, 16383)
+            v = _component({"value": vel["velocityMagnitude"]["speedValue"]}, units.SPEED_UNITS,
+                           units.UNAVAILABLE["speed"])
             yaw = math.radians(vel["velocityDirection"]["value"] / 10.0)
     if "angles" in obj and obj["angles"]["zAngle"]["value"] < 3600:
         yaw = math.remainder(math.radians(obj["angles"]["zAngle"]["value"] / 10.0), 2.0 * math.pi)
     if "acceleration" in obj and obj["acceleration"][0] == "cartesianAcceleration" and not math.isnan(yaw):
         acc = obj["acceleration"][1]
-        ax, ay = (_component(acc[k], 10.0, 161) for k in ("xAcceleration", "yAcceleration"))
+        ax, ay = (_component(acc[k], units.ACCELERATION_UNITS, units.UNAVAILABLE["acceleration"])
+                  for k in ("xAcceleration", "yAcceleration"))
         a = ax * math.cos(yaw) + ay * math.sin(yaw)
     return yaw, v, a
 
@@ -361,13 +357,13 @@ def _kinematics(obj: dict[str, Any]) -> tuple[float, float, float]:
 def _object_class(obj: dict[str, Any]) -> int | None:
     """drs_ros's class of a received object (unknown where it has none); ``None``: a class it may not have."""
     if "classification" not in obj:
-        return 0
+        return CLASS_UNKNOWN
     kind, sub = obj["classification"][0]["objectClass"]
-    if kind == "vehicleSubClass":
-        return None if 1 <= sub <= 4 or sub in (12, 13) else VEHICLE_CLASS.get(sub, 0)
+    if kind == "vehicleSubClass":      # TrafficParticipantType: the codes of the CAM's StationType
+        return None if 1 <= sub <= 4 or sub in (12, 13) else STATION_CLASS.get(sub, CLASS_UNKNOWN)
     if kind == "vruSubClass":
-        return VRU_CLASS.get(sub[0], 0)
-    return 0
+        return VRU_CLASS.get(sub[0], CLASS_UNKNOWN)
+    return CLASS_UNKNOWN
 
 
 class CpmReceiver:
@@ -413,11 +409,10 @@ class CpmReceiver:
     def _states(self, sender: int, ref_ms: int, position: dict[str, Any], objects: list[dict[str, Any]]
                 ) -> list[PerceivedState] | str:
         """The objects in the site frame; a refusal where one has no id or a class a vehicle may not be."""
-        if position["latitude"] == units.UNAVAILABLE["latitude"] or \
-                position["longitude"] == units.UNAVAILABLE["longitude"]:
+        origin = codec.site_point(position, self.site)
+        if origin is None:
             return "undecodable"
-        east, north = self.site.to_local(position["latitude"] / units.MICRODEGREE_TENTHS,
-                                         position["longitude"] / units.MICRODEGREE_TENTHS)
+        east, north = origin
         out = []
         for obj in objects:
             if "objectId" not in obj:
@@ -429,8 +424,8 @@ class CpmReceiver:
             length, width = (obj[k]["value"] / 10.0 if k in obj and obj[k]["value"] < 256 else math.nan
                              for k in ("objectDimensionX", "objectDimensionY"))
             out.append(PerceivedState(sender, int(obj["objectId"]), ref_ms + int(obj["measurementDeltaTime"]),
-                                      float(east) + obj["position"]["xCoordinate"]["value"] / 100.0,
-                                      float(north) + obj["position"]["yCoordinate"]["value"] / 100.0,
+                                      east + obj["position"]["xCoordinate"]["value"] / 100.0,
+                                      north + obj["position"]["yCoordinate"]["value"] / 100.0,
                                       yaw, v, a, length, width, cls))
         return out
 
