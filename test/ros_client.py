@@ -6,8 +6,11 @@ Steps (objects): ``{"set": {NAME: VALUE}}`` sets parameters in one request (resu
 ``{"get": [NAME, ...]}`` prints their values; ``{"publish": "square" | "line", "objects": N, "count": K,
 "rate_hz": R, "frame_id": F}`` publishes K frames of N objects on /drs/objects; ``{"diagnostics": {KEY: MIN}}``
 waits for a /diagnostics status whose integer values are at least MIN and prints all its values;
+``{"settled": N}`` waits until the node has received N frames and assessed (or superseded) the last, then for its
+next /diagnostics;
 ``{"risk": N}`` waits for N /drs/risk messages and prints their point counts and stamps; ``{"graph": NODE}`` prints the
-topics NODE (a fully qualified name, ``/drs/risk_node``) publishes and subscribes to and the services it offers;
+topics NODE (a fully qualified name, ``/drs/risk_node``) publishes and subscribes to and the services it offers,
+once each grant of its enclave (drs_ros.security) is used by one of them;
 ``{"matched": [TOPIC, ...]}`` waits until each topic has a publisher and a subscriber other than this client
 (``TOPIC=N``: N subscribers);
 ``{"lifecycle": TRANSITION}`` asks the (lifecycle) node for a transition (configure, activate, deactivate,
@@ -20,11 +23,12 @@ DRS_CLIENT_NODE names (default risk_node, ``/drs/risk_node``).
 
 from __future__ import annotations
 
+import fnmatch
 import json
 import os
 import sys
 import time
-from collections.abc import Callable
+from collections.abc import Callable, Iterable
 from typing import Any
 
 import numpy as np
@@ -49,6 +53,30 @@ GOAL_STATES = {"configure": "inactive", "activate": "active", "deactivate": "ina
                "active_shutdown": "finalized"}
 RISK_NODE = "/drs/risk_node"      # risk_node's fully qualified name in its default namespace
 PARAMETER_NODE = os.environ.get("DRS_CLIENT_NODE", RISK_NODE)
+
+
+def dds_endpoints(fqn: str, graph: dict[str, list[str]]) -> tuple[set[str], set[str]]:
+    """The DDS names node ``fqn`` writes and reads, from its ROS graph: topics as ``rt/...``, each of its services
+    as the reply it writes and the request it reads (the names its security permissions grant)."""
+    services = [s.rsplit("/", 1)[-1] for s in graph.get("services", []) if s.startswith(f"{fqn}/")]
+    published = {"rt" + t for t in graph.get("publishers", [])} | {f"rr{fqn}/{s}Reply" for s in services}
+    subscribed = {"rt" + t for t in graph.get("subscriptions", [])} | {f"rq{fqn}/{s}Request" for s in services}
+    return published, subscribed
+
+
+def covered(names: set[str], patterns: Iterable[str]) -> set[str]:
+    """The names that one of the permission patterns (fnmatch) grants."""
+    return {n for n in names if any(fnmatch.fnmatchcase(n, p) for p in patterns)}
+
+
+def grants_unused(fqn: str, graph: dict[str, list[str]]) -> list[str]:
+    """The grants of node ``fqn``'s enclave that none of its endpoints in ``graph`` uses (all, if it has none)."""
+    from drs_ros.security import ENCLAVES
+
+    published, subscribed = dds_endpoints(fqn, graph)
+    grants_published, grants_subscribed = ENCLAVES[fqn]
+    return ([p for p in grants_published if not covered(published, [p])]
+            + [p for p in grants_subscribed if not covered(subscribed, [p])])
 
 
 def _frame(kind: str, n: int) -> VehicleFrame:
@@ -126,22 +154,50 @@ class Client:
             rclpy.spin_once(self.node, timeout_sec=0.1)
         return {"diagnostics": self.diagnostics[-1] if self.diagnostics else None, "timeout": True}
 
+    def settled(self, frames: int) -> dict:
+        """Wait until the node has received ``frames`` frames and none waits for assessment (every one assessed,
+        superseded, dropped as stale or failed), then for its next /diagnostics: the node's outputs of the last
+        frame went out a whole diagnostics period before, for a recorder beside this client to have them."""
+        def done(d: dict[str, str]) -> bool:
+            count = {k: int(d.get(k, "0")) for k in ("frames_received", "frames_assessed", "frames_superseded",
+                                                       "stale_frames_dropped", "internal_errors")}
+            received = count.pop("frames_received")
+            return received >= frames and sum(count.values()) >= received
+
+        deadline = time.monotonic() + TIMEOUT_S
+        while not any(map(done, self.diagnostics)) and time.monotonic() < deadline:
+            rclpy.spin_once(self.node, timeout_sec=0.1)
+        if not any(map(done, self.diagnostics)):
+            return {"settled": False, "diagnostics": self.diagnostics[-1] if self.diagnostics else None}
+        seen = len(self.diagnostics)
+        while len(self.diagnostics) == seen and time.monotonic() < deadline:
+            rclpy.spin_once(self.node, timeout_sec=0.1)
+        return {"settled": True, "diagnostics": self.diagnostics[-1]}
+
     def graph(self, fqn: str) -> dict:
+        """The topics and services of node ``fqn`` once every grant of its enclave (drs_ros.security) is among
+        them: discovery announces a node's endpoints one by one, so the graph is read when the last it should
+        have is there (a node that lacks one is printed as it is when the wait ends)."""
         namespace, name = fqn.rsplit("/", 1)
         namespace = namespace or "/"
-        deadline = time.monotonic() + TIMEOUT_S
-        while (name, namespace) not in self.node.get_node_names_and_namespaces() and time.monotonic() < deadline:
-            rclpy.spin_once(self.node, timeout_sec=0.1)
-        time.sleep(1.0)      # let discovery of the node's endpoints settle
-        rclpy.spin_once(self.node, timeout_sec=0.1)
 
         def names(pairs: list) -> list[str]:
             return sorted(topic for topic, _ in pairs)
 
-        return {"graph": {
-            "publishers": names(self.node.get_publisher_names_and_types_by_node(name, namespace)),
-            "subscriptions": names(self.node.get_subscriber_names_and_types_by_node(name, namespace)),
-            "services": names(self.node.get_service_names_and_types_by_node(name, namespace))}}
+        def read() -> dict[str, list[str]]:
+            return {"publishers": names(self.node.get_publisher_names_and_types_by_node(name, namespace)),
+                    "subscriptions": names(self.node.get_subscriber_names_and_types_by_node(name, namespace)),
+                    "services": names(self.node.get_service_names_and_types_by_node(name, namespace))}
+
+        deadline = time.monotonic() + TIMEOUT_S
+        graph: dict[str, list[str]] = {}
+        while time.monotonic() < deadline:
+            rclpy.spin_once(self.node, timeout_sec=0.1)
+            if (name, namespace) in self.node.get_node_names_and_namespaces():
+                graph = read()
+                if grants_unused(fqn, graph) == []:
+                    break
+        return {"graph": graph}
 
     def lifecycle(self, transition: str) -> dict:
         """Ask risk_node (a lifecycle node) for a transition by label (configure, activate, ...). A transition is
@@ -223,6 +279,8 @@ def main() -> None:
                                  step.get("frame_id", "map"))
         elif "diagnostics" in step:
             out = client.wait_diagnostics(step["diagnostics"])
+        elif "settled" in step:
+            out = client.settled(step["settled"])
         elif "graph" in step:
             out = client.graph(step["graph"])
         elif "matched" in step:

@@ -4,6 +4,7 @@ namespace, and the offline parts of its input pipeline (estimation, markers inpu
 from __future__ import annotations
 
 import itertools
+import json
 import math
 from collections import Counter
 from pathlib import Path
@@ -113,7 +114,7 @@ def test_stale_timeout_runs_on_message_time(tmp_path):
     # track timeout is not: no diagnostics warning and no frame dropped as stale.
     out = tmp_path / "slow"
     res = _chain(BAGS / "openacc_platoon", out, 0.1, "-p use_sim_time:=true -p stale_timeout:=0.5",
-                 "--playback-duration 0.4", settle=2.5)
+                 "--playback-duration 0.4", frames=_played(BAGS / "openacc_platoon", 0.4))
     assert res.returncode == 0, res.stdout + res.stderr
     with read_bag(out) as bag:
         statuses = [msg.status[0] for _, _, msg in bag.messages(["/diagnostics"])]
@@ -123,13 +124,22 @@ def test_stale_timeout_runs_on_message_time(tmp_path):
     assert len(risk_outputs(out)[1]) >= 4
 
 
-def _chain(bag, out, rate, node_args="", play_args="", diagnostics=True, settle=2.0, conflicts=False, gate=""):
+def _played(bag, duration: float | None = None) -> int:
+    """The frames ``drs_bag play --playback-duration duration`` publishes of ``bag`` (all, without one)."""
+    with read_bag(bag) as b:
+        stop = None if duration is None else b.start_ns + round(duration * 1e9) + 1
+        return sum(1 for _ in b.raw_messages([OBJECTS_TOPIC], start=b.start_ns, stop=stop))
+
+
+def _chain(bag, out, rate, node_args="", play_args="", diagnostics=True, frames=None, conflicts=False, gate=""):
     topics = "/drs/risk /diagnostics" if diagnostics else "/drs/risk"
     types = "--type /diagnostics=diagnostic_msgs/msg/DiagnosticArray"
     if conflicts:
         topics, types = f"{topics} /drs/conflicts", f"{types} --type /drs/conflicts=drs_msgs/msg/ConflictArray"
     # Every frame the node takes is compared with the offline replay: none may be skipped as too old, however
-    # long a loaded machine holds it in the queue (max_input_age; its own test: test_assessment.py).
+    # long a loaded machine holds it in the queue (max_input_age; its own test: test_assessment.py). After the
+    # playback: until the node has taken the frames played and assessed the last (its /diagnostics).
+    settled = json.dumps([{"settled": _played(bag) if frames is None else frames}])
     return run_in_netns(f"""
 $PY -m drs_ros.ros.node --ros-args --params-file config/risk_node.yaml -p max_input_age:=3600.0 {node_args} \
     > {out}.node.log 2>&1 &
@@ -140,7 +150,7 @@ while [ ! -f {out}.ready ]; do sleep 0.05; done     # the recorder has matched t
 {gate}
 $PY -m drs_ros.cli.bag play {bag} --rate {rate} --wait-for-subscribers 30 --wait-for-topics {topics} \
     --wait-for-input-of risk_node {play_args}
-sleep {settle}
+$PY -m test.ros_client '{settled}' > {out}.settled.json
 kill -0 $NODE || {{ echo "risk_node died"; cat {out}.node.log; exit 3; }}
 kill -INT $REC
 wait $REC
@@ -176,7 +186,7 @@ def test_live_replay_equals_offline_replay(tmp_path, offline, bag, rate, window)
     out = tmp_path / "live"
     play_args = f"--playback-duration {window}" if window else ""
     res = _chain(BAGS / bag, out, rate, "-p use_sim_time:=true -p road_file:=" + str(BAGS / bag / "road.yaml"),
-                 play_args)
+                 play_args, frames=_played(BAGS / bag, window))
     assert res.returncode == 0, res.stdout + res.stderr
     assert "node_rc=0" in res.stdout and "still running" not in res.stdout, res.stdout
     live, order = risk_outputs(out)
@@ -207,17 +217,18 @@ def test_bad_input_is_dropped_counted_and_never_published(tmp_path):
 
     # What the node must do with each message: the same pipeline, offline.
     pipeline = ObjectPipeline(max_objects=max_objects, track_timeout=1.0)
-    expected = {}
+    expected, frames = {}, 0
     with read_bag(bad_bag) as bag:
         for _, _, msg in bag.messages([OBJECTS_TOPIC]):
             item = pipeline.process(msg)
             if item is not None:
                 expected[item.stamp_ns] = risk_to_array(assess(item.frame, config))
+                frames += 1
     assert {"non_finite", "bad_size", "duplicate_id", "bad_fields_missing_field", "bad_fields_field_type",
             "wrong_frame_id", "empty_frame", "too_many_objects"} <= set(pipeline.rejected)
 
     out = tmp_path / "live"
-    res = _chain(bad_bag, out, 1.0, f"-p max_objects:={max_objects}")
+    res = _chain(bad_bag, out, 1.0, f"-p max_objects:={max_objects}", frames=frames)
     assert res.returncode == 0, res.stdout + res.stderr
     assert "node_rc=0" in res.stdout
     live, order = risk_outputs(out)

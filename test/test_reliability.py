@@ -258,7 +258,7 @@ def test_a_dense_frame_is_assessed_capped_and_sigterm_stops_the_node_mid_stream(
              {"diagnostics": {"vehicles_capped_last_frame": 5000}}]
     after = """
 $PY -m test.ros_client '[{"publish": "square", "objects": 5000, "count": 50}]' > /dev/null &
-sleep 2
+$PY -m test.ros_client '[{"diagnostics": {"frames_received": 11}}]' > /dev/null    # one of these 50 taken
 kill -TERM $NODE
 for i in $(seq 400); do kill -0 $NODE 2>/dev/null || break; sleep 0.05; done
 kill -0 $NODE 2>/dev/null && { echo "still running after SIGTERM"; kill -KILL $NODE; }

@@ -3,7 +3,6 @@ the TLS uplink delivers, encrypts and refuses plain peers, and does not authenti
 
 from __future__ import annotations
 
-import fnmatch
 import json
 import re
 import subprocess
@@ -13,6 +12,7 @@ import pytest
 from drs_ros.security import ENCLAVES, make_keystore, tls_client_profile, tls_server_profile
 from test.helpers import ROOT
 from test.netns import requires_netns, run_in_netns
+from test.ros_client import covered, dds_endpoints, grants_unused
 
 ENCLAVE = "/drs/risk_node"
 BRIDGE_ENCLAVE = "/drs/v2x_bridge"
@@ -75,10 +75,6 @@ def test_keystore_refuses_to_overwrite(keystore):
         make_keystore(keystore.parent / "other", ["/drs/someone"])
 
 
-def _dds(ros_topic: str) -> str:
-    return "rt" + ros_topic
-
-
 # Each node with every optional endpoint (risk_node: markers, the Autoware mirror, the field map, conflicts, the
 # lane map; both: /clock), as the live graph shows it.
 NODE_COMMANDS = {
@@ -102,22 +98,13 @@ kill -INT $NODE; wait $NODE
 """, timeout=120, logs=tmp_path)
     assert res.returncode == 0, res.stdout + res.stderr
     graph = json.loads((tmp_path / "graph.json").read_text())["graph"]
-    published = {_dds(t) for t in graph["publishers"]}
-    subscribed = {_dds(t) for t in graph["subscriptions"]}
-    services = [s.rsplit("/", 1)[-1] for s in graph["services"] if s.startswith(f"{node}/")]
-    assert services and all(s.startswith(f"{node}/") for s in graph["services"])
-    published |= {f"rr{node}/{s}Reply" for s in services}
-    subscribed |= {f"rq{node}/{s}Request" for s in services}
-
-    def covered(names, patterns):
-        return {n for n in names if any(fnmatch.fnmatchcase(n, p) for p in patterns)}
-
+    assert graph["services"] and all(s.startswith(f"{node}/") for s in graph["services"])
+    published, subscribed = dds_endpoints(node, graph)
     grants_published, grants_subscribed = ENCLAVES[node]
     assert covered(published, grants_published) == published
     assert covered(subscribed, grants_subscribed) == subscribed
     # Exactly: every grant is used by the node (no pattern grants a topic it does not have).
-    assert all(covered(published, [p]) for p in grants_published)
-    assert all(covered(subscribed, [p]) for p in grants_subscribed)
+    assert grants_unused(node, graph) == []
 
 
 @requires_netns
