@@ -13,7 +13,6 @@ from __future__ import annotations
 from collections.abc import Sequence
 
 import numpy as np
-from scipy.spatial import cKDTree
 
 from msg_adapters.types import NS_PER_S
 
@@ -75,6 +74,9 @@ class DetectionAssociation:
         taken = np.zeros(n, bool)
         dt = 0.0 if self._stamp_ns is None else (stamp_ns - self._stamp_ns) / NS_PER_S
         if self._ids.size and n and 0.0 < dt <= self.forget_after_ns / NS_PER_S:
+            # Imported here: a process that never meets id-less input does not pay for scipy.
+            from scipy.spatial import cKDTree
+
             predicted = self._xy + self._vxy * dt
             distance, nearest = cKDTree(predicted).query(np.column_stack([x, y]), k=1,
                                                          distance_upper_bound=self.gate_m)

@@ -34,6 +34,13 @@ def pytest_configure(config):
     config.addinivalue_line("markers", "dds: starts real ROS processes (test/netns.py: a private network namespace, "
                                        "or the loopback profile)")
     config.addinivalue_line("markers", "slow: over 15 s in CI (SLOW in test/conftest.py); make test runs them too")
+    if not hasattr(config, "workerinput"):
+        # In the controller, before any xdist worker starts: the compiled kernels are compiled into numba's cache
+        # once (about 5 s of CPU), so that no worker and no node or replay a test starts compiles them too, as
+        # each would in a fresh clone until one of them has written the cache.
+        from drs_ros import kernels
+
+        kernels.warm_up()
 
 
 # The longest test (the installed wheel, 101-171 s in clean-clone CI runs) runs first: pytest-xdist's worksteal

@@ -14,7 +14,6 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.spatial import cKDTree
 
 from drs_ros.maps.geometry import wrap_angle
 from drs_ros.maps.lanemap import RESAMPLE_STEP_M, LaneMap
@@ -76,6 +75,9 @@ class MapMatcher:
         self.map = lane_map
         self.max_offset_m = max_offset_m
         self.max_heading_rad = max_heading_rad
+        # Imported here: a process without a map does not pay for scipy.
+        from scipy.spatial import cKDTree
+
         self._tree = cKDTree(lane_map.points)
         self._reach = max(float(lane_map.half_left.max()), float(lane_map.half_right.max())) + max_offset_m
         self._continuing = _continuation_keys(lane_map)
