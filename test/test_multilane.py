@@ -39,11 +39,26 @@ def test_parallel_traffic_is_counted_and_a_gated_field_flags_none_of_it():
                                                              level_thresholds=(-0.001, -0.002, -0.003))),
                     interaction=INTERACTION_VARIANTS["path_overlap"].from_values({"tau": 3.0, "delta": 0.5}))
     report = multilane_report(rec, pfile)
-    assert report.parallel == 90 and report.parallel_critical == 0
-    # The paper's field brakes the ones behind: with critical at -0.003 m/s^2 they are flagged.
+    assert report.parallel == 90 and report.parallel_critical == 0 == report.parallel_critical_from_next_lanes
+    # The paper's field brakes the ones behind: with critical at -0.003 m/s^2 they are flagged, and with no one in
+    # their own lanes every one of them is flagged for the next lanes.
     paper = multilane_report(rec, replace(pfile, interaction=None))
-    assert paper.parallel_critical > 0
+    assert paper.parallel_critical > 0 and paper.parallel_critical_from_next_lanes == paper.parallel_critical
     assert report.conflicts == 0 and math.isnan(report.conflicts_warned)
+
+
+def test_a_critical_from_the_own_lane_is_not_put_on_the_next_lanes():
+    # Vehicle 1 follows vehicle 2 at 20 m, both at 25 m/s (no closing leader: TTC infinite), vehicle 3 drives
+    # beside them in the next lane. The gated field brakes vehicle 1 for its leader alone: critical at
+    # -0.003 m/s^2 with or without the next lane, so none of it is the next lane's.
+    frames = [[(1, 25.0 * t, 0.0, 25.0, 0), (2, 25.0 * t + 20.0, 0.0, 25.0, 0), (3, 25.0 * t + 8.0, 3.75, 25.0, 1)]
+              for t in np.arange(0.0, 3.0, 0.1)]
+    pfile = replace(drs_file(MILD, "clearance", guards=Guards(max_heading_difference=180.0,
+                                                             level_thresholds=(-0.001, -0.002, -0.003))),
+                    interaction=INTERACTION_VARIANTS["path_overlap"].from_values({"tau": 3.0, "delta": 0.5}))
+    report = multilane_report(_recording(frames), pfile)
+    assert report.parallel == 90 and report.parallel_critical == 30
+    assert report.parallel_critical_from_next_lanes == 0
 
 
 def test_queued_vehicles_are_the_slow_ones_behind_a_standing_leader_at_the_standstill_gap():

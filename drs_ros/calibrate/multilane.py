@@ -16,7 +16,9 @@ For every vehicle-frame of the recording (or of its held-out windows) the file's
   within [-1, +1] m/s^2 and the advice's range;
 - ``parallel``: vehicle-frames with a vehicle travelling the same way in an adjacent lane within
   ``PARALLEL_RANGE`` along the road and no leader closing in its own lane (TTC at least
-  ``PARALLEL_TTC_S``, or none): how many are critical (the target is none).
+  ``PARALLEL_TTC_S``, or none): how many are critical (the target is none), and how many of those the next
+  lanes make critical: not critical when the frame is assessed again without the vehicles of other lanes
+  (a TTC of 4 s says nothing of a leader braking hard, which is critical in its own right).
 
 - ``yielding`` (with the recording's lane map): vehicle-frames standing with the front bumper within
   ``YIELD_LINE_M`` of a stop or yield line while a foe with priority over it is due in a conflict area ahead
@@ -42,7 +44,7 @@ from drs_ros.data.tracks import Recording
 from drs_ros.maps.lanemap import LaneMap
 from drs_ros.maps.paths import stops_ahead
 from drs_ros.maps.relations import frames_on_map
-from drs_ros.model import ParameterFile, VehicleFrame, assess_frames
+from drs_ros.model import ParameterFile, VehicleFrame, assess, assess_frames
 from drs_ros.model.encroachment import post_encroachment_times
 from drs_ros.model.interaction.base import RoadRelations
 from drs_ros.model.risk import LEVEL_CAUTION, LEVEL_CRITICAL, LEVEL_WARNING
@@ -83,6 +85,7 @@ class MultilaneReport:
     queued_advice_max: float
     parallel: int
     parallel_critical: int
+    parallel_critical_from_next_lanes: int      # ... not critical without the vehicles of other lanes
     yielding: int = 0                 # with a map: standing at a line while a foe with priority is due
     yielding_pushed: int = 0          # ... of them advised above YIELD_ADVICE_MAX
 
@@ -135,6 +138,25 @@ def _parallel(cols: Mapping[str, np.ndarray]) -> np.ndarray:
         adjacent = (np.abs(ln[:, None] - ln[None, :]) == 1) & (ln[:, None] >= 0) & (ln[None, :] >= 0)
         out[a:b] = (adjacent & same_way & (along <= PARALLEL_RANGE)).any(axis=1)
     return out
+
+
+def _critical_from_next_lanes(recording: Recording, pfile: ParameterFile, lane_map: LaneMap | None,
+                              cols: Mapping[str, np.ndarray], rows: np.ndarray) -> int:
+    """How many of the vehicle-frames ``rows`` (critical ones) are not critical when their frame is assessed again
+    with only the vehicles of their own lane (and those of no lane). With a lane map, the frame alone is matched
+    afresh (no hysteresis from the frames before)."""
+    frames = recording.frames
+    count = 0
+    for k in rows:
+        f = frames[int(cols["frame"][k])]
+        own = f.lane == cols["lane"][k]
+        sub = f.take(np.flatnonzero(own | (f.lane < 0)))
+        relations = None
+        if lane_map is not None and pfile.uses_map:
+            relations = next(rel for _, rel in frames_on_map(lane_map, [sub]))
+        risk = assess(sub, pfile, recording.road, relations)
+        count += int(risk.level[np.flatnonzero(sub.id == cols["id"][k])[0]] < LEVEL_CRITICAL)
+    return count
 
 
 def _conflicts_warned(recording: Recording, cols: Mapping[str, np.ndarray]) -> tuple[int, float, float]:
@@ -211,6 +233,8 @@ def multilane_report(recording: Recording, pfile: ParameterFile, name: str = "",
               & (cols["gap"] >= standstill))
     q_adv = cols["accel"][queued]
     parallel = _parallel(cols) & (cols["ttc"] >= PARALLEL_TTC_S)
+    from_next = _critical_from_next_lanes(recording, pfile, lane_map, cols,
+                                          np.flatnonzero(parallel & (level >= LEVEL_CRITICAL)))
     n_conf, warned, early = _conflicts_warned(recording, cols)
     waiting = yielding if yielding is not None else np.zeros(n, bool)
     return MultilaneReport(
@@ -218,5 +242,5 @@ def multilane_report(recording: Recording, pfile: ParameterFile, name: str = "",
         float(np.mean(level >= LEVEL_CRITICAL)), field_share, n_conf, warned, early, int(queued.sum()),
         float(np.mean((q_adv >= QUEUE_ADVICE[0]) & (q_adv <= QUEUE_ADVICE[1]))) if q_adv.size else float("nan"),
         float(q_adv.min()) if q_adv.size else float("nan"), float(q_adv.max()) if q_adv.size else float("nan"),
-        int(parallel.sum()), int((parallel & (level >= LEVEL_CRITICAL)).sum()), int(waiting.sum()),
+        int(parallel.sum()), int((parallel & (level >= LEVEL_CRITICAL)).sum()), from_next, int(waiting.sum()),
         int((waiting & (cols["accel"] > YIELD_ADVICE_MAX)).sum()))

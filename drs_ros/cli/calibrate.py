@@ -570,14 +570,14 @@ def _multilane(args) -> int:
             rows.append(multilane_report(recording, pfile, path.name, lane_map=lane_map).row())
     print("| parameters | recording | vehicle-frames | caution+ | warning+ | critical | warning+ from the field | "
           "conflicts (PET <= 2 s) | warned | warned >= 1 s before | queued | within +-1 m/s^2 | parallel-lane frames | "
-          "critical | standing at a line, foe with priority due | advised > +0.5 |")
-    print("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|")
+          "critical | ... from the next lanes | standing at a line, foe with priority due | advised > +0.5 |")
+    print("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|")
     for r in rows:
         print(f"| {r['parameters']} | {r['source']} | {r['vehicle_frames']} | {r['caution_share']:.1%} | "
               f"{r['warning_share']:.1%} | {r['critical_share']:.1%} | {_share(r['field_warning_share'])} | "
               f"{r['conflicts']} | {_share(r['conflicts_warned'])} | {_share(r['conflicts_warned_early'])} | "
               f"{r['queued']} | {_share(r['queued_within'])} | {r['parallel']} | {r['parallel_critical']} | "
-              f"{r['yielding']} | {r['yielding_pushed']} |")
+              f"{r['parallel_critical_from_next_lanes']} | {r['yielding']} | {r['yielding_pushed']} |")
     if args.out is not None:
         write_table({k: np.array([r[k] for r in rows], dtype=object if isinstance(rows[0][k], str) else None)
                      for k in rows[0]}, args.out)
