@@ -106,6 +106,26 @@ def test_a_queued_vehicle_is_neither_pushed_nor_braked_to_the_limit():
     assert creeping == pytest.approx(-0.5)
 
 
+def test_a_vehicle_that_must_yield_on_one_of_its_branches_waits_at_its_line():
+    # 20 s of the held-out priority junction with the lane-map default: vehicles standing at their yield line
+    # while a foe with priority is due (drs_calibrate multilane's own check, its definition independent of the
+    # field's) are never advised to go. At 162.4-162.8 s one of them meets its foe in four areas, on two of them
+    # with priority and on two yielding: the area where the foe weighs most was one with priority, 7 m ahead,
+    # and the car was advised +0.6 m/s^2 toward it; the nearest area where it must yield now holds it at its line.
+    from drs_ros.calibrate.multilane import multilane_report
+    from drs_ros.data.tracks import Recording
+    from drs_ros.model import load_parameters
+    from drs_ros.paths import DEFAULT_MAP_DRS_PARAMETERS
+
+    recording = read_scene_folder(ROOT / "scenarios" / "intersection")
+    t = np.asarray(recording.times)
+    window = np.flatnonzero((t >= 150.0) & (t < 170.0))
+    part = Recording(t[window], tuple(recording.frames[k] for k in window), recording.road, recording.source)
+    report = multilane_report(part, load_parameters(ROOT / DEFAULT_MAP_DRS_PARAMETERS),
+                              lane_map=load_map(ROOT / "scenarios" / "intersection" / "net.net.xml"))
+    assert report.yielding > 100 and report.yielding_pushed == 0
+
+
 @pytest.fixture(scope="module")
 def scene():
     recording = read_scene_folder(ROOT / "scenarios" / "intersection")

@@ -27,9 +27,11 @@ gap = near_i with v_l = max(0, v_j cos dpsi), weight w = s (1 if PPET <= 0, else
 likelihood that the source's paths meet the subject's (the most over the subject's paths of the share of the
 source's paths that meet it: the unit does not know the subject's route and warns for the worst); one leader per
 (subject, source), the area where it weighs most; binding where PPET <= ``BINDING_PET_S`` and either i yields
-(it must wait for a foe with priority whatever route that one takes) or s > 1/2. A subject that yields waits at
-its stop or yield line before the area where it has one and has not passed it with its front (gap = hold -
-L_i/2).
+(it must wait for a foe with priority whatever route that one takes) or s > 1/2. Where the pair meets in several
+areas and the heaviest does not bind as near as another that binds (on one of i's branches it has priority, on
+another it yields), that nearest binding area is a second leader of weight 0: a constraint without a second
+field. A subject that yields waits at its stop or yield line before the area where it has one and has not passed
+it with its front (gap = hold - L_i/2).
 
 Binding leaders get the stopping-point term of the safe variant (as the leader does), and the queue rule holds:
 no desired speed (Eq. 12) above the speed from which the vehicle can stop behind them, and a creeping vehicle
@@ -145,22 +147,41 @@ class LaneMapInteraction(ConflictPointInteraction[LaneMapParameters]):
         with np.errstate(over="ignore"):
             late = np.clip(ppet / float(self.parameters.t_p), 0.0, 1.0)
         weight = np.where(ppet <= 0, 1.0, np.square(1.0 - late)) * rel.area_share
-        keep = np.flatnonzero(acts & (weight > 0))
-        # One leader per (subject, source): the area where the source weighs most (the nearest of those).
-        keep = keep[np.lexsort((near_i.take(keep), -weight.take(keep), j.take(keep), i.take(keep)))]
-        keep = keep[np.r_[True, (i[keep][1:] != i[keep][:-1]) | (j[keep][1:] != j[keep][:-1])]] if keep.size else keep
-        i, j = i.take(keep), j.take(keep)
-        v_l = np.maximum(0.0, v_j.take(keep) * rel.area_cos.take(keep))
-        a_l = np.where(v_l > 0, a_j.take(keep) * rel.area_cos.take(keep), 0.0)
         # A subject that yields must wait for a foe with priority that may come (whatever its route); others are
         # bound by a source more likely than not on a path that meets theirs.
-        binding = (ppet.take(keep) <= BINDING_PET_S) \
-            & (yields.take(keep) | (rel.area_share.take(keep) > LIKELY_SHARE + 1e-9))
+        binds = (ppet <= BINDING_PET_S) & (yields | (rel.area_share > LIKELY_SHARE + 1e-9)) & (rel.area_share > 0)
         # A subject that yields waits at its line (where it has one before the area and its front has not passed it).
-        wait = yields & (rel.hold_i - half_i > 0)
-        hold = np.where(wait, rel.hold_i, rel.enter_i).take(keep)
-        return VirtualLeaders(_no_pair(i), hold - half_i.take(keep), hold, v_l, a_l, weight.take(keep), i, j,
-                              binding)
+        hold = np.where(yields & (rel.hold_i - half_i > 0), rel.hold_i, rel.enter_i)
+        # One leader per (subject, source): the area where the source weighs most (the nearest of those). Where
+        # the two vehicles' paths meet in several areas (the subject's route unknown), the one of them that binds
+        # nearest is a constraint of its own (weight 0: no second field): a subject that has priority on one
+        # branch and must yield on another waits at its line, whatever its weight on the first.
+        heaviest = _first_per_pair(np.flatnonzero(acts & (weight > 0)), (near_i, -weight), i, j)
+        nearest = _first_per_pair(np.flatnonzero(acts & binds), (hold,), i, j)
+        pair_key = i.astype(np.int64) * (int(j.max(initial=0)) + 1) + j        # ascending in (i, j)
+        enough = np.zeros(nearest.shape[0], bool)         # the pair's heaviest binds at least as near
+        if heaviest.size:
+            h = heaviest.take(np.minimum(np.searchsorted(pair_key.take(heaviest), pair_key.take(nearest)),
+                                         heaviest.size - 1))
+            enough = (pair_key.take(h) == pair_key.take(nearest)) & binds.take(h) & (hold.take(h) <= hold.take(nearest))
+        extra = nearest[~enough]
+        keep = np.concatenate([heaviest, extra])
+        w = np.concatenate([weight.take(heaviest), np.zeros(extra.shape[0])])
+        i_k, j_k = i.take(keep), j.take(keep)
+        v_l = np.maximum(0.0, v_j.take(keep) * rel.area_cos.take(keep))
+        a_l = np.where(v_l > 0, a_j.take(keep) * rel.area_cos.take(keep), 0.0)
+        return VirtualLeaders(_no_pair(i_k), (hold - half_i).take(keep), hold.take(keep), v_l, a_l, w, i_k, j_k,
+                              binds.take(keep))
+
+
+def _first_per_pair(rows: np.ndarray, keys: tuple[np.ndarray, ...], i: np.ndarray, j: np.ndarray) -> np.ndarray:
+    """Of ``rows``, the first of each (i, j) pair in the order of ``keys`` (least significant first, as
+    ``np.lexsort``), sorted by (i, j)."""
+    rows = rows[np.lexsort((*(k.take(rows) for k in keys), j.take(rows), i.take(rows)))]
+    if not rows.size:
+        return rows
+    ri, rj = i.take(rows), j.take(rows)
+    return rows[np.r_[True, (ri[1:] != ri[:-1]) | (rj[1:] != rj[:-1])]]
 
 
 def _both_on_map(rel: RoadRelations, pairs: PairGeometry) -> np.ndarray:
