@@ -155,6 +155,17 @@ BATCH_FRAMES = 64
 BATCH_OBJECTS = 2000
 
 
+def _road_model(bag: BagReader, lane_map: LaneMap | None, road: Road | None, config: ParameterFile | None,
+                frame_id: str) -> tuple[LaneMap | None, Road | None, ParameterFile]:
+    """The replay's lane map, road and parameters: where a map is in use it is the road model (its lines, not
+    road.yaml's) and the default parameters are the lane-map field's."""
+    if road is None:
+        road = lane_map.road(frame_id) if lane_map is not None else bag.road()
+    if config is None:
+        config = load_parameters(shipped(default_parameters_for(lane_map is not None)))
+    return lane_map, road, config
+
+
 def replay_bag(bag_path: str | Path, out: str | Path, config: ParameterFile | None, road: Road | None = None,
                markers: bool = False, input_format: str | None = None, frame_id: str = "map",
                progress: Callable[[Iterable, int], Iterable] | None = None,
@@ -194,11 +205,8 @@ def replay_bag(bag_path: str | Path, out: str | Path, config: ParameterFile | No
     summary = ReplaySummary(str(bag_path))
     with read_bag(bag_path) as bag:
         topic, count, pipeline = _input_of(bag, input_format, frame_id)
-        lane_map = lane_map if lane_map is not None or not use_bag_map else bag.lane_map()
-        if road is None:        # the map is the road model where one is in use: its lines, not road.yaml's
-            road = lane_map.road(frame_id) if lane_map is not None else bag.road()
-        if config is None:
-            config = load_parameters(shipped(default_parameters_for(lane_map is not None)))
+        lane_map, road, config = _road_model(bag, lane_map if lane_map is not None or not use_bag_map
+                                             else bag.lane_map(), road, config, frame_id)
         with write_bag(out, road=road, overwrite=overwrite) as writer:
             for name, on in ((RISK_TOPIC, True), (MAP_TOPIC, lane_map is not None), (RISK_MARKERS_TOPIC, markers)):
                 if on:

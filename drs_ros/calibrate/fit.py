@@ -108,11 +108,7 @@ def fit(label: str, pairs: Sequence[Pair], optimizer: str = "pso", particles: in
     if not pairs:
         raise CalibrationError("no usable pairs to fit")
     bounds = bounds or load_bounds(model.name)
-    particles = particles or bounds.particles
-    iterations = iterations or bounds.iterations
-    refine_iterations = bounds.refine_iterations if refine_iterations is None else refine_iterations
-    if refine_iterations < 0:
-        raise CalibrationError(f"--refine-iterations must be >= 0, got {refine_iterations}")
+    particles, iterations, refine_iterations = _budget(bounds, particles, iterations, refine_iterations)
     train, test = split_pairs([p.name for p in pairs], train_fraction, split_seed)
     by_name, cases = {p.name: p for p in pairs}, safety_properties.calibration_cases()
     worker = None if iterations + refine_iterations >= WORKER_MIN_ITERATIONS else False     # repays its start
@@ -135,6 +131,15 @@ def fit(label: str, pairs: Sequence[Pair], optimizer: str = "pso", particles: in
                           description=f"{label} fitted by {optimizer} (seed {seed}) on {len(train)} pairs")
     phases = [optimizer] * len(global_result.trace) + ["refine"] * (len(result.trace) - len(global_result.trace))
     return FitResult(pfile, result, train, test, phases)
+
+
+def _budget(bounds: Bounds, particles: int | None, iterations: int | None, refine_iterations: int | None
+            ) -> tuple[int, int, int]:
+    """The fit's particles, iterations and refinement iterations: those given, else the model's."""
+    refine_iterations = bounds.refine_iterations if refine_iterations is None else refine_iterations
+    if refine_iterations < 0:
+        raise CalibrationError(f"--refine-iterations must be >= 0, got {refine_iterations}")
+    return particles or bounds.particles, iterations or bounds.iterations, refine_iterations
 
 
 def _require_feasible(label: str, result: OptimizationResult) -> None:

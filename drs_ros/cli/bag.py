@@ -278,6 +278,14 @@ def _add_replay(sub: argparse._SubParsersAction[argparse.ArgumentParser], ap: ar
                    "(default: one per CPU)")
     p.add_argument("--scheduler", default=None, metavar="tcp://HOST:PORT", help="several bags: run on this Dask "
                    "scheduler (workers need drs_ros and the bags at the same paths)")
+    _add_conflict_options(p)
+    _add_v2x_options(p)
+    add_force(p, "several bags: starts the batch folder afresh")
+    p.set_defaults(func=_replay)
+
+
+def _add_conflict_options(p: argparse.ArgumentParser) -> None:
+    """``replay``'s conflict-event options."""
     defaults = ConflictSettings()
     p.add_argument("--conflict-thresholds", type=float, nargs=3, metavar=("TTC", "DRAC", "PET"),
                    default=(defaults.ttc, defaults.drac, defaults.pet),
@@ -290,6 +298,10 @@ def _add_replay(sub: argparse._SubParsersAction[argparse.ArgumentParser], ap: ar
                    "extraction takes most of a replay's time (docs/conflicts.md)")
     p.add_argument("--figures", action="store_true", help="also draw conflicts.png: a time-space diagram per lane "
                    "with the conflicts marked, and the distribution of minimum TTC")
+
+
+def _add_v2x_options(p: argparse.ArgumentParser) -> None:
+    """``replay``'s V2X options: the DENMs and CPMs v2x_bridge would send, and CAM fusion."""
     p.add_argument("--v2x-origin", default=None, metavar="LAT,LON",
                    help="also write denm.jsonl: the DENMs v2x_bridge sends for the conflicts, and cpm.jsonl: the "
                         "Collective Perception Messages it sends of the bag's objects, positions placed around this "
@@ -316,8 +328,6 @@ def _add_replay(sub: argparse._SubParsersAction[argparse.ArgumentParser], ap: ar
     p.add_argument("--cpm-max-bytes", type=int, default=CpmSettings.max_bytes, metavar="N",
                    help=f"longest CPM before it is segmented (v2x_bridge's cpm_max_bytes, default "
                         f"{CpmSettings.max_bytes})")
-    add_force(p, "several bags: starts the batch folder afresh")
-    p.set_defaults(func=_replay)
 
 
 def _add_play(sub: argparse._SubParsersAction[argparse.ArgumentParser], ap: argparse.ArgumentParser) -> None:
