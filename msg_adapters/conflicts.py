@@ -96,8 +96,8 @@ def _sequence(out: bytearray, events: Sequence[Conflict]) -> None:
 
 def conflicts_to_cdr(tick: TickConflicts, dropped: int, stamp_ns: int, frame_id: str) -> bytes:
     """The drs_msgs/ConflictArray of :func:`conflicts_to_message` as its CDR bytes (little endian), built as
-    arrays: rclpy publishes bytes as they are, and building then serializing a thousand rclpy Conflict objects
-    took 24 ms a frame (1.1 ms this way). Equal to rclpy's serialization (tested)."""
+    arrays: rclpy publishes bytes as they are, and building then serializing rclpy Conflict objects cost about
+    ten times as much (docs/performance.md has the figures). Equal to rclpy's serialization (tested)."""
     sec, nanosec = divmod(int(stamp_ns), 1_000_000_000)
     name = frame_id.encode() + b"\x00"
     out = bytearray(CDR_LE + STAMP.pack(sec, nanosec) + U32.pack(len(name)) + name)

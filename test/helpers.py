@@ -120,6 +120,14 @@ def risk_outputs(bag_dir: Path, topic: str = "/drs/risk") -> tuple[dict[int, np.
     return by_stamp, order
 
 
+def played_frames(bag, duration: float | None = None) -> int:
+    """The /drs/objects frames ``drs_bag play [--playback-duration duration]`` publishes of ``bag`` (all, without
+    a duration), by the player's own window: from the bag's start to ``duration`` after it, inclusive."""
+    with read_bag(bag) as b:
+        stop = None if duration is None else b.start_ns + round(duration * 1e9) + 1
+        return sum(1 for _ in b.raw_messages([OBJECTS_TOPIC], start=b.start_ns, stop=stop))
+
+
 def bad_input_bag(path, good_frames, max_objects):
     """Good frames at 10 Hz with every kind of bad message interleaved (stamps between them)."""
     types = rosbags_types()

@@ -195,7 +195,7 @@ REC=$!
 while [ ! -f {out}.ready ]; do sleep 0.05; done
 $PY -m drs_ros.cli.bag play {bag} --topics /drs/objects /drs/cam_objects --wait-for-subscribers 30 \\
     --wait-for-topics /drs/risk --wait-for-input-of risk_node
-$PY -m test.ros_client '[{{"diagnostics": {{"frames_received": {frames}}}}}]' > /dev/null
+$PY -m test.ros_client '[{{"settled": {frames}}}]' > /dev/null
 kill -0 $NODE || {{ echo "risk_node died"; cat {out}.node.log; exit 3; }}
 kill -INT $REC; wait $REC
 kill -INT $NODE; wait $NODE

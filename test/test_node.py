@@ -27,7 +27,7 @@ from msg_adapters import (
 from msg_adapters.estimation import TrackEstimator
 from msg_adapters.objects import objects_to_frame
 from msg_adapters.pipeline import ObjectPipeline
-from test.helpers import ROOT, bad_input_bag, default_drs_parameters, risk_outputs
+from test.helpers import ROOT, bad_input_bag, default_drs_parameters, played_frames, risk_outputs
 from test.netns import requires_netns, run_in_netns
 
 BAGS = ROOT / "bags"
@@ -114,7 +114,7 @@ def test_stale_timeout_runs_on_message_time(tmp_path):
     # track timeout is not: no diagnostics warning and no frame dropped as stale.
     out = tmp_path / "slow"
     res = _chain(BAGS / "openacc_platoon", out, 0.1, "-p use_sim_time:=true -p stale_timeout:=0.5",
-                 "--playback-duration 0.4", frames=_played(BAGS / "openacc_platoon", 0.4))
+                 "--playback-duration 0.4", frames=played_frames(BAGS / "openacc_platoon", 0.4))
     assert res.returncode == 0, res.stdout + res.stderr
     with read_bag(out) as bag:
         statuses = [msg.status[0] for _, _, msg in bag.messages(["/diagnostics"])]
@@ -122,13 +122,6 @@ def test_stale_timeout_runs_on_message_time(tmp_path):
     assert all(s.level == 0 for s in statuses), [s.message for s in statuses]
     assert _last_diagnostics(out)["stale_frames_dropped"] == "0"
     assert len(risk_outputs(out)[1]) >= 4
-
-
-def _played(bag, duration: float | None = None) -> int:
-    """The frames ``drs_bag play --playback-duration duration`` publishes of ``bag`` (all, without one)."""
-    with read_bag(bag) as b:
-        stop = None if duration is None else b.start_ns + round(duration * 1e9) + 1
-        return sum(1 for _ in b.raw_messages([OBJECTS_TOPIC], start=b.start_ns, stop=stop))
 
 
 def _chain(bag, out, rate, node_args="", play_args="", diagnostics=True, frames=None, conflicts=False, gate=""):
@@ -139,7 +132,7 @@ def _chain(bag, out, rate, node_args="", play_args="", diagnostics=True, frames=
     # Every frame the node takes is compared with the offline replay: none may be skipped as too old, however
     # long a loaded machine holds it in the queue (max_input_age; its own test: test_assessment.py). After the
     # playback: until the node has taken the frames played and assessed the last (its /diagnostics).
-    settled = json.dumps([{"settled": _played(bag) if frames is None else frames}])
+    settled = json.dumps([{"settled": played_frames(bag) if frames is None else frames}])
     return run_in_netns(f"""
 $PY -m drs_ros.ros.node --ros-args --params-file config/risk_node.yaml -p max_input_age:=3600.0 {node_args} \
     > {out}.node.log 2>&1 &
@@ -186,7 +179,7 @@ def test_live_replay_equals_offline_replay(tmp_path, offline, bag, rate, window)
     out = tmp_path / "live"
     play_args = f"--playback-duration {window}" if window else ""
     res = _chain(BAGS / bag, out, rate, "-p use_sim_time:=true -p road_file:=" + str(BAGS / bag / "road.yaml"),
-                 play_args, frames=_played(BAGS / bag, window))
+                 play_args, frames=played_frames(BAGS / bag, window))
     assert res.returncode == 0, res.stdout + res.stderr
     assert "node_rc=0" in res.stdout and "still running" not in res.stdout, res.stdout
     live, order = risk_outputs(out)

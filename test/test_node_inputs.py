@@ -11,7 +11,7 @@ import pytest
 
 from drs_ros.bag import read_bag, replay_bag
 from drs_ros.bag.convert import recording_to_bag
-from test.helpers import default_drs_parameters, risk_outputs
+from test.helpers import default_drs_parameters, played_frames, risk_outputs
 from test.netns import requires_netns, run_in_netns
 from test.test_standard_inputs import _laneless_recording, assert_same_risk
 
@@ -44,14 +44,10 @@ def _common(got: dict, want: dict) -> tuple[dict, dict]:
     return {s: got[s] for s in stamps}, {s: want[s] for s in stamps}
 
 
-def _frames(bag) -> int:
-    with read_bag(bag) as b:
-        return sum(1 for _ in b.messages(["/drs/objects"]))
-
-
 def _run(bag, out, node_args, topics="/drs/risk", types="", node="/drs/risk_node"):
-    # After the playback: until the node has taken every frame (its /diagnostics), not a fixed sleep.
-    taken = json.dumps([{"diagnostics": {"frames_received": _frames(bag)}}])
+    # After the playback: until the node has taken every frame and assessed the last (its /diagnostics), not a
+    # fixed sleep.
+    taken = json.dumps([{"settled": played_frames(bag)}])
     return run_in_netns(f"""
 $PY -m drs_ros.ros.node --ros-args {node_args} > {out}.node.log 2>&1 &
 NODE=$!
